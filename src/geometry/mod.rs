@@ -1,0 +1,212 @@
+//! Input model: data points with a point spacing each, sub-domains made of
+//! rings, embedded points and lines; validation into a [`ValidGeometry`] and
+//! the JSON reader for the `psmesh-geometry` format (version 1).
+//!
+//! CONTRACT (shared by the mesher, the FFI layer and the CLI; keep the public
+//! names and meanings stable):
+//! - point indices are 0-based `u32` positions in [`Geometry::points`];
+//! - ring edge `k` of a ring as given runs from `points[k]` to `points[(k+1) % n]`;
+//! - validation normalises orientation (outer rings counter-clockwise, inner
+//!   rings clockwise, so every ring has its domain on its left) and builds the
+//!   global edge graph in which every geometric edge appears once.
+
+mod error;
+mod json;
+mod validate;
+
+pub use error::GeometryError;
+
+use std::path::Path;
+
+/// One data point: position and the point spacing wanted there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InputPoint {
+    /// x coordinate, in the user's length unit.
+    pub x: f64,
+    /// y coordinate, in the user's length unit.
+    pub y: f64,
+    /// Wanted distance to neighbouring nodes at this point (> 0, same unit as x and y).
+    pub spacing: f64,
+}
+
+/// A closed ring of boundary edges, as the user gave it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Ring {
+    /// Point indices in ring order; the ring closes from the last back to the first.
+    pub points: Vec<u32>,
+    /// `curved[k]` tells whether edge `k` is curved; empty means all straight.
+    pub curved: Vec<bool>,
+}
+
+/// A sub-domain: a positive integer id and its rings (first outer, then inner).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Domain {
+    /// The id reported for every triangle of this domain (> 0).
+    pub id: i32,
+    /// Rings: the first is the outer boundary, the others are inner boundaries.
+    pub rings: Vec<Ring>,
+}
+
+/// Constraints inside domains: nodes (wells) and chains of edges (rivers, faults).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Embedded {
+    /// Point indices that must become mesh nodes.
+    pub points: Vec<u32>,
+    /// Polylines (point indices, open chains) that must become chains of mesh edges.
+    pub lines: Vec<Vec<u32>>,
+}
+
+/// A geometry being built or read: the input of the mesher.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Geometry {
+    /// Free-text name (from the JSON `name`, empty when built through the API).
+    pub name: String,
+    /// The data points.
+    pub points: Vec<InputPoint>,
+    /// The sub-domains, in the order they were added.
+    pub domains: Vec<Domain>,
+    /// Embedded points and lines.
+    pub embedded: Embedded,
+}
+
+/// Where an edge of the global edge graph is used by a ring.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EdgeUse {
+    /// Domain id of the ring.
+    pub domain: i32,
+    /// Ring position within its domain, as the user gave it (0 = outer).
+    pub ring: u32,
+    /// Edge position `k` within the ring as the user gave it.
+    pub edge: u32,
+    /// True when the ring, in canonical orientation, runs the edge from `a` to `b`
+    /// (so `domain` lies on the left of a->b); false when it runs b->a.
+    pub forward: bool,
+}
+
+/// What an edge of the global edge graph is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EdgeKind {
+    /// An edge of one or two domain rings.
+    Ring,
+    /// A segment of embedded line `line`, segment `segment` (from `lines[line][segment]`
+    /// to `lines[line][segment + 1]`).
+    Embedded {
+        /// Index of the line in [`Embedded::lines`].
+        line: u32,
+        /// Segment position within the line.
+        segment: u32,
+    },
+}
+
+/// One geometric edge of the global edge graph, discretised once by the mesher.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraphEdge {
+    /// First end point (input point index).
+    pub a: u32,
+    /// Second end point (input point index).
+    pub b: u32,
+    /// Domain on the left of a->b, if any.
+    pub left_domain: Option<i32>,
+    /// Domain on the right of a->b, if any.
+    pub right_domain: Option<i32>,
+    /// Curved flag (equal on both sides for a shared edge).
+    pub curved: bool,
+    /// What kind of edge this is.
+    pub kind: EdgeKind,
+    /// The ring uses of this edge (one, or two for an edge shared by two domains;
+    /// empty for an embedded line segment).
+    pub uses: Vec<EdgeUse>,
+}
+
+/// A ring after validation, in canonical orientation (its domain on its left).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidRing {
+    /// Ring position within its domain, as the user gave it.
+    pub input_ring: u32,
+    /// True when the ring was given the other way round and has been reversed.
+    pub reversed: bool,
+    /// Point indices in canonical order.
+    pub points: Vec<u32>,
+    /// For canonical edge j (points[j] -> points[j+1]): the graph edge index and
+    /// whether the ring runs it forward (a->b).
+    pub edges: Vec<(u32, bool)>,
+}
+
+/// A domain after validation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidDomain {
+    /// Domain id.
+    pub id: i32,
+    /// Rings in canonical orientation; `rings[0]` is the outer one.
+    pub rings: Vec<ValidRing>,
+}
+
+/// A geometry that passed every rule: what the mesher consumes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidGeometry {
+    /// The data points, same indexing as the input.
+    pub points: Vec<InputPoint>,
+    /// The global edge graph: every ring edge and embedded segment once.
+    pub edges: Vec<GraphEdge>,
+    /// The domains, in input order.
+    pub domains: Vec<ValidDomain>,
+    /// Embedded points (input point indices) that must become nodes.
+    pub embedded_points: Vec<u32>,
+    /// Number of input edges marked curved (meshed as straight until curved boundaries land).
+    pub curved_edges: usize,
+    /// Lower-left corner of the bounding box of all referenced points.
+    pub min: [f64; 2],
+    /// Upper-right corner of the bounding box of all referenced points.
+    pub max: [f64; 2],
+}
+
+impl Geometry {
+    /// An empty geometry.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Appends a point and returns its index. Values are checked by [`Geometry::validate`].
+    pub fn add_point(&mut self, x: f64, y: f64, spacing: f64) -> u32 {
+        self.points.push(InputPoint { x, y, spacing });
+        (self.points.len() - 1) as u32
+    }
+
+    /// Appends `spacing.len()` points from interleaved `xy` (x0, y0, x1, y1, ...)
+    /// and returns the index of the first. Fails when `xy.len() != 2 * spacing.len()`.
+    pub fn add_points(&mut self, xy: &[f64], spacing: &[f64]) -> Result<u32, GeometryError> {
+        todo!("geometry helper: {} {}", xy.len(), spacing.len())
+    }
+
+    /// Adds an empty domain with this id (> 0, unique).
+    pub fn add_domain(&mut self, id: i32) -> Result<(), GeometryError> {
+        todo!("geometry helper: {id}")
+    }
+
+    /// Adds a ring to domain `domain_id` and returns its position in the domain
+    /// (0 = outer). Every index must refer to a point already added; `curved`,
+    /// when given, has one flag per edge (`points.len()` flags).
+    pub fn add_ring(
+        &mut self,
+        domain_id: i32,
+        points: &[u32],
+        curved: Option<&[bool]>,
+    ) -> Result<usize, GeometryError> {
+        todo!("geometry helper: {domain_id} {points:?} {curved:?}")
+    }
+
+    /// Reads a geometry in the `psmesh-geometry` JSON format, version 1.
+    pub fn from_json_str(text: &str) -> Result<Self, GeometryError> {
+        json::parse(text)
+    }
+
+    /// Reads a geometry file in the `psmesh-geometry` JSON format, version 1.
+    pub fn from_json_file(path: &Path) -> Result<Self, GeometryError> {
+        json::read_file(path)
+    }
+
+    /// Checks every rule of the geometry format and returns the normalised form.
+    pub fn validate(&self) -> Result<ValidGeometry, GeometryError> {
+        validate::validate(self)
+    }
+}

@@ -1,0 +1,45 @@
+//! # psmesh
+//!
+//! A spacing-controlled Delaunay triangular mesh generator for finite-element
+//! codes, after Sun, Yeh, Lin & Zhao, "An Automatic Delaunay Triangular Mesh
+//! Generation Method based On Point Spacing" (IJEIT 2013).
+//!
+//! The pipeline (see `ARCHITECTURE.md`):
+//!
+//! ```text
+//! Geometry --validate--> ValidGeometry --boundary points--> triangle table
+//!   --recovery (pseudo-points, exterior removal, removal modes)-->
+//!   --interior points (direct method)--> --Laplacian smoothing + flips--> Mesh + Report
+//! ```
+//!
+//! ```
+//! use psmesh::{Geometry, Options};
+//! let mut geometry = Geometry::new();
+//! let first = geometry.add_point(0.0, 0.0, 0.25);
+//! geometry.add_point(1.0, 0.0, 0.25);
+//! geometry.add_point(1.0, 1.0, 0.25);
+//! geometry.add_point(0.0, 1.0, 0.25);
+//! geometry.add_domain(1).unwrap();
+//! geometry.add_ring(1, &[first, first + 1, first + 2, first + 3], None).unwrap();
+//! let mesh = psmesh::generate(&geometry, &Options::default()).unwrap();
+//! assert!(mesh.triangles.len() > 10);
+//! ```
+#![deny(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod boundary;
+pub mod export;
+#[allow(unsafe_code)]
+pub mod ffi;
+pub mod geometry;
+pub mod interior;
+pub mod mesher;
+pub mod predicates;
+pub mod quality;
+pub mod recovery;
+pub mod smooth;
+pub mod triangulation;
+
+pub use geometry::{Geometry, GeometryError, ValidGeometry};
+pub use mesher::{generate, BoundaryEdge, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes};
+pub use triangulation::{NO_NEIGHBOR, NO_VERTEX};
