@@ -1,0 +1,262 @@
+//! The geometry handle: points with spacing, domains and their rings.
+
+use std::ffi::{c_char, CStr};
+
+use super::boundary::{ffi_boundary, index_from_c, psm_status, Failure};
+use crate::geometry::Geometry;
+
+/// Opaque handle to a geometry being built: data points (x, y, spacing),
+/// sub-domains and their rings. Create with `psm_geometry_new` or
+/// `psm_geometry_read_json`, free with `psm_geometry_free`.
+#[allow(non_camel_case_types)]
+pub struct psm_geometry {
+    pub(crate) inner: Geometry,
+}
+
+/// Creates an empty geometry.
+///
+/// On success writes a new handle to `*out_geometry`; the caller owns it and
+/// frees it with `psm_geometry_free`. On failure `*out_geometry` is untouched.
+///
+/// # Safety
+/// `out_geometry` must be NULL or point to writable storage for one pointer.
+#[no_mangle]
+pub unsafe extern "C" fn psm_geometry_new(out_geometry: *mut *mut psm_geometry) -> psm_status {
+    ffi_boundary!("psm_geometry_new", [out_geometry], {
+        let handle = Box::new(psm_geometry {
+            inner: Geometry::new(),
+        });
+        // SAFETY: checked non-NULL by the boundary; the caller guarantees it is writable.
+        unsafe { *out_geometry = Box::into_raw(handle) };
+        Ok(())
+    })
+}
+
+/// Frees a geometry made by `psm_geometry_new` or `psm_geometry_read_json`.
+/// `psm_geometry_free(NULL)` does nothing. Meshes made from the geometry stay
+/// valid: they own their data.
+///
+/// # Safety
+/// `geometry` must be NULL or a handle from psmesh not freed before.
+#[no_mangle]
+pub unsafe extern "C" fn psm_geometry_free(geometry: *mut psm_geometry) {
+    ffi_boundary!("psm_geometry_free", value = (), {
+        if !geometry.is_null() {
+            // SAFETY: a handle made by Box::into_raw in this module, freed once.
+            drop(unsafe { Box::from_raw(geometry) });
+        }
+    })
+}
+
+/// Appends one data point at (`x`, `y`) with the wanted point `spacing` (the
+/// distance to neighbouring nodes, > 0, in the unit of x and y) and writes its
+/// 0-based index to `*out_index`.
+///
+/// Values are not checked here: a spacing that is not positive and finite is
+/// reported by `psm_geometry_validate` or `psm_generate` (`PSM_INVALID_GEOMETRY`).
+///
+/// # Safety
+/// `geometry` must be a live handle; `out_index` must point to one `int32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_geometry_add_point(
+    geometry: *mut psm_geometry,
+    x: f64,
+    y: f64,
+    spacing: f64,
+    out_index: *mut i32,
+) -> psm_status {
+    ffi_boundary!("psm_geometry_add_point", [geometry, out_index], {
+        // SAFETY: checked non-NULL; the caller guarantees a live, unshared handle.
+        let geometry = unsafe { &mut (*geometry).inner };
+        check_room(geometry, 1)?;
+        let index = geometry.add_point(x, y, spacing);
+        // SAFETY: checked non-NULL; the caller guarantees it is writable.
+        unsafe { *out_index = index as i32 };
+        Ok(())
+    })
+}
+
+/// Appends `count` data points and writes the 0-based index of the first to
+/// `*out_first` (the others follow in order).
+///
+/// `xy` holds `2 * count` interleaved coordinates (x0, y0, x1, y1, ...);
+/// `spacing` holds `count` wanted point spacings (> 0, unit of x and y). The
+/// arrays stay owned by the caller and are only read during the call.
+///
+/// # Safety
+/// `geometry` must be a live handle; `xy` must point to `2 * count` doubles,
+/// `spacing` to `count` doubles and `out_first` to one `int32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_geometry_add_points(
+    geometry: *mut psm_geometry,
+    xy: *const f64,
+    spacing: *const f64,
+    count: usize,
+    out_first: *mut i32,
+) -> psm_status {
+    ffi_boundary!(
+        "psm_geometry_add_points",
+        [geometry, xy, spacing, out_first],
+        {
+            // SAFETY: checked non-NULL; the caller guarantees a live, unshared handle.
+            let geometry = unsafe { &mut (*geometry).inner };
+            check_room(geometry, count)?;
+            // SAFETY: checked non-NULL; the caller guarantees the lengths.
+            let (xy, spacing) = unsafe {
+                (
+                    std::slice::from_raw_parts(xy, 2 * count),
+                    std::slice::from_raw_parts(spacing, count),
+                )
+            };
+            let first = geometry.add_points(xy, spacing)?;
+            // SAFETY: checked non-NULL; the caller guarantees it is writable.
+            unsafe { *out_first = first as i32 };
+            Ok(())
+        }
+    )
+}
+
+/// Adds an empty sub-domain with the integer `id` (> 0, unique in the
+/// geometry); every triangle meshed in it reports this id. Add its rings with
+/// `psm_geometry_add_ring`, the outer one first.
+///
+/// # Safety
+/// `geometry` must be a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn psm_geometry_add_domain(
+    geometry: *mut psm_geometry,
+    id: i32,
+) -> psm_status {
+    ffi_boundary!("psm_geometry_add_domain", [geometry], {
+        // SAFETY: checked non-NULL; the caller guarantees a live, unshared handle.
+        let geometry = unsafe { &mut (*geometry).inner };
+        geometry.add_domain(id)?;
+        Ok(())
+    })
+}
+
+/// Adds a closed ring to the domain with id `domain_id`: the first ring of a
+/// domain is its outer boundary (counter-clockwise), the others are inner
+/// boundaries (clockwise); a ring given the other way round is reversed.
+///
+/// `points` holds `count` (>= 3) 0-based point indices; edge k runs from
+/// `points[k]` to `points[(k + 1) % count]`. `curved` is NULL (every edge
+/// straight) or holds `count` flags, non-zero for a curved edge k. Both
+/// arrays stay owned by the caller and are only read during the call.
+/// A negative or out-of-range index gives `PSM_INVALID_INDEX`.
+///
+/// # Safety
+/// `geometry` must be a live handle; `points` must point to `count` `int32_t`;
+/// `curved` must be NULL or point to `count` `int32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_geometry_add_ring(
+    geometry: *mut psm_geometry,
+    domain_id: i32,
+    points: *const i32,
+    count: usize,
+    curved: *const i32,
+) -> psm_status {
+    ffi_boundary!("psm_geometry_add_ring", [geometry, points], {
+        // SAFETY: checked non-NULL; the caller guarantees a live, unshared handle.
+        let geometry = unsafe { &mut (*geometry).inner };
+        // SAFETY: checked non-NULL; the caller guarantees the length.
+        let given = unsafe { std::slice::from_raw_parts(points, count) };
+        let ring_position = geometry
+            .domains
+            .iter()
+            .find(|domain| domain.id == domain_id)
+            .map_or(0, |domain| domain.rings.len());
+        let indices = given
+            .iter()
+            .enumerate()
+            .map(|(position, &index)| {
+                index_from_c(
+                    index,
+                    &format!(
+                        "domain {domain_id}, ring {ring_position}: point at position {position}"
+                    ),
+                )
+            })
+            .collect::<Result<Vec<u32>, Failure>>()?;
+        let flags = if curved.is_null() {
+            None
+        } else {
+            // SAFETY: non-NULL here; the caller guarantees `count` flags.
+            let raw = unsafe { std::slice::from_raw_parts(curved, count) };
+            Some(raw.iter().map(|&flag| flag != 0).collect::<Vec<bool>>())
+        };
+        geometry.add_ring(domain_id, &indices, flags.as_deref())?;
+        Ok(())
+    })
+}
+
+/// Checks every rule of the geometry format without meshing. Returns
+/// `PSM_OK`, or the status of the first broken rule with
+/// `psm_last_error_message` naming it and its place (domain, ring, point, edge).
+///
+/// # Safety
+/// `geometry` must be a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn psm_geometry_validate(geometry: *const psm_geometry) -> psm_status {
+    ffi_boundary!("psm_geometry_validate", [geometry], {
+        // SAFETY: checked non-NULL; the caller guarantees a live handle.
+        let geometry = unsafe { &(*geometry).inner };
+        geometry.validate()?;
+        Ok(())
+    })
+}
+
+/// Reads a geometry from the file at `path` (a NUL-terminated file name) in
+/// the `psmesh-geometry` JSON format, version 1, and writes a new handle to
+/// `*out_geometry`; the caller frees it with `psm_geometry_free`.
+///
+/// A file that cannot be read gives `PSM_IO`, text that is not the format
+/// gives `PSM_PARSE`. Point indices in the file are 0-based.
+///
+/// # Safety
+/// `path` must be a NUL-terminated string; `out_geometry` must point to
+/// writable storage for one pointer.
+#[no_mangle]
+pub unsafe extern "C" fn psm_geometry_read_json(
+    path: *const c_char,
+    out_geometry: *mut *mut psm_geometry,
+) -> psm_status {
+    ffi_boundary!("psm_geometry_read_json", [path, out_geometry], {
+        // SAFETY: checked non-NULL; the caller guarantees NUL termination.
+        let bytes = unsafe { CStr::from_ptr(path) }.to_bytes();
+        let path = path_from_bytes(bytes)?;
+        let geometry = Geometry::from_json_file(&path)?;
+        let handle = Box::new(psm_geometry { inner: geometry });
+        // SAFETY: checked non-NULL; the caller guarantees it is writable.
+        unsafe { *out_geometry = Box::into_raw(handle) };
+        Ok(())
+    })
+}
+
+#[cfg(unix)]
+fn path_from_bytes(bytes: &[u8]) -> Result<std::path::PathBuf, Failure> {
+    use std::os::unix::ffi::OsStrExt;
+    Ok(std::path::PathBuf::from(std::ffi::OsStr::from_bytes(bytes)))
+}
+
+#[cfg(not(unix))]
+fn path_from_bytes(bytes: &[u8]) -> Result<std::path::PathBuf, Failure> {
+    std::str::from_utf8(bytes)
+        .map(std::path::PathBuf::from)
+        .map_err(|_| Failure::new(psm_status::PSM_INVALID_ARGUMENT, "path is not UTF-8"))
+}
+
+/// Point indices go out to C as `int32_t`: refuse points past `i32::MAX`.
+fn check_room(geometry: &Geometry, more: usize) -> Result<(), Failure> {
+    let total = geometry.points.len().saturating_add(more);
+    if total > i32::MAX as usize {
+        return Err(Failure::new(
+            psm_status::PSM_LIMIT_REACHED,
+            format!(
+                "{total} points would exceed the limit of {} points",
+                i32::MAX
+            ),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,268 @@
+//! The options handle: every field of [`crate::Options`] behind a setter, so
+//! that C and Fortran callers need no struct layout, plus the index base of
+//! the mesh queries.
+
+use super::boundary::{ffi_boundary, psm_status, Failure};
+use crate::mesher::{InteriorMethod, Options};
+
+/// Opaque handle to meshing options. Created with every default in place by
+/// `psm_options_new`, changed by the `psm_options_set_*` functions, freed
+/// with `psm_options_free`.
+#[allow(non_camel_case_types)]
+pub struct psm_options {
+    pub(crate) inner: Options,
+    /// 0 or 1: added to every index a mesh query writes.
+    pub(crate) index_base: u32,
+}
+
+/// `psm_options_set_method` value for the direct interior-point method
+/// (paper III.F.1, eq. 10-11), the default.
+pub const PSM_METHOD_DIRECT: i32 = 0;
+
+/// Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
+/// alpha 1.0, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
+/// max nodes 50,000,000, index base 0.
+///
+/// On success writes a new handle to `*out_options`; the caller frees it with
+/// `psm_options_free`. On failure `*out_options` is untouched.
+///
+/// # Safety
+/// `out_options` must be NULL or point to writable storage for one pointer.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_new(out_options: *mut *mut psm_options) -> psm_status {
+    ffi_boundary!("psm_options_new", [out_options], {
+        let handle = Box::new(psm_options {
+            inner: Options::default(),
+            index_base: 0,
+        });
+        // SAFETY: checked non-NULL; the caller guarantees it is writable.
+        unsafe { *out_options = Box::into_raw(handle) };
+        Ok(())
+    })
+}
+
+/// Frees options made by `psm_options_new`. `psm_options_free(NULL)` does
+/// nothing. Meshes made with the options stay valid.
+///
+/// # Safety
+/// `options` must be NULL or a handle from psmesh not freed before.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_free(options: *mut psm_options) {
+    ffi_boundary!("psm_options_free", value = (), {
+        if !options.is_null() {
+            // SAFETY: a handle made by Box::into_raw in this module, freed once.
+            drop(unsafe { Box::from_raw(options) });
+        }
+    })
+}
+
+/// Applies `change` to the options behind a checked, non-NULL handle.
+///
+/// # Safety
+/// `options` must be a live, unshared handle.
+unsafe fn update(
+    options: *mut psm_options,
+    change: impl FnOnce(&mut psm_options) -> Result<(), Failure>,
+) -> Result<(), Failure> {
+    // SAFETY: the boundary checked non-NULL; the caller guarantees the rest.
+    change(unsafe { &mut *options })
+}
+
+fn out_of_range(name: &str, value: f64, rule: &str) -> Failure {
+    Failure::new(
+        psm_status::PSM_INVALID_ARGUMENT,
+        format!("option {name} = {value} is invalid: {rule}"),
+    )
+}
+
+/// Sets the interior-point method: `PSM_METHOD_DIRECT` (0, the default) is
+/// the only one so far; any other value gives `PSM_INVALID_ARGUMENT`.
+///
+/// # Safety
+/// `options` must be a live handle not used by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_set_method(
+    options: *mut psm_options,
+    method: i32,
+) -> psm_status {
+    ffi_boundary!("psm_options_set_method", [options], {
+        // SAFETY: checked non-NULL by the boundary.
+        unsafe {
+            update(options, |o| match method {
+                PSM_METHOD_DIRECT => {
+                    o.inner.method = InteriorMethod::Direct;
+                    Ok(())
+                }
+                _ => Err(out_of_range(
+                    "method",
+                    f64::from(method),
+                    "must be PSM_METHOD_DIRECT (0)",
+                )),
+            })
+        }
+    })
+}
+
+/// Sets alpha, the adjust parameter of eq. (10) (dimensionless), in
+/// [0.5, 1.0]; default 1.0. Smaller values accept interior points more
+/// readily, giving a denser mesh.
+///
+/// # Safety
+/// `options` must be a live handle not used by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_set_alpha(
+    options: *mut psm_options,
+    alpha: f64,
+) -> psm_status {
+    ffi_boundary!("psm_options_set_alpha", [options], {
+        if !(0.5..=1.0).contains(&alpha) {
+            return Err(out_of_range("alpha", alpha, "must lie in [0.5, 1.0]"));
+        }
+        // SAFETY: checked non-NULL by the boundary.
+        unsafe {
+            update(options, |o| {
+                o.inner.alpha = alpha;
+                Ok(())
+            })
+        }
+    })
+}
+
+/// Sets the number of Laplacian smoothing sweeps (eq. 14), >= 0; 0 turns
+/// smoothing off; default 4.
+///
+/// # Safety
+/// `options` must be a live handle not used by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_set_smoothing_iterations(
+    options: *mut psm_options,
+    iterations: i32,
+) -> psm_status {
+    ffi_boundary!("psm_options_set_smoothing_iterations", [options], {
+        let iterations = u32::try_from(iterations).map_err(|_| {
+            out_of_range(
+                "smoothing_iterations",
+                f64::from(iterations),
+                "must be >= 0",
+            )
+        })?;
+        // SAFETY: checked non-NULL by the boundary.
+        unsafe {
+            update(options, |o| {
+                o.inner.smoothing_iterations = iterations;
+                Ok(())
+            })
+        }
+    })
+}
+
+/// Sets the smoothing relaxation factor beta of eq. (14) (dimensionless), in
+/// (0, 1]; default 0.8.
+///
+/// # Safety
+/// `options` must be a live handle not used by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_set_relaxation(
+    options: *mut psm_options,
+    relaxation: f64,
+) -> psm_status {
+    ffi_boundary!("psm_options_set_relaxation", [options], {
+        if !(relaxation > 0.0 && relaxation <= 1.0) {
+            return Err(out_of_range("relaxation", relaxation, "must lie in (0, 1]"));
+        }
+        // SAFETY: checked non-NULL by the boundary.
+        unsafe {
+            update(options, |o| {
+                o.inner.relaxation = relaxation;
+                Ok(())
+            })
+        }
+    })
+}
+
+/// Sets the factor that multiplies every input spacing (dimensionless, as
+/// Gmsh's -clscale), finite and > 0; default 1.0. Values below 1 refine.
+///
+/// # Safety
+/// `options` must be a live handle not used by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_set_spacing_factor(
+    options: *mut psm_options,
+    factor: f64,
+) -> psm_status {
+    ffi_boundary!("psm_options_set_spacing_factor", [options], {
+        if !(factor.is_finite() && factor > 0.0) {
+            return Err(out_of_range(
+                "spacing_factor",
+                factor,
+                "must be finite and > 0",
+            ));
+        }
+        // SAFETY: checked non-NULL by the boundary.
+        unsafe {
+            update(options, |o| {
+                o.inner.spacing_factor = factor;
+                Ok(())
+            })
+        }
+    })
+}
+
+/// Sets the upper bound on mesh nodes (>= 3); reaching it stops point
+/// insertion and sets `budget_exhausted` in the report; default 50,000,000.
+/// Values above `INT32_MAX` are refused, since indices go out as `int32_t`.
+///
+/// # Safety
+/// `options` must be a live handle not used by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_set_max_nodes(
+    options: *mut psm_options,
+    max_nodes: i64,
+) -> psm_status {
+    ffi_boundary!("psm_options_set_max_nodes", [options], {
+        if !(3..=i64::from(i32::MAX)).contains(&max_nodes) {
+            return Err(out_of_range(
+                "max_nodes",
+                max_nodes as f64,
+                "must lie in [3, 2147483647]",
+            ));
+        }
+        // SAFETY: checked non-NULL by the boundary.
+        unsafe {
+            update(options, |o| {
+                o.inner.max_nodes = max_nodes as usize;
+                Ok(())
+            })
+        }
+    })
+}
+
+/// Sets the index base, 0 (C, the default) or 1 (Fortran), that meshes made
+/// with these options add to every index they write: node indices of
+/// triangles and boundary edges, triangle indices of neighbours, and the ring
+/// and edge positions of boundary edges. Domain ids are never shifted.
+///
+/// # Safety
+/// `options` must be a live handle not used by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_set_index_base(
+    options: *mut psm_options,
+    index_base: i32,
+) -> psm_status {
+    ffi_boundary!("psm_options_set_index_base", [options], {
+        if index_base != 0 && index_base != 1 {
+            return Err(out_of_range(
+                "index_base",
+                f64::from(index_base),
+                "must be 0 or 1",
+            ));
+        }
+        // SAFETY: checked non-NULL by the boundary.
+        unsafe {
+            update(options, |o| {
+                o.index_base = index_base as u32;
+                Ok(())
+            })
+        }
+    })
+}

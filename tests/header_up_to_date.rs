@@ -1,0 +1,38 @@
+//! The committed C header must be exactly what build.rs generates from src/ffi.
+
+#[test]
+fn committed_header_matches_generated_header() {
+    let generated_path = concat!(env!("OUT_DIR"), "/psmesh.h");
+    let committed_path = concat!(env!("CARGO_MANIFEST_DIR"), "/include/psmesh.h");
+    let generated =
+        std::fs::read_to_string(generated_path).expect("build.rs writes $OUT_DIR/psmesh.h");
+    let committed = std::fs::read_to_string(committed_path).unwrap_or_default();
+    assert!(
+        generated == committed,
+        "include/psmesh.h differs from the header cbindgen generates from src/ffi \
+         ({generated_path}); regenerate it with\n    PSMESH_UPDATE_HEADER=1 cargo build --release\n\
+         and commit it (never edit it by hand)"
+    );
+}
+
+#[test]
+fn header_declares_every_status_with_its_fixed_number() {
+    let header = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/include/psmesh.h"));
+    for (name, number) in [
+        ("PSM_OK", 0),
+        ("PSM_NULL_ARGUMENT", 1),
+        ("PSM_INVALID_INDEX", 2),
+        ("PSM_INVALID_GEOMETRY", 3),
+        ("PSM_BUFFER_TOO_SMALL", 4),
+        ("PSM_IO", 5),
+        ("PSM_LIMIT_REACHED", 6),
+        ("PSM_INTERNAL", 7),
+        ("PSM_INVALID_ARGUMENT", 8),
+        ("PSM_PARSE", 9),
+    ] {
+        assert!(
+            header.contains(&format!("  {name} = {number},")),
+            "{name} = {number} missing from include/psmesh.h"
+        );
+    }
+}
