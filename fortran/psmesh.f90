@@ -1,0 +1,706 @@
+!> psmesh: spacing-controlled Delaunay triangular meshes for Fortran programs.
+!>
+!> Fortran 2008 module over the psmesh C ABI (include/psmesh.h). Builds with
+!> `gfortran -std=f2008 -Wall -Werror`; link the program with libpsmesh.a
+!> (plus -lpthread -ldl -lm -lgcc_s) or libpsmesh.so.
+!>
+!> - Handles are derived types around type(c_ptr): psm_geometry_t,
+!>   psm_options_t, psm_mesh_t. Create with *_create, release with *_destroy.
+!> - Coordinates are real(c_double) :: xy(2, n).
+!> - Indices are 1-based: point indices given to psm_add_ring and returned by
+!>   psm_add_point(s) always; mesh outputs (triangles, neighbours, boundary
+!>   edges) follow the options' index base, which psm_options_create sets to 1.
+!>   A missing neighbour is PSM_NO_NEIGHBOR (-1).
+!> - Output arrays are allocatable dummies that the wrappers allocate and
+!>   fill: the caller owns them (Fortran frees them) and never frees C memory.
+!> - Every fallible wrapper has a required integer, intent(out) :: ierr,
+!>   0 (PSM_OK) on success, else a PSM_* status; psm_last_error() returns
+!>   the details (rule broken and its place) as a Fortran string.
+module psmesh
+  use, intrinsic :: iso_c_binding, only: c_ptr, c_null_ptr, c_associated, c_loc, &
+       c_f_pointer, c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char
+  implicit none
+  private
+
+  ! Status codes (psm_status in psmesh.h; the numbers never change).
+  integer, parameter, public :: PSM_OK = 0
+  integer, parameter, public :: PSM_NULL_ARGUMENT = 1
+  integer, parameter, public :: PSM_INVALID_INDEX = 2
+  integer, parameter, public :: PSM_INVALID_GEOMETRY = 3
+  integer, parameter, public :: PSM_BUFFER_TOO_SMALL = 4
+  integer, parameter, public :: PSM_IO = 5
+  integer, parameter, public :: PSM_LIMIT_REACHED = 6
+  integer, parameter, public :: PSM_INTERNAL = 7
+  integer, parameter, public :: PSM_INVALID_ARGUMENT = 8
+  integer, parameter, public :: PSM_PARSE = 9
+  !> Written by psm_mesh_neighbors across a mesh-boundary edge, for either base.
+  integer(c_int32_t), parameter, public :: PSM_NO_NEIGHBOR = -1_c_int32_t
+  !> The direct interior-point method (paper III.F.1), the default.
+  integer, parameter, public :: PSM_METHOD_DIRECT = 0
+
+  !> A geometry being built (points with spacing, domains, rings).
+  type, public :: psm_geometry_t
+     type(c_ptr) :: ptr = c_null_ptr
+  end type psm_geometry_t
+
+  !> Meshing options (defaults from psm_options_create).
+  type, public :: psm_options_t
+     type(c_ptr) :: ptr = c_null_ptr
+  end type psm_options_t
+
+  !> A generated mesh.
+  type, public :: psm_mesh_t
+     type(c_ptr) :: ptr = c_null_ptr
+  end type psm_mesh_t
+
+  !> The figures of one meshing run (psm_report in psmesh.h): counts per
+  !> stage and stage times in seconds.
+  type, bind(C), public :: psm_report_t
+     integer(c_int64_t) :: input_points
+     integer(c_int64_t) :: boundary_points
+     integer(c_int64_t) :: lost_edges
+     integer(c_int64_t) :: pseudo_points_added
+     integer(c_int64_t) :: pseudo_points_removed
+     integer(c_int64_t) :: pseudo_points_left
+     integer(c_int64_t) :: interior_points
+     integer(c_int64_t) :: interior_rejected_near_boundary
+     integer(c_int64_t) :: interior_rejected_too_close
+     integer(c_int64_t) :: smoothing_moves
+     integer(c_int64_t) :: smoothing_refused
+     integer(c_int64_t) :: flips
+     integer(c_int64_t) :: curved_edges_as_straight
+     integer(c_int64_t) :: nodes
+     integer(c_int64_t) :: triangles
+     integer(c_int32_t) :: budget_exhausted
+     integer(c_int32_t) :: reserved
+     real(c_double) :: time_validation
+     real(c_double) :: time_boundary
+     real(c_double) :: time_recovery
+     real(c_double) :: time_interior
+     real(c_double) :: time_smoothing
+     real(c_double) :: time_output
+     real(c_double) :: time_total
+  end type psm_report_t
+
+  public :: psm_geometry_create, psm_geometry_destroy, psm_read_json, psm_validate
+  public :: psm_add_point, psm_add_points, psm_add_domain, psm_add_ring, psm_add_curved_ring
+  public :: psm_options_create, psm_options_destroy
+  public :: psm_set_method, psm_set_alpha, psm_set_smoothing_iterations, psm_set_relaxation
+  public :: psm_set_spacing_factor, psm_set_max_nodes, psm_set_index_base
+  public :: psm_generate, psm_mesh_destroy
+  public :: psm_mesh_nodes, psm_mesh_spacing, psm_mesh_triangles, psm_mesh_domains
+  public :: psm_mesh_neighbors, psm_mesh_boundary_edges, psm_mesh_report
+  public :: psm_last_error, psm_status_text, psm_library_version, psm_library_abi_version
+
+  interface
+     function c_strlen(text) bind(C, name="strlen") result(length)
+       import :: c_ptr, c_size_t
+       type(c_ptr), value :: text
+       integer(c_size_t) :: length
+     end function c_strlen
+
+     function c_psm_version() bind(C, name="psm_version") result(text)
+       import :: c_ptr
+       type(c_ptr) :: text
+     end function c_psm_version
+
+     function c_psm_abi_version() bind(C, name="psm_abi_version") result(version)
+       import :: c_int32_t
+       integer(c_int32_t) :: version
+     end function c_psm_abi_version
+
+     function c_psm_status_message(status) bind(C, name="psm_status_message") result(text)
+       import :: c_ptr, c_int32_t
+       integer(c_int32_t), value :: status
+       type(c_ptr) :: text
+     end function c_psm_status_message
+
+     function c_psm_last_error_message() bind(C, name="psm_last_error_message") result(text)
+       import :: c_ptr
+       type(c_ptr) :: text
+     end function c_psm_last_error_message
+
+     function c_psm_geometry_new(geometry) bind(C, name="psm_geometry_new") result(status)
+       import :: c_ptr, c_int
+       type(c_ptr), intent(out) :: geometry
+       integer(c_int) :: status
+     end function c_psm_geometry_new
+
+     subroutine c_psm_geometry_free(geometry) bind(C, name="psm_geometry_free")
+       import :: c_ptr
+       type(c_ptr), value :: geometry
+     end subroutine c_psm_geometry_free
+
+     function c_psm_geometry_add_point(geometry, x, y, spacing, index) &
+          bind(C, name="psm_geometry_add_point") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_double
+       type(c_ptr), value :: geometry
+       real(c_double), value :: x, y, spacing
+       integer(c_int32_t), intent(out) :: index
+       integer(c_int) :: status
+     end function c_psm_geometry_add_point
+
+     function c_psm_geometry_add_points(geometry, xy, spacing, count, first) &
+          bind(C, name="psm_geometry_add_points") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_double, c_size_t
+       type(c_ptr), value :: geometry
+       real(c_double), intent(in) :: xy(*), spacing(*)
+       integer(c_size_t), value :: count
+       integer(c_int32_t), intent(out) :: first
+       integer(c_int) :: status
+     end function c_psm_geometry_add_points
+
+     function c_psm_geometry_add_domain(geometry, id) &
+          bind(C, name="psm_geometry_add_domain") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: geometry
+       integer(c_int32_t), value :: id
+       integer(c_int) :: status
+     end function c_psm_geometry_add_domain
+
+     function c_psm_geometry_add_ring(geometry, domain_id, points, count, curved) &
+          bind(C, name="psm_geometry_add_ring") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_size_t
+       type(c_ptr), value :: geometry
+       integer(c_int32_t), value :: domain_id
+       integer(c_int32_t), intent(in) :: points(*)
+       integer(c_size_t), value :: count
+       type(c_ptr), value :: curved
+       integer(c_int) :: status
+     end function c_psm_geometry_add_ring
+
+     function c_psm_geometry_validate(geometry) bind(C, name="psm_geometry_validate") result(status)
+       import :: c_ptr, c_int
+       type(c_ptr), value :: geometry
+       integer(c_int) :: status
+     end function c_psm_geometry_validate
+
+     function c_psm_geometry_read_json(path, geometry) &
+          bind(C, name="psm_geometry_read_json") result(status)
+       import :: c_ptr, c_int, c_char
+       character(kind=c_char), intent(in) :: path(*)
+       type(c_ptr), intent(out) :: geometry
+       integer(c_int) :: status
+     end function c_psm_geometry_read_json
+
+     function c_psm_options_new(options) bind(C, name="psm_options_new") result(status)
+       import :: c_ptr, c_int
+       type(c_ptr), intent(out) :: options
+       integer(c_int) :: status
+     end function c_psm_options_new
+
+     subroutine c_psm_options_free(options) bind(C, name="psm_options_free")
+       import :: c_ptr
+       type(c_ptr), value :: options
+     end subroutine c_psm_options_free
+
+     function c_psm_options_set_method(options, value) &
+          bind(C, name="psm_options_set_method") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_method
+
+     function c_psm_options_set_alpha(options, value) &
+          bind(C, name="psm_options_set_alpha") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_alpha
+
+     function c_psm_options_set_smoothing_iterations(options, value) &
+          bind(C, name="psm_options_set_smoothing_iterations") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_smoothing_iterations
+
+     function c_psm_options_set_relaxation(options, value) &
+          bind(C, name="psm_options_set_relaxation") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_relaxation
+
+     function c_psm_options_set_spacing_factor(options, value) &
+          bind(C, name="psm_options_set_spacing_factor") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_spacing_factor
+
+     function c_psm_options_set_max_nodes(options, value) &
+          bind(C, name="psm_options_set_max_nodes") result(status)
+       import :: c_ptr, c_int, c_int64_t
+       type(c_ptr), value :: options
+       integer(c_int64_t), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_max_nodes
+
+     function c_psm_options_set_index_base(options, value) &
+          bind(C, name="psm_options_set_index_base") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_index_base
+
+     function c_psm_generate(geometry, options, mesh) bind(C, name="psm_generate") result(status)
+       import :: c_ptr, c_int
+       type(c_ptr), value :: geometry, options
+       type(c_ptr), intent(out) :: mesh
+       integer(c_int) :: status
+     end function c_psm_generate
+
+     subroutine c_psm_mesh_free(mesh) bind(C, name="psm_mesh_free")
+       import :: c_ptr
+       type(c_ptr), value :: mesh
+     end subroutine c_psm_mesh_free
+
+     function c_psm_mesh_node_count(mesh, count) bind(C, name="psm_mesh_node_count") result(status)
+       import :: c_ptr, c_int, c_size_t
+       type(c_ptr), value :: mesh
+       integer(c_size_t), intent(out) :: count
+       integer(c_int) :: status
+     end function c_psm_mesh_node_count
+
+     function c_psm_mesh_triangle_count(mesh, count) &
+          bind(C, name="psm_mesh_triangle_count") result(status)
+       import :: c_ptr, c_int, c_size_t
+       type(c_ptr), value :: mesh
+       integer(c_size_t), intent(out) :: count
+       integer(c_int) :: status
+     end function c_psm_mesh_triangle_count
+
+     function c_psm_mesh_boundary_edge_count(mesh, count) &
+          bind(C, name="psm_mesh_boundary_edge_count") result(status)
+       import :: c_ptr, c_int, c_size_t
+       type(c_ptr), value :: mesh
+       integer(c_size_t), intent(out) :: count
+       integer(c_int) :: status
+     end function c_psm_mesh_boundary_edge_count
+
+     function c_psm_mesh_node_xy(mesh, values, capacity) bind(C, name="psm_mesh_node_xy") result(status)
+       import :: c_ptr, c_int, c_size_t, c_double
+       type(c_ptr), value :: mesh
+       real(c_double), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_node_xy
+
+     function c_psm_mesh_node_spacing(mesh, values, capacity) &
+          bind(C, name="psm_mesh_node_spacing") result(status)
+       import :: c_ptr, c_int, c_size_t, c_double
+       type(c_ptr), value :: mesh
+       real(c_double), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_node_spacing
+
+     function c_psm_mesh_triangles(mesh, values, capacity) &
+          bind(C, name="psm_mesh_triangles") result(status)
+       import :: c_ptr, c_int, c_size_t, c_int32_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_triangles
+
+     function c_psm_mesh_triangle_domains(mesh, values, capacity) &
+          bind(C, name="psm_mesh_triangle_domains") result(status)
+       import :: c_ptr, c_int, c_size_t, c_int32_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_triangle_domains
+
+     function c_psm_mesh_neighbors(mesh, values, capacity) &
+          bind(C, name="psm_mesh_neighbors") result(status)
+       import :: c_ptr, c_int, c_size_t, c_int32_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_neighbors
+
+     function c_psm_mesh_boundary_edges(mesh, values, capacity) &
+          bind(C, name="psm_mesh_boundary_edges") result(status)
+       import :: c_ptr, c_int, c_size_t, c_int32_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_boundary_edges
+
+     function c_psm_mesh_report(mesh, report) bind(C, name="psm_mesh_report") result(status)
+       import :: c_ptr, c_int, psm_report_t
+       type(c_ptr), value :: mesh
+       type(psm_report_t), intent(out) :: report
+       integer(c_int) :: status
+     end function c_psm_mesh_report
+  end interface
+
+contains
+
+  ! ---------------------------------------------------------------- strings
+
+  !> Copies a NUL-terminated C string owned by the library into a Fortran string.
+  function from_c_string(text) result(copy)
+    type(c_ptr), intent(in) :: text
+    character(len=:), allocatable :: copy
+    character(kind=c_char), pointer :: chars(:)
+    integer :: length, i
+    if (.not. c_associated(text)) then
+       copy = ''
+       return
+    end if
+    length = int(c_strlen(text))
+    call c_f_pointer(text, chars, [length])
+    allocate (character(len=length) :: copy)
+    do i = 1, length
+       copy(i:i) = chars(i)
+    end do
+  end function from_c_string
+
+  !> The details of the last failure on this thread: the function, the rule
+  !> broken and its place (domain, ring, point, edge). Empty before any failure.
+  function psm_last_error() result(message)
+    character(len=:), allocatable :: message
+    message = from_c_string(c_psm_last_error_message())
+  end function psm_last_error
+
+  !> A short description of a status code (ierr).
+  function psm_status_text(status) result(message)
+    integer, intent(in) :: status
+    character(len=:), allocatable :: message
+    message = from_c_string(c_psm_status_message(int(status, c_int32_t)))
+  end function psm_status_text
+
+  !> The library version, e.g. "0.1.0".
+  function psm_library_version() result(version)
+    character(len=:), allocatable :: version
+    version = from_c_string(c_psm_version())
+  end function psm_library_version
+
+  !> The ABI version of the library.
+  function psm_library_abi_version() result(version)
+    integer :: version
+    version = int(c_psm_abi_version())
+  end function psm_library_abi_version
+
+  ! ---------------------------------------------------------------- geometry
+
+  !> Creates an empty geometry; release it with psm_geometry_destroy.
+  subroutine psm_geometry_create(geometry, ierr)
+    type(psm_geometry_t), intent(out) :: geometry
+    integer, intent(out) :: ierr
+    type(c_ptr) :: handle
+    handle = c_null_ptr
+    ierr = int(c_psm_geometry_new(handle))
+    if (ierr == PSM_OK) geometry%ptr = handle
+  end subroutine psm_geometry_create
+
+  !> Releases a geometry (nothing happens for one never created). Meshes made
+  !> from it stay valid.
+  subroutine psm_geometry_destroy(geometry)
+    type(psm_geometry_t), intent(inout) :: geometry
+    call c_psm_geometry_free(geometry%ptr)
+    geometry%ptr = c_null_ptr
+  end subroutine psm_geometry_destroy
+
+  !> Reads a geometry file in the psmesh-geometry JSON format (version 1).
+  !> Point indices in the file are 0-based, as the format says.
+  subroutine psm_read_json(path, geometry, ierr)
+    character(len=*), intent(in) :: path
+    type(psm_geometry_t), intent(out) :: geometry
+    integer, intent(out) :: ierr
+    type(c_ptr) :: handle
+    handle = c_null_ptr
+    ierr = int(c_psm_geometry_read_json(trim(path) // c_null_char, handle))
+    if (ierr == PSM_OK) geometry%ptr = handle
+  end subroutine psm_read_json
+
+  !> Checks every rule of the geometry format without meshing.
+  subroutine psm_validate(geometry, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_geometry_validate(geometry%ptr))
+  end subroutine psm_validate
+
+  !> Appends a data point at (x, y) with the wanted point spacing (> 0, unit
+  !> of x and y); index is its 1-based index.
+  subroutine psm_add_point(geometry, x, y, spacing, index, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    real(c_double), intent(in) :: x, y, spacing
+    integer, intent(out) :: index
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: zero_based
+    zero_based = -1
+    index = 0
+    ierr = int(c_psm_geometry_add_point(geometry%ptr, x, y, spacing, zero_based))
+    if (ierr == PSM_OK) index = int(zero_based) + 1
+  end subroutine psm_add_point
+
+  !> Appends the points xy(:, k) with spacing(k); first is the 1-based index
+  !> of xy(:, 1), the others follow in order.
+  subroutine psm_add_points(geometry, xy, spacing, first, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    real(c_double), intent(in) :: xy(:, :)
+    real(c_double), intent(in) :: spacing(:)
+    integer, intent(out) :: first
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: zero_based
+    first = 0
+    if (size(xy, 1) /= 2 .or. size(xy, 2) /= size(spacing)) then
+       ierr = PSM_INVALID_ARGUMENT
+       return
+    end if
+    zero_based = -1
+    ierr = int(c_psm_geometry_add_points(geometry%ptr, xy, spacing, &
+         int(size(spacing), c_size_t), zero_based))
+    if (ierr == PSM_OK) first = int(zero_based) + 1
+  end subroutine psm_add_points
+
+  !> Adds an empty sub-domain with this id (> 0, unique).
+  subroutine psm_add_domain(geometry, id, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    integer, intent(in) :: id
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_geometry_add_domain(geometry%ptr, int(id, c_int32_t)))
+  end subroutine psm_add_domain
+
+  !> Adds a closed ring of straight edges to domain domain_id; points holds
+  !> 1-based point indices (the first ring of a domain is its outer boundary).
+  subroutine psm_add_ring(geometry, domain_id, points, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    integer, intent(in) :: domain_id
+    integer, intent(in) :: points(:)
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: zero_based(size(points))
+    zero_based = int(points - 1, c_int32_t)
+    ierr = int(c_psm_geometry_add_ring(geometry%ptr, int(domain_id, c_int32_t), zero_based, &
+         int(size(points), c_size_t), c_null_ptr))
+  end subroutine psm_add_ring
+
+  !> As psm_add_ring, with curved(k) telling whether edge k (from points(k)
+  !> to points(k+1), the last back to the first) is curved.
+  subroutine psm_add_curved_ring(geometry, domain_id, points, curved, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    integer, intent(in) :: domain_id
+    integer, intent(in) :: points(:)
+    logical, intent(in) :: curved(:)
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: zero_based(size(points))
+    integer(c_int32_t), allocatable, target :: flags(:)
+    if (size(curved) /= size(points)) then
+       ierr = PSM_INVALID_ARGUMENT
+       return
+    end if
+    zero_based = int(points - 1, c_int32_t)
+    allocate (flags(size(curved)))
+    flags = merge(1_c_int32_t, 0_c_int32_t, curved)
+    ierr = int(c_psm_geometry_add_ring(geometry%ptr, int(domain_id, c_int32_t), zero_based, &
+         int(size(points), c_size_t), c_loc(flags)))
+  end subroutine psm_add_curved_ring
+
+  ! ---------------------------------------------------------------- options
+
+  !> Creates options with the library defaults (alpha 1.0, 4 smoothing
+  !> iterations, relaxation 0.8, spacing factor 1.0, 50,000,000 max nodes)
+  !> and index base 1; release them with psm_options_destroy.
+  subroutine psm_options_create(options, ierr)
+    type(psm_options_t), intent(out) :: options
+    integer, intent(out) :: ierr
+    type(c_ptr) :: handle
+    handle = c_null_ptr
+    ierr = int(c_psm_options_new(handle))
+    if (ierr /= PSM_OK) return
+    ierr = int(c_psm_options_set_index_base(handle, 1_c_int32_t))
+    if (ierr /= PSM_OK) then
+       call c_psm_options_free(handle)
+       return
+    end if
+    options%ptr = handle
+  end subroutine psm_options_create
+
+  !> Releases options (nothing happens for options never created).
+  subroutine psm_options_destroy(options)
+    type(psm_options_t), intent(inout) :: options
+    call c_psm_options_free(options%ptr)
+    options%ptr = c_null_ptr
+  end subroutine psm_options_destroy
+
+  !> Interior-point method: PSM_METHOD_DIRECT (the default and only one).
+  subroutine psm_set_method(options, method, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(in) :: method
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_method(options%ptr, int(method, c_int32_t)))
+  end subroutine psm_set_method
+
+  !> Adjust parameter alpha of eq. (10), in [0.5, 1.0]; default 1.0.
+  subroutine psm_set_alpha(options, alpha, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(in) :: alpha
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_alpha(options%ptr, alpha))
+  end subroutine psm_set_alpha
+
+  !> Laplacian smoothing sweeps (eq. 14), >= 0; default 4.
+  subroutine psm_set_smoothing_iterations(options, iterations, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(in) :: iterations
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_smoothing_iterations(options%ptr, int(iterations, c_int32_t)))
+  end subroutine psm_set_smoothing_iterations
+
+  !> Smoothing relaxation factor beta of eq. (14), in (0, 1]; default 0.8.
+  subroutine psm_set_relaxation(options, relaxation, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(in) :: relaxation
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_relaxation(options%ptr, relaxation))
+  end subroutine psm_set_relaxation
+
+  !> Factor on every input spacing, finite and > 0; default 1.0.
+  subroutine psm_set_spacing_factor(options, factor, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(in) :: factor
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_spacing_factor(options%ptr, factor))
+  end subroutine psm_set_spacing_factor
+
+  !> Upper bound on mesh nodes, in [3, 2147483647]; default 50,000,000.
+  subroutine psm_set_max_nodes(options, max_nodes, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer(c_int64_t), intent(in) :: max_nodes
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_max_nodes(options%ptr, max_nodes))
+  end subroutine psm_set_max_nodes
+
+  !> Index base (0 or 1) of the mesh outputs; psm_options_create sets 1.
+  subroutine psm_set_index_base(options, base, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(in) :: base
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_index_base(options%ptr, int(base, c_int32_t)))
+  end subroutine psm_set_index_base
+
+  ! ---------------------------------------------------------------- mesh
+
+  !> Meshes the geometry with the options; release the mesh with psm_mesh_destroy.
+  subroutine psm_generate(geometry, options, mesh, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    type(psm_options_t), intent(in) :: options
+    type(psm_mesh_t), intent(out) :: mesh
+    integer, intent(out) :: ierr
+    type(c_ptr) :: handle
+    handle = c_null_ptr
+    ierr = int(c_psm_generate(geometry%ptr, options%ptr, handle))
+    if (ierr == PSM_OK) mesh%ptr = handle
+  end subroutine psm_generate
+
+  !> Releases a mesh (nothing happens for one never generated).
+  subroutine psm_mesh_destroy(mesh)
+    type(psm_mesh_t), intent(inout) :: mesh
+    call c_psm_mesh_free(mesh%ptr)
+    mesh%ptr = c_null_ptr
+  end subroutine psm_mesh_destroy
+
+  !> Node coordinates: xy(1:2, k) is node k (in the input's unit and frame).
+  subroutine psm_mesh_nodes(mesh, xy, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    real(c_double), allocatable, intent(out) :: xy(:, :)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    ierr = int(c_psm_mesh_node_count(mesh%ptr, count))
+    if (ierr /= PSM_OK) return
+    allocate (xy(2, count))
+    ierr = int(c_psm_mesh_node_xy(mesh%ptr, xy, 2 * count))
+    if (ierr /= PSM_OK) deallocate (xy)
+  end subroutine psm_mesh_nodes
+
+  !> Point spacing at each node (> 0, unit of x and y).
+  subroutine psm_mesh_spacing(mesh, spacing, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    real(c_double), allocatable, intent(out) :: spacing(:)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    ierr = int(c_psm_mesh_node_count(mesh%ptr, count))
+    if (ierr /= PSM_OK) return
+    allocate (spacing(count))
+    ierr = int(c_psm_mesh_node_spacing(mesh%ptr, spacing, count))
+    if (ierr /= PSM_OK) deallocate (spacing)
+  end subroutine psm_mesh_spacing
+
+  !> Triangles: triangles(1:3, t) are the nodes of triangle t, counter-clockwise,
+  !> in the options' index base (1 unless changed).
+  subroutine psm_mesh_triangles(mesh, triangles, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: triangles(:, :)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    ierr = int(c_psm_mesh_triangle_count(mesh%ptr, count))
+    if (ierr /= PSM_OK) return
+    allocate (triangles(3, count))
+    ierr = int(c_psm_mesh_triangles(mesh%ptr, triangles, 3 * count))
+    if (ierr /= PSM_OK) deallocate (triangles)
+  end subroutine psm_mesh_triangles
+
+  !> Domain id of each triangle.
+  subroutine psm_mesh_domains(mesh, domains, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: domains(:)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    ierr = int(c_psm_mesh_triangle_count(mesh%ptr, count))
+    if (ierr /= PSM_OK) return
+    allocate (domains(count))
+    ierr = int(c_psm_mesh_triangle_domains(mesh%ptr, domains, count))
+    if (ierr /= PSM_OK) deallocate (domains)
+  end subroutine psm_mesh_domains
+
+  !> Neighbours: neighbors(i, t) is the triangle across the edge opposite
+  !> corner i of triangle t, or PSM_NO_NEIGHBOR (-1) on the mesh boundary.
+  subroutine psm_mesh_neighbors(mesh, neighbors, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: neighbors(:, :)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    ierr = int(c_psm_mesh_triangle_count(mesh%ptr, count))
+    if (ierr /= PSM_OK) return
+    allocate (neighbors(3, count))
+    ierr = int(c_psm_mesh_neighbors(mesh%ptr, neighbors, 3 * count))
+    if (ierr /= PSM_OK) deallocate (neighbors)
+  end subroutine psm_mesh_neighbors
+
+  !> Boundary edges: edges(1:2, e) its nodes (domain on the left), edges(3, e)
+  !> the domain id, edges(4, e) the ring and edges(5, e) the edge of that ring
+  !> it comes from (ring and edge positions in the options' index base).
+  subroutine psm_mesh_boundary_edges(mesh, edges, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: edges(:, :)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    ierr = int(c_psm_mesh_boundary_edge_count(mesh%ptr, count))
+    if (ierr /= PSM_OK) return
+    allocate (edges(5, count))
+    ierr = int(c_psm_mesh_boundary_edges(mesh%ptr, edges, 5 * count))
+    if (ierr /= PSM_OK) deallocate (edges)
+  end subroutine psm_mesh_boundary_edges
+
+  !> The meshing report: counts per stage and stage times in seconds.
+  subroutine psm_mesh_report(mesh, report, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    type(psm_report_t), intent(out) :: report
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_mesh_report(mesh%ptr, report))
+  end subroutine psm_mesh_report
+
+end module psmesh

@@ -1,0 +1,425 @@
+//! Builds the C drivers (c_tests/) and the Fortran driver (fortran/tests/)
+//! against the real built library, once statically (libpsmesh.a) and once
+//! dynamically (libpsmesh.so), runs them and fails on a non-zero exit or a
+//! missing compiler. The C drivers also run under valgrind against the shared
+//! library when valgrind is installed (required when PSMESH_REQUIRE_VALGRIND=1,
+//! as run-tests.sh sets it). A last test checks that libpsmesh.so exports only
+//! `psm_` symbols, and every function the header declares.
+//!
+//! The libraries are looked up next to this test executable (target/<profile>/):
+//! `cargo test` does not refresh the cdylib and staticlib, so run
+//! `cargo build --release --lib` first (run-tests.sh does).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant, SystemTime};
+
+const MANIFEST_DIR: &str = env!("CARGO_MANIFEST_DIR");
+/// Native libraries a Rust staticlib needs on Linux (`rustc --print native-static-libs`).
+const STATIC_LINK_LIBS: &[&str] = &[
+    "-lgcc_s",
+    "-lutil",
+    "-lrt",
+    "-lpthread",
+    "-lm",
+    "-ldl",
+    "-lc",
+];
+/// No driver may run longer than this (they take well under a second natively).
+const RUN_LIMIT: Duration = Duration::from_secs(600);
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Linkage {
+    Static,
+    Shared,
+}
+
+/// target/<profile>/, where cargo puts libpsmesh.a and libpsmesh.so.
+fn library_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("test executable path");
+    // target/<profile>/deps/ffi_drivers-<hash>
+    exe.parent()
+        .and_then(Path::parent)
+        .expect("test executable lives in target/<profile>/deps")
+        .to_path_buf()
+}
+
+fn newest_source_time(dir: &Path) -> SystemTime {
+    let mut newest = SystemTime::UNIX_EPOCH;
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(current) = pending.pop() {
+        for entry in std::fs::read_dir(&current)
+            .expect("readable source dir")
+            .flatten()
+        {
+            let path = entry.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else if let Ok(modified) = entry.metadata().and_then(|m| m.modified()) {
+                newest = newest.max(modified);
+            }
+        }
+    }
+    newest
+}
+
+/// The library file, checked to exist and to be newer than every Rust source.
+fn library(linkage: Linkage) -> PathBuf {
+    let name = match linkage {
+        Linkage::Static => "libpsmesh.a",
+        Linkage::Shared => "libpsmesh.so",
+    };
+    let path = library_dir().join(name);
+    let profile_flag = if library_dir().ends_with("release") {
+        " --release"
+    } else {
+        ""
+    };
+    let modified = std::fs::metadata(&path)
+        .and_then(|m| m.modified())
+        .unwrap_or_else(|_| {
+            panic!(
+                "{} is missing: `cargo test` does not build the C libraries; run \
+                 `cargo build{profile_flag} --lib` first (./run-tests.sh does)",
+                path.display()
+            )
+        });
+    let sources = newest_source_time(&Path::new(MANIFEST_DIR).join("src"));
+    assert!(
+        modified >= sources,
+        "{} is older than the Rust sources: run `cargo build{profile_flag} --lib` first \
+         (./run-tests.sh does)",
+        path.display()
+    );
+    path
+}
+
+fn scratch_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("ffi-drivers")
+        .join(name);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+/// Link arguments for one library kind.
+fn link_args(linkage: Linkage) -> Vec<String> {
+    let lib = library(linkage);
+    match linkage {
+        Linkage::Static => {
+            let mut args = vec![lib.display().to_string()];
+            args.extend(STATIC_LINK_LIBS.iter().map(|s| s.to_string()));
+            args
+        }
+        Linkage::Shared => {
+            let dir = library_dir().display().to_string();
+            vec![
+                format!("-L{dir}"),
+                "-l:libpsmesh.so".to_owned(),
+                format!("-Wl,-rpath,{dir}"),
+            ]
+        }
+    }
+}
+
+/// The C compiler as the `cc` crate finds and configures it (CC, CFLAGS,
+/// target flags), set up explicitly since this is not a build script.
+fn c_compiler() -> Command {
+    let tool = cc::Build::new()
+        .target(env!("PSMESH_BUILD_TARGET"))
+        .host(env!("PSMESH_BUILD_HOST"))
+        .opt_level(1)
+        .debug(true)
+        .cargo_metadata(false)
+        .cargo_warnings(false)
+        .try_get_compiler()
+        .unwrap_or_else(|e| panic!("no C compiler found by the cc crate: {e}"));
+    tool.to_command()
+}
+
+fn run_checked(mut command: Command, what: &str) -> String {
+    let printed = format!("{command:?}");
+    let mut child = command
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("{what}: cannot start {printed}: {e}"));
+    let started = Instant::now();
+    // Bounded wait: a hung driver is killed and reported, never waited on forever.
+    loop {
+        match child.try_wait().expect("wait on child") {
+            Some(_) => break,
+            None if started.elapsed() > RUN_LIMIT => {
+                let _ = child.kill();
+                let _ = child.wait();
+                panic!("{what}: {printed} ran longer than {RUN_LIMIT:?}");
+            }
+            None => std::thread::sleep(Duration::from_millis(20)),
+        }
+    }
+    let output = child.wait_with_output().expect("child output");
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert!(
+        output.status.success(),
+        "{what} failed ({}):\n{printed}\n--- stdout\n{stdout}\n--- stderr\n{stderr}",
+        output.status
+    );
+    print!("{stdout}");
+    format!("{stdout}{stderr}")
+}
+
+/// Compiles and links one C driver; returns the executable.
+fn build_c_driver(driver: &str, linkage: Linkage, tag: &str) -> PathBuf {
+    let out = scratch_dir("c").join(format!("{driver}-{tag}"));
+    let mut command = c_compiler();
+    command
+        .args([
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-pthread",
+        ])
+        .arg(format!("-I{MANIFEST_DIR}/include"))
+        .arg(format!("{MANIFEST_DIR}/c_tests/{driver}.c"))
+        .arg("-o")
+        .arg(&out)
+        .args(link_args(linkage));
+    run_checked(
+        command,
+        &format!("compiling c_tests/{driver}.c ({linkage:?})"),
+    );
+    check_linkage(&out, linkage);
+    out
+}
+
+/// The executable really uses the library kind it was linked against.
+fn check_linkage(executable: &Path, linkage: Linkage) {
+    let output = Command::new("readelf")
+        .arg("-d")
+        .arg(executable)
+        .output()
+        .expect("readelf (binutils) is needed to check the linkage");
+    let dynamic = String::from_utf8_lossy(&output.stdout);
+    let needs_shared = dynamic.contains("[libpsmesh.so]");
+    assert_eq!(
+        needs_shared,
+        linkage == Linkage::Shared,
+        "{} linked {linkage:?} but its dynamic section says otherwise:\n{dynamic}",
+        executable.display()
+    );
+}
+
+fn driver_args(driver: &str) -> Vec<String> {
+    match driver {
+        "concave_slots" => vec![format!(
+            "{MANIFEST_DIR}/../shared/geometries/concave_slots.json"
+        )],
+        "errors" => vec![scratch_dir(&format!("errors-{}", std::process::id()))
+            .display()
+            .to_string()],
+        _ => Vec::new(),
+    }
+}
+
+fn run_c_driver(driver: &str, linkage: Linkage) {
+    let tag = format!("{linkage:?}").to_lowercase();
+    let executable = build_c_driver(driver, linkage, &tag);
+    let mut command = Command::new(&executable);
+    command.args(driver_args(driver));
+    let output = run_checked(command, &format!("c_tests/{driver} ({linkage:?})"));
+    assert!(output.contains("all checks passed"), "{driver}: {output}");
+}
+
+fn valgrind_available() -> bool {
+    let found = Command::new("valgrind")
+        .arg("--version")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !found {
+        assert!(
+            std::env::var("PSMESH_REQUIRE_VALGRIND").as_deref() != Ok("1"),
+            "valgrind is required (PSMESH_REQUIRE_VALGRIND=1) but not installed"
+        );
+        println!("valgrind not installed: memory check not run");
+    }
+    found
+}
+
+fn run_c_driver_under_valgrind(driver: &str) {
+    if !valgrind_available() {
+        return;
+    }
+    let executable = build_c_driver(driver, Linkage::Shared, "valgrind");
+    let mut command = Command::new("valgrind");
+    command
+        .args([
+            "--error-exitcode=1",
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite,indirect,possible",
+        ])
+        .arg(&executable)
+        .args(driver_args(driver));
+    let output = run_checked(command, &format!("valgrind c_tests/{driver} (shared)"));
+    assert!(output.contains("all checks passed"), "{driver}: {output}");
+    assert!(
+        output.contains("ERROR SUMMARY: 0 errors"),
+        "{driver} under valgrind:\n{output}"
+    );
+}
+
+fn run_fortran_driver(linkage: Linkage) {
+    let tag = format!("{linkage:?}").to_lowercase();
+    let dir = scratch_dir(&format!("fortran-{tag}"));
+    let compiler = std::env::var("FC").unwrap_or_else(|_| "gfortran".to_owned());
+    let out = dir.join("groundwater");
+    let mut command = Command::new(&compiler);
+    command
+        .args(["-std=f2008", "-Wall", "-Werror", "-g"])
+        .arg("-J")
+        .arg(&dir)
+        .arg(format!("{MANIFEST_DIR}/fortran/psmesh.f90"))
+        .arg(format!("{MANIFEST_DIR}/fortran/tests/groundwater.f90"))
+        .arg("-o")
+        .arg(&out)
+        .args(link_args(linkage));
+    if Command::new(&compiler).arg("--version").output().is_err() {
+        panic!(
+            "the Fortran compiler `{compiler}` is missing: install gfortran \
+             (./run-tests.sh does, with apt-get) or set FC"
+        );
+    }
+    run_checked(
+        command,
+        &format!("compiling the Fortran driver ({linkage:?})"),
+    );
+    check_linkage(&out, linkage);
+    let output = run_checked(
+        Command::new(&out),
+        &format!("fortran/tests/groundwater ({linkage:?})"),
+    );
+    assert!(output.contains("all checks passed"), "{output}");
+}
+
+#[test]
+fn c_square_hole_static() {
+    run_c_driver("square_hole", Linkage::Static);
+}
+
+#[test]
+fn c_square_hole_shared() {
+    run_c_driver("square_hole", Linkage::Shared);
+}
+
+#[test]
+fn c_concave_slots_static() {
+    run_c_driver("concave_slots", Linkage::Static);
+}
+
+#[test]
+fn c_concave_slots_shared() {
+    run_c_driver("concave_slots", Linkage::Shared);
+}
+
+#[test]
+fn c_errors_static() {
+    run_c_driver("errors", Linkage::Static);
+}
+
+#[test]
+fn c_errors_shared() {
+    run_c_driver("errors", Linkage::Shared);
+}
+
+#[test]
+fn c_threads_static() {
+    run_c_driver("threads", Linkage::Static);
+}
+
+#[test]
+fn c_threads_shared() {
+    run_c_driver("threads", Linkage::Shared);
+}
+
+#[test]
+fn valgrind_c_square_hole_shared() {
+    run_c_driver_under_valgrind("square_hole");
+}
+
+#[test]
+fn valgrind_c_concave_slots_shared() {
+    run_c_driver_under_valgrind("concave_slots");
+}
+
+#[test]
+fn valgrind_c_errors_shared() {
+    run_c_driver_under_valgrind("errors");
+}
+
+#[test]
+fn valgrind_c_threads_shared() {
+    run_c_driver_under_valgrind("threads");
+}
+
+#[test]
+fn fortran_groundwater_static() {
+    run_fortran_driver(Linkage::Static);
+}
+
+#[test]
+fn fortran_groundwater_shared() {
+    run_fortran_driver(Linkage::Shared);
+}
+
+/// `nm -D libpsmesh.so`: every defined function is a `psm_` one, and every
+/// function the header declares is there.
+#[test]
+fn shared_library_exports_only_psm_symbols() {
+    let lib = library(Linkage::Shared);
+    let output = Command::new("nm")
+        .args(["-D", "--defined-only"])
+        .arg(&lib)
+        .output()
+        .expect("nm (binutils) is needed");
+    assert!(output.status.success(), "nm failed on {}", lib.display());
+    let listing = String::from_utf8_lossy(&output.stdout);
+    let mut exported = Vec::new();
+    for line in listing.lines() {
+        let fields: Vec<&str> = line.split_whitespace().collect();
+        let (kind, name) = match fields.as_slice() {
+            [_, kind, name] => (*kind, *name),
+            [kind, name] => (*kind, *name),
+            _ => continue,
+        };
+        // Absolute symbols such as version nodes are not code or data.
+        if kind == "A" {
+            continue;
+        }
+        assert!(
+            name.starts_with("psm_"),
+            "libpsmesh.so exports `{name}` ({kind}):\n{listing}"
+        );
+        exported.push(name.to_owned());
+    }
+    let header = include_str!("../include/psmesh.h");
+    let declared: Vec<&str> = header
+        .lines()
+        .filter(|line| !line.starts_with("//") && line.contains(" psm_") && line.contains('('))
+        .filter_map(|line| {
+            let before_arguments = &line[..line.find('(')?];
+            let name = before_arguments.rsplit([' ', '*']).next()?;
+            name.starts_with("psm_").then_some(name)
+        })
+        .collect();
+    assert!(declared.len() >= 30, "header functions: {declared:?}");
+    for name in declared {
+        assert!(
+            exported.iter().any(|e| e == name),
+            "`{name}` is declared but not exported"
+        );
+    }
+}
