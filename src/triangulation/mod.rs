@@ -1,7 +1,352 @@
-//! The triangle table (the paper's Voronoi-vertex table): three forming points
-//! and three neighbours per triangle.
+//! The triangle table (the paper's Voronoi-vertex table, III.B and Table I):
+//! every triangle stores its three forming points and its three neighbours.
+//!
+//! ```text
+//!              v[2]
+//!              /\
+//!   n[1] -->  /  \  <-- n[0]       n[i] is the triangle across the edge
+//!            /    \                opposite v[i]; vertices run
+//!       v[0] ------ v[1]           counter-clockwise.
+//!              ^
+//!              n[2]
+//! ```
+//!
+//! Topology code takes indices; geometry is looked up in [`Triangulation::points`]
+//! (local frame, see [`crate::predicates::LocalFrame`]). Triangle slots freed by
+//! removal are marked with [`NO_VERTEX`] and reused; [`Triangulation::compact`]
+//! squeezes them out.
+//!
+//! Every edge may carry flags ([`CONSTRAINED`], [`TRANSPARENT`]) stored per
+//! triangle side; both triangles of an edge hold the same flags.
+
+mod insert;
+mod locate;
+mod ops;
+mod verify;
+
+pub use insert::InsertError;
+pub use locate::Location;
+
+use glam::DVec2;
 
 /// No triangle across this edge (the mesh boundary).
 pub const NO_NEIGHBOR: u32 = u32::MAX;
 /// No vertex (marks a deleted triangle slot).
 pub const NO_VERTEX: u32 = u32::MAX;
+
+/// Edge flag: a constrained edge (a piece of a ring edge or an embedded line);
+/// insertion cavities and flips never cross it.
+pub const CONSTRAINED: u8 = 1;
+/// Edge flag: a constrained edge that does not separate domains (an embedded line).
+pub const TRANSPARENT: u8 = 2;
+
+/// One entry of the triangle table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Triangle {
+    /// Forming points, counter-clockwise.
+    pub v: [u32; 3],
+    /// `n[i]`: the triangle across the edge opposite `v[i]`, or [`NO_NEIGHBOR`].
+    pub n: [u32; 3],
+}
+
+impl Triangle {
+    /// A deleted slot.
+    pub const DEAD: Triangle = Triangle {
+        v: [NO_VERTEX; 3],
+        n: [NO_NEIGHBOR; 3],
+    };
+
+    /// True for a slot that holds a triangle.
+    #[inline]
+    pub fn is_alive(&self) -> bool {
+        self.v[0] != NO_VERTEX
+    }
+
+    /// Position (0..3) of vertex `vertex` in this triangle.
+    #[inline]
+    pub fn index_of(&self, vertex: u32) -> Option<usize> {
+        self.v.iter().position(|&x| x == vertex)
+    }
+
+    /// Position (0..3) of the side shared with neighbour `t`.
+    #[inline]
+    pub fn side_towards(&self, t: u32) -> Option<usize> {
+        self.n.iter().position(|&x| x == t)
+    }
+}
+
+/// Next index counter-clockwise in a triangle.
+#[inline]
+pub(crate) fn ccw(i: usize) -> usize {
+    if i == 2 {
+        0
+    } else {
+        i + 1
+    }
+}
+
+/// Next index clockwise in a triangle.
+#[inline]
+pub(crate) fn cw(i: usize) -> usize {
+    if i == 0 {
+        2
+    } else {
+        i - 1
+    }
+}
+
+/// The triangle table with its vertices.
+#[derive(Debug, Clone)]
+pub struct Triangulation {
+    /// Vertex positions in the local frame. Vertices 0..4 are the corners of
+    /// the bounding rectangle (III.B).
+    pub points: Vec<DVec2>,
+    /// Point spacing of every vertex.
+    pub spacing: Vec<f64>,
+    /// The triangle table.
+    pub triangles: Vec<Triangle>,
+    /// `flags[t][i]`: flags of the side opposite `triangles[t].v[i]`.
+    pub flags: Vec<[u8; 3]>,
+    /// Domain id of every triangle (0 while unknown or outside every domain).
+    pub domain: Vec<i32>,
+    /// One live triangle incident to each vertex, or [`NO_NEIGHBOR`].
+    pub vertex_triangle: Vec<u32>,
+    /// Free triangle slots.
+    free: Vec<u32>,
+    /// Last triangle touched: where the next walk starts (III.D step 1).
+    last: u32,
+    /// Per-triangle cavity marks (see `insert`).
+    mark: Vec<u32>,
+    stamp: u32,
+    /// Deterministic pseudo-random state for the stochastic walk.
+    rng: u64,
+    scratch: insert::Scratch,
+}
+
+/// Number of corner vertices of the bounding rectangle.
+pub const RECTANGLE_VERTICES: u32 = 4;
+
+impl Triangulation {
+    /// The initial diagram of III.B: a rectangle enclosing `[min, max]` with a
+    /// margin, split into two triangles (Table I).
+    pub fn with_bounds(min: DVec2, max: DVec2) -> Self {
+        let size = (max - min).max_element().max(f64::MIN_POSITIVE);
+        let margin = size; // generous: boundary points never come near the corners
+        let lo = min - DVec2::splat(margin);
+        let hi = max + DVec2::splat(margin);
+        let points = vec![
+            DVec2::new(lo.x, lo.y),
+            DVec2::new(hi.x, lo.y),
+            DVec2::new(hi.x, hi.y),
+            DVec2::new(lo.x, hi.y),
+        ];
+        // t0 = (0, 1, 2), t1 = (0, 2, 3); they share the diagonal 0-2, which is
+        // opposite vertex 1 in t0 and opposite vertex 3 in t1.
+        let triangles = vec![
+            Triangle {
+                v: [0, 1, 2],
+                n: [NO_NEIGHBOR, 1, NO_NEIGHBOR],
+            },
+            Triangle {
+                v: [0, 2, 3],
+                n: [NO_NEIGHBOR, NO_NEIGHBOR, 0],
+            },
+        ];
+        Self {
+            points,
+            spacing: vec![size; 4],
+            flags: vec![[0; 3]; 2],
+            domain: vec![0; 2],
+            vertex_triangle: vec![0, 0, 0, 1],
+            triangles,
+            free: Vec::new(),
+            last: 0,
+            mark: vec![0; 2],
+            stamp: 0,
+            rng: 0x9E37_79B9_7F4A_7C15,
+            scratch: insert::Scratch::default(),
+        }
+    }
+
+    /// Number of vertices (including removed ones and the rectangle corners).
+    #[inline]
+    pub fn vertex_count(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Number of live triangles.
+    pub fn live_triangle_count(&self) -> usize {
+        self.triangles.len() - self.free.len()
+    }
+
+    /// Appends a vertex without inserting it into the triangulation.
+    pub fn push_vertex(&mut self, p: DVec2, spacing: f64) -> u32 {
+        self.points.push(p);
+        self.spacing.push(spacing);
+        self.vertex_triangle.push(NO_NEIGHBOR);
+        (self.points.len() - 1) as u32
+    }
+
+    /// Reserves room for `extra_vertices` more vertices and about twice as many triangles.
+    pub fn reserve(&mut self, extra_vertices: usize) {
+        self.points.reserve(extra_vertices);
+        self.spacing.reserve(extra_vertices);
+        self.vertex_triangle.reserve(extra_vertices);
+        self.triangles.reserve(2 * extra_vertices);
+        self.flags.reserve(2 * extra_vertices);
+        self.domain.reserve(2 * extra_vertices);
+        self.mark.reserve(2 * extra_vertices);
+    }
+
+    /// Position of vertex `v`.
+    #[inline]
+    pub fn point(&self, v: u32) -> DVec2 {
+        self.points[v as usize]
+    }
+
+    /// The three corner positions of triangle `t`.
+    #[inline]
+    pub fn corners(&self, t: u32) -> [DVec2; 3] {
+        let v = self.triangles[t as usize].v;
+        [self.point(v[0]), self.point(v[1]), self.point(v[2])]
+    }
+
+    /// Flags of the side opposite `v[i]` of triangle `t`.
+    #[inline]
+    pub fn side_flags(&self, t: u32, i: usize) -> u8 {
+        self.flags[t as usize][i]
+    }
+
+    /// True when the side opposite `v[i]` of `t` is constrained.
+    #[inline]
+    pub fn is_constrained(&self, t: u32, i: usize) -> bool {
+        self.flags[t as usize][i] & CONSTRAINED != 0
+    }
+
+    /// Sets `flags` on the edge opposite `v[i]` of `t`, on both of its triangles.
+    pub fn set_edge_flags(&mut self, t: u32, i: usize, flags: u8) {
+        self.flags[t as usize][i] = flags;
+        let nb = self.triangles[t as usize].n[i];
+        if nb != NO_NEIGHBOR {
+            if let Some(j) = self.triangles[nb as usize].side_towards(t) {
+                self.flags[nb as usize][j] = flags;
+            }
+        }
+    }
+
+    /// Allocates a triangle slot (reusing a freed one first).
+    pub(crate) fn alloc_triangle(&mut self) -> u32 {
+        if let Some(t) = self.free.pop() {
+            t
+        } else {
+            self.triangles.push(Triangle::DEAD);
+            self.flags.push([0; 3]);
+            self.domain.push(0);
+            self.mark.push(0);
+            (self.triangles.len() - 1) as u32
+        }
+    }
+
+    /// Frees a triangle slot. Neighbours still pointing at it must be fixed by the caller.
+    pub(crate) fn kill_triangle(&mut self, t: u32) {
+        self.triangles[t as usize] = Triangle::DEAD;
+        self.flags[t as usize] = [0; 3];
+        self.domain[t as usize] = 0;
+        self.free.push(t);
+    }
+
+    /// In triangle `nb`, replaces the neighbour link `old` by `new`.
+    #[inline]
+    pub(crate) fn relink(&mut self, nb: u32, old: u32, new: u32) {
+        if nb == NO_NEIGHBOR {
+            return;
+        }
+        let tri = &mut self.triangles[nb as usize];
+        for k in 0..3 {
+            if tri.n[k] == old {
+                tri.n[k] = new;
+                return;
+            }
+        }
+    }
+
+    /// Iterator over the live triangle indices.
+    pub fn live_triangles(&self) -> impl Iterator<Item = u32> + '_ {
+        self.triangles
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| t.is_alive())
+            .map(|(i, _)| i as u32)
+    }
+
+    /// Removes dead slots, renumbering triangles (order of survivors kept).
+    pub fn compact(&mut self) {
+        let n = self.triangles.len();
+        let mut new_index = vec![NO_NEIGHBOR; n];
+        let mut next = 0u32;
+        for (i, t) in self.triangles.iter().enumerate() {
+            if t.is_alive() {
+                new_index[i] = next;
+                next += 1;
+            }
+        }
+        let mut w = 0usize;
+        for r in 0..n {
+            if !self.triangles[r].is_alive() {
+                continue;
+            }
+            let mut tri = self.triangles[r];
+            for k in 0..3 {
+                if tri.n[k] != NO_NEIGHBOR {
+                    tri.n[k] = new_index[tri.n[k] as usize];
+                }
+            }
+            self.triangles[w] = tri;
+            self.flags[w] = self.flags[r];
+            self.domain[w] = self.domain[r];
+            w += 1;
+        }
+        self.triangles.truncate(w);
+        self.flags.truncate(w);
+        self.domain.truncate(w);
+        self.mark.clear();
+        self.mark.resize(w, 0);
+        self.stamp = 0;
+        self.free.clear();
+        for vt in self.vertex_triangle.iter_mut() {
+            if *vt != NO_NEIGHBOR {
+                *vt = new_index[*vt as usize];
+            }
+        }
+        self.last = if w > 0 { 0 } else { NO_NEIGHBOR };
+        self.repair_vertex_triangles();
+    }
+
+    /// Recomputes [`Triangulation::vertex_triangle`] from the table.
+    pub fn repair_vertex_triangles(&mut self) {
+        for vt in self.vertex_triangle.iter_mut() {
+            *vt = NO_NEIGHBOR;
+        }
+        for (i, t) in self.triangles.iter().enumerate() {
+            if t.is_alive() {
+                for &v in &t.v {
+                    self.vertex_triangle[v as usize] = i as u32;
+                }
+            }
+        }
+    }
+
+    /// Deterministic pseudo-random number (xorshift64*).
+    #[inline]
+    pub(crate) fn next_random(&mut self) -> u64 {
+        let mut x = self.rng;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.rng = x;
+        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+}
+
+#[cfg(test)]
+mod tests;

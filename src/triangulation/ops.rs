@@ -1,0 +1,217 @@
+//! Local operations on the table: edge flip, edge lookup, vertex fans and
+//! Lawson legalisation.
+//!
+//! ```text
+//!  flip of the side (a, b) shared by t = (p, a, b) and u = (q, b, a):
+//!
+//!        b                    b
+//!       /|\                  / \
+//!      / | \                / u'\
+//!     p t|u q     ==>      p-----q
+//!      \ | /                \ t'/
+//!       \|/                  \ /
+//!        a                    a
+//!   t' = (p, a, q), u' = (q, b, p)
+//! ```
+
+use super::{ccw, cw, Triangulation, CONSTRAINED, NO_NEIGHBOR};
+use crate::predicates::{incircle, orient2d, CircleSide, Orientation};
+
+/// The triangles around a vertex, counter-clockwise.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Fan {
+    /// Triangles in counter-clockwise order around the vertex.
+    pub triangles: Vec<u32>,
+    /// True when the fan closes (an interior vertex); false when it starts and
+    /// ends at the mesh boundary.
+    pub closed: bool,
+}
+
+impl Triangulation {
+    /// True when the side opposite `v[i]` of `t` is shared with a triangle
+    /// whose far vertex lies strictly inside the circumcircle of `t`.
+    pub fn edge_is_illegal(&self, t: u32, i: usize) -> bool {
+        let tri = self.triangles[t as usize];
+        let u = tri.n[i];
+        if u == NO_NEIGHBOR {
+            return false;
+        }
+        let Some(j) = self.triangles[u as usize].side_towards(t) else {
+            return false;
+        };
+        let q = self.point(self.triangles[u as usize].v[j]);
+        let [a, b, c] = self.corners(t);
+        incircle(a, b, c, q) == CircleSide::Inside
+    }
+
+    /// Flips the side opposite `v[i]` of `t` (see the module diagram). Returns
+    /// the two new triangles `(t', u')`, or `None` when the quadrilateral is
+    /// not strictly convex or the side is on the boundary.
+    pub fn flip(&mut self, t: u32, i: usize) -> Option<(u32, u32)> {
+        let tt = self.triangles[t as usize];
+        let u = tt.n[i];
+        if u == NO_NEIGHBOR {
+            return None;
+        }
+        let uu = self.triangles[u as usize];
+        let j = uu.side_towards(t)?;
+        let (p, a, b) = (tt.v[i], tt.v[ccw(i)], tt.v[cw(i)]);
+        let q = uu.v[j];
+        if uu.v[ccw(j)] != b || uu.v[cw(j)] != a {
+            return None;
+        }
+        let (pp, pa, pb, pq) = (self.point(p), self.point(a), self.point(b), self.point(q));
+        if orient2d(pp, pa, pq) != Orientation::CounterClockwise
+            || orient2d(pq, pb, pp) != Orientation::CounterClockwise
+        {
+            return None;
+        }
+        let ft = self.flags[t as usize];
+        let fu = self.flags[u as usize];
+        let t_bp = tt.n[ccw(i)];
+        let t_pa = tt.n[cw(i)];
+        let u_aq = uu.n[ccw(j)];
+        let u_qb = uu.n[cw(j)];
+        self.triangles[t as usize].v = [p, a, q];
+        self.triangles[t as usize].n = [u_aq, u, t_pa];
+        self.flags[t as usize] = [fu[ccw(j)], 0, ft[cw(i)]];
+        self.triangles[u as usize].v = [q, b, p];
+        self.triangles[u as usize].n = [t_bp, t, u_qb];
+        self.flags[u as usize] = [ft[ccw(i)], 0, fu[cw(j)]];
+        self.relink(u_aq, u, t);
+        self.relink(t_bp, t, u);
+        self.vertex_triangle[p as usize] = t;
+        self.vertex_triangle[a as usize] = t;
+        self.vertex_triangle[q as usize] = u;
+        self.vertex_triangle[b as usize] = u;
+        Some((t, u))
+    }
+
+    /// The triangle holding the directed edge a -> b and the side index of
+    /// that edge in it.
+    pub fn find_edge(&self, a: u32, b: u32) -> Option<(u32, usize)> {
+        let start = self.vertex_triangle[a as usize];
+        if start == NO_NEIGHBOR {
+            return None;
+        }
+        let bound = self.triangles.len() + 1;
+        // Rotate counter-clockwise, then clockwise from the start if the fan is open.
+        for dir in 0..2 {
+            let mut t = start;
+            for _ in 0..bound {
+                let tri = self.triangles[t as usize];
+                let k = tri.index_of(a)?;
+                if tri.v[ccw(k)] == b {
+                    return Some((t, cw(k)));
+                }
+                let next = if dir == 0 { tri.n[ccw(k)] } else { tri.n[cw(k)] };
+                if next == NO_NEIGHBOR {
+                    break;
+                }
+                if next == start {
+                    return None;
+                }
+                t = next;
+            }
+        }
+        None
+    }
+
+    /// The triangles around vertex `v`, counter-clockwise (empty for an
+    /// isolated vertex).
+    pub fn fan(&self, v: u32) -> Fan {
+        let mut fan = Fan::default();
+        self.fan_into(v, &mut fan);
+        fan
+    }
+
+    /// [`Triangulation::fan`] into a reused buffer.
+    pub fn fan_into(&self, v: u32, fan: &mut Fan) {
+        fan.triangles.clear();
+        fan.closed = false;
+        let start = self.vertex_triangle[v as usize];
+        if start == NO_NEIGHBOR {
+            return;
+        }
+        let bound = self.triangles.len() + 1;
+        // Walk clockwise to the first triangle of an open fan.
+        let mut first = start;
+        let mut closed = false;
+        for _ in 0..bound {
+            let tri = self.triangles[first as usize];
+            let Some(k) = tri.index_of(v) else { return };
+            let prev = tri.n[cw(k)];
+            if prev == NO_NEIGHBOR {
+                break;
+            }
+            if prev == start {
+                closed = true;
+                first = start;
+                break;
+            }
+            first = prev;
+        }
+        let mut t = first;
+        for _ in 0..bound {
+            fan.triangles.push(t);
+            let tri = self.triangles[t as usize];
+            let Some(k) = tri.index_of(v) else { break };
+            let next = tri.n[ccw(k)];
+            if next == NO_NEIGHBOR {
+                break;
+            }
+            if next == first {
+                break;
+            }
+            t = next;
+        }
+        fan.closed = closed;
+    }
+
+    /// Flips every unconstrained edge that is not locally Delaunay until none
+    /// is left (Lawson). Returns the number of flips, or `Err(flips)` when the
+    /// flip budget (`budget_per_triangle` x triangles) ran out.
+    pub fn legalize_all(&mut self, budget_per_triangle: usize) -> Result<usize, usize> {
+        let mut stack: Vec<(u32, u8)> = Vec::new();
+        for t in 0..self.triangles.len() as u32 {
+            let tri = self.triangles[t as usize];
+            if !tri.is_alive() {
+                continue;
+            }
+            for i in 0..3 {
+                if tri.n[i] != NO_NEIGHBOR && tri.n[i] > t {
+                    stack.push((t, i as u8));
+                }
+            }
+        }
+        self.legalize_stack(stack, budget_per_triangle)
+    }
+
+    /// Lawson flips starting from the given sides.
+    pub fn legalize_stack(
+        &mut self,
+        mut stack: Vec<(u32, u8)>,
+        budget_per_triangle: usize,
+    ) -> Result<usize, usize> {
+        let budget = budget_per_triangle.saturating_mul(self.triangles.len() + 16);
+        let mut flips = 0usize;
+        while let Some((t, i)) = stack.pop() {
+            let i = i as usize;
+            let tri = self.triangles[t as usize];
+            if !tri.is_alive() || tri.n[i] == NO_NEIGHBOR {
+                continue;
+            }
+            if self.flags[t as usize][i] & CONSTRAINED != 0 || !self.edge_is_illegal(t, i) {
+                continue;
+            }
+            if let Some((t1, t2)) = self.flip(t, i) {
+                flips += 1;
+                if flips > budget {
+                    return Err(flips);
+                }
+                stack.extend_from_slice(&[(t1, 0), (t1, 2), (t2, 0), (t2, 2)]);
+            }
+        }
+        Ok(flips)
+    }
+}
