@@ -1,1 +1,169 @@
-//! TODO
+//! Interior points by the direct method (III.F.1, eq. 10-11) with psmesh's
+//! reading of the termination rule (III.F.3).
+//!
+//! Each triangle proposes its centroid Pm. Its practical spacing is
+//! ps'(Pm) = alpha * sum(|Pm Pi| A_i) / sum(A_i) (eq. 10), A_i the area of the
+//! triangle Pm forms with the two corners other than Pi. Pm is accepted when
+//! ps'(Pm) > min(ps(P1), ps(P2), ps(P3)) and then gets the area-weighted
+//! spacing of eq. (11). New triangles are queued and tested in turn, so the
+//! loop ends when no triangle accepts its centroid.
+//!
+//! The termination rule as printed ("circumradius / inradius larger than
+//! 2.0") holds for every triangle but the equilateral one (R/r >= 2 with
+//! equality only there), so read literally it would stop all insertion. Its
+//! intent is to stop endless insertion into a triangle resting on a long
+//! boundary edge, whose length inflates ps'. psmesh implements that intent:
+//! a centroid closer to a constrained edge of its triangle than
+//! [`NEAR_BOUNDARY_FACTOR`] x its spacing is rejected (the edge is already
+//! discretised by its own spacing), and so is a centroid closer than
+//! [`TOO_CLOSE_FACTOR`] x the smaller spacing to any node it would connect
+//! to. A hard node budget bounds the loop whatever the input.
+
+use crate::boundary::VertexKind;
+use crate::predicates::{orient2d, Orientation};
+use crate::triangulation::{Triangulation, CONSTRAINED};
+use glam::DVec2;
+use std::collections::VecDeque;
+
+/// A centroid closer than this times its spacing to a constrained edge of
+/// its triangle is not inserted (psmesh's termination rule, III.F.3).
+pub const NEAR_BOUNDARY_FACTOR: f64 = 0.5;
+
+/// A centroid closer than this times min(its spacing, the node's spacing) to
+/// a node of its cavity is not inserted.
+pub const TOO_CLOSE_FACTOR: f64 = 0.6;
+
+/// Counts of the interior stage.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct InteriorCounts {
+    /// Interior points inserted.
+    pub inserted: usize,
+    /// Centroids rejected by the termination rule.
+    pub rejected_near_boundary: usize,
+    /// Centroids rejected because a node was too close.
+    pub rejected_too_close: usize,
+    /// True when the node budget stopped insertion.
+    pub budget_exhausted: bool,
+}
+
+/// The practical spacing ps'(Pm) of eq. (10) and the spacing ps(Pm) of
+/// eq. (11) of point `m` inside the triangle with corners `p` and spacings `s`.
+pub fn centroid_spacings(p: [DVec2; 3], s: [f64; 3], m: DVec2, alpha: f64) -> (f64, f64) {
+    // A_i: area of the triangle m forms with the two corners other than p_i.
+    let area = |a: DVec2, b: DVec2| 0.5 * (a - m).perp_dot(b - m).abs();
+    let areas = [area(p[1], p[2]), area(p[2], p[0]), area(p[0], p[1])];
+    let total: f64 = areas.iter().sum();
+    if total <= 0.0 {
+        return (0.0, s[0].min(s[1]).min(s[2]));
+    }
+    let mut practical = 0.0;
+    let mut spacing = 0.0;
+    for i in 0..3 {
+        practical += m.distance(p[i]) * areas[i];
+        spacing += s[i] * areas[i];
+    }
+    (alpha * practical / total, spacing / total)
+}
+
+/// Inserts interior points by the direct method until no triangle accepts
+/// its centroid or the vertex count reaches `max_nodes`.
+pub fn insert_direct(
+    tri: &mut Triangulation,
+    kind: &mut Vec<VertexKind>,
+    alpha: f64,
+    max_nodes: usize,
+) -> InteriorCounts {
+    let mut counts = InteriorCounts::default();
+    let mut queue: VecDeque<u32> = tri.live_triangles().collect();
+    let pop_bound = 64usize.saturating_mul(max_nodes.max(queue.len()));
+    let mut pops = 0usize;
+    while let Some(t) = queue.pop_front() {
+        pops += 1;
+        if pops > pop_bound {
+            counts.budget_exhausted = true;
+            break;
+        }
+        let tr = tri.triangles[t as usize];
+        if !tr.is_alive() || tri.domain[t as usize] == 0 {
+            continue;
+        }
+        let p = tri.corners(t);
+        let s = [
+            tri.spacing[tr.v[0] as usize],
+            tri.spacing[tr.v[1] as usize],
+            tri.spacing[tr.v[2] as usize],
+        ];
+        let m = (p[0] + p[1] + p[2]) / 3.0;
+        let (practical, spacing) = centroid_spacings(p, s, m, alpha);
+        if practical <= s[0].min(s[1]).min(s[2]) {
+            continue;
+        }
+        // The floating-point centroid of a sliver may fall on or outside it.
+        let inside = (0..3)
+            .all(|i| orient2d(p[(i + 1) % 3], p[(i + 2) % 3], m) == Orientation::CounterClockwise);
+        if !inside {
+            continue;
+        }
+        let near_boundary = (0..3).any(|i| {
+            if tri.flags[t as usize][i] & CONSTRAINED == 0 {
+                return false;
+            }
+            let (a, b) = (p[(i + 1) % 3], p[(i + 2) % 3]);
+            let len = a.distance(b);
+            len > 0.0 && (b - a).perp_dot(m - a).abs() / len < NEAR_BOUNDARY_FACTOR * spacing
+        });
+        if near_boundary {
+            counts.rejected_near_boundary += 1;
+            continue;
+        }
+        if tri.vertex_count() >= max_nodes {
+            counts.budget_exhausted = true;
+            break;
+        }
+        let star = tri.prepare_cavity(m, t);
+        let too_close = if star {
+            tri.cavity_vertices().any(|u| {
+                m.distance(tri.point(u)) < TOO_CLOSE_FACTOR * spacing.min(tri.spacing[u as usize])
+            })
+        } else {
+            tr.v.iter().any(|&u| {
+                m.distance(tri.point(u)) < TOO_CLOSE_FACTOR * spacing.min(tri.spacing[u as usize])
+            })
+        };
+        if too_close {
+            counts.rejected_too_close += 1;
+            continue;
+        }
+        let v = tri.push_vertex(m, spacing);
+        kind.push(VertexKind::Interior);
+        if star {
+            tri.commit_cavity(v);
+        } else {
+            tri.insert_by_flips(v, t);
+        }
+        counts.inserted += 1;
+        queue.extend(tri.new_triangles().iter().copied());
+    }
+    counts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn centroid_of_equilateral() {
+        let h = 1.0;
+        let p = [
+            DVec2::ZERO,
+            DVec2::new(h, 0.0),
+            DVec2::new(0.5 * h, 0.75f64.sqrt() * h),
+        ];
+        let m = (p[0] + p[1] + p[2]) / 3.0;
+        let (practical, spacing) = centroid_spacings(p, [1.0, 2.0, 3.0], m, 1.0);
+        assert!((practical - h / 3f64.sqrt()).abs() < 1e-12);
+        assert!((spacing - 2.0).abs() < 1e-12);
+        let (half, _) = centroid_spacings(p, [1.0; 3], m, 0.5);
+        assert!((half - 0.5 * practical).abs() < 1e-12);
+    }
+}

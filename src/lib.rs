@@ -41,5 +41,7 @@ pub mod smooth;
 pub mod triangulation;
 
 pub use geometry::{Geometry, GeometryError, ValidGeometry};
-pub use mesher::{generate, BoundaryEdge, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes};
+pub use mesher::{
+    generate, BoundaryEdge, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes,
+};
 pub use triangulation::{NO_NEIGHBOR, NO_VERTEX};

@@ -152,6 +152,18 @@ pub enum MeshError {
         /// The rule it breaks.
         rule: &'static str,
     },
+    /// A generated node (boundary point, pseudo-point) fell exactly on an
+    /// existing node: the geometry has features closer than floating point
+    /// can separate.
+    #[error("a node at ({x}, {y}) (local frame) coincides with an existing node: {detail}")]
+    CoincidentNodes {
+        /// x of the new node, local frame.
+        x: f64,
+        /// y of the new node, local frame.
+        y: f64,
+        /// Which node it hit.
+        detail: String,
+    },
     /// A bounded loop ran out of work budget before the stage could finish.
     #[error("{stage}: limit reached: {detail}")]
     LimitReached {
@@ -170,8 +182,406 @@ pub enum MeshError {
     },
 }
 
-/// Meshes `geometry` with `options`.
+impl Options {
+    /// Checks every option against its documented range.
+    pub fn validate(&self) -> Result<(), MeshError> {
+        let bad = |name, value, rule| Err(MeshError::InvalidOption { name, value, rule });
+        if !(0.5..=1.0).contains(&self.alpha) {
+            return bad("alpha", self.alpha, "must be in [0.5, 1.0] (eq. 10)");
+        }
+        if !(self.relaxation > 0.0 && self.relaxation <= 1.0) {
+            return bad("relaxation", self.relaxation, "must be in (0, 1] (eq. 14)");
+        }
+        if !(self.spacing_factor.is_finite() && self.spacing_factor > 0.0) {
+            return bad(
+                "spacing_factor",
+                self.spacing_factor,
+                "must be finite and > 0",
+            );
+        }
+        if self.max_nodes < 3 || self.max_nodes > u32::MAX as usize / 4 {
+            return bad(
+                "max_nodes",
+                self.max_nodes as f64,
+                "must be in [3, 1073741823]",
+            );
+        }
+        if self.smoothing_iterations > 1000 {
+            return bad(
+                "smoothing_iterations",
+                self.smoothing_iterations as f64,
+                "must be at most 1000",
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Meshes `geometry` with `options`: validation, boundary points (III.C-D),
+/// boundary integrity (III.E), interior points (III.F.1-3), smoothing
+/// (III.F.4), output.
 pub fn generate(geometry: &Geometry, options: &Options) -> Result<Mesh, MeshError> {
-    let _ = (geometry, options);
-    todo!("core")
+    use std::time::Instant;
+
+    let started = Instant::now();
+    options.validate()?;
+    let valid = geometry.validate()?;
+    let mut mesh = generate_valid(&valid, options)?;
+    mesh.report.times.validation = started.elapsed().as_secs_f64() - mesh.report.times.total;
+    mesh.report.times.total = started.elapsed().as_secs_f64();
+    Ok(mesh)
+}
+
+/// Meshes a geometry that already passed validation.
+pub fn generate_valid(
+    valid: &crate::geometry::ValidGeometry,
+    options: &Options,
+) -> Result<Mesh, MeshError> {
+    use crate::boundary::{insert_boundary_points, VertexKind};
+    use crate::predicates::LocalFrame;
+    use crate::recovery::{
+        recover_lost_edges, remove_exterior, remove_pseudo_points, RecoveryCounts,
+    };
+    use crate::triangulation::Triangulation;
+    use std::time::Instant;
+
+    let started = Instant::now();
+    options.validate()?;
+    let mut report = Report {
+        curved_edges_as_straight: valid.curved_edges,
+        ..Report::default()
+    };
+    let mut clock = Instant::now();
+    let lap = |clock: &mut Instant| {
+        let now = Instant::now();
+        let dt = now.duration_since(*clock).as_secs_f64();
+        *clock = now;
+        dt
+    };
+
+    // III.B: the bounding rectangle, in the local frame.
+    let frame = LocalFrame::centred(valid.min, valid.max);
+    let lo = frame.to_local(valid.min[0], valid.min[1]);
+    let hi = frame.to_local(valid.max[0], valid.max[1]);
+    let mut tri = Triangulation::with_bounds(lo, hi);
+    let max_nodes = options
+        .max_nodes
+        .saturating_add(crate::triangulation::RECTANGLE_VERTICES as usize);
+
+    // III.C-D: boundary points.
+    let mut boundary =
+        insert_boundary_points(valid, &frame, options.spacing_factor, max_nodes, &mut tri)?;
+    report.input_points = boundary
+        .kind
+        .iter()
+        .filter(|k| **k == VertexKind::Input)
+        .count();
+    report.boundary_points = boundary.boundary_points;
+    report.times.boundary = lap(&mut clock);
+
+    // III.E: boundary integrity.
+    let mut recovery = RecoveryCounts::default();
+    recover_lost_edges(&mut tri, &mut boundary, max_nodes, &mut recovery)?;
+    remove_exterior(&mut tri, &boundary, valid)?;
+    remove_pseudo_points(&mut tri, &mut boundary, &mut recovery)?;
+    report.flips += tri
+        .legalize_all(64)
+        .map_err(|flips| MeshError::LimitReached {
+            stage: "boundary recovery",
+            detail: format!("Delaunay flips did not settle after {flips} flips"),
+        })?;
+    tri.compact();
+    report.lost_edges = recovery.lost_edges;
+    report.pseudo_points_added = recovery.pseudo_points_added;
+    report.pseudo_points_removed = recovery.pseudo_points_removed;
+    report.pseudo_points_left = recovery.pseudo_points_left;
+    report.times.recovery = lap(&mut clock);
+
+    // III.F.1-3: interior points.
+    match options.method {
+        InteriorMethod::Direct => {
+            let counts = crate::interior::insert_direct(
+                &mut tri,
+                &mut boundary.kind,
+                options.alpha,
+                max_nodes,
+            );
+            report.interior_points = counts.inserted;
+            report.interior_rejected_near_boundary = counts.rejected_near_boundary;
+            report.interior_rejected_too_close = counts.rejected_too_close;
+            report.budget_exhausted = counts.budget_exhausted;
+        }
+    }
+    report.times.interior = lap(&mut clock);
+
+    // III.F.4: smoothing and flips.
+    let smooth = crate::smooth::smooth(
+        &mut tri,
+        &boundary.kind,
+        options.smoothing_iterations,
+        options.relaxation,
+    )?;
+    report.smoothing_moves = smooth.moves;
+    report.smoothing_refused = smooth.refused;
+    report.flips += smooth.flips;
+    report.times.smoothing = lap(&mut clock);
+
+    let mut mesh = build_output(&tri, &boundary, valid, &frame)?;
+    report.nodes = mesh.nodes.len();
+    report.triangles = mesh.triangles.len();
+    report.times.output = lap(&mut clock);
+    report.times.total = started.elapsed().as_secs_f64();
+    mesh.report = report;
+    Ok(mesh)
+}
+
+/// Builds the flat output arrays: nodes renumbered densely in vertex order
+/// (rectangle corners and removed vertices left out), triangles as in the table.
+fn build_output(
+    tri: &crate::triangulation::Triangulation,
+    boundary: &crate::boundary::Boundary,
+    valid: &crate::geometry::ValidGeometry,
+    frame: &crate::predicates::LocalFrame,
+) -> Result<Mesh, MeshError> {
+    use crate::geometry::EdgeKind;
+    use crate::triangulation::NO_VERTEX;
+    let mut node_of_vertex = vec![NO_VERTEX; tri.vertex_count()];
+    let mut mesh = Mesh::default();
+    for t in 0..tri.triangles.len() {
+        for &v in &tri.triangles[t].v {
+            node_of_vertex[v as usize] = 0;
+        }
+    }
+    for (v, slot) in node_of_vertex.iter_mut().enumerate() {
+        if *slot == 0 {
+            *slot = mesh.nodes.len() as u32;
+            mesh.nodes.push(frame.to_user(tri.points[v]));
+            mesh.node_spacing.push(tri.spacing[v]);
+        }
+    }
+    mesh.triangles.reserve(tri.triangles.len());
+    for (t, tr) in tri.triangles.iter().enumerate() {
+        if !tr.is_alive() || tri.domain[t] == 0 {
+            return Err(MeshError::Internal {
+                stage: "output",
+                detail: format!("triangle slot {t} is dead or has no domain"),
+            });
+        }
+        mesh.triangles
+            .push(tr.v.map(|v| node_of_vertex[v as usize]));
+        mesh.neighbors.push(tr.n);
+        mesh.triangle_domain.push(tri.domain[t]);
+    }
+    let node = |v: u32| node_of_vertex[v as usize];
+    let mut embedded = Vec::new();
+    for chain in &boundary.chains {
+        let edge = &valid.edges[chain.edge as usize];
+        for u in &edge.uses {
+            let mut push = |a: u32, b: u32| {
+                mesh.boundary_edges.push(BoundaryEdge {
+                    nodes: [node(a), node(b)],
+                    domain: u.domain,
+                    ring: u.ring,
+                    edge: u.edge,
+                })
+            };
+            if u.forward {
+                chain.vertices.windows(2).for_each(|w| push(w[0], w[1]));
+            } else {
+                chain
+                    .vertices
+                    .windows(2)
+                    .rev()
+                    .for_each(|w| push(w[1], w[0]));
+            }
+        }
+        if let EdgeKind::Embedded { line, segment } = edge.kind {
+            for w in chain.vertices.windows(2) {
+                embedded.push(BoundaryEdge {
+                    nodes: [node(w[0]), node(w[1])],
+                    domain: 0,
+                    ring: line,
+                    edge: segment,
+                });
+            }
+        }
+    }
+    mesh.boundary_edges.extend(embedded);
+    Ok(mesh)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{
+        EdgeKind, EdgeUse, GraphEdge, InputPoint, ValidDomain, ValidGeometry, ValidRing,
+    };
+
+    /// One domain (id 1) from canonical rings of (x, y, spacing), no validation.
+    pub(crate) fn valid_from_rings(rings: &[Vec<[f64; 3]>]) -> ValidGeometry {
+        let mut points = Vec::new();
+        let mut edges = Vec::new();
+        let mut valid_rings = Vec::new();
+        for (r, ring) in rings.iter().enumerate() {
+            let base = points.len() as u32;
+            let n = ring.len() as u32;
+            let mut ring_edges = Vec::new();
+            for (k, p) in ring.iter().enumerate() {
+                points.push(InputPoint {
+                    x: p[0],
+                    y: p[1],
+                    spacing: p[2],
+                });
+                let k = k as u32;
+                ring_edges.push((edges.len() as u32, true));
+                edges.push(GraphEdge {
+                    a: base + k,
+                    b: base + (k + 1) % n,
+                    left_domain: Some(1),
+                    right_domain: None,
+                    curved: false,
+                    kind: EdgeKind::Ring,
+                    uses: vec![EdgeUse {
+                        domain: 1,
+                        ring: r as u32,
+                        edge: k,
+                        forward: true,
+                    }],
+                });
+            }
+            valid_rings.push(ValidRing {
+                input_ring: r as u32,
+                reversed: false,
+                points: (base..base + n).collect(),
+                edges: ring_edges,
+            });
+        }
+        let mut min = [f64::INFINITY; 2];
+        let mut max = [f64::NEG_INFINITY; 2];
+        for p in &points {
+            min = [min[0].min(p.x), min[1].min(p.y)];
+            max = [max[0].max(p.x), max[1].max(p.y)];
+        }
+        ValidGeometry {
+            points,
+            edges,
+            domains: vec![ValidDomain {
+                id: 1,
+                rings: valid_rings,
+            }],
+            embedded_points: vec![],
+            curved_edges: 0,
+            min,
+            max,
+        }
+    }
+
+    fn check(mesh: &Mesh, area: f64) {
+        let mut sum = 0.0;
+        for t in &mesh.triangles {
+            let [a, b, c] = t.map(|v| glam::DVec2::from(mesh.nodes[v as usize]));
+            let o = crate::predicates::orient2d_value(a, b, c);
+            assert!(o > 0.0, "triangle {t:?} not CCW");
+            sum += 0.5 * (b - a).perp_dot(c - a);
+        }
+        assert!((sum - area).abs() < 1e-9 * area, "area {sum} != {area}");
+        for (t, n) in mesh.neighbors.iter().enumerate() {
+            for &nb in n {
+                if nb != crate::NO_NEIGHBOR {
+                    assert!(mesh.neighbors[nb as usize].contains(&(t as u32)));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn square_end_to_end() {
+        let s = 0.05;
+        let g = valid_from_rings(&[vec![
+            [0.0, 0.0, s],
+            [1.0, 0.0, s],
+            [1.0, 1.0, s],
+            [0.0, 1.0, s],
+        ]]);
+        let mesh = generate_valid(&g, &Options::default()).unwrap();
+        check(&mesh, 1.0);
+        assert!(mesh.triangles.len() > 300, "{:?}", mesh.report);
+        eprintln!("{:?}", mesh.report);
+    }
+
+    #[test]
+    fn square_with_hole_end_to_end() {
+        let s = 0.05;
+        let g = valid_from_rings(&[
+            vec![[0.0, 0.0, s], [1.0, 0.0, s], [1.0, 1.0, s], [0.0, 1.0, s]],
+            vec![[0.3, 0.3, s], [0.3, 0.7, s], [0.7, 0.7, s], [0.7, 0.3, s]],
+        ]);
+        let mesh = generate_valid(&g, &Options::default()).unwrap();
+        check(&mesh, 1.0 - 0.16);
+        eprintln!("{:?}", mesh.report);
+    }
+
+    #[test]
+    fn concave_slots_end_to_end() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../shared/geometries/concave_slots.json"
+        ))
+        .unwrap();
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let ring: Vec<[f64; 3]> = json["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| {
+                [
+                    p[0].as_f64().unwrap(),
+                    p[1].as_f64().unwrap(),
+                    p[2].as_f64().unwrap(),
+                ]
+            })
+            .collect();
+        let area: f64 = (0..ring.len())
+            .map(|i| {
+                let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+                0.5 * (a[0] * b[1] - b[0] * a[1])
+            })
+            .sum();
+        let g = valid_from_rings(&[ring]);
+        let mesh = generate_valid(&g, &Options::default()).unwrap();
+        check(&mesh, area);
+    }
+
+    #[test]
+    fn staggered_slot_loses_and_recovers_edges() {
+        // A narrow slot whose two sides are discretised with different spacings:
+        // the points of one side fall opposite the middle of the other side's
+        // pieces and encroach on them.
+        let ring = vec![
+            [0.0, 0.0, 0.5],
+            [4.0, 0.0, 0.5],
+            [4.0, 4.0, 0.5],
+            [0.0, 4.0, 0.5],
+            [0.0, 2.05, 0.5],
+            [3.0, 2.02, 0.05],
+            [3.0, 1.98, 0.05],
+            [0.0, 1.95, 0.13],
+        ];
+        let area: f64 = (0..ring.len())
+            .map(|i| {
+                let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+                0.5 * (a[0] * b[1] - b[0] * a[1])
+            })
+            .sum();
+        let g = valid_from_rings(&[ring]);
+        let mesh = generate_valid(&g, &Options::default()).unwrap();
+        check(&mesh, area);
+        eprintln!("{:?}", mesh.report);
+        assert!(mesh.report.lost_edges > 0);
+        assert!(mesh.report.pseudo_points_added > 0);
+        assert_eq!(
+            mesh.report.pseudo_points_added,
+            mesh.report.pseudo_points_removed + mesh.report.pseudo_points_left
+        );
+    }
 }

@@ -105,8 +105,14 @@ mod tests {
     fn orientation_signs() {
         let a = DVec2::new(0.0, 0.0);
         let b = DVec2::new(1.0, 0.0);
-        assert_eq!(orient2d(a, b, DVec2::new(0.0, 1.0)), Orientation::CounterClockwise);
-        assert_eq!(orient2d(a, b, DVec2::new(0.0, -1.0)), Orientation::Clockwise);
+        assert_eq!(
+            orient2d(a, b, DVec2::new(0.0, 1.0)),
+            Orientation::CounterClockwise
+        );
+        assert_eq!(
+            orient2d(a, b, DVec2::new(0.0, -1.0)),
+            Orientation::Clockwise
+        );
         assert_eq!(orient2d(a, b, DVec2::new(7.0, 0.0)), Orientation::Collinear);
     }
 

@@ -1,1 +1,477 @@
-//! TODO
+//! Boundary integrity (III.E): lost edges, pseudo-points, removal of the
+//! triangles outside every domain, and removal of pseudo-points by the best
+//! removal mode (Fig. 5, Table II, eq. 7-9).
+//!
+//! psmesh marks every boundary segment as constrained the moment it is found
+//! in the triangulation; later pseudo-points are inserted with cavities that
+//! never cross a constrained segment, so a recovered segment is never lost
+//! again and the loop over segments is a single pass.
+
+use crate::boundary::{Boundary, VertexKind};
+use crate::geometry::ValidGeometry;
+use crate::mesher::MeshError;
+use crate::predicates::{orient2d, Orientation};
+use crate::triangulation::{ccw, cw, Triangulation, CONSTRAINED, NO_NEIGHBOR, TRANSPARENT};
+
+/// Counts of the boundary-integrity stage.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RecoveryCounts {
+    /// Segments found missing (each time one was found missing).
+    pub lost_edges: usize,
+    /// Pseudo-points inserted.
+    pub pseudo_points_added: usize,
+    /// Pseudo-points removed by a removal mode.
+    pub pseudo_points_removed: usize,
+    /// Pseudo-points kept.
+    pub pseudo_points_left: usize,
+}
+
+/// Bound on recursive halving of one lost segment (III.E.1).
+const MAX_PSEUDO_DEPTH: u32 = 48;
+
+/// Finds every lost boundary segment and recovers it by recursive insertion
+/// of pseudo-points at midpoints (III.E.1). Present segments are marked
+/// constrained. `pseudo_chain[v]` records the chain of each pseudo-point.
+pub fn recover_lost_edges(
+    tri: &mut Triangulation,
+    boundary: &mut Boundary,
+    max_nodes: usize,
+    counts: &mut RecoveryCounts,
+) -> Result<(), MeshError> {
+    let mut stack: Vec<(u32, u32, u32)> = Vec::new(); // (a, b, depth)
+    for c in 0..boundary.chains.len() {
+        let flags = boundary.chains[c].flags;
+        let old = std::mem::take(&mut boundary.chains[c].vertices);
+        let mut rebuilt = Vec::with_capacity(old.len());
+        rebuilt.push(old[0]);
+        for w in old.windows(2) {
+            stack.clear();
+            stack.push((w[0], w[1], 0));
+            // In-order processing: pop the left-most open piece first.
+            while let Some((a, b, depth)) = stack.pop() {
+                if let Some((t, i)) = tri.find_edge(a, b) {
+                    tri.set_edge_flags(t, i, flags);
+                    rebuilt.push(b);
+                    continue;
+                }
+                counts.lost_edges += 1;
+                if depth >= MAX_PSEUDO_DEPTH {
+                    return Err(MeshError::LimitReached {
+                        stage: "boundary recovery",
+                        detail: format!(
+                            "edge {} of the edge graph: still lost after {MAX_PSEUDO_DEPTH} halvings",
+                            boundary.chains[c].edge
+                        ),
+                    });
+                }
+                if tri.vertex_count() >= max_nodes {
+                    return Err(MeshError::LimitReached {
+                        stage: "boundary recovery",
+                        detail: format!(
+                            "max_nodes = {max_nodes} reached while adding pseudo-points"
+                        ),
+                    });
+                }
+                let m = 0.5 * (tri.point(a) + tri.point(b));
+                let s = 0.5 * (tri.spacing[a as usize] + tri.spacing[b as usize]);
+                let v = tri.push_vertex(m, s);
+                boundary.kind.push(VertexKind::Pseudo);
+                crate::boundary::insert_checked(tri, v)?;
+                counts.pseudo_points_added += 1;
+                stack.push((v, b, depth + 1));
+                stack.push((a, v, depth + 1));
+            }
+        }
+        boundary.chains[c].vertices = rebuilt;
+    }
+    Ok(())
+}
+
+/// Tags every triangle with its domain and deletes the others (III.E.1,
+/// "delete outside vertices"): the triangle on the left of each ring segment
+/// (in canonical direction) seeds its domain, which floods across edges that
+/// are not constrained or are transparent (embedded lines). The rectangle's
+/// triangles and holes are reached by no seed and are removed.
+pub fn remove_exterior(
+    tri: &mut Triangulation,
+    boundary: &Boundary,
+    valid: &ValidGeometry,
+) -> Result<(), MeshError> {
+    for d in tri.domain.iter_mut() {
+        *d = 0;
+    }
+    let mut stack: Vec<u32> = Vec::new();
+    for chain in &boundary.chains {
+        let edge = &valid.edges[chain.edge as usize];
+        for w in chain.vertices.windows(2) {
+            for (from, to, domain) in [
+                (w[0], w[1], edge.left_domain),
+                (w[1], w[0], edge.right_domain),
+            ] {
+                let Some(domain) = domain else { continue };
+                let Some((t, _)) = tri.find_edge(from, to) else {
+                    return Err(MeshError::Internal {
+                        stage: "exterior removal",
+                        detail: format!("segment {from}-{to} missing after recovery"),
+                    });
+                };
+                seed(tri, t, domain, &mut stack)?;
+            }
+        }
+    }
+    // Flood.
+    while let Some(t) = stack.pop() {
+        let domain = tri.domain[t as usize];
+        let tr = tri.triangles[t as usize];
+        for i in 0..3 {
+            let nb = tr.n[i];
+            if nb == NO_NEIGHBOR {
+                continue;
+            }
+            let f = tri.flags[t as usize][i];
+            if f & CONSTRAINED != 0 && f & TRANSPARENT == 0 {
+                continue;
+            }
+            seed(tri, nb, domain, &mut stack)?;
+        }
+    }
+    let dead: Vec<u32> = tri
+        .live_triangles()
+        .filter(|&t| tri.domain[t as usize] == 0)
+        .collect();
+    for &t in &dead {
+        let tr = tri.triangles[t as usize];
+        for k in 0..3 {
+            tri.relink(tr.n[k], t, NO_NEIGHBOR);
+        }
+    }
+    for &t in &dead {
+        tri.kill_triangle(t);
+    }
+    tri.compact();
+    Ok(())
+}
+
+fn seed(
+    tri: &mut Triangulation,
+    t: u32,
+    domain: i32,
+    stack: &mut Vec<u32>,
+) -> Result<(), MeshError> {
+    let current = tri.domain[t as usize];
+    if current == domain {
+        return Ok(());
+    }
+    if current != 0 {
+        return Err(MeshError::Internal {
+            stage: "exterior removal",
+            detail: format!("a region is claimed by domains {current} and {domain}"),
+        });
+    }
+    tri.domain[t as usize] = domain;
+    stack.push(t);
+    Ok(())
+}
+
+/// One sector of a pseudo-point's fan: the triangles between two consecutive
+/// constrained spokes, counter-clockwise.
+struct Sector {
+    /// Old triangles, counter-clockwise around the pseudo-point.
+    triangles: Vec<u32>,
+    /// Link vertices L0..Lk (k = number of triangles).
+    link: Vec<u32>,
+}
+
+/// A candidate removal mode of one sector (Fig. 5): contracted point and the
+/// new triangles it forms.
+struct Mode {
+    triangles: Vec<[u32; 3]>,
+    min_angle: f64,
+}
+
+/// Tries to remove every pseudo-point (III.E.2). A pseudo-point P splits a
+/// segment a-b into a-P-b. Its fan is cut by the two constrained spokes
+/// P-a, P-b into sectors (one on the mesh boundary, two on an edge shared by
+/// two domains). For each sector, each link vertex c is a contracted point:
+/// the sector's polygon L0..Lk (closed by the restored segment) is fanned from
+/// c. A mode whose triangles are not all of positive Jacobian (eq. 7-8; for a
+/// linear triangle every nodal Jacobian equals twice its area, so the test is
+/// the exact orient2d) is rejected; among the valid ones the mode with the
+/// largest minimum angle (eq. 9) is applied. P stays where a sector has no
+/// valid mode.
+pub fn remove_pseudo_points(
+    tri: &mut Triangulation,
+    boundary: &mut Boundary,
+    counts: &mut RecoveryCounts,
+) -> Result<(), MeshError> {
+    // The chain and position of each pseudo-point.
+    let mut pseudo: Vec<(u32, usize)> = Vec::new();
+    for (c, chain) in boundary.chains.iter().enumerate() {
+        for &v in &chain.vertices {
+            if boundary.kind[v as usize] == VertexKind::Pseudo {
+                pseudo.push((v, c));
+            }
+        }
+    }
+    pseudo.sort_unstable();
+    for &(p, c) in &pseudo {
+        let chain = &boundary.chains[c];
+        let Some(pos) = chain.vertices.iter().position(|&x| x == p) else {
+            continue;
+        };
+        let (a, b) = (chain.vertices[pos - 1], chain.vertices[pos + 1]);
+        let flags = chain.flags;
+        if try_remove(tri, p, a, b, flags) {
+            boundary.chains[c].vertices.remove(pos);
+            boundary.kind[p as usize] = VertexKind::Removed;
+            counts.pseudo_points_removed += 1;
+        } else {
+            counts.pseudo_points_left += 1;
+        }
+    }
+    Ok(())
+}
+
+/// Removes pseudo-point `p` lying between chain neighbours `a` and `b` when
+/// every sector of its fan has a valid removal mode.
+fn try_remove(tri: &mut Triangulation, p: u32, a: u32, b: u32, flags: u8) -> bool {
+    let fan = tri.fan(p);
+    if fan.triangles.is_empty() {
+        return false;
+    }
+    // Link vertices and spoke flags.
+    let mut link = Vec::with_capacity(fan.triangles.len() + 1);
+    for (j, &t) in fan.triangles.iter().enumerate() {
+        let tr = tri.triangles[t as usize];
+        let k = tr.index_of(p).expect("fan triangle holds p");
+        if j == 0 {
+            link.push(tr.v[ccw(k)]);
+        }
+        link.push(tr.v[cw(k)]);
+    }
+    let m = fan.triangles.len();
+    // Spoke j goes from p to link[j]; it is constrained when the side of the
+    // triangle fan[j] opposite link[j+1]... i.e. edge p-link[j] is flagged.
+    let spoke_constrained = |j: usize| -> bool {
+        let t = if j < m {
+            fan.triangles[j]
+        } else {
+            fan.triangles[m - 1]
+        };
+        let tr = tri.triangles[t as usize];
+        let k = tr.index_of(p).expect("fan triangle holds p");
+        // In fan[j], spoke to link[j] is the side opposite v[cw(k)] (edge p -> v[ccw(k)]).
+        if j < m {
+            tri.flags[t as usize][cw(k)] & CONSTRAINED != 0
+        } else {
+            tri.flags[t as usize][ccw(k)] & CONSTRAINED != 0
+        }
+    };
+    let spokes: Vec<usize> = if fan.closed {
+        (0..m).filter(|&j| spoke_constrained(j)).collect()
+    } else {
+        (0..=m).filter(|&j| spoke_constrained(j)).collect()
+    };
+    if spokes.len() != 2 {
+        return false;
+    }
+    let ends = [link[spokes[0]], link[spokes[1]]];
+    if !((ends[0] == a && ends[1] == b) || (ends[0] == b && ends[1] == a)) {
+        return false;
+    }
+    let mut sectors = Vec::with_capacity(2);
+    if fan.closed {
+        let (s0, s1) = (spokes[0], spokes[1]);
+        let first: Vec<u32> = fan.triangles[s0..s1].to_vec();
+        let second: Vec<u32> = fan.triangles[s1..]
+            .iter()
+            .chain(fan.triangles[..s0].iter())
+            .copied()
+            .collect();
+        let link_first: Vec<u32> = link[s0..=s1].to_vec();
+        let link_second: Vec<u32> = link[s1..m]
+            .iter()
+            .chain(link[..=s0].iter())
+            .copied()
+            .collect();
+        sectors.push(Sector {
+            triangles: first,
+            link: link_first,
+        });
+        sectors.push(Sector {
+            triangles: second,
+            link: link_second,
+        });
+    } else {
+        if spokes != [0, m] {
+            return false;
+        }
+        sectors.push(Sector {
+            triangles: fan.triangles.clone(),
+            link: link.clone(),
+        });
+    }
+    // Best mode per sector.
+    let mut chosen: Vec<Mode> = Vec::with_capacity(sectors.len());
+    for sector in &sectors {
+        match best_mode(tri, sector) {
+            Some(mode) => chosen.push(mode),
+            None => return false,
+        }
+    }
+    apply_removal(tri, p, &sectors, &chosen, flags);
+    true
+}
+
+/// Enumerates the removal modes of a sector and returns the best valid one.
+fn best_mode(tri: &Triangulation, sector: &Sector) -> Option<Mode> {
+    let link = &sector.link;
+    let k = link.len() - 1;
+    if k < 2 {
+        return None;
+    }
+    let (first, last) = (tri.point(link[0]), tri.point(link[k]));
+    // The restored segment Lk -> L0 must keep every other link vertex strictly
+    // on its left, or the sector's polygon would not be simple.
+    for &v in &link[1..k] {
+        if orient2d(last, first, tri.point(v)) != Orientation::CounterClockwise {
+            return None;
+        }
+    }
+    let mut best: Option<Mode> = None;
+    for ci in 0..=k {
+        let c = link[ci];
+        let mut triangles = Vec::with_capacity(k - 1);
+        let mut valid = true;
+        let mut min_angle = f64::INFINITY;
+        // Polygon edges (L_j, L_j+1) and the closing edge (L_k, L_0).
+        for j in 0..=k {
+            let (u, w) = if j < k {
+                (link[j], link[j + 1])
+            } else {
+                (link[k], link[0])
+            };
+            if u == c || w == c {
+                continue;
+            }
+            let (pc, pu, pw) = (tri.point(c), tri.point(u), tri.point(w));
+            if orient2d(pc, pu, pw) != Orientation::CounterClockwise {
+                valid = false; // Jacobian <= 0 (eq. 7-8)
+                break;
+            }
+            min_angle = min_angle.min(min_angle_deg(pc, pu, pw));
+            triangles.push([c, u, w]);
+        }
+        if !valid || triangles.len() != k - 1 {
+            continue;
+        }
+        if best.as_ref().is_none_or(|b| min_angle > b.min_angle) {
+            best = Some(Mode {
+                triangles,
+                min_angle,
+            });
+        }
+    }
+    best
+}
+
+/// Replaces the sectors' triangles by the chosen modes' triangles and
+/// stitches the neighbour links.
+fn apply_removal(tri: &mut Triangulation, p: u32, sectors: &[Sector], modes: &[Mode], flags: u8) {
+    // Outside links: directed link edge (u, w) -> (outside triangle, flags).
+    let mut outside: Vec<((u32, u32), u32, u8)> = Vec::new();
+    let mut slots: Vec<u32> = Vec::new();
+    for sector in sectors {
+        for (j, &t) in sector.triangles.iter().enumerate() {
+            let tr = tri.triangles[t as usize];
+            let k = tr.index_of(p).expect("sector triangle holds p");
+            outside.push((
+                (sector.link[j], sector.link[j + 1]),
+                tr.n[k],
+                tri.flags[t as usize][k],
+            ));
+        }
+        slots.extend_from_slice(&sector.triangles);
+    }
+    let mut new: Vec<([u32; 3], i32)> = Vec::new();
+    for (sector, mode) in sectors.iter().zip(modes) {
+        let d = tri.domain[sector.triangles[0] as usize];
+        for &t in &mode.triangles {
+            new.push((t, d));
+        }
+    }
+    // Slots: reuse the first new.len() old triangles; free the rest.
+    let (reuse, spare) = slots.split_at(new.len());
+    let reuse = reuse.to_vec();
+    for (idx, &(v, d)) in new.iter().enumerate() {
+        let t = reuse[idx];
+        tri.triangles[t as usize].v = v;
+        tri.triangles[t as usize].n = [NO_NEIGHBOR; 3];
+        tri.flags[t as usize] = [0; 3];
+        tri.domain[t as usize] = d;
+    }
+    for &t in spare {
+        tri.kill_triangle(t);
+    }
+    // Stitch every side of the new triangles.
+    for idx in 0..new.len() {
+        let t = reuse[idx];
+        let v = new[idx].0;
+        for i in 0..3 {
+            let (u, w) = (v[ccw(i)], v[cw(i)]);
+            // Twin among the new triangles.
+            let twin = (0..new.len()).find(|&o| {
+                let ov = new[o].0;
+                (0..3).any(|j| ov[ccw(j)] == w && ov[cw(j)] == u)
+            });
+            if let Some(o) = twin {
+                tri.triangles[t as usize].n[i] = reuse[o];
+                let is_segment = (u, w)
+                    == (
+                        sectors[0].link[sectors[0].link.len() - 1],
+                        sectors[0].link[0],
+                    )
+                    || sectors.len() > 1
+                        && (u, w)
+                            == (
+                                sectors[1].link[sectors[1].link.len() - 1],
+                                sectors[1].link[0],
+                            );
+                tri.flags[t as usize][i] = if is_segment { flags } else { 0 };
+                continue;
+            }
+            if let Some(&(_, out, f)) = outside.iter().find(|(e, _, _)| *e == (u, w)) {
+                tri.triangles[t as usize].n[i] = out;
+                tri.flags[t as usize][i] = f;
+                if out != NO_NEIGHBOR {
+                    let o = &mut tri.triangles[out as usize];
+                    for j in 0..3 {
+                        if o.v[ccw(j)] == w && o.v[cw(j)] == u {
+                            o.n[j] = t;
+                        }
+                    }
+                }
+                continue;
+            }
+            // The restored segment on the mesh boundary.
+            tri.triangles[t as usize].n[i] = NO_NEIGHBOR;
+            tri.flags[t as usize][i] = flags;
+        }
+        for &x in &v {
+            tri.vertex_triangle[x as usize] = t;
+        }
+    }
+    tri.vertex_triangle[p as usize] = NO_NEIGHBOR;
+}
+
+/// Smallest interior angle of triangle (a, b, c), in degrees (eq. 9).
+fn min_angle_deg(a: glam::DVec2, b: glam::DVec2, c: glam::DVec2) -> f64 {
+    let angle = |p: glam::DVec2, q: glam::DVec2, r: glam::DVec2| -> f64 {
+        let (u, v) = (q - p, r - p);
+        u.perp_dot(v).abs().atan2(u.dot(v))
+    };
+    angle(a, b, c)
+        .min(angle(b, c, a))
+        .min(angle(c, a, b))
+        .to_degrees()
+}

@@ -1,2 +1,4 @@
 use super::{Geometry, GeometryError, ValidGeometry};
-pub(crate) fn validate(_g: &Geometry) -> Result<ValidGeometry, GeometryError> { todo!() }
+pub(crate) fn validate(_g: &Geometry) -> Result<ValidGeometry, GeometryError> {
+    todo!()
+}

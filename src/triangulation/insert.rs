@@ -25,6 +25,7 @@
 
 use super::{ccw, cw, Location, Triangulation, CONSTRAINED, NO_NEIGHBOR};
 use crate::predicates::{incircle, orient2d, CircleSide, Orientation};
+use glam::DVec2;
 
 /// Why a point was not inserted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,18 +82,17 @@ impl Triangulation {
     /// Inserts vertex `v`, known to lie in the closed triangle `t` and not on
     /// one of its vertices.
     pub fn insert_vertex_in(&mut self, v: u32, t: u32) {
-        if !self.prepare_cavity(v, t) {
+        if !self.prepare_cavity(self.point(v), t) {
             self.insert_by_flips(v, t);
         } else {
             self.commit_cavity(v);
         }
     }
 
-    /// Computes the cavity of vertex `v` starting at triangle `t` (which must
+    /// Computes the cavity of point `p` starting at triangle `t` (which must
     /// contain it) without changing the table. Returns false when the cavity
-    /// is not star-shaped from `v` (possible only next to constrained edges).
-    pub(crate) fn prepare_cavity(&mut self, v: u32, t: u32) -> bool {
-        let p = self.point(v);
+    /// is not star-shaped from `p` (possible only next to constrained edges).
+    pub(crate) fn prepare_cavity(&mut self, p: DVec2, t: u32) -> bool {
         self.stamp = self.stamp.wrapping_add(2);
         if self.stamp == 0 || self.stamp == u32::MAX {
             self.mark.iter_mut().for_each(|m| *m = 0);
@@ -155,7 +155,8 @@ impl Triangulation {
                 let internal = nb != NO_NEIGHBOR && self.mark[nb as usize] == inside;
                 if internal {
                     if flags & CONSTRAINED != 0 {
-                        let on = orient2d(self.point(a), self.point(b), p) == Orientation::Collinear;
+                        let on =
+                            orient2d(self.point(a), self.point(b), p) == Orientation::Collinear;
                         if !on {
                             ok = false; // a constrained edge would be swallowed
                         }
@@ -192,7 +193,8 @@ impl Triangulation {
         self.scratch.cavity.len()
     }
 
-    /// Re-triangulates the cavity last prepared around vertex `v`.
+    /// Re-triangulates the cavity last prepared around vertex `v`, which must
+    /// be at the point the cavity was prepared for.
     pub(crate) fn commit_cavity(&mut self, v: u32) {
         let mut sc = std::mem::take(&mut self.scratch);
         sc.new_triangles.clear();
@@ -395,7 +397,7 @@ impl Triangulation {
         let apex2 = other.v[j]; // other = (apex2, b, a)
         let n_o_b = other.n[cw(j)]; // across (apex2, b)... side opposite a
         let n_o_a = other.n[ccw(j)]; // across (a, apex2), side opposite b
-        // nb becomes (v, a, apex2), t3 = (v, apex2, b)
+                                     // nb becomes (v, a, apex2), t3 = (v, apex2, b)
         let t3 = self.alloc_triangle();
         self.triangles[nb as usize] = super::Triangle {
             v: [v, a, apex2],

@@ -26,6 +26,7 @@ mod verify;
 
 pub use insert::InsertError;
 pub use locate::Location;
+pub use ops::Fan;
 
 use glam::DVec2;
 

@@ -104,7 +104,11 @@ impl Triangulation {
                 if tri.v[ccw(k)] == b {
                     return Some((t, cw(k)));
                 }
-                let next = if dir == 0 { tri.n[ccw(k)] } else { tri.n[cw(k)] };
+                let next = if dir == 0 {
+                    tri.n[ccw(k)]
+                } else {
+                    tri.n[cw(k)]
+                };
                 if next == NO_NEIGHBOR {
                     break;
                 }

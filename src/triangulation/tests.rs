@@ -3,7 +3,9 @@ use crate::predicates::{incircle, CircleSide};
 use glam::DVec2;
 
 fn lcg(state: &mut u64) -> f64 {
-    *state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    *state = state
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
     ((*state >> 11) as f64) / ((1u64 << 53) as f64)
 }
 
@@ -13,7 +15,10 @@ fn assert_delaunay(tr: &Triangulation) {
             if tr.is_constrained(t, i) {
                 continue;
             }
-            assert!(!tr.edge_is_illegal(t, i), "edge {t}/{i} not locally Delaunay");
+            assert!(
+                !tr.edge_is_illegal(t, i),
+                "edge {t}/{i} not locally Delaunay"
+            );
         }
     }
 }
@@ -57,7 +62,10 @@ fn grid_points_with_cocircular_quads() {
     tr.verify_topology().unwrap();
     assert_delaunay(&tr);
     let v = tr.push_vertex(DVec2::new(3.0, 4.0), 1.0);
-    assert!(matches!(tr.insert_vertex(v), Err(InsertError::Duplicate { .. })));
+    assert!(matches!(
+        tr.insert_vertex(v),
+        Err(InsertError::Duplicate { .. })
+    ));
 }
 
 #[test]
@@ -84,7 +92,10 @@ fn find_edge_and_fans() {
     for v in RECTANGLE_VERTICES..tr.vertex_count() as u32 {
         let fan = tr.fan(v);
         assert!(fan.closed, "interior vertex {v} has a closed fan");
-        let degree = tr.live_triangles().filter(|&t| tr.triangles[t as usize].index_of(v).is_some()).count();
+        let degree = tr
+            .live_triangles()
+            .filter(|&t| tr.triangles[t as usize].index_of(v).is_some())
+            .count();
         assert_eq!(fan.triangles.len(), degree);
     }
     let corner = tr.fan(0);
@@ -157,5 +168,8 @@ fn compact_keeps_topology() {
     tr.verify_topology().unwrap();
     assert!(tr.triangles.iter().all(|t| t.is_alive()));
     let [a, b, c] = tr.corners(0);
-    assert_eq!(incircle(a, b, c, a + (b - a) * 0.5 + (c - a) * 0.25), CircleSide::Inside);
+    assert_eq!(
+        incircle(a, b, c, a + (b - a) * 0.5 + (c - a) * 0.25),
+        CircleSide::Inside
+    );
 }

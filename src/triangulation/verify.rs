@@ -22,7 +22,10 @@ impl Triangulation {
                 if nb == NO_NEIGHBOR {
                     continue;
                 }
-                let other = self.triangles.get(nb as usize).ok_or(format!("triangle {t}: neighbour {nb} out of range"))?;
+                let other = self
+                    .triangles
+                    .get(nb as usize)
+                    .ok_or(format!("triangle {t}: neighbour {nb} out of range"))?;
                 if !other.is_alive() {
                     return Err(format!("triangle {t}: neighbour {nb} is deleted"));
                 }
@@ -30,7 +33,9 @@ impl Triangulation {
                     return Err(format!("triangle {t} -> {nb} link is not symmetric"));
                 };
                 if other.v[ccw(j)] != tri.v[cw(i)] || other.v[cw(j)] != tri.v[ccw(i)] {
-                    return Err(format!("triangles {t} and {nb} do not share the linked edge"));
+                    return Err(format!(
+                        "triangles {t} and {nb} do not share the linked edge"
+                    ));
                 }
                 if self.flags[ti][i] != self.flags[nb as usize][j] {
                     return Err(format!("triangles {t} and {nb} disagree on edge flags"));
@@ -41,7 +46,10 @@ impl Triangulation {
             if t == NO_NEIGHBOR {
                 continue;
             }
-            let tri = self.triangles.get(t as usize).ok_or(format!("vertex {v}: triangle {t} out of range"))?;
+            let tri = self
+                .triangles
+                .get(t as usize)
+                .ok_or(format!("vertex {v}: triangle {t} out of range"))?;
             if tri.index_of(v as u32).is_none() {
                 return Err(format!("vertex {v}: its triangle {t} does not hold it"));
             }
