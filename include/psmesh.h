@@ -389,14 +389,14 @@ enum psm_status psm_options_set_method(struct psm_options *options, int32_t meth
 
 // Sets alpha, the adjust parameter of eq. (10) (dimensionless), in
 // [0.5, 1.0]; default 1.0. Smaller values accept interior points more
-// readily, giving a denser mesh.
+// readily, giving a denser mesh. Out of range: `PSM_INVALID_ARGUMENT`.
 //
 // # Safety
 // `options` must be a live handle not used by another thread during the call.
 enum psm_status psm_options_set_alpha(struct psm_options *options, double alpha);
 
-// Sets the number of Laplacian smoothing sweeps (eq. 14), >= 0; 0 turns
-// smoothing off; default 4.
+// Sets the number of Laplacian smoothing sweeps (eq. 14), in [0, 1000]; 0
+// turns smoothing off; default 4. Out of range: `PSM_INVALID_ARGUMENT`.
 //
 // # Safety
 // `options` must be a live handle not used by another thread during the call.
@@ -404,7 +404,7 @@ enum psm_status psm_options_set_smoothing_iterations(struct psm_options *options
                                                      int32_t iterations);
 
 // Sets the smoothing relaxation factor beta of eq. (14) (dimensionless), in
-// (0, 1]; default 0.8.
+// (0, 1]; default 0.8. Out of range: `PSM_INVALID_ARGUMENT`.
 //
 // # Safety
 // `options` must be a live handle not used by another thread during the call.
@@ -412,14 +412,15 @@ enum psm_status psm_options_set_relaxation(struct psm_options *options, double r
 
 // Sets the factor that multiplies every input spacing (dimensionless, as
 // Gmsh's -clscale), finite and > 0; default 1.0. Values below 1 refine.
+// Out of range: `PSM_INVALID_ARGUMENT`.
 //
 // # Safety
 // `options` must be a live handle not used by another thread during the call.
 enum psm_status psm_options_set_spacing_factor(struct psm_options *options, double factor);
 
-// Sets the upper bound on mesh nodes (>= 3); reaching it stops point
-// insertion and sets `budget_exhausted` in the report; default 50,000,000.
-// Values above `INT32_MAX` are refused, since indices go out as `int32_t`.
+// Sets the upper bound on mesh nodes, in [3, 1073741823]; reaching it stops
+// point insertion and sets `budget_exhausted` in the report; default
+// 50,000,000. Out of range: `PSM_INVALID_ARGUMENT`.
 //
 // # Safety
 // `options` must be a live handle not used by another thread during the call.
@@ -428,7 +429,8 @@ enum psm_status psm_options_set_max_nodes(struct psm_options *options, int64_t m
 // Sets the index base, 0 (C, the default) or 1 (Fortran), that meshes made
 // with these options add to every index they write: node indices of
 // triangles and boundary edges, triangle indices of neighbours, and the ring
-// and edge positions of boundary edges. Domain ids are never shifted.
+// and edge positions of boundary edges. Domain ids are never shifted, and
+// `PSM_NO_NEIGHBOR` stays -1. Other values: `PSM_INVALID_ARGUMENT`.
 //
 // # Safety
 // `options` must be a live handle not used by another thread during the call.

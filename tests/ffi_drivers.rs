@@ -138,7 +138,12 @@ fn c_compiler() -> Command {
 }
 
 fn run_checked(mut command: Command, what: &str) -> String {
-    let printed = format!("{command:?}");
+    // The program and its arguments (not the environment the cc crate sets).
+    let printed = std::iter::once(command.get_program())
+        .chain(command.get_args())
+        .map(|part| part.to_string_lossy().into_owned())
+        .collect::<Vec<String>>()
+        .join(" ");
     let mut child = command
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -186,7 +191,9 @@ fn build_c_driver(driver: &str, linkage: Linkage, tag: &str) -> PathBuf {
         .arg(format!("{MANIFEST_DIR}/c_tests/{driver}.c"))
         .arg("-o")
         .arg(&out)
-        .args(link_args(linkage));
+        .args(link_args(linkage))
+        // the drivers' own use of <math.h>
+        .arg("-lm");
     run_checked(
         command,
         &format!("compiling c_tests/{driver}.c ({linkage:?})"),

@@ -95,7 +95,7 @@ impl Failure {
 
 /// The status of a geometry error.
 ///
-/// Until `GeometryError::kind()` lands every geometry error reports
+/// Until `GeometryError::kind()` lands in main every geometry error reports
 /// `PSM_INVALID_GEOMETRY`; the message still names rule and place.
 pub(crate) fn geometry_status(error: &GeometryError) -> psm_status {
     let _ = error;
@@ -113,6 +113,8 @@ impl From<MeshError> for Failure {
         let status = match &error {
             MeshError::Geometry(geometry) => geometry_status(geometry),
             MeshError::InvalidOption { .. } => psm_status::PSM_INVALID_ARGUMENT,
+            // Features closer than floating point can separate: a property of the input.
+            MeshError::CoincidentNodes { .. } => psm_status::PSM_INVALID_GEOMETRY,
             MeshError::LimitReached { .. } => psm_status::PSM_LIMIT_REACHED,
             MeshError::Internal { .. } => psm_status::PSM_INTERNAL,
         };

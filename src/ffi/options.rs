@@ -56,18 +56,26 @@ pub unsafe extern "C" fn psm_options_free(options: *mut psm_options) {
     })
 }
 
-/// Applies `change` to the options behind a checked, non-NULL handle.
+/// Applies `change` to a copy of the options, checks the copy with
+/// [`Options::validate`] (the one place the ranges live) and keeps it only
+/// when it passes, so a refused value leaves the options as they were.
 ///
 /// # Safety
-/// `options` must be a live, unshared handle.
+/// `options` must be a live handle not used by another thread during the call.
 unsafe fn update(
     options: *mut psm_options,
-    change: impl FnOnce(&mut psm_options) -> Result<(), Failure>,
+    change: impl FnOnce(&mut Options),
 ) -> Result<(), Failure> {
     // SAFETY: the boundary checked non-NULL; the caller guarantees the rest.
-    change(unsafe { &mut *options })
+    let handle = unsafe { &mut *options };
+    let mut candidate = handle.inner.clone();
+    change(&mut candidate);
+    candidate.validate()?;
+    handle.inner = candidate;
+    Ok(())
 }
 
+/// An argument refused before it reaches [`Options`] (a C value with no Rust counterpart).
 fn out_of_range(name: &str, value: f64, rule: &str) -> Failure {
     Failure::new(
         psm_status::PSM_INVALID_ARGUMENT,
@@ -86,26 +94,24 @@ pub unsafe extern "C" fn psm_options_set_method(
     method: i32,
 ) -> psm_status {
     ffi_boundary!("psm_options_set_method", [options], {
-        // SAFETY: checked non-NULL by the boundary.
-        unsafe {
-            update(options, |o| match method {
-                PSM_METHOD_DIRECT => {
-                    o.inner.method = InteriorMethod::Direct;
-                    Ok(())
-                }
-                _ => Err(out_of_range(
+        let method = match method {
+            PSM_METHOD_DIRECT => InteriorMethod::Direct,
+            _ => {
+                return Err(out_of_range(
                     "method",
                     f64::from(method),
                     "must be PSM_METHOD_DIRECT (0)",
-                )),
-            })
-        }
+                ))
+            }
+        };
+        // SAFETY: checked non-NULL by the boundary.
+        unsafe { update(options, |o| o.method = method) }
     })
 }
 
 /// Sets alpha, the adjust parameter of eq. (10) (dimensionless), in
 /// [0.5, 1.0]; default 1.0. Smaller values accept interior points more
-/// readily, giving a denser mesh.
+/// readily, giving a denser mesh. Out of range: `PSM_INVALID_ARGUMENT`.
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.
@@ -115,21 +121,13 @@ pub unsafe extern "C" fn psm_options_set_alpha(
     alpha: f64,
 ) -> psm_status {
     ffi_boundary!("psm_options_set_alpha", [options], {
-        if !(0.5..=1.0).contains(&alpha) {
-            return Err(out_of_range("alpha", alpha, "must lie in [0.5, 1.0]"));
-        }
         // SAFETY: checked non-NULL by the boundary.
-        unsafe {
-            update(options, |o| {
-                o.inner.alpha = alpha;
-                Ok(())
-            })
-        }
+        unsafe { update(options, |o| o.alpha = alpha) }
     })
 }
 
-/// Sets the number of Laplacian smoothing sweeps (eq. 14), >= 0; 0 turns
-/// smoothing off; default 4.
+/// Sets the number of Laplacian smoothing sweeps (eq. 14), in [0, 1000]; 0
+/// turns smoothing off; default 4. Out of range: `PSM_INVALID_ARGUMENT`.
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.
@@ -147,17 +145,12 @@ pub unsafe extern "C" fn psm_options_set_smoothing_iterations(
             )
         })?;
         // SAFETY: checked non-NULL by the boundary.
-        unsafe {
-            update(options, |o| {
-                o.inner.smoothing_iterations = iterations;
-                Ok(())
-            })
-        }
+        unsafe { update(options, |o| o.smoothing_iterations = iterations) }
     })
 }
 
 /// Sets the smoothing relaxation factor beta of eq. (14) (dimensionless), in
-/// (0, 1]; default 0.8.
+/// (0, 1]; default 0.8. Out of range: `PSM_INVALID_ARGUMENT`.
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.
@@ -167,21 +160,14 @@ pub unsafe extern "C" fn psm_options_set_relaxation(
     relaxation: f64,
 ) -> psm_status {
     ffi_boundary!("psm_options_set_relaxation", [options], {
-        if !(relaxation > 0.0 && relaxation <= 1.0) {
-            return Err(out_of_range("relaxation", relaxation, "must lie in (0, 1]"));
-        }
         // SAFETY: checked non-NULL by the boundary.
-        unsafe {
-            update(options, |o| {
-                o.inner.relaxation = relaxation;
-                Ok(())
-            })
-        }
+        unsafe { update(options, |o| o.relaxation = relaxation) }
     })
 }
 
 /// Sets the factor that multiplies every input spacing (dimensionless, as
 /// Gmsh's -clscale), finite and > 0; default 1.0. Values below 1 refine.
+/// Out of range: `PSM_INVALID_ARGUMENT`.
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.
@@ -191,26 +177,14 @@ pub unsafe extern "C" fn psm_options_set_spacing_factor(
     factor: f64,
 ) -> psm_status {
     ffi_boundary!("psm_options_set_spacing_factor", [options], {
-        if !(factor.is_finite() && factor > 0.0) {
-            return Err(out_of_range(
-                "spacing_factor",
-                factor,
-                "must be finite and > 0",
-            ));
-        }
         // SAFETY: checked non-NULL by the boundary.
-        unsafe {
-            update(options, |o| {
-                o.inner.spacing_factor = factor;
-                Ok(())
-            })
-        }
+        unsafe { update(options, |o| o.spacing_factor = factor) }
     })
 }
 
-/// Sets the upper bound on mesh nodes (>= 3); reaching it stops point
-/// insertion and sets `budget_exhausted` in the report; default 50,000,000.
-/// Values above `INT32_MAX` are refused, since indices go out as `int32_t`.
+/// Sets the upper bound on mesh nodes, in [3, 1073741823]; reaching it stops
+/// point insertion and sets `budget_exhausted` in the report; default
+/// 50,000,000. Out of range: `PSM_INVALID_ARGUMENT`.
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.
@@ -220,27 +194,18 @@ pub unsafe extern "C" fn psm_options_set_max_nodes(
     max_nodes: i64,
 ) -> psm_status {
     ffi_boundary!("psm_options_set_max_nodes", [options], {
-        if !(3..=i64::from(i32::MAX)).contains(&max_nodes) {
-            return Err(out_of_range(
-                "max_nodes",
-                max_nodes as f64,
-                "must lie in [3, 2147483647]",
-            ));
-        }
+        let max_nodes = usize::try_from(max_nodes)
+            .map_err(|_| out_of_range("max_nodes", max_nodes as f64, "must be >= 3"))?;
         // SAFETY: checked non-NULL by the boundary.
-        unsafe {
-            update(options, |o| {
-                o.inner.max_nodes = max_nodes as usize;
-                Ok(())
-            })
-        }
+        unsafe { update(options, |o| o.max_nodes = max_nodes) }
     })
 }
 
 /// Sets the index base, 0 (C, the default) or 1 (Fortran), that meshes made
 /// with these options add to every index they write: node indices of
 /// triangles and boundary edges, triangle indices of neighbours, and the ring
-/// and edge positions of boundary edges. Domain ids are never shifted.
+/// and edge positions of boundary edges. Domain ids are never shifted, and
+/// `PSM_NO_NEIGHBOR` stays -1. Other values: `PSM_INVALID_ARGUMENT`.
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.
@@ -250,19 +215,18 @@ pub unsafe extern "C" fn psm_options_set_index_base(
     index_base: i32,
 ) -> psm_status {
     ffi_boundary!("psm_options_set_index_base", [options], {
-        if index_base != 0 && index_base != 1 {
-            return Err(out_of_range(
-                "index_base",
-                f64::from(index_base),
-                "must be 0 or 1",
-            ));
-        }
-        // SAFETY: checked non-NULL by the boundary.
-        unsafe {
-            update(options, |o| {
-                o.index_base = index_base as u32;
-                Ok(())
-            })
-        }
+        let index_base = match index_base {
+            0 | 1 => index_base as u32,
+            _ => {
+                return Err(out_of_range(
+                    "index_base",
+                    f64::from(index_base),
+                    "must be 0 or 1",
+                ))
+            }
+        };
+        // SAFETY: checked non-NULL; the caller guarantees a live, unshared handle.
+        unsafe { (*options).index_base = index_base };
+        Ok(())
     })
 }
