@@ -174,9 +174,15 @@ fn run_checked(mut command: Command, what: &str) -> String {
     format!("{stdout}{stderr}")
 }
 
-/// Compiles and links one C driver; returns the executable.
+/// Compiles and links one C driver (c_tests/<driver>.c); returns the executable.
 fn build_c_driver(driver: &str, linkage: Linkage, tag: &str) -> PathBuf {
-    let out = scratch_dir("c").join(format!("{driver}-{tag}"));
+    let source = PathBuf::from(format!("{MANIFEST_DIR}/c_tests/{driver}.c"));
+    build_c_program(&source, &format!("{driver}-{tag}"), linkage)
+}
+
+/// Compiles `source` with the house C flags and links it against psmesh.
+fn build_c_program(source: &Path, name: &str, linkage: Linkage) -> PathBuf {
+    let out = scratch_dir("c").join(name);
     let mut command = c_compiler();
     command
         .args([
@@ -188,7 +194,8 @@ fn build_c_driver(driver: &str, linkage: Linkage, tag: &str) -> PathBuf {
             "-pthread",
         ])
         .arg(format!("-I{MANIFEST_DIR}/include"))
-        .arg(format!("{MANIFEST_DIR}/c_tests/{driver}.c"))
+        .arg(format!("-I{MANIFEST_DIR}/c_tests"))
+        .arg(source)
         .arg("-o")
         .arg(&out)
         .args(link_args(linkage))
@@ -196,7 +203,7 @@ fn build_c_driver(driver: &str, linkage: Linkage, tag: &str) -> PathBuf {
         .arg("-lm");
     run_checked(
         command,
-        &format!("compiling c_tests/{driver}.c ({linkage:?})"),
+        &format!("compiling {} ({linkage:?})", source.display()),
     );
     check_linkage(&out, linkage);
     out
@@ -279,37 +286,95 @@ fn run_c_driver_under_valgrind(driver: &str) {
     );
 }
 
-fn run_fortran_driver(linkage: Linkage) {
-    let tag = format!("{linkage:?}").to_lowercase();
-    let dir = scratch_dir(&format!("fortran-{tag}"));
+/// gfortran (or $FC), checked to be there: a missing compiler fails the test.
+fn fortran_compiler() -> String {
     let compiler = std::env::var("FC").unwrap_or_else(|_| "gfortran".to_owned());
-    let out = dir.join("groundwater");
-    let mut command = Command::new(&compiler);
+    let works = Command::new(&compiler)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        works,
+        "the Fortran compiler `{compiler}` is missing: install gfortran \
+         (./run-tests.sh does, with apt-get) or set FC"
+    );
+    compiler
+}
+
+/// Compiles fortran/psmesh.f90 with `program` (f2008, -Wall -Werror) and
+/// links it against psmesh; returns the executable.
+fn build_fortran_program(program: &Path, name: &str, linkage: Linkage) -> PathBuf {
+    let tag = format!("{linkage:?}").to_lowercase();
+    let dir = scratch_dir(&format!("fortran-{name}-{tag}"));
+    let out = dir.join(name);
+    let mut command = Command::new(fortran_compiler());
     command
         .args(["-std=f2008", "-Wall", "-Werror", "-g"])
         .arg("-J")
         .arg(&dir)
         .arg(format!("{MANIFEST_DIR}/fortran/psmesh.f90"))
-        .arg(format!("{MANIFEST_DIR}/fortran/tests/groundwater.f90"))
+        .arg(program)
         .arg("-o")
         .arg(&out)
         .args(link_args(linkage));
-    if Command::new(&compiler).arg("--version").output().is_err() {
-        panic!(
-            "the Fortran compiler `{compiler}` is missing: install gfortran \
-             (./run-tests.sh does, with apt-get) or set FC"
-        );
-    }
     run_checked(
         command,
-        &format!("compiling the Fortran driver ({linkage:?})"),
+        &format!("compiling {} ({linkage:?})", program.display()),
     );
     check_linkage(&out, linkage);
+    out
+}
+
+fn run_fortran_driver(linkage: Linkage) {
+    let program = PathBuf::from(format!("{MANIFEST_DIR}/fortran/tests/groundwater.f90"));
+    let out = build_fortran_program(&program, "groundwater", linkage);
     let output = run_checked(
         Command::new(&out),
         &format!("fortran/tests/groundwater ({linkage:?})"),
     );
     assert!(output.contains("all checks passed"), "{output}");
+}
+
+/// The first fenced block of `language` in docs/c-and-fortran.md, written to a
+/// scratch file with `extension`.
+fn docs_example(language: &str, extension: &str) -> PathBuf {
+    let docs = include_str!("../docs/c-and-fortran.md");
+    let fence = format!("```{language}\n");
+    let start = docs
+        .find(&fence)
+        .unwrap_or_else(|| panic!("docs/c-and-fortran.md has no {language} example"))
+        + fence.len();
+    let length = docs[start..].find("```").expect("closed code fence");
+    let path = scratch_dir("docs").join(format!("example.{extension}"));
+    std::fs::write(&path, &docs[start..start + length]).expect("write the example");
+    path
+}
+
+#[test]
+fn docs_c_example() {
+    let source = docs_example("c", "c");
+    for linkage in [Linkage::Static, Linkage::Shared] {
+        let name = format!("docs-example-{linkage:?}").to_lowercase();
+        let out = build_c_program(&source, &name, linkage);
+        let output = run_checked(Command::new(&out), "the C example of docs/c-and-fortran.md");
+        assert!(output.contains("triangles; the first is"), "{output}");
+    }
+}
+
+#[test]
+fn docs_fortran_example() {
+    let source = docs_example("fortran", "f90");
+    for linkage in [Linkage::Static, Linkage::Shared] {
+        let out = build_fortran_program(&source, "docs_example", linkage);
+        let output = run_checked(
+            Command::new(&out),
+            "the Fortran example of docs/c-and-fortran.md",
+        );
+        assert!(
+            output.contains(" nodes, ") && output.contains(" triangles"),
+            "{output}"
+        );
+    }
 }
 
 #[test]
