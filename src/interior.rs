@@ -77,7 +77,7 @@ pub fn insert_direct(
     let mut queue: VecDeque<u32> = tri.live_triangles().collect();
     let pop_bound = 64usize.saturating_mul(max_nodes.max(queue.len()));
     let mut pops = 0usize;
-    while let Some(t) = queue.pop_front() {
+    while let Some(t) = queue.pop_back() {
         pops += 1;
         if pops > pop_bound {
             counts.budget_exhausted = true;

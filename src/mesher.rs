@@ -18,7 +18,17 @@ pub enum InteriorMethod {
 pub struct Options {
     /// Interior point method. Default: [`InteriorMethod::Direct`].
     pub method: InteriorMethod,
-    /// The adjust parameter alpha of eq. (10), in [0.5, 1.0]. Default: 1.0.
+    /// The adjust parameter alpha of eq. (10), in [0.5, 2.0]. Default: 1.3.
+    ///
+    /// The paper gives alpha a range of 0.5 to 1.0. With alpha <= 1 the
+    /// direct method stops refining a triangle once the mean distance from
+    /// its centroid to its corners reaches the spacing, which leaves edges
+    /// of 1.2 to 1.7 times the spacing: on the unit square with spacing 0.05
+    /// alpha = 1.0 gives 610 triangles and a spacing efficiency tau of 0.79,
+    /// alpha = 1.3 gives 926 triangles (an ideal equilateral mesh has 924)
+    /// and tau = 0.88; larger values over-refine (tau 0.85 at 1.5). psmesh
+    /// therefore accepts alpha up to 2.0 and defaults to 1.3; values in
+    /// [0.5, 1.0] reproduce the paper.
     pub alpha: f64,
     /// Laplacian smoothing sweeps (eq. 14); 0 turns smoothing off. Default: 4.
     pub smoothing_iterations: u32,
@@ -35,7 +45,7 @@ impl Default for Options {
     fn default() -> Self {
         Self {
             method: InteriorMethod::Direct,
-            alpha: 1.0,
+            alpha: 1.3,
             smoothing_iterations: 4,
             relaxation: 0.8,
             spacing_factor: 1.0,
@@ -186,8 +196,8 @@ impl Options {
     /// Checks every option against its documented range.
     pub fn validate(&self) -> Result<(), MeshError> {
         let bad = |name, value, rule| Err(MeshError::InvalidOption { name, value, rule });
-        if !(0.5..=1.0).contains(&self.alpha) {
-            return bad("alpha", self.alpha, "must be in [0.5, 1.0] (eq. 10)");
+        if !(0.5..=2.0).contains(&self.alpha) {
+            return bad("alpha", self.alpha, "must be in [0.5, 2.0] (eq. 10)");
         }
         if !(self.relaxation > 0.0 && self.relaxation <= 1.0) {
             return bad("relaxation", self.relaxation, "must be in (0, 1] (eq. 14)");
@@ -312,6 +322,8 @@ pub fn generate_valid(
             report.budget_exhausted = counts.budget_exhausted;
         }
     }
+    let new_of_old = tri.reorder_spatially();
+    boundary.renumber(&new_of_old);
     report.times.interior = lap(&mut clock);
 
     // III.F.4: smoothing and flips.
@@ -583,5 +595,94 @@ mod tests {
             mesh.report.pseudo_points_added,
             mesh.report.pseudo_points_removed + mesh.report.pseudo_points_left
         );
+    }
+}
+
+#[cfg(test)]
+mod tuning {
+    use super::tests::valid_from_rings;
+    use super::*;
+
+    pub(crate) fn tau_and_angles(mesh: &Mesh) -> (f64, f64, f64, usize) {
+        let mut edges = std::collections::BTreeSet::new();
+        for t in &mesh.triangles {
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                edges.insert((a.min(b), a.max(b)));
+            }
+        }
+        let mut sum = 0.0;
+        for &(a, b) in &edges {
+            let pa = glam::DVec2::from(mesh.nodes[a as usize]);
+            let pb = glam::DVec2::from(mesh.nodes[b as usize]);
+            let l = pa.distance(pb);
+            let s = 0.5 * (mesh.node_spacing[a as usize] + mesh.node_spacing[b as usize]);
+            sum += (l / s).min(s / l).ln();
+        }
+        let mut min_angle = 180.0f64;
+        let mut mean_min = 0.0;
+        for t in &mesh.triangles {
+            let p = t.map(|v| glam::DVec2::from(mesh.nodes[v as usize]));
+            let ang = |a: glam::DVec2, b: glam::DVec2, c: glam::DVec2| {
+                let (u, v) = (b - a, c - a);
+                u.perp_dot(v).abs().atan2(u.dot(v)).to_degrees()
+            };
+            let m = ang(p[0], p[1], p[2])
+                .min(ang(p[1], p[2], p[0]))
+                .min(ang(p[2], p[0], p[1]));
+            min_angle = min_angle.min(m);
+            mean_min += m;
+        }
+        (
+            (sum / edges.len() as f64).exp(),
+            min_angle,
+            mean_min / mesh.triangles.len() as f64,
+            mesh.triangles.len(),
+        )
+    }
+
+    #[test]
+    #[ignore]
+    fn time_square_million() {
+        let s = 0.05 * 0.0304;
+        let g = valid_from_rings(&[vec![
+            [0.0, 0.0, s],
+            [1.0, 0.0, s],
+            [1.0, 1.0, s],
+            [0.0, 1.0, s],
+        ]]);
+        let mesh = generate_valid(&g, &Options::default()).unwrap();
+        let r = &mesh.report;
+        eprintln!(
+            "{} triangles in {:.3} s: {:.0} tri/s; {:?}",
+            r.triangles,
+            r.times.total,
+            r.triangles as f64 / r.times.total,
+            r.times
+        );
+    }
+
+    #[test]
+    #[ignore]
+    fn print_square_quality() {
+        let s = 0.05;
+        let g = valid_from_rings(&[vec![
+            [0.0, 0.0, s],
+            [1.0, 0.0, s],
+            [1.0, 1.0, s],
+            [0.0, 1.0, s],
+        ]]);
+        for alpha in [1.0, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8] {
+            for smooth in [4, 10] {
+                let o = Options {
+                    alpha,
+                    smoothing_iterations: smooth,
+                    ..Options::default()
+                };
+                let mesh = generate_valid(&g, &o).unwrap();
+                let (tau, mn, mean, n) = tau_and_angles(&mesh);
+                eprintln!("alpha {alpha} smooth {smooth}: tau {tau:.4} min angle {mn:.2} mean min {mean:.2} triangles {n} rej near {} close {}", mesh.report.interior_rejected_near_boundary, mesh.report.interior_rejected_too_close);
+            }
+        }
     }
 }

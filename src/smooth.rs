@@ -5,13 +5,13 @@
 //! - P0). Boundary, input, embedded and pseudo-points never move. A move that
 //! would make any of the node's triangles clockwise or flat (exact orient2d),
 //! or bring it closer than [`MIN_DISTANCE_FACTOR`] x the smaller spacing to a
-//! neighbour, is not made. After each sweep, unconstrained edges that are
+//! neighbour, is not made. After the sweeps, unconstrained edges that are
 //! not locally Delaunay are flipped.
 
 use crate::boundary::VertexKind;
 use crate::mesher::MeshError;
 use crate::predicates::{orient2d, Orientation};
-use crate::triangulation::{ccw, cw, Fan, Triangulation, RECTANGLE_VERTICES};
+use crate::triangulation::{Triangulation, RECTANGLE_VERTICES};
 use glam::DVec2;
 
 /// A smoothing move may not bring two nodes closer than this times the
@@ -29,7 +29,20 @@ pub struct SmoothCounts {
     pub flips: usize,
 }
 
-/// Runs `iterations` Gauss-Seidel sweeps of eq. (14) with factor `relaxation`.
+/// Passes over the triangles that undo moves which broke a triangle; each
+/// pass undoes at least one move, and practice needs two or three.
+const MAX_UNDO_PASSES: usize = 64;
+
+/// Runs `iterations` sweeps of eq. (14) with factor `relaxation`, then
+/// restores the Delaunay property by flips.
+///
+/// Each sweep is a Jacobi step: every free node's target is computed from the
+/// positions at the start of the sweep, so the result does not depend on the
+/// order nodes are visited in (and a sweep can be split over threads). The
+/// sweep then checks every triangle with the new positions and undoes the
+/// moves of its nodes where it became clockwise, flat, or has an edge shorter
+/// than [`MIN_DISTANCE_FACTOR`] x the smaller spacing; that repeats until
+/// every triangle passes.
 pub fn smooth(
     tri: &mut Triangulation,
     kind: &[VertexKind],
@@ -37,51 +50,94 @@ pub fn smooth(
     relaxation: f64,
 ) -> Result<SmoothCounts, MeshError> {
     let mut counts = SmoothCounts::default();
-    let mut fan = Fan::default();
+    if iterations == 0 {
+        return Ok(counts);
+    }
+    let n = tri.vertex_count();
+    let mut sum = vec![DVec2::ZERO; n];
+    let mut degree = vec![0u32; n];
+    let mut moved = vec![false; n];
+    let mut target = tri.points.clone();
     for _ in 0..iterations {
-        for v in RECTANGLE_VERTICES..tri.vertex_count() as u32 {
-            if kind[v as usize].is_fixed() {
+        sum.iter_mut().for_each(|s| *s = DVec2::ZERO);
+        degree.iter_mut().for_each(|d| *d = 0);
+        for t in &tri.triangles {
+            if !t.is_alive() {
                 continue;
             }
-            tri.fan_into(v, &mut fan);
-            if !fan.closed || fan.triangles.len() < 3 {
-                continue;
-            }
-            let p0 = tri.point(v);
-            let mut mean = DVec2::ZERO;
-            for &t in &fan.triangles {
-                let [a, b, c] = tri.corners(t);
-                mean += (a + b + c) / 3.0;
-            }
-            mean /= fan.triangles.len() as f64;
-            let target = p0 + relaxation * (mean - p0); // eq. (14)
-            if target == p0 {
-                continue;
-            }
-            let sv = tri.spacing[v as usize];
-            let ok = fan.triangles.iter().all(|&t| {
-                let tr = tri.triangles[t as usize];
-                let Some(k) = tr.index_of(v) else {
-                    return false;
-                };
-                let (x, y) = (tr.v[ccw(k)], tr.v[cw(k)]);
-                let (px, py) = (tri.point(x), tri.point(y));
-                orient2d(target, px, py) == Orientation::CounterClockwise
-                    && target.distance(px) >= MIN_DISTANCE_FACTOR * sv.min(tri.spacing[x as usize])
-            });
-            if ok {
-                tri.points[v as usize] = target;
-                counts.moves += 1;
-            } else {
-                counts.refused += 1;
+            let c = (tri.points[t.v[0] as usize]
+                + tri.points[t.v[1] as usize]
+                + tri.points[t.v[2] as usize])
+                / 3.0;
+            for &v in &t.v {
+                sum[v as usize] += c;
+                degree[v as usize] += 1;
             }
         }
-        counts.flips += tri
-            .legalize_all(64)
-            .map_err(|flips| MeshError::LimitReached {
-                stage: "smoothing",
-                detail: format!("Delaunay flips did not settle after {flips} flips"),
-            })?;
+        for v in RECTANGLE_VERTICES as usize..n {
+            let p0 = tri.points[v];
+            target[v] = p0;
+            moved[v] = false;
+            if kind[v].is_fixed() || degree[v] < 3 {
+                continue;
+            }
+            let mean = sum[v] / degree[v] as f64;
+            let to = p0 + relaxation * (mean - p0); // eq. (14)
+            if to != p0 {
+                target[v] = to;
+                moved[v] = true;
+            }
+        }
+        let mut settled = false;
+        for _ in 0..MAX_UNDO_PASSES {
+            let mut undone = 0usize;
+            for t in &tri.triangles {
+                if !t.is_alive() || !t.v.iter().any(|&v| moved[v as usize]) {
+                    continue;
+                }
+                let [a, b, c] = t.v.map(|v| target[v as usize]);
+                let mut ok = orient2d(a, b, c) == Orientation::CounterClockwise;
+                if ok {
+                    for i in 0..3 {
+                        let (u, w) = (t.v[i] as usize, t.v[(i + 1) % 3] as usize);
+                        if (moved[u] || moved[w])
+                            && target[u].distance(target[w])
+                                < MIN_DISTANCE_FACTOR * tri.spacing[u].min(tri.spacing[w])
+                        {
+                            ok = false;
+                        }
+                    }
+                }
+                if !ok {
+                    for &v in &t.v {
+                        let v = v as usize;
+                        if moved[v] {
+                            moved[v] = false;
+                            target[v] = tri.points[v];
+                            undone += 1;
+                        }
+                    }
+                }
+            }
+            counts.refused += undone;
+            if undone == 0 {
+                settled = true;
+                break;
+            }
+        }
+        if !settled {
+            // Give up this sweep's moves rather than risk an invalid mesh.
+            target.copy_from_slice(&tri.points);
+            moved.iter_mut().for_each(|m| *m = false);
+        }
+        counts.moves += moved.iter().filter(|&&m| m).count();
+        tri.points.copy_from_slice(&target);
     }
+    counts.flips += tri
+        .legalize_all(64)
+        .map_err(|flips| MeshError::LimitReached {
+            stage: "smoothing",
+            detail: format!("Delaunay flips did not settle after {flips} flips"),
+        })?;
     Ok(counts)
 }

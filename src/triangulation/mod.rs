@@ -22,6 +22,7 @@
 mod insert;
 mod locate;
 mod ops;
+mod reorder;
 mod verify;
 
 pub use insert::InsertError;

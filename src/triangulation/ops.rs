@@ -138,38 +138,38 @@ impl Triangulation {
             return;
         }
         let bound = self.triangles.len() + 1;
-        // Walk clockwise to the first triangle of an open fan.
-        let mut first = start;
-        let mut closed = false;
-        for _ in 0..bound {
-            let tri = self.triangles[first as usize];
-            let Some(k) = tri.index_of(v) else { return };
-            let prev = tri.n[cw(k)];
-            if prev == NO_NEIGHBOR {
-                break;
-            }
-            if prev == start {
-                closed = true;
-                first = start;
-                break;
-            }
-            first = prev;
-        }
-        let mut t = first;
+        // Counter-clockwise from the start; an interior vertex comes back to it.
+        let mut t = start;
         for _ in 0..bound {
             fan.triangles.push(t);
             let tri = self.triangles[t as usize];
-            let Some(k) = tri.index_of(v) else { break };
+            let Some(k) = tri.index_of(v) else { return };
             let next = tri.n[ccw(k)];
-            if next == NO_NEIGHBOR {
-                break;
+            if next == start {
+                fan.closed = true;
+                return;
             }
-            if next == first {
+            if next == NO_NEIGHBOR {
                 break;
             }
             t = next;
         }
-        fan.closed = closed;
+        // Open fan: add the triangles clockwise of the start, in front.
+        let ccw_part = fan.triangles.len();
+        let mut t = start;
+        for _ in 0..bound {
+            let tri = self.triangles[t as usize];
+            let Some(k) = tri.index_of(v) else { break };
+            let prev = tri.n[cw(k)];
+            if prev == NO_NEIGHBOR {
+                break;
+            }
+            fan.triangles.push(prev);
+            t = prev;
+        }
+        fan.triangles[ccw_part..].reverse();
+        let cw_part = fan.triangles.len() - ccw_part;
+        fan.triangles.rotate_right(cw_part);
     }
 
     /// Flips every unconstrained edge that is not locally Delaunay until none

@@ -1,0 +1,152 @@
+//! Spatial renumbering along a Hilbert curve: nodes and triangles that are
+//! close in the plane get close numbers. Smoothing and flips then walk memory
+//! in order, and finite-element codes get a small matrix bandwidth.
+
+use super::{Triangulation, NO_NEIGHBOR, RECTANGLE_VERTICES};
+use glam::DVec2;
+
+/// Position of cell (x, y) along the Hilbert curve filling a 2^16 x 2^16 grid.
+fn hilbert_index(mut x: u32, mut y: u32) -> u64 {
+    const N: u32 = 1 << 16;
+    let mut d = 0u64;
+    let mut s = N / 2;
+    while s > 0 {
+        let rx = (x & s) != 0;
+        let ry = (y & s) != 0;
+        d += (s as u64) * (s as u64) * ((3 * rx as u64) ^ ry as u64);
+        if !ry {
+            if rx {
+                x = N - 1 - x;
+                y = N - 1 - y;
+            }
+            std::mem::swap(&mut x, &mut y);
+        }
+        s /= 2;
+    }
+    d
+}
+
+/// Maps points of the box [lo, hi] to Hilbert indices.
+struct HilbertGrid {
+    lo: DVec2,
+    scale: DVec2,
+}
+
+impl HilbertGrid {
+    fn new(lo: DVec2, hi: DVec2) -> Self {
+        let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
+        Self {
+            lo,
+            scale: DVec2::splat(65535.0) / size,
+        }
+    }
+
+    fn index(&self, p: DVec2) -> u64 {
+        let q = ((p - self.lo) * self.scale).clamp(DVec2::ZERO, DVec2::splat(65535.0));
+        hilbert_index(q.x as u32, q.y as u32)
+    }
+}
+
+impl Triangulation {
+    /// Renumbers vertices (except the rectangle corners, which keep 0..4) and
+    /// triangles along a Hilbert curve. Returns `new_of_old` for vertices so
+    /// that callers can renumber what refers to them. Dead slots are removed.
+    pub fn reorder_spatially(&mut self) -> Vec<u32> {
+        self.compact();
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        for &p in &self.points[RECTANGLE_VERTICES as usize..] {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        if !(lo.x <= hi.x) {
+            return (0..self.points.len() as u32).collect();
+        }
+        let grid = HilbertGrid::new(lo, hi);
+        // Vertices.
+        let n = self.points.len();
+        let mut order: Vec<(u64, u32)> = (RECTANGLE_VERTICES..n as u32)
+            .map(|v| (grid.index(self.points[v as usize]), v))
+            .collect();
+        order.sort_unstable();
+        let mut new_of_old: Vec<u32> = (0..n as u32).collect();
+        for (k, &(_, v)) in order.iter().enumerate() {
+            new_of_old[v as usize] = RECTANGLE_VERTICES + k as u32;
+        }
+        // Gather in the new order: old id of each new id.
+        let old_of_new: Vec<u32> = (0..RECTANGLE_VERTICES)
+            .chain(order.iter().map(|&(_, v)| v))
+            .collect();
+        self.points = old_of_new
+            .iter()
+            .map(|&v| self.points[v as usize])
+            .collect();
+        self.spacing = old_of_new
+            .iter()
+            .map(|&v| self.spacing[v as usize])
+            .collect();
+        for tri in self.triangles.iter_mut() {
+            for v in tri.v.iter_mut() {
+                *v = new_of_old[*v as usize];
+            }
+        }
+        // Triangles, by the Hilbert index of their centroid.
+        let mut torder: Vec<(u64, u32)> = (0..self.triangles.len() as u32)
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                (grid.index((a + b + c) / 3.0), t)
+            })
+            .collect();
+        torder.sort_unstable();
+        let mut new_t = vec![0u32; self.triangles.len()];
+        for (k, &(_, t)) in torder.iter().enumerate() {
+            new_t[t as usize] = k as u32;
+        }
+        let old_tris = std::mem::take(&mut self.triangles);
+        let old_flags = std::mem::take(&mut self.flags);
+        let old_domain = std::mem::take(&mut self.domain);
+        self.triangles = torder.iter().map(|&(_, t)| old_tris[t as usize]).collect();
+        self.flags = torder.iter().map(|&(_, t)| old_flags[t as usize]).collect();
+        self.domain = torder
+            .iter()
+            .map(|&(_, t)| old_domain[t as usize])
+            .collect();
+        for tri in self.triangles.iter_mut() {
+            for nb in tri.n.iter_mut() {
+                if *nb != NO_NEIGHBOR {
+                    *nb = new_t[*nb as usize];
+                }
+            }
+        }
+        self.repair_vertex_triangles();
+        self.last = if self.triangles.is_empty() {
+            NO_NEIGHBOR
+        } else {
+            0
+        };
+        new_of_old
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hilbert_visits_neighbouring_cells_in_turn() {
+        // Consecutive indices are adjacent cells on a small grid corner.
+        let mut cells: Vec<(u64, (u32, u32))> = Vec::new();
+        for x in 0..4 {
+            for y in 0..4 {
+                cells.push((hilbert_index(x, y), (x, y)));
+            }
+        }
+        cells.sort_unstable();
+        for w in cells.windows(2) {
+            let (a, b) = (w[0].1, w[1].1);
+            let dist = a.0.abs_diff(b.0) + a.1.abs_diff(b.1);
+            assert_eq!(w[1].0, w[0].0 + 1);
+            assert_eq!(dist, 1, "{a:?} -> {b:?}");
+        }
+    }
+}
