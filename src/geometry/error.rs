@@ -1,8 +1,434 @@
-//! Geometry errors.
+//! Geometry errors: one variant per broken rule, each naming the place.
+//!
+//! Places are given as the user gave them: domain ids (not positions), ring
+//! positions within their domain (0 = outer), point indices into
+//! `Geometry::points`, and edge positions `k` of a ring as given, where edge
+//! `k` runs from `points[k]` to `points[(k + 1) % n]`.
+
+/// The broad class of a [`GeometryError`], for callers (the C ABI, the CLI)
+/// that map errors to status codes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum GeometryErrorKind {
+    /// A point index out of range or an unknown domain id.
+    InvalidIndex,
+    /// A geometric or structural rule is broken.
+    InvalidGeometry,
+    /// A file could not be read.
+    Io,
+    /// The JSON text is not valid JSON, or not the `psmesh-geometry` format version 1.
+    Parse,
+}
+
 /// A broken geometry rule, naming the place.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GeometryError {
-    /// Placeholder.
-    #[error("todo")]
-    Todo,
+    /// `add_points` got a coordinate array that is not twice the spacing array.
+    #[error("{xy_len} coordinates given for {spacing_len} spacings (need two coordinates, x and y, per point)")]
+    PointArrayMismatch {
+        /// Length of the interleaved coordinate array.
+        xy_len: usize,
+        /// Length of the spacing array.
+        spacing_len: usize,
+    },
+    /// A domain id is zero or negative.
+    #[error("domain id {id} is not allowed (domain ids must be positive integers)")]
+    InvalidDomainId {
+        /// The id given.
+        id: i32,
+    },
+    /// Two domains have the same id.
+    #[error("domain id {id} is used twice (domain ids must be unique)")]
+    DuplicateDomainId {
+        /// The repeated id.
+        id: i32,
+    },
+    /// A ring was added to a domain id that does not exist.
+    #[error("domain {id} does not exist (add the domain before its rings)")]
+    UnknownDomain {
+        /// The id asked for.
+        id: i32,
+    },
+    /// A ring refers to a point that does not exist.
+    #[error("domain {domain}, ring {ring}: position {position} refers to point {index}, but there are only {point_count} points")]
+    RingPointOutOfRange {
+        /// Domain id.
+        domain: i32,
+        /// Ring position within the domain.
+        ring: usize,
+        /// Position within the ring.
+        position: usize,
+        /// The bad point index.
+        index: u32,
+        /// Number of points in the geometry.
+        point_count: usize,
+    },
+    /// An embedded point refers to a point that does not exist.
+    #[error("embedded point {position} refers to point {index}, but there are only {point_count} points")]
+    EmbeddedPointOutOfRange {
+        /// Position within the embedded points.
+        position: usize,
+        /// The bad point index.
+        index: u32,
+        /// Number of points in the geometry.
+        point_count: usize,
+    },
+    /// An embedded line refers to a point that does not exist.
+    #[error("embedded line {line}: position {position} refers to point {index}, but there are only {point_count} points")]
+    EmbeddedLinePointOutOfRange {
+        /// Index of the embedded line.
+        line: usize,
+        /// Position within the line.
+        position: usize,
+        /// The bad point index.
+        index: u32,
+        /// Number of points in the geometry.
+        point_count: usize,
+    },
+    /// The curved flags of a ring are not one per edge.
+    #[error("domain {domain}, ring {ring}: {flags} curved flags given for {edges} edges (need one flag per edge, or none)")]
+    CurvedFlagCount {
+        /// Domain id.
+        domain: i32,
+        /// Ring position within the domain.
+        ring: usize,
+        /// Number of flags given.
+        flags: usize,
+        /// Number of edges (= points) of the ring.
+        edges: usize,
+    },
+    /// A curved edge position (JSON `curved`) is not an edge of the ring.
+    #[error("domain {domain}, ring {ring}: curved edge {edge} does not exist (the ring has {edges} edges, numbered from 0)")]
+    CurvedEdgeOutOfRange {
+        /// Domain id.
+        domain: i32,
+        /// Ring position within the domain.
+        ring: usize,
+        /// The edge position given.
+        edge: u32,
+        /// Number of edges of the ring.
+        edges: usize,
+    },
+    /// The geometry has no domain.
+    #[error("the geometry has no domain (at least one is needed)")]
+    NoDomains,
+    /// A domain has no ring.
+    #[error("domain {domain} has no ring (a domain needs an outer ring)")]
+    DomainWithoutRings {
+        /// Domain id.
+        domain: i32,
+    },
+    /// A ring has fewer than three points.
+    #[error("domain {domain}, ring {ring}: only {points} points (a ring needs at least 3)")]
+    RingTooShort {
+        /// Domain id.
+        domain: i32,
+        /// Ring position within the domain.
+        ring: usize,
+        /// Number of points given.
+        points: usize,
+    },
+    /// A ring visits the same point twice.
+    #[error("domain {domain}, ring {ring}: point {index} appears twice, at positions {first} and {second} (a ring must not visit a point twice)")]
+    RepeatedRingPoint {
+        /// Domain id.
+        domain: i32,
+        /// Ring position within the domain.
+        ring: usize,
+        /// The repeated point index.
+        index: u32,
+        /// First position of the point in the ring.
+        first: usize,
+        /// Second position of the point in the ring.
+        second: usize,
+    },
+    /// An embedded line has fewer than two points.
+    #[error("embedded line {line}: only {points} points (a line needs at least 2)")]
+    EmbeddedLineTooShort {
+        /// Index of the embedded line.
+        line: usize,
+        /// Number of points given.
+        points: usize,
+    },
+    /// An embedded line visits the same point twice.
+    #[error("embedded line {line}: point {index} appears twice, at positions {first} and {second} (a line must not visit a point twice)")]
+    RepeatedLinePoint {
+        /// Index of the embedded line.
+        line: usize,
+        /// The repeated point index.
+        index: u32,
+        /// First position.
+        first: usize,
+        /// Second position.
+        second: usize,
+    },
+    /// A point has a coordinate that is NaN or infinite.
+    #[error("point {point}: coordinates ({x}, {y}) are not finite numbers")]
+    NonFiniteCoordinate {
+        /// Point index.
+        point: u32,
+        /// x as given.
+        x: f64,
+        /// y as given.
+        y: f64,
+    },
+    /// A point spacing is not positive or not finite.
+    #[error("point {point}: spacing {spacing} is not allowed (the spacing must be a positive finite length)")]
+    InvalidSpacing {
+        /// Point index.
+        point: u32,
+        /// The spacing given.
+        spacing: f64,
+    },
+    /// Two different points used by the geometry lie at exactly the same place.
+    #[error("points {first} and {second} are at the same place ({x}, {y}) (use one point index for both)")]
+    CoincidentPoints {
+        /// The lower point index.
+        first: u32,
+        /// The higher point index.
+        second: u32,
+        /// Their x.
+        x: f64,
+        /// Their y.
+        y: f64,
+    },
+    /// All points of a ring lie on one straight line.
+    #[error("domain {domain}, ring {ring}: all points lie on one line (a ring must enclose an area)")]
+    ZeroAreaRing {
+        /// Domain id.
+        domain: i32,
+        /// Ring position within the domain.
+        ring: usize,
+    },
+    /// Two edges of one ring cross, touch or fold back onto each other.
+    #[error("domain {domain}, ring {ring}: edges {first_edge} and {second_edge} cross (a ring must not cross itself)")]
+    RingSelfIntersection {
+        /// Domain id.
+        domain: i32,
+        /// Ring position within the domain.
+        ring: usize,
+        /// The lower edge position.
+        first_edge: usize,
+        /// The higher edge position.
+        second_edge: usize,
+    },
+    /// Edges of two different rings cross or touch away from shared points and edges.
+    #[error("domain {domain_a}, ring {ring_a}, edge {edge_a} and domain {domain_b}, ring {ring_b}, edge {edge_b} cross (rings may only meet at shared points and shared edges)")]
+    RingsIntersect {
+        /// Domain id of the first ring.
+        domain_a: i32,
+        /// Position of the first ring.
+        ring_a: usize,
+        /// Edge position in the first ring.
+        edge_a: usize,
+        /// Domain id of the second ring.
+        domain_b: i32,
+        /// Position of the second ring.
+        ring_b: usize,
+        /// Edge position in the second ring.
+        edge_b: usize,
+    },
+    /// Two rings pass through a shared point and cross each other there.
+    #[error("domain {domain_a}, ring {ring_a} and domain {domain_b}, ring {ring_b} cross each other at point {point} (rings may touch at a shared point but not cross)")]
+    RingsCrossAtPoint {
+        /// Domain id of the first ring.
+        domain_a: i32,
+        /// Position of the first ring.
+        ring_a: usize,
+        /// Domain id of the second ring.
+        domain_b: i32,
+        /// Position of the second ring.
+        ring_b: usize,
+        /// The shared point index.
+        point: u32,
+    },
+    /// An inner ring does not lie inside its domain's outer ring.
+    #[error("domain {domain}, ring {ring}: the inner ring does not lie inside the outer ring (ring 0)")]
+    InnerRingOutside {
+        /// Domain id.
+        domain: i32,
+        /// Position of the inner ring.
+        ring: usize,
+    },
+    /// An inner ring lies inside (or coincides with) another inner ring of the same domain.
+    #[error("domain {domain}: inner ring {inner} lies inside inner ring {outer} (inner rings of one domain must not lie inside each other)")]
+    NestedInnerRings {
+        /// Domain id.
+        domain: i32,
+        /// Position of the enclosing inner ring.
+        outer: usize,
+        /// Position of the enclosed inner ring.
+        inner: usize,
+    },
+    /// One domain lies inside another domain's region.
+    #[error("domain {inner} lies inside domain {outer} (domains must not overlap; give domain {inner}'s outer ring as an inner ring of domain {outer})")]
+    DomainInsideDomain {
+        /// Id of the enclosed domain.
+        inner: i32,
+        /// Id of the enclosing domain.
+        outer: i32,
+    },
+    /// Two domains have the same outer ring.
+    #[error("domains {first} and {second} have the same outer ring (domains must not overlap)")]
+    IdenticalOuterRings {
+        /// Id of the first domain.
+        first: i32,
+        /// Id of the second domain.
+        second: i32,
+    },
+    /// An edge is run in the same direction by two rings (their regions overlap).
+    #[error("the edge between points {a} and {b} has domain {domain_a} (ring {ring_a}, edge {edge_a}) and domain {domain_b} (ring {ring_b}, edge {edge_b}) on the same side (regions overlap there; a shared edge must be listed in opposite directions)")]
+    EdgeSameDirection {
+        /// First end point.
+        a: u32,
+        /// Second end point.
+        b: u32,
+        /// Domain id of the first use.
+        domain_a: i32,
+        /// Ring of the first use.
+        ring_a: usize,
+        /// Edge position of the first use.
+        edge_a: usize,
+        /// Domain id of the second use.
+        domain_b: i32,
+        /// Ring of the second use.
+        ring_b: usize,
+        /// Edge position of the second use.
+        edge_b: usize,
+    },
+    /// An edge is used by more than two rings.
+    #[error("the edge between points {a} and {b} is used by {uses} rings (an edge can border at most two domains)")]
+    EdgeUsedTooOften {
+        /// First end point.
+        a: u32,
+        /// Second end point.
+        b: u32,
+        /// Number of ring uses.
+        uses: usize,
+    },
+    /// An edge has the same domain on both sides.
+    #[error("the edge between points {a} and {b} has domain {domain} on both sides (rings {ring_a} and {ring_b}); merge the rings")]
+    EdgeSameDomainBothSides {
+        /// First end point.
+        a: u32,
+        /// Second end point.
+        b: u32,
+        /// Domain id.
+        domain: i32,
+        /// Ring of the first use.
+        ring_a: usize,
+        /// Ring of the second use.
+        ring_b: usize,
+    },
+    /// An edge shared by two domains is curved on one side only.
+    #[error("the edge between points {a} and {b} is curved in domain {curved_domain} (ring {curved_ring}, edge {curved_edge}) but straight in domain {straight_domain} (ring {straight_ring}, edge {straight_edge}); a shared edge is curved on both sides or on neither")]
+    CurvedMismatch {
+        /// First end point.
+        a: u32,
+        /// Second end point.
+        b: u32,
+        /// Domain id where the edge is curved.
+        curved_domain: i32,
+        /// Ring where the edge is curved.
+        curved_ring: usize,
+        /// Edge position where the edge is curved.
+        curved_edge: usize,
+        /// Domain id where the edge is straight.
+        straight_domain: i32,
+        /// Ring where the edge is straight.
+        straight_ring: usize,
+        /// Edge position where the edge is straight.
+        straight_edge: usize,
+    },
+    /// An embedded point is not strictly inside any domain.
+    #[error("embedded point {position} (point {point}) is not inside any domain (it is outside, in a hole, or on a boundary)")]
+    EmbeddedPointOutside {
+        /// Position within the embedded points.
+        position: usize,
+        /// Point index.
+        point: u32,
+    },
+    /// A vertex or segment of an embedded line is not strictly inside any domain.
+    #[error("embedded line {line}, position {position} (point {point}) is not inside any domain (it is outside, in a hole, or on a boundary)")]
+    EmbeddedLineOutside {
+        /// Index of the embedded line.
+        line: usize,
+        /// Position of the vertex (or of the segment's first vertex) in the line.
+        position: usize,
+        /// Point index.
+        point: u32,
+    },
+    /// An embedded line segment crosses or touches a ring edge.
+    #[error("embedded line {line}, segment {segment} crosses domain {domain}, ring {ring}, edge {edge} (lines may meet rings only at shared points)")]
+    EmbeddedLineCrossesRing {
+        /// Index of the embedded line.
+        line: usize,
+        /// Segment position within the line.
+        segment: usize,
+        /// Domain id.
+        domain: i32,
+        /// Ring position.
+        ring: usize,
+        /// Edge position.
+        edge: usize,
+    },
+    /// Two embedded line segments cross or touch away from shared points.
+    #[error("embedded line {line_a}, segment {segment_a} and embedded line {line_b}, segment {segment_b} cross (lines may meet only at shared points)")]
+    EmbeddedLinesCross {
+        /// First line.
+        line_a: usize,
+        /// Segment in the first line.
+        segment_a: usize,
+        /// Second line.
+        line_b: usize,
+        /// Segment in the second line.
+        segment_b: usize,
+    },
+    /// A file could not be read.
+    #[error("cannot read {path}: {message}")]
+    Io {
+        /// The path as given.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// The text is not valid JSON or does not have the expected structure.
+    #[error("line {line}, column {column}: {message}")]
+    Json {
+        /// 1-based line of the problem.
+        line: usize,
+        /// 1-based column of the problem.
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The `format` field is missing or is not `psmesh-geometry`.
+    #[error("not a psmesh geometry: format is {found} (expected \"psmesh-geometry\")")]
+    WrongFormat {
+        /// What the file says (JSON text), or `missing`.
+        found: String,
+    },
+    /// The `version` field is missing or not supported.
+    #[error("psmesh-geometry version {found} is not supported (this reader knows version 1)")]
+    UnsupportedVersion {
+        /// What the file says (JSON text), or `missing`.
+        found: String,
+    },
+}
+
+impl GeometryError {
+    /// The broad class of this error.
+    pub fn kind(&self) -> GeometryErrorKind {
+        use GeometryError as E;
+        match self {
+            E::UnknownDomain { .. }
+            | E::RingPointOutOfRange { .. }
+            | E::EmbeddedPointOutOfRange { .. }
+            | E::EmbeddedLinePointOutOfRange { .. } => GeometryErrorKind::InvalidIndex,
+            E::Io { .. } => GeometryErrorKind::Io,
+            E::Json { .. } | E::WrongFormat { .. } | E::UnsupportedVersion { .. } => {
+                GeometryErrorKind::Parse
+            }
+            _ => GeometryErrorKind::InvalidGeometry,
+        }
+    }
 }

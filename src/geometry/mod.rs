@@ -14,7 +14,7 @@ mod error;
 mod json;
 mod validate;
 
-pub use error::GeometryError;
+pub use error::{GeometryError, GeometryErrorKind};
 
 use std::path::Path;
 
@@ -175,12 +175,31 @@ impl Geometry {
     /// Appends `spacing.len()` points from interleaved `xy` (x0, y0, x1, y1, ...)
     /// and returns the index of the first. Fails when `xy.len() != 2 * spacing.len()`.
     pub fn add_points(&mut self, xy: &[f64], spacing: &[f64]) -> Result<u32, GeometryError> {
-        todo!("geometry helper: {} {}", xy.len(), spacing.len())
+        if xy.len() != 2 * spacing.len() {
+            return Err(GeometryError::PointArrayMismatch {
+                xy_len: xy.len(),
+                spacing_len: spacing.len(),
+            });
+        }
+        let first = self.points.len() as u32;
+        self.points.extend(
+            xy.chunks_exact(2)
+                .zip(spacing)
+                .map(|(p, &spacing)| InputPoint { x: p[0], y: p[1], spacing }),
+        );
+        Ok(first)
     }
 
     /// Adds an empty domain with this id (> 0, unique).
     pub fn add_domain(&mut self, id: i32) -> Result<(), GeometryError> {
-        todo!("geometry helper: {id}")
+        if id <= 0 {
+            return Err(GeometryError::InvalidDomainId { id });
+        }
+        if self.domains.iter().any(|d| d.id == id) {
+            return Err(GeometryError::DuplicateDomainId { id });
+        }
+        self.domains.push(Domain { id, rings: Vec::new() });
+        Ok(())
     }
 
     /// Adds a ring to domain `domain_id` and returns its position in the domain
@@ -192,7 +211,78 @@ impl Geometry {
         points: &[u32],
         curved: Option<&[bool]>,
     ) -> Result<usize, GeometryError> {
-        todo!("geometry helper: {domain_id} {points:?} {curved:?}")
+        let point_count = self.points.len();
+        let domain = self
+            .domains
+            .iter_mut()
+            .find(|d| d.id == domain_id)
+            .ok_or(GeometryError::UnknownDomain { id: domain_id })?;
+        let ring = domain.rings.len();
+        if let Some((position, &index)) =
+            points.iter().enumerate().find(|(_, &i)| i as usize >= point_count)
+        {
+            return Err(GeometryError::RingPointOutOfRange {
+                domain: domain_id,
+                ring,
+                position,
+                index,
+                point_count,
+            });
+        }
+        let curved = curved.unwrap_or(&[]);
+        if !curved.is_empty() && curved.len() != points.len() {
+            return Err(GeometryError::CurvedFlagCount {
+                domain: domain_id,
+                ring,
+                flags: curved.len(),
+                edges: points.len(),
+            });
+        }
+        domain.rings.push(Ring {
+            points: points.to_vec(),
+            curved: curved.to_vec(),
+        });
+        Ok(ring)
+    }
+
+    /// Adds an embedded point (a point that must become a mesh node, e.g. a well).
+    /// The index must refer to a point already added.
+    pub fn add_embedded_point(&mut self, point: u32) -> Result<(), GeometryError> {
+        if point as usize >= self.points.len() {
+            return Err(GeometryError::EmbeddedPointOutOfRange {
+                position: self.embedded.points.len(),
+                index: point,
+                point_count: self.points.len(),
+            });
+        }
+        self.embedded.points.push(point);
+        Ok(())
+    }
+
+    /// Adds an embedded line (an open chain of at least two points that must
+    /// become a chain of mesh edges, e.g. a river) and returns its index. Every
+    /// index must refer to a point already added.
+    pub fn add_embedded_line(&mut self, points: &[u32]) -> Result<usize, GeometryError> {
+        let line = self.embedded.lines.len();
+        let point_count = self.points.len();
+        if let Some((position, &index)) =
+            points.iter().enumerate().find(|(_, &i)| i as usize >= point_count)
+        {
+            return Err(GeometryError::EmbeddedLinePointOutOfRange {
+                line,
+                position,
+                index,
+                point_count,
+            });
+        }
+        if points.len() < 2 {
+            return Err(GeometryError::EmbeddedLineTooShort {
+                line,
+                points: points.len(),
+            });
+        }
+        self.embedded.lines.push(points.to_vec());
+        Ok(line)
     }
 
     /// Reads a geometry in the `psmesh-geometry` JSON format, version 1.
