@@ -192,7 +192,9 @@ pub enum GeometryError {
         y: f64,
     },
     /// All points of a ring lie on one straight line.
-    #[error("domain {domain}, ring {ring}: all points lie on one line (a ring must enclose an area)")]
+    #[error(
+        "domain {domain}, ring {ring}: all points lie on one line (a ring must enclose an area)"
+    )]
     ZeroAreaRing {
         /// Domain id.
         domain: i32,
@@ -242,7 +244,9 @@ pub enum GeometryError {
         point: u32,
     },
     /// An inner ring does not lie inside its domain's outer ring.
-    #[error("domain {domain}, ring {ring}: the inner ring does not lie inside the outer ring (ring 0)")]
+    #[error(
+        "domain {domain}, ring {ring}: the inner ring does not lie inside the outer ring (ring 0)"
+    )]
     InnerRingOutside {
         /// Domain id.
         domain: i32,

@@ -104,14 +104,15 @@ pub(crate) fn parse(text: &str) -> Result<Geometry, GeometryError> {
             if !ring.curved.is_empty() {
                 curved = vec![false; edges];
                 for &k in &ring.curved {
-                    let flag = curved.get_mut(k as usize).ok_or(
-                        GeometryError::CurvedEdgeOutOfRange {
-                            domain: domain.id,
-                            ring: ring_position,
-                            edge: k,
-                            edges,
-                        },
-                    )?;
+                    let flag =
+                        curved
+                            .get_mut(k as usize)
+                            .ok_or(GeometryError::CurvedEdgeOutOfRange {
+                                domain: domain.id,
+                                ring: ring_position,
+                                edge: k,
+                                edges,
+                            })?;
                     *flag = true;
                 }
             }

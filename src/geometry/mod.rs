@@ -14,6 +14,9 @@ mod error;
 mod json;
 mod validate;
 
+#[cfg(test)]
+mod tests;
+
 pub use error::{GeometryError, GeometryErrorKind};
 
 use std::path::Path;
@@ -185,7 +188,11 @@ impl Geometry {
         self.points.extend(
             xy.chunks_exact(2)
                 .zip(spacing)
-                .map(|(p, &spacing)| InputPoint { x: p[0], y: p[1], spacing }),
+                .map(|(p, &spacing)| InputPoint {
+                    x: p[0],
+                    y: p[1],
+                    spacing,
+                }),
         );
         Ok(first)
     }
@@ -198,7 +205,10 @@ impl Geometry {
         if self.domains.iter().any(|d| d.id == id) {
             return Err(GeometryError::DuplicateDomainId { id });
         }
-        self.domains.push(Domain { id, rings: Vec::new() });
+        self.domains.push(Domain {
+            id,
+            rings: Vec::new(),
+        });
         Ok(())
     }
 
@@ -218,8 +228,10 @@ impl Geometry {
             .find(|d| d.id == domain_id)
             .ok_or(GeometryError::UnknownDomain { id: domain_id })?;
         let ring = domain.rings.len();
-        if let Some((position, &index)) =
-            points.iter().enumerate().find(|(_, &i)| i as usize >= point_count)
+        if let Some((position, &index)) = points
+            .iter()
+            .enumerate()
+            .find(|(_, &i)| i as usize >= point_count)
         {
             return Err(GeometryError::RingPointOutOfRange {
                 domain: domain_id,
@@ -265,8 +277,10 @@ impl Geometry {
     pub fn add_embedded_line(&mut self, points: &[u32]) -> Result<usize, GeometryError> {
         let line = self.embedded.lines.len();
         let point_count = self.points.len();
-        if let Some((position, &index)) =
-            points.iter().enumerate().find(|(_, &i)| i as usize >= point_count)
+        if let Some((position, &index)) = points
+            .iter()
+            .enumerate()
+            .find(|(_, &i)| i as usize >= point_count)
         {
             return Err(GeometryError::EmbeddedLinePointOutOfRange {
                 line,

@@ -11,10 +11,12 @@
 //!    for crossings and touchings (exact `orient2d`);
 //! 4. ring orientation, then rings that meet at a shared point must not
 //!    cross there (their inside wedges must nest or be disjoint);
-//! 5. containment: inner rings inside the outer ring, inner rings not nested,
-//!    domains not inside other domains' regions;
-//! 6. the edge graph, with the shared-edge rules (direction, use count,
-//!    curved flags);
+//! 5. no two identical outer rings; inner rings inside their outer ring and
+//!    not nested;
+//! 6. the edge graph, with the shared-edge rules (use count, direction,
+//!    same domain on both sides, curved flags), then no domain inside another
+//!    domain's region (an overlap along a shared edge is reported by the
+//!    edge-direction rule, which names the edge);
 //! 7. embedded features strictly inside some domain.
 //!
 //! Every geometric decision is taken by exact predicates on input
@@ -651,9 +653,36 @@ fn check_shared_points(
     Ok(())
 }
 
-/// Rule group 5: inner rings in their outer ring and not nested; domains do
-/// not lie in other domains' regions.
-fn check_containment(
+/// Rule group 5a: no two domains have the same outer ring.
+fn check_identical_outer_rings(
+    checker: &Checker,
+    g: &Geometry,
+    rings: &[RingInfo],
+    ring_start: &[usize],
+    ccw_rings: &[CcwRing],
+) -> Result<(), GeometryError> {
+    for a in 0..g.domains.len() {
+        let outer_a = &ccw_rings[ring_start[a]];
+        for b in a + 1..g.domains.len() {
+            let outer_b = &ccw_rings[ring_start[b]];
+            if outer_a.min == outer_b.min
+                && outer_a.max == outer_b.max
+                && outer_a.points.len() == outer_b.points.len()
+                && checker.ring_side(rings[ring_start[b]].points, outer_a) == Side::Identical
+            {
+                return Err(GeometryError::IdenticalOuterRings {
+                    first: g.domains[a].id,
+                    second: g.domains[b].id,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Rule group 5b: inner rings lie inside their outer ring and not inside
+/// each other.
+fn check_inner_rings(
     checker: &Checker,
     g: &Geometry,
     rings: &[RingInfo],
@@ -696,6 +725,19 @@ fn check_containment(
             }
         }
     }
+    Ok(())
+}
+
+/// Rule group 5c: no domain's outer ring lies in another domain's region
+/// (inside its outer ring and not inside one of its holes). Rings do not
+/// cross (checked before), so one ring lies wholly on one side of another.
+fn check_domains_inside_domains(
+    checker: &Checker,
+    g: &Geometry,
+    rings: &[RingInfo],
+    ring_start: &[usize],
+    ccw_rings: &[CcwRing],
+) -> Result<(), GeometryError> {
     for (a, domain_a) in g.domains.iter().enumerate() {
         let outer_a = &ccw_rings[ring_start[a]];
         for (b, domain_b) in g.domains.iter().enumerate() {
@@ -706,26 +748,17 @@ fn check_containment(
             if !box_within(outer_b.min, outer_b.max, outer_a.min, outer_a.max) {
                 continue;
             }
-            match checker.ring_side(rings[ring_start[b]].points, outer_a) {
-                Side::Identical => {
-                    return Err(GeometryError::IdenticalOuterRings {
-                        first: domain_a.id.min(domain_b.id),
-                        second: domain_a.id.max(domain_b.id),
-                    })
-                }
-                Side::Inside => {
-                    let in_a_hole = (1..domain_a.rings.len()).any(|h| {
-                        checker.ring_side(rings[ring_start[b]].points, &ccw_rings[ring_start[a] + h])
-                            != Side::Outside
-                    });
-                    if !in_a_hole {
-                        return Err(GeometryError::DomainInsideDomain {
-                            inner: domain_b.id,
-                            outer: domain_a.id,
-                        });
-                    }
-                }
-                _ => {}
+            let ring_b = rings[ring_start[b]].points;
+            if checker.ring_side(ring_b, outer_a) != Side::Inside {
+                continue;
+            }
+            let in_a_hole = (1..domain_a.rings.len())
+                .any(|h| checker.ring_side(ring_b, &ccw_rings[ring_start[a] + h]) != Side::Outside);
+            if !in_a_hole {
+                return Err(GeometryError::DomainInsideDomain {
+                    inner: domain_b.id,
+                    outer: domain_a.id,
+                });
             }
         }
     }
@@ -883,8 +916,13 @@ fn build_edge_graph(
     }
     let curved_flag = |u: &EdgeUse| {
         let d = g.domains.iter().find(|d| d.id == u.domain);
-        d.and_then(|d| d.rings[u.ring as usize].curved.get(u.edge as usize).copied())
-            .unwrap_or(false)
+        d.and_then(|d| {
+            d.rings[u.ring as usize]
+                .curved
+                .get(u.edge as usize)
+                .copied()
+        })
+        .unwrap_or(false)
     };
     for edge in &edges {
         let (a, b) = (edge.a, edge.b);
@@ -1036,7 +1074,8 @@ pub(crate) fn validate(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
             }
         })
         .collect();
-    check_containment(&checker, g, &rings, &ring_start, &ccw_rings)?;
+    check_identical_outer_rings(&checker, g, &rings, &ring_start, &ccw_rings)?;
+    check_inner_rings(&checker, g, &rings, &ring_start, &ccw_rings)?;
 
     // Canonical form: outer counter-clockwise, inner clockwise.
     let reversed: Vec<bool> = rings
@@ -1049,6 +1088,7 @@ pub(crate) fn validate(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
         .enumerate()
         .all(|(r, info)| ring_start[info.domain_index] + info.ring == r));
     let (edges, domains) = build_edge_graph(g, &reversed, &ring_start)?;
+    check_domains_inside_domains(&checker, g, &rings, &ring_start, &ccw_rings)?;
 
     check_embedded_inside(&checker, g, &ring_start, &ccw_rings, &is_ring_point)?;
 
