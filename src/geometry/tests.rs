@@ -1122,3 +1122,66 @@ fn ring_with_100k_points_validates_without_quadratic_work() {
         })
     );
 }
+
+// ---------------------------------------------------------------- touching that is allowed
+
+#[test]
+fn rings_touching_at_shared_points_are_accepted() {
+    // Two triangular holes touching each other at point 5, and one of them
+    // touching the outer ring at its corner 0.
+    let g = build(
+        &[
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (10.0, 10.0),
+            (0.0, 10.0),
+            (3.0, 1.0),
+            (3.0, 3.0),
+            (1.0, 3.0),
+            (6.0, 3.0),
+            (5.0, 5.0),
+        ],
+        &[(1, &[&[0, 1, 2, 3], &[0, 6, 5, 4], &[5, 8, 7]])],
+    );
+    let valid = g.validate().unwrap();
+    check_edge_graph(&valid);
+    assert_eq!(valid.edges.len(), 4 + 4 + 3);
+    assert!(
+        !valid.domains[0].rings[2].reversed,
+        "hole 2 was given clockwise"
+    );
+}
+
+#[test]
+fn river_crossing_an_interface_at_a_shared_point_is_accepted() {
+    let mut g = build(
+        &[
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.0, 1.0),
+            (0.0, 1.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+        ],
+        &[(1, &[&[0, 1, 2, 3]]), (2, &[&[1, 4, 5, 2]])],
+    );
+    let a = g.add_point(0.5, 0.5, 0.05);
+    let b = g.add_point(1.5, 0.5, 0.05);
+    g.add_embedded_line(&[a, 2, b]).unwrap();
+    let valid = g.validate().unwrap();
+    check_edge_graph(&valid);
+    assert_eq!(valid.edges.len(), 7 + 2);
+    // The same river cutting the interface between points is rejected.
+    let mut g2 = g.clone();
+    g2.embedded.lines[0] = vec![a, b];
+    assert_eq!(
+        err(&g2),
+        GeometryError::EmbeddedLineCrossesRing {
+            line: 0,
+            segment: 0,
+            domain: 1,
+            ring: 0,
+            edge: 1
+        }
+    );
+}

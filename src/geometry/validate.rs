@@ -820,8 +820,13 @@ fn check_embedded_inside(
         }
     }
     for (line, points) in g.embedded.lines.iter().enumerate() {
+        // Segments cross no ring (checked before), so the vertices of a run
+        // between ring points all lie in one face: testing the first vertex of
+        // each run keeps long lines in large domains from costing
+        // (line length x ring size).
         for (position, &point) in points.iter().enumerate() {
-            if !is_ring_point[point as usize] && !in_domain(Probe::Point(point)) {
+            let run_start = position == 0 || is_ring_point[points[position - 1] as usize];
+            if run_start && !is_ring_point[point as usize] && !in_domain(Probe::Point(point)) {
                 return Err(GeometryError::EmbeddedLineOutside {
                     line,
                     position,
