@@ -127,11 +127,14 @@ pub struct ValidRing {
     /// Ring position within its domain, as the user gave it.
     pub input_ring: u32,
     /// True when the ring was given the other way round and has been reversed.
+    /// Then `points` is the input list reversed, and canonical edge `j` is input
+    /// edge `(2n - 2 - j) % n` run backwards (the graph's [`EdgeUse::edge`]
+    /// always gives the input position).
     pub reversed: bool,
     /// Point indices in canonical order.
     pub points: Vec<u32>,
-    /// For canonical edge j (points[j] -> points[j+1]): the graph edge index and
-    /// whether the ring runs it forward (a->b).
+    /// For canonical edge `j` (`points[j] -> points[(j + 1) % n]`): the graph edge
+    /// index and whether the ring runs it forward (a->b).
     pub edges: Vec<(u32, bool)>,
 }
 
