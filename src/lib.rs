@@ -40,7 +40,7 @@ pub mod recovery;
 pub mod smooth;
 pub mod triangulation;
 
-pub use geometry::{Geometry, GeometryError, ValidGeometry};
+pub use geometry::{Geometry, GeometryError, GeometryErrorKind, ValidGeometry};
 pub use mesher::{
     generate, BoundaryEdge, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes,
 };
