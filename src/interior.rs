@@ -150,6 +150,41 @@ pub fn insert_direct(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::triangulation::RECTANGLE_VERTICES;
+
+    /// A triangle resting on a long constrained edge whose apex asks for a
+    /// fine spacing: the long edge inflates ps' of every centroid near it
+    /// (III.F.3). The termination rule stops the insertion next to the edge.
+    #[test]
+    fn termination_rule_stops_insertion_along_a_long_boundary_edge() {
+        let mut tri = Triangulation::with_bounds(DVec2::new(0.0, 0.0), DVec2::new(10.0, 1.0));
+        let a = tri.push_vertex(DVec2::new(0.0, 0.0), 2.0);
+        let b = tri.push_vertex(DVec2::new(10.0, 0.0), 2.0);
+        let c = tri.push_vertex(DVec2::new(5.0, 1.0), 0.05);
+        for v in [a, b, c] {
+            tri.insert_vertex(v).unwrap();
+        }
+        let mut kind = vec![VertexKind::Rectangle; RECTANGLE_VERTICES as usize];
+        kind.extend([VertexKind::Input; 3]);
+        for (u, w) in [(a, b), (b, c), (c, a)] {
+            let (t, i) = tri.find_edge(u, w).unwrap();
+            tri.set_edge_flags(t, i, CONSTRAINED);
+        }
+        let (t, _) = tri.find_edge(a, b).unwrap();
+        tri.domain[t as usize] = 1;
+        let counts = insert_direct(&mut tri, &mut kind, 1.3, 1000);
+        assert!(!counts.budget_exhausted);
+        assert!(counts.rejected_near_boundary >= 1, "{counts:?}");
+        // No interior point sits closer to the long edge than half its spacing.
+        for v in 7..tri.vertex_count() {
+            assert!(
+                tri.points[v].y >= NEAR_BOUNDARY_FACTOR * tri.spacing[v] * 0.99,
+                "{:?}",
+                tri.points[v]
+            );
+        }
+        tri.verify_topology().unwrap();
+    }
 
     #[test]
     fn centroid_of_equilateral() {

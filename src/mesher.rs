@@ -686,3 +686,36 @@ mod tuning {
         }
     }
 }
+
+#[cfg(test)]
+mod shared_cases {
+    use super::*;
+
+    #[test]
+    #[ignore]
+    fn print_all_shared_cases() {
+        for name in [
+            "square",
+            "concave_slots",
+            "nested_three",
+            "curved_two_domains",
+            "nine_domains",
+            "flange",
+            "aquifer_utm",
+            "disk",
+        ] {
+            let path = format!(
+                "{}/../shared/geometries/{name}.json",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            let g = Geometry::from_json_file(std::path::Path::new(&path)).unwrap();
+            match generate(&g, &Options::default()) {
+                Ok(mesh) => {
+                    let (tau, mn, mean, n) = super::tuning::tau_and_angles(&mesh);
+                    eprintln!("{name}: {n} triangles, {} nodes, tau {tau:.3}, min angle {mn:.1}, mean min {mean:.1}, lost {}, pseudo +{} -{} left {}", mesh.nodes.len(), mesh.report.lost_edges, mesh.report.pseudo_points_added, mesh.report.pseudo_points_removed, mesh.report.pseudo_points_left);
+                }
+                Err(e) => eprintln!("{name}: ERROR {e}"),
+            }
+        }
+    }
+}

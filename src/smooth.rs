@@ -1,8 +1,8 @@
 //! Laplacian smoothing (III.F.4, eq. 14) that never inverts a triangle,
 //! followed by Delaunay flips.
 //!
-//! Each free node moves to P0 + beta (mean of the centroids of its triangles
-//! - P0). Boundary, input, embedded and pseudo-points never move. A move that
+//! Each free node moves to P0 + beta (C - P0), C the mean of the centroids
+//! of its triangles. Boundary, input, embedded and pseudo-points never move. A move that
 //! would make any of the node's triangles clockwise or flat (exact orient2d),
 //! or bring it closer than [`MIN_DISTANCE_FACTOR`] x the smaller spacing to a
 //! neighbour, is not made. After the sweeps, unconstrained edges that are

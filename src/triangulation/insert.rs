@@ -188,11 +188,6 @@ impl Triangulation {
         self.scratch.boundary.iter().map(|e| e.a)
     }
 
-    /// Number of triangles in the cavity last prepared.
-    pub(crate) fn cavity_size(&self) -> usize {
-        self.scratch.cavity.len()
-    }
-
     /// Re-triangulates the cavity last prepared around vertex `v`, which must
     /// be at the point the cavity was prepared for.
     pub(crate) fn commit_cavity(&mut self, v: u32) {

@@ -59,7 +59,7 @@ impl Triangulation {
             lo = lo.min(p);
             hi = hi.max(p);
         }
-        if !(lo.x <= hi.x) {
+        if lo.x.partial_cmp(&hi.x) != Some(std::cmp::Ordering::Less) && lo.x != hi.x {
             return (0..self.points.len() as u32).collect();
         }
         let grid = HilbertGrid::new(lo, hi);
