@@ -364,10 +364,24 @@ fn build_output(
             node_of_vertex[v as usize] = 0;
         }
     }
+    // Input points come back with the user's coordinates, bit for bit.
+    let mut input_of_vertex = vec![NO_VERTEX; tri.vertex_count()];
+    for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
+        if v != NO_VERTEX {
+            input_of_vertex[v as usize] = i as u32;
+        }
+    }
     for (v, slot) in node_of_vertex.iter_mut().enumerate() {
         if *slot == 0 {
             *slot = mesh.nodes.len() as u32;
-            mesh.nodes.push(frame.to_user(tri.points[v]));
+            let xy = match input_of_vertex[v] {
+                NO_VERTEX => frame.to_user(tri.points[v]),
+                i => {
+                    let p = valid.points[i as usize];
+                    [p.x, p.y]
+                }
+            };
+            mesh.nodes.push(xy);
             mesh.node_spacing.push(tri.spacing[v]);
         }
     }
