@@ -733,3 +733,68 @@ mod shared_cases {
         }
     }
 }
+
+#[cfg(test)]
+mod budget_tests {
+    use super::tests::valid_from_rings;
+    use super::*;
+
+    #[test]
+    fn tiny_spacing_hits_the_node_budget_quickly() {
+        let s = 1e-12;
+        let g = valid_from_rings(&[vec![
+            [0.0, 0.0, s],
+            [1.0, 0.0, s],
+            [1.0, 1.0, s],
+            [0.0, 1.0, s],
+        ]]);
+        let err = generate_valid(
+            &g,
+            &Options {
+                max_nodes: 10_000,
+                ..Options::default()
+            },
+        )
+        .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                MeshError::LimitReached {
+                    stage: "boundary points",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn interior_budget_is_reported_not_an_error() {
+        let s = 0.01;
+        let g = valid_from_rings(&[vec![
+            [0.0, 0.0, s],
+            [1.0, 0.0, s],
+            [1.0, 1.0, s],
+            [0.0, 1.0, s],
+        ]]);
+        let mesh = generate_valid(
+            &g,
+            &Options {
+                max_nodes: 2_000,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        assert!(mesh.report.budget_exhausted);
+        assert!(mesh.nodes.len() <= 2_000);
+        let area: f64 = mesh
+            .triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| glam::DVec2::from(mesh.nodes[v as usize]));
+                0.5 * (b - a).perp_dot(c - a)
+            })
+            .sum();
+        assert!((area - 1.0).abs() < 1e-9);
+    }
+}

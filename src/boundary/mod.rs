@@ -88,16 +88,18 @@ impl Boundary {
 /// The midpoint m of an edge is accepted when its practical spacing
 /// ps'(m) = (|am| + |mb|) / 2 (eq. 5) exceeds min(ps(a), ps(b)); it then gets
 /// ps(m) = (ps(a)|mb| + ps(b)|am|) / (|am| + |mb|) (eq. 6) and both halves are
-/// treated the same way. Recursion depth is bounded by `max_depth`.
+/// treated the same way. Recursion depth is bounded by `max_depth` and the
+/// length of `out` by `max_points`; either bound makes it return false.
 pub fn subdivide_straight(
     a: DVec2,
     spacing_a: f64,
     b: DVec2,
     spacing_b: f64,
     max_depth: u32,
+    max_points: usize,
     out: &mut Vec<(DVec2, f64)>,
 ) -> bool {
-    if max_depth == 0 {
+    if max_depth == 0 || out.len() >= max_points {
         return false;
     }
     let m = 0.5 * (a + b);
@@ -108,11 +110,11 @@ pub fn subdivide_straight(
         return true;
     }
     let spacing_m = (spacing_a * mb + spacing_b * am) / (am + mb); // eq. (6)
-    if !subdivide_straight(a, spacing_a, m, spacing_m, max_depth - 1, out) {
+    if !subdivide_straight(a, spacing_a, m, spacing_m, max_depth - 1, max_points, out) {
         return false;
     }
     out.push((m, spacing_m));
-    subdivide_straight(m, spacing_m, b, spacing_b, max_depth - 1, out)
+    subdivide_straight(m, spacing_m, b, spacing_b, max_depth - 1, max_points, out)
 }
 
 /// Recursion bound of eq. (5-6): 2^60 pieces per edge is far beyond any budget.
@@ -155,19 +157,14 @@ pub fn insert_boundary_points(
         pieces.clear();
         let (pa, pb) = (tri.point(va), tri.point(vb));
         let (sa, sb) = (tri.spacing[va as usize], tri.spacing[vb as usize]);
-        if !subdivide_straight(pa, sa, pb, sb, MAX_SUBDIVISION_DEPTH, &mut pieces) {
+        let room = max_nodes.saturating_sub(tri.vertex_count());
+        if !subdivide_straight(pa, sa, pb, sb, MAX_SUBDIVISION_DEPTH, room, &mut pieces) {
             return Err(MeshError::LimitReached {
                 stage: "boundary points",
                 detail: format!(
-                    "edge {} -> {}: subdivision deeper than {MAX_SUBDIVISION_DEPTH} levels",
+                    "edge between input points {} and {}: more than max_nodes = {max_nodes} nodes on the boundary alone (spacing too small for the budget)",
                     edge.a, edge.b
                 ),
-            });
-        }
-        if tri.vertex_count() + pieces.len() > max_nodes {
-            return Err(MeshError::LimitReached {
-                stage: "boundary points",
-                detail: format!("more than max_nodes = {max_nodes} nodes on the boundary alone"),
             });
         }
         let mut vertices = Vec::with_capacity(pieces.len() + 2);
@@ -230,6 +227,7 @@ mod tests {
             DVec2::X,
             0.05,
             60,
+            1000,
             &mut out
         ));
         // 1 -> 0.5 -> ... -> 0.0625: 16 pieces (ps' = 0.03125 <= 0.05 stops)
@@ -248,6 +246,7 @@ mod tests {
             DVec2::X,
             0.5,
             60,
+            1000,
             &mut out
         ));
         // denser near a
