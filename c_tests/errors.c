@@ -125,7 +125,7 @@ static void negative_spacing(void) {
 static void bad_options(void) {
     psm_options *options = NULL;
     CHECK_STATUS(psm_options_new(&options), PSM_OK);
-    CHECK_STATUS(psm_options_set_alpha(options, 2.0), PSM_INVALID_ARGUMENT);
+    CHECK_STATUS(psm_options_set_alpha(options, 2.5), PSM_INVALID_ARGUMENT);
     CHECK_MESSAGE_HAS("alpha");
     CHECK_STATUS(psm_options_set_relaxation(options, -0.5), PSM_INVALID_ARGUMENT);
     CHECK_MESSAGE_HAS("relaxation");

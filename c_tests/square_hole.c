@@ -98,6 +98,77 @@ static void check_boundary_provenance(const mesh_data *d, int base) {
     }
 }
 
+/* A unit square with an embedded well (point) and river (two segments): the
+ * well becomes a node at exactly its coordinates, the river a chain of
+ * interior mesh edges reported as boundary edges of domain 0. */
+static void check_embedded(int base) {
+    static const double xy[] = {0, 0, 1, 0, 1, 1, 0, 1, 0.3, 0.7, 0.2, 0.2, 0.5, 0.35, 0.8, 0.3};
+    static const double spacing[] = {0.1, 0.1, 0.1, 0.1, 0.05, 0.05, 0.05, 0.05};
+    const int32_t ring[] = {0, 1, 2, 3}, river[] = {5, 6, 7}, bad_river[] = {5, 60};
+    psm_geometry *geometry = NULL;
+    psm_options *options = NULL;
+    psm_mesh *mesh = NULL;
+    mesh_data d;
+    int32_t first = -1;
+    size_t k, e;
+    int well_found = 0;
+    double river_length[2] = {0.0, 0.0};
+    double area = 0.0;
+
+    CHECK_STATUS(psm_geometry_new(&geometry), PSM_OK);
+    CHECK_STATUS(psm_geometry_add_points(geometry, xy, spacing, 8, &first), PSM_OK);
+    CHECK_STATUS(psm_geometry_add_domain(geometry, 1), PSM_OK);
+    CHECK_STATUS(psm_geometry_add_ring(geometry, 1, ring, 4, NULL), PSM_OK);
+    CHECK_STATUS(psm_geometry_add_embedded_point(geometry, 4), PSM_OK);
+    CHECK_STATUS(psm_geometry_add_embedded_point(geometry, 8), PSM_INVALID_INDEX);
+    CHECK_MESSAGE_HAS("embedded point");
+    CHECK_STATUS(psm_geometry_add_embedded_point(geometry, -2), PSM_INVALID_INDEX);
+    CHECK_STATUS(psm_geometry_add_embedded_line(geometry, bad_river, 2), PSM_INVALID_INDEX);
+    CHECK_MESSAGE_HAS("embedded line 0");
+    CHECK_STATUS(psm_geometry_add_embedded_line(geometry, river, 3), PSM_OK);
+    CHECK_STATUS(psm_options_new(&options), PSM_OK);
+    CHECK_STATUS(psm_options_set_index_base(options, base), PSM_OK);
+    CHECK_STATUS(psm_generate(geometry, options, &mesh), PSM_OK);
+    psm_options_free(options);
+    psm_geometry_free(geometry);
+    if (mesh == NULL || mesh_data_fetch(mesh, &d) != 0) {
+        psm_mesh_free(mesh);
+        return;
+    }
+    for (k = 0; k < d.nodes; k++) {
+        well_found |= d.xy[2 * k] == 0.3 && d.xy[2 * k + 1] == 0.7;
+    }
+    CHECK(well_found);
+    for (k = 0; k < d.triangles; k++) {
+        CHECK(triangle_area(&d, k, base) > 0.0);
+        area += triangle_area(&d, k, base);
+    }
+    CHECK(fabs(area - 1.0) <= 1e-9);
+    for (e = 0; e < d.edges; e++) {
+        const int32_t *r = &d.be[PSM_BOUNDARY_EDGE_VALUES * e];
+        const double *a = &d.xy[2 * (size_t)(r[0] - base)];
+        const double *b = &d.xy[2 * (size_t)(r[1] - base)];
+        int segment = r[4] - base;
+        if (r[2] != 0) {
+            CHECK(r[2] == 1 && r[3] == base);
+            continue;
+        }
+        /* a river edge: line 0, segment 0 or 1, inside the mesh on both sides */
+        CHECK(r[3] == base && (segment == 0 || segment == 1));
+        if (segment != 0 && segment != 1) continue;
+        CHECK(distance_to_segment(a, &xy[10 + 2 * segment], &xy[12 + 2 * segment]) < 1e-12);
+        CHECK(distance_to_segment(b, &xy[10 + 2 * segment], &xy[12 + 2 * segment]) < 1e-12);
+        CHECK(find_directed_edge(&d, r[0], r[1]) >= 0 && find_directed_edge(&d, r[1], r[0]) >= 0);
+        river_length[segment] += sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]));
+    }
+    CHECK(fabs(river_length[0] - sqrt(0.09 + 0.0225)) < 1e-9);
+    CHECK(fabs(river_length[1] - sqrt(0.09 + 0.0025)) < 1e-9);
+    printf("embedded (base %d): %zu nodes, %zu triangles, well and river in the mesh\n", base,
+           d.nodes, d.triangles);
+    mesh_data_free(&d);
+    psm_mesh_free(mesh);
+}
+
 static psm_mesh *mesh_with_base(const psm_geometry *geometry, int base) {
     psm_options *options = NULL;
     psm_mesh *mesh = NULL;
@@ -162,6 +233,9 @@ int main(void) {
         }
         CHECK(shifted);
     }
+
+    check_embedded(0);
+    check_embedded(1);
 
     printf("square_hole: %zu nodes, %zu triangles, %zu boundary edges, %.3g s meshing\n",
            d0.nodes, d0.triangles, d0.edges, d0.report.time_total);

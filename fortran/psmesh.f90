@@ -84,6 +84,7 @@ module psmesh
 
   public :: psm_geometry_create, psm_geometry_destroy, psm_read_json, psm_validate
   public :: psm_add_point, psm_add_points, psm_add_domain, psm_add_ring, psm_add_curved_ring
+  public :: psm_add_embedded_point, psm_add_embedded_line
   public :: psm_options_create, psm_options_destroy
   public :: psm_set_method, psm_set_alpha, psm_set_smoothing_iterations, psm_set_relaxation
   public :: psm_set_spacing_factor, psm_set_max_nodes, psm_set_index_base
@@ -168,6 +169,23 @@ module psmesh
        type(c_ptr), value :: curved
        integer(c_int) :: status
      end function c_psm_geometry_add_ring
+
+     function c_psm_geometry_add_embedded_point(geometry, point) &
+          bind(C, name="psm_geometry_add_embedded_point") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: geometry
+       integer(c_int32_t), value :: point
+       integer(c_int) :: status
+     end function c_psm_geometry_add_embedded_point
+
+     function c_psm_geometry_add_embedded_line(geometry, points, count) &
+          bind(C, name="psm_geometry_add_embedded_line") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_size_t
+       type(c_ptr), value :: geometry
+       integer(c_int32_t), intent(in) :: points(*)
+       integer(c_size_t), value :: count
+       integer(c_int) :: status
+     end function c_psm_geometry_add_embedded_line
 
      function c_psm_geometry_validate(geometry) bind(C, name="psm_geometry_validate") result(status)
        import :: c_ptr, c_int
@@ -509,9 +527,29 @@ contains
          int(size(points), c_size_t), c_loc(flags)))
   end subroutine psm_add_curved_ring
 
+  !> Makes the point with 1-based index point a mesh node (e.g. a well).
+  subroutine psm_add_embedded_point(geometry, point, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    integer, intent(in) :: point
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_geometry_add_embedded_point(geometry%ptr, int(point - 1, c_int32_t)))
+  end subroutine psm_add_embedded_point
+
+  !> Makes the open chain through the 1-based point indices points(:) a
+  !> chain of mesh edges (e.g. a river or a fault).
+  subroutine psm_add_embedded_line(geometry, points, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    integer, intent(in) :: points(:)
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: zero_based(size(points))
+    zero_based = int(points - 1, c_int32_t)
+    ierr = int(c_psm_geometry_add_embedded_line(geometry%ptr, zero_based, &
+         int(size(points), c_size_t)))
+  end subroutine psm_add_embedded_line
+
   ! ---------------------------------------------------------------- options
 
-  !> Creates options with the library defaults (alpha 1.0, 4 smoothing
+  !> Creates options with the library defaults (alpha 1.3, 4 smoothing
   !> iterations, relaxation 0.8, spacing factor 1.0, 50,000,000 max nodes)
   !> and index base 1; release them with psm_options_destroy.
   subroutine psm_options_create(options, ierr)
@@ -544,7 +582,7 @@ contains
     ierr = int(c_psm_options_set_method(options%ptr, int(method, c_int32_t)))
   end subroutine psm_set_method
 
-  !> Adjust parameter alpha of eq. (10), in [0.5, 1.0]; default 1.0.
+  !> Adjust parameter alpha of eq. (10), in [0.5, 2.0]; default 1.3.
   subroutine psm_set_alpha(options, alpha, ierr)
     type(psm_options_t), intent(in) :: options
     real(c_double), intent(in) :: alpha

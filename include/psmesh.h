@@ -200,6 +200,29 @@ enum psm_status psm_geometry_add_ring(struct psm_geometry *geometry,
                                       size_t count,
                                       const int32_t *curved);
 
+// Adds an embedded point: the data point with 0-based index `point` (added
+// before) must become a mesh node, e.g. a well. It must lie inside a domain
+// (checked by `psm_geometry_validate` / `psm_generate`). A negative or
+// out-of-range index gives `PSM_INVALID_INDEX`.
+//
+// # Safety
+// `geometry` must be a live handle.
+enum psm_status psm_geometry_add_embedded_point(struct psm_geometry *geometry, int32_t point);
+
+// Adds an embedded line: the open chain through the `count` (>= 2) 0-based
+// point indices in `points` must become a chain of mesh edges, e.g. a river
+// or a fault. Its segments come back from `psm_mesh_boundary_edges` with
+// domain 0, the line's position (in the order lines were added) as the ring
+// and the segment position as the edge. The array stays owned by the caller
+// and is only read during the call. A negative or out-of-range index gives
+// `PSM_INVALID_INDEX`.
+//
+// # Safety
+// `geometry` must be a live handle; `points` must point to `count` `int32_t`.
+enum psm_status psm_geometry_add_embedded_line(struct psm_geometry *geometry,
+                                               const int32_t *points,
+                                               size_t count);
+
 // Checks every rule of the geometry format without meshing. Returns
 // `PSM_OK`, or the status of the first broken rule with
 // `psm_last_error_message` naming it and its place (domain, ring, point, edge).
@@ -363,7 +386,7 @@ enum psm_status psm_mesh_boundary_edges(const struct psm_mesh *mesh,
 enum psm_status psm_mesh_report(const struct psm_mesh *mesh, struct psm_report *out_report);
 
 // Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
-// alpha 1.0, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
+// alpha 1.3, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
 // max nodes 50,000,000, index base 0.
 //
 // On success writes a new handle to `*out_options`; the caller frees it with
@@ -388,8 +411,8 @@ void psm_options_free(struct psm_options *options);
 enum psm_status psm_options_set_method(struct psm_options *options, int32_t method);
 
 // Sets alpha, the adjust parameter of eq. (10) (dimensionless), in
-// [0.5, 1.0]; default 1.0. Smaller values accept interior points more
-// readily, giving a denser mesh. Out of range: `PSM_INVALID_ARGUMENT`.
+// [0.5, 2.0]; default 1.3 (the paper's range [0.5, 1.0] reproduces the
+// paper; larger values refine more). Out of range: `PSM_INVALID_ARGUMENT`.
 //
 // # Safety
 // `options` must be a live handle not used by another thread during the call.

@@ -68,8 +68,8 @@ program groundwater
   call expect_ok('psm_options_create')
   call psm_set_smoothing_iterations(options, 6, ierr)
   call expect_ok('psm_set_smoothing_iterations')
-  call psm_set_alpha(options, 2.0_c_double, ierr)
-  call check(ierr == PSM_INVALID_ARGUMENT, 'alpha 2.0 is refused')
+  call psm_set_alpha(options, 2.5_c_double, ierr)
+  call check(ierr == PSM_INVALID_ARGUMENT, 'alpha 2.5 is refused')
 
   call psm_generate(geometry, options, mesh, ierr)
   call expect_ok('psm_generate')

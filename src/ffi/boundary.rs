@@ -6,7 +6,7 @@ use std::ffi::CString;
 use std::panic::{self, AssertUnwindSafe};
 use std::sync::Once;
 
-use crate::geometry::GeometryError;
+use crate::geometry::{GeometryError, GeometryErrorKind};
 use crate::mesher::MeshError;
 
 /// The result of every fallible psmesh C function.
@@ -93,13 +93,14 @@ impl Failure {
     }
 }
 
-/// The status of a geometry error.
-///
-/// Until `GeometryError::kind()` lands in main every geometry error reports
-/// `PSM_INVALID_GEOMETRY`; the message still names rule and place.
+/// The status of a geometry error, from its broad class.
 pub(crate) fn geometry_status(error: &GeometryError) -> psm_status {
-    let _ = error;
-    psm_status::PSM_INVALID_GEOMETRY
+    match error.kind() {
+        GeometryErrorKind::InvalidIndex => psm_status::PSM_INVALID_INDEX,
+        GeometryErrorKind::InvalidGeometry => psm_status::PSM_INVALID_GEOMETRY,
+        GeometryErrorKind::Io => psm_status::PSM_IO,
+        GeometryErrorKind::Parse => psm_status::PSM_PARSE,
+    }
 }
 
 impl From<GeometryError> for Failure {

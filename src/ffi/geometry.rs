@@ -190,6 +190,65 @@ pub unsafe extern "C" fn psm_geometry_add_ring(
     })
 }
 
+/// Adds an embedded point: the data point with 0-based index `point` (added
+/// before) must become a mesh node, e.g. a well. It must lie inside a domain
+/// (checked by `psm_geometry_validate` / `psm_generate`). A negative or
+/// out-of-range index gives `PSM_INVALID_INDEX`.
+///
+/// # Safety
+/// `geometry` must be a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn psm_geometry_add_embedded_point(
+    geometry: *mut psm_geometry,
+    point: i32,
+) -> psm_status {
+    ffi_boundary!("psm_geometry_add_embedded_point", [geometry], {
+        // SAFETY: checked non-NULL; the caller guarantees a live, unshared handle.
+        let geometry = unsafe { &mut (*geometry).inner };
+        let position = geometry.embedded.points.len();
+        let point = index_from_c(point, &format!("embedded point {position}"))?;
+        geometry.add_embedded_point(point)?;
+        Ok(())
+    })
+}
+
+/// Adds an embedded line: the open chain through the `count` (>= 2) 0-based
+/// point indices in `points` must become a chain of mesh edges, e.g. a river
+/// or a fault. Its segments come back from `psm_mesh_boundary_edges` with
+/// domain 0, the line's position (in the order lines were added) as the ring
+/// and the segment position as the edge. The array stays owned by the caller
+/// and is only read during the call. A negative or out-of-range index gives
+/// `PSM_INVALID_INDEX`.
+///
+/// # Safety
+/// `geometry` must be a live handle; `points` must point to `count` `int32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_geometry_add_embedded_line(
+    geometry: *mut psm_geometry,
+    points: *const i32,
+    count: usize,
+) -> psm_status {
+    ffi_boundary!("psm_geometry_add_embedded_line", [geometry, points], {
+        // SAFETY: checked non-NULL; the caller guarantees a live, unshared handle.
+        let geometry = unsafe { &mut (*geometry).inner };
+        // SAFETY: checked non-NULL; the caller guarantees the length.
+        let given = unsafe { std::slice::from_raw_parts(points, count) };
+        let line = geometry.embedded.lines.len();
+        let indices = given
+            .iter()
+            .enumerate()
+            .map(|(position, &index)| {
+                index_from_c(
+                    index,
+                    &format!("embedded line {line}: point at position {position}"),
+                )
+            })
+            .collect::<Result<Vec<u32>, Failure>>()?;
+        geometry.add_embedded_line(&indices)?;
+        Ok(())
+    })
+}
+
 /// Checks every rule of the geometry format without meshing. Returns
 /// `PSM_OK`, or the status of the first broken rule with
 /// `psm_last_error_message` naming it and its place (domain, ring, point, edge).

@@ -20,7 +20,7 @@ pub struct psm_options {
 pub const PSM_METHOD_DIRECT: i32 = 0;
 
 /// Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
-/// alpha 1.0, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
+/// alpha 1.3, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
 /// max nodes 50,000,000, index base 0.
 ///
 /// On success writes a new handle to `*out_options`; the caller frees it with
@@ -110,8 +110,8 @@ pub unsafe extern "C" fn psm_options_set_method(
 }
 
 /// Sets alpha, the adjust parameter of eq. (10) (dimensionless), in
-/// [0.5, 1.0]; default 1.0. Smaller values accept interior points more
-/// readily, giving a denser mesh. Out of range: `PSM_INVALID_ARGUMENT`.
+/// [0.5, 2.0]; default 1.3 (the paper's range [0.5, 1.0] reproduces the
+/// paper; larger values refine more). Out of range: `PSM_INVALID_ARGUMENT`.
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.
