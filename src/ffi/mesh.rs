@@ -119,8 +119,11 @@ impl From<&Report> for psm_report {
 ///
 /// A broken geometry rule gives `PSM_INVALID_GEOMETRY` (or
 /// `PSM_INVALID_INDEX`), with `psm_last_error_message` naming the rule and
-/// its place; `*out_mesh` is untouched on any failure. The mesh's queries use
-/// the index base of `options`.
+/// its place; a work budget that runs out gives `PSM_LIMIT_REACHED`, a bug
+/// in psmesh `PSM_INTERNAL`. `*out_mesh` is untouched on any failure. The
+/// max-nodes option does not fail: it stops refinement and sets
+/// `budget_exhausted` in the report. The mesh's queries use the index base
+/// of `options`.
 ///
 /// # Safety
 /// `geometry` and `options` must be live handles not changed by another
