@@ -44,7 +44,7 @@ cargo test --release 2>&1 | tee "$log" || status=$?
 
 echo
 echo "== what ran"
-grep -E '^test (c_|fortran_|valgrind_|docs_|shared_library_|every_extern|committed_header)' "$log" | sed 's/^test /  /' || true
+grep -E '^test (c_|fortran_|valgrind_|docs_|shared_library_|every_extern|every_header|committed_header)' "$log" | sed 's/^test /  /' || true
 grep -E '^     Running|^   Doc-tests' "$log" | sed 's/^ *//; s/^/  /' || true
 passed=0
 failed=0

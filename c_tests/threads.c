@@ -35,6 +35,9 @@ static psm_geometry *build(int shape) {
     return geometry;
 }
 
+/* Runs in a worker thread. The shared `failures` counter is only touched
+ * when a query fails (mesh_data_fetch's CHECK_STATUS), and `ok` reports that
+ * back to the main thread anyway. */
 static void *run_job(void *argument) {
     job *work = argument;
     psm_geometry *geometry = build(work->shape);

@@ -15,7 +15,9 @@
 !>   fill: the caller owns them (Fortran frees them) and never frees C memory.
 !> - Every fallible wrapper has a required integer, intent(out) :: ierr,
 !>   0 (PSM_OK) on success, else a PSM_* status; psm_last_error() returns
-!>   the details (rule broken and its place) as a Fortran string.
+!>   the details (rule broken and its place) as a Fortran string. Messages
+!>   come from the library and count points, rings and edges from 0, as the
+!>   JSON format does: "point 98" there is points(99) here.
 module psmesh
   use, intrinsic :: iso_c_binding, only: c_ptr, c_null_ptr, c_associated, c_loc, &
        c_f_pointer, c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char

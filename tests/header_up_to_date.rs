@@ -36,3 +36,26 @@ fn header_declares_every_status_with_its_fixed_number() {
         );
     }
 }
+
+/// The Fortran module binds every function of the C header, so the two never drift apart.
+#[test]
+fn every_header_function_has_a_fortran_interface() {
+    let header = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/include/psmesh.h"));
+    let module = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/fortran/psmesh.f90"));
+    let functions: Vec<&str> = header
+        .lines()
+        .filter(|line| !line.starts_with("//"))
+        .filter_map(|line| {
+            let before_arguments = &line[..line.find('(')?];
+            let name = before_arguments.rsplit([' ', '*']).next()?;
+            name.starts_with("psm_").then_some(name)
+        })
+        .collect();
+    assert!(functions.len() >= 30, "header functions: {functions:?}");
+    for name in functions {
+        assert!(
+            module.contains(&format!("bind(C, name=\"{name}\")")),
+            "fortran/psmesh.f90 has no bind(C) interface for {name}"
+        );
+    }
+}
