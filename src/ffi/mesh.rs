@@ -221,18 +221,19 @@ pub unsafe extern "C" fn psm_mesh_boundary_edge_count(
     })
 }
 
-/// Copies `values` into the caller's array of `capacity` elements, or fails
-/// with `PSM_BUFFER_TOO_SMALL` leaving it untouched.
+/// Copies the `needed` items of `values` into the caller's array of
+/// `capacity` elements, or fails with `PSM_BUFFER_TOO_SMALL` leaving it
+/// untouched. Streams straight into the array: no temporary copy of a large mesh.
 ///
 /// # Safety
 /// `out` must be non-NULL and point to `capacity` writable elements.
 unsafe fn copy_out<T: Copy>(
     what: &str,
-    values: impl ExactSizeIterator<Item = T>,
+    needed: usize,
+    values: impl Iterator<Item = T>,
     out: *mut T,
     capacity: usize,
 ) -> Result<(), Failure> {
-    let needed = values.len();
     if capacity < needed {
         return Err(Failure::new(
             psm_status::PSM_BUFFER_TOO_SMALL,
@@ -241,9 +242,12 @@ unsafe fn copy_out<T: Copy>(
     }
     // SAFETY: the caller guarantees `capacity >= needed` writable elements.
     let target = unsafe { std::slice::from_raw_parts_mut(out, needed) };
+    let mut written = 0;
     for (slot, value) in target.iter_mut().zip(values) {
         *slot = value;
+        written += 1;
     }
+    debug_assert_eq!(written, needed, "{what}: iterator length");
     Ok(())
 }
 
@@ -264,13 +268,9 @@ pub unsafe extern "C" fn psm_mesh_node_xy(
     ffi_boundary!("psm_mesh_node_xy", [mesh, out_xy], {
         // SAFETY: checked non-NULL; the caller guarantees a live handle.
         let mesh = unsafe { &(*mesh).inner };
-        let values = mesh
-            .nodes
-            .iter()
-            .flat_map(|node| *node)
-            .collect::<Vec<f64>>();
+        let values = mesh.nodes.iter().flat_map(|node| *node);
         // SAFETY: checked non-NULL; the caller guarantees `capacity` elements.
-        unsafe { copy_out("node xy", values.into_iter(), out_xy, capacity) }
+        unsafe { copy_out("node xy", 2 * mesh.nodes.len(), values, out_xy, capacity) }
     })
 }
 
@@ -293,6 +293,7 @@ pub unsafe extern "C" fn psm_mesh_node_spacing(
         unsafe {
             copy_out(
                 "node spacing",
+                mesh.node_spacing.len(),
                 mesh.node_spacing.iter().copied(),
                 out_spacing,
                 capacity,
@@ -322,10 +323,17 @@ pub unsafe extern "C" fn psm_mesh_triangles(
             .inner
             .triangles
             .iter()
-            .flat_map(|corners| corners.map(|node| node as i32 + base))
-            .collect::<Vec<i32>>();
+            .flat_map(|corners| corners.map(|node| node as i32 + base));
         // SAFETY: checked non-NULL; the caller guarantees `capacity` elements.
-        unsafe { copy_out("triangles", values.into_iter(), out_triangles, capacity) }
+        unsafe {
+            copy_out(
+                "triangles",
+                3 * handle.inner.triangles.len(),
+                values,
+                out_triangles,
+                capacity,
+            )
+        }
     })
 }
 
@@ -349,6 +357,7 @@ pub unsafe extern "C" fn psm_mesh_triangle_domains(
         unsafe {
             copy_out(
                 "triangle domains",
+                mesh.triangle_domain.len(),
                 mesh.triangle_domain.iter().copied(),
                 out_domains,
                 capacity,
@@ -376,22 +385,25 @@ pub unsafe extern "C" fn psm_mesh_neighbors(
         // SAFETY: checked non-NULL; the caller guarantees a live handle.
         let handle = unsafe { &*mesh };
         let base = handle.index_base as i32;
-        let values = handle
-            .inner
-            .neighbors
-            .iter()
-            .flat_map(|across| {
-                across.map(|t| {
-                    if t == NO_NEIGHBOR {
-                        PSM_NO_NEIGHBOR
-                    } else {
-                        t as i32 + base
-                    }
-                })
+        let values = handle.inner.neighbors.iter().flat_map(|across| {
+            across.map(|t| {
+                if t == NO_NEIGHBOR {
+                    PSM_NO_NEIGHBOR
+                } else {
+                    t as i32 + base
+                }
             })
-            .collect::<Vec<i32>>();
+        });
         // SAFETY: checked non-NULL; the caller guarantees `capacity` elements.
-        unsafe { copy_out("neighbors", values.into_iter(), out_neighbors, capacity) }
+        unsafe {
+            copy_out(
+                "neighbors",
+                3 * handle.inner.neighbors.len(),
+                values,
+                out_neighbors,
+                capacity,
+            )
+        }
     })
 }
 
@@ -419,22 +431,25 @@ pub unsafe extern "C" fn psm_mesh_boundary_edges(
         // SAFETY: checked non-NULL; the caller guarantees a live handle.
         let handle = unsafe { &*mesh };
         let base = handle.index_base as i32;
-        let values = handle
-            .inner
-            .boundary_edges
-            .iter()
-            .flat_map(|edge| {
-                [
-                    edge.nodes[0] as i32 + base,
-                    edge.nodes[1] as i32 + base,
-                    edge.domain,
-                    edge.ring as i32 + base,
-                    edge.edge as i32 + base,
-                ]
-            })
-            .collect::<Vec<i32>>();
+        let values = handle.inner.boundary_edges.iter().flat_map(|edge| {
+            [
+                edge.nodes[0] as i32 + base,
+                edge.nodes[1] as i32 + base,
+                edge.domain,
+                edge.ring as i32 + base,
+                edge.edge as i32 + base,
+            ]
+        });
         // SAFETY: checked non-NULL; the caller guarantees `capacity` elements.
-        unsafe { copy_out("boundary edges", values.into_iter(), out_edges, capacity) }
+        unsafe {
+            copy_out(
+                "boundary edges",
+                5 * handle.inner.boundary_edges.len(),
+                values,
+                out_edges,
+                capacity,
+            )
+        }
     })
 }
 
