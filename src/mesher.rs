@@ -798,3 +798,4 @@ mod budget_tests {
         assert!((area - 1.0).abs() < 1e-9);
     }
 }
+
