@@ -1,1 +1,394 @@
-fn main() {}
+//! `psmesh`: the command-line program.
+//!
+//! ```text
+//! psmesh mesh GEOMETRY.json [-o MESH.vtu] [--method direct] [--alpha A]
+//!             [--smooth N] [--spacing-factor F] [--json]
+//! psmesh --version
+//! ```
+//!
+//! The library prints nothing; this program is where psmesh talks to people.
+//! Exit status: 0 on success, 2 when the input is invalid (a geometry rule or
+//! an option range is broken, or the mesher refuses the input: the message on
+//! stderr names the rule and the place), 1 when a file cannot be read or
+//! written. On any failure no output file is left behind.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use psmesh::export::{write_vtu_file, VtuError};
+use psmesh::{Geometry, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes};
+use serde::Serialize;
+
+/// Spacing-controlled Delaunay triangular mesh generator (Sun, Yeh, Lin & Zhao 2013).
+#[derive(Debug, Parser)]
+#[command(name = "psmesh", version, about, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Mesh a geometry (psmesh-geometry JSON, version 1) and print a summary.
+    Mesh(MeshArgs),
+}
+
+/// Options of `psmesh mesh`; each default is the library's [`Options::default`].
+#[derive(Debug, clap::Args)]
+struct MeshArgs {
+    /// Geometry file in the psmesh-geometry JSON format, version 1.
+    #[arg(value_name = "GEOMETRY.json")]
+    geometry: PathBuf,
+
+    /// Write the mesh as a VTK XML unstructured grid (.vtu).
+    #[arg(short, long, value_name = "MESH.vtu")]
+    output: Option<PathBuf>,
+
+    /// Interior point method (paper III.F).
+    #[arg(long, value_enum, default_value_t = Method::Direct)]
+    method: Method,
+
+    /// Adjust parameter alpha of eq. (10), in [0.5, 1.0].
+    #[arg(long, value_name = "A", default_value_t = Options::default().alpha)]
+    alpha: f64,
+
+    /// Laplacian smoothing sweeps (eq. 14); 0 turns smoothing off.
+    #[arg(long, value_name = "N", default_value_t = Options::default().smoothing_iterations)]
+    smooth: u32,
+
+    /// Multiply every input spacing by F (> 0), as Gmsh's -clscale does.
+    #[arg(long, value_name = "F", default_value_t = Options::default().spacing_factor)]
+    spacing_factor: f64,
+
+    /// Print one JSON object on stdout instead of the human summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Interior point methods selectable on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Method {
+    /// The direct method (III.F.1, eq. 10-11).
+    Direct,
+}
+
+impl MeshArgs {
+    fn options(&self) -> Options {
+        Options {
+            method: match self.method {
+                Method::Direct => InteriorMethod::Direct,
+            },
+            alpha: self.alpha,
+            smoothing_iterations: self.smooth,
+            spacing_factor: self.spacing_factor,
+            ..Options::default()
+        }
+    }
+}
+
+/// Why the program stops without a mesh; decides the exit status.
+enum Failure {
+    /// The input breaks a rule: exit status 2.
+    InvalidInput(String),
+    /// A file could not be read or written: exit status 1.
+    Io(String),
+}
+
+impl Failure {
+    fn exit_code(&self) -> ExitCode {
+        match self {
+            Failure::InvalidInput(_) => ExitCode::from(2),
+            Failure::Io(_) => ExitCode::from(1),
+        }
+    }
+
+    fn message(&self) -> &str {
+        match self {
+            Failure::InvalidInput(message) | Failure::Io(message) => message,
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Mesh(args) => run_mesh(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => {
+            eprintln!("psmesh: {}", failure.message());
+            failure.exit_code()
+        }
+    }
+}
+
+/// What one `psmesh mesh` run did, for both kinds of summary.
+struct Run<'a> {
+    args: &'a MeshArgs,
+    options: Options,
+    name: String,
+    mesh: Mesh,
+    seconds_reading: f64,
+    seconds_writing: Option<f64>,
+}
+
+fn run_mesh(args: &MeshArgs) -> Result<(), Failure> {
+    let geometry_path = args.geometry.display();
+    let started = Instant::now();
+    let bytes = fs::read(&args.geometry)
+        .map_err(|e| Failure::Io(format!("cannot read {geometry_path}: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        Failure::InvalidInput(format!(
+            "invalid geometry {geometry_path}: not UTF-8 text (byte {} is invalid)",
+            e.utf8_error().valid_up_to()
+        ))
+    })?;
+    let geometry = Geometry::from_json_str(&text)
+        .map_err(|e| Failure::InvalidInput(format!("invalid geometry {geometry_path}: {e}")))?;
+    let seconds_reading = started.elapsed().as_secs_f64();
+
+    // Fail before meshing, not after, when the output cannot be placed.
+    if let Some(output) = &args.output {
+        check_output_directory(output)?;
+    }
+
+    let options = args.options();
+    let mesh =
+        psmesh::generate(&geometry, &options).map_err(|e| mesh_failure(&geometry_path, e))?;
+    if mesh.report.budget_exhausted {
+        eprintln!(
+            "psmesh: warning: the node budget ({} nodes) stopped point insertion; the mesh is coarser than the spacing asks",
+            options.max_nodes
+        );
+    }
+
+    let seconds_writing = match &args.output {
+        None => None,
+        Some(output) => {
+            let started = Instant::now();
+            write_vtu_file(&mesh, output).map_err(|e| match e {
+                VtuError::Io(e) => Failure::Io(format!("cannot write {}: {e}", output.display())),
+                other => Failure::Io(format!("cannot write {}: {other}", output.display())),
+            })?;
+            Some(started.elapsed().as_secs_f64())
+        }
+    };
+
+    let run = Run {
+        args,
+        options,
+        name: geometry.name.clone(),
+        mesh,
+        seconds_reading,
+        seconds_writing,
+    };
+    if args.json {
+        let summary = JsonSummary::new(&run);
+        let text = serde_json::to_string_pretty(&summary)
+            .map_err(|e| Failure::Io(format!("cannot format the JSON summary: {e}")))?;
+        println!("{text}");
+    } else {
+        print_human_summary(&run);
+    }
+    Ok(())
+}
+
+fn check_output_directory(output: &Path) -> Result<(), Failure> {
+    let directory = match output.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent,
+        _ => Path::new("."),
+    };
+    if directory.is_dir() {
+        Ok(())
+    } else {
+        Err(Failure::Io(format!(
+            "cannot write {}: directory {} does not exist",
+            output.display(),
+            directory.display()
+        )))
+    }
+}
+
+fn mesh_failure(geometry_path: &impl std::fmt::Display, error: MeshError) -> Failure {
+    match error {
+        MeshError::Geometry(e) => Failure::InvalidInput(format!("invalid geometry {geometry_path}: {e}")),
+        MeshError::InvalidOption { .. } => Failure::InvalidInput(format!("invalid option: {error}")),
+        MeshError::LimitReached { .. } => {
+            Failure::InvalidInput(format!("cannot mesh {geometry_path}: {error}"))
+        }
+        MeshError::Internal { .. } => Failure::InvalidInput(format!(
+            "cannot mesh {geometry_path}: {error} (this is a bug in psmesh; please report it with the geometry file)"
+        )),
+    }
+}
+
+fn print_human_summary(run: &Run<'_>) {
+    let report = &run.mesh.report;
+    let times = &report.times;
+    let title = if run.name.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", run.name)
+    };
+    println!(
+        "psmesh {}: {}{title}",
+        env!("CARGO_PKG_VERSION"),
+        run.args.geometry.display()
+    );
+    println!(
+        "  options          method direct, alpha {}, smoothing sweeps {}, spacing factor {}",
+        run.options.alpha, run.options.smoothing_iterations, run.options.spacing_factor
+    );
+    println!("  nodes            {}", report.nodes);
+    println!("  triangles        {}", report.triangles);
+    println!(
+        "  points           {} input, {} boundary, {} interior",
+        report.input_points, report.boundary_points, report.interior_points
+    );
+    println!(
+        "  interior         {} candidates rejected near the boundary, {} too close to a node",
+        report.interior_rejected_near_boundary, report.interior_rejected_too_close
+    );
+    println!("  lost edges       {}", report.lost_edges);
+    println!(
+        "  pseudo-points    {} added, {} removed, {} left",
+        report.pseudo_points_added, report.pseudo_points_removed, report.pseudo_points_left
+    );
+    println!(
+        "  smoothing        {} moves, {} refused; {} flips",
+        report.smoothing_moves, report.smoothing_refused, report.flips
+    );
+    if report.curved_edges_as_straight > 0 {
+        println!(
+            "  curved edges     {} meshed as straight edges",
+            report.curved_edges_as_straight
+        );
+    }
+    if report.budget_exhausted {
+        println!(
+            "  node budget      exhausted ({} nodes)",
+            run.options.max_nodes
+        );
+    }
+    println!(
+        "  time (s)         validation {:.4}, boundary {:.4}, recovery {:.4}, interior {:.4}, smoothing {:.4}, output {:.4}",
+        times.validation, times.boundary, times.recovery, times.interior, times.smoothing, times.output
+    );
+    println!("  meshing time     {:.4} s", times.total);
+    println!("  reading time     {:.4} s", run.seconds_reading);
+    if let (Some(output), Some(seconds)) = (&run.args.output, run.seconds_writing) {
+        println!("  written          {} in {seconds:.4} s", output.display());
+    }
+}
+
+/// The `--json` summary: one object, meshing time without file I/O.
+#[derive(Serialize)]
+struct JsonSummary<'a> {
+    psmesh_version: &'static str,
+    geometry: String,
+    name: &'a str,
+    output: Option<String>,
+    nodes: usize,
+    triangles: usize,
+    /// Report.times.total: meshing alone, without reading or writing files.
+    seconds_meshing: f64,
+    input_points: usize,
+    boundary_points: usize,
+    interior_points: usize,
+    interior_rejected_near_boundary: usize,
+    interior_rejected_too_close: usize,
+    lost_edges: usize,
+    pseudo_points_added: usize,
+    pseudo_points_removed: usize,
+    pseudo_points_left: usize,
+    smoothing_moves: usize,
+    smoothing_refused: usize,
+    flips: usize,
+    curved_edges_as_straight: usize,
+    budget_exhausted: bool,
+    seconds_stages: JsonStageTimes,
+    seconds_reading: f64,
+    seconds_writing: Option<f64>,
+    options: JsonOptions,
+}
+
+#[derive(Serialize)]
+struct JsonStageTimes {
+    validation: f64,
+    boundary: f64,
+    recovery: f64,
+    interior: f64,
+    smoothing: f64,
+    output: f64,
+    total: f64,
+}
+
+impl From<&StageTimes> for JsonStageTimes {
+    fn from(t: &StageTimes) -> Self {
+        Self {
+            validation: t.validation,
+            boundary: t.boundary,
+            recovery: t.recovery,
+            interior: t.interior,
+            smoothing: t.smoothing,
+            output: t.output,
+            total: t.total,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct JsonOptions {
+    method: &'static str,
+    alpha: f64,
+    smoothing_iterations: u32,
+    relaxation: f64,
+    spacing_factor: f64,
+    max_nodes: usize,
+}
+
+impl<'a> JsonSummary<'a> {
+    fn new(run: &'a Run<'a>) -> Self {
+        let report: &Report = &run.mesh.report;
+        Self {
+            psmesh_version: env!("CARGO_PKG_VERSION"),
+            geometry: run.args.geometry.display().to_string(),
+            name: &run.name,
+            output: run.args.output.as_ref().map(|p| p.display().to_string()),
+            nodes: report.nodes,
+            triangles: report.triangles,
+            seconds_meshing: report.times.total,
+            input_points: report.input_points,
+            boundary_points: report.boundary_points,
+            interior_points: report.interior_points,
+            interior_rejected_near_boundary: report.interior_rejected_near_boundary,
+            interior_rejected_too_close: report.interior_rejected_too_close,
+            lost_edges: report.lost_edges,
+            pseudo_points_added: report.pseudo_points_added,
+            pseudo_points_removed: report.pseudo_points_removed,
+            pseudo_points_left: report.pseudo_points_left,
+            smoothing_moves: report.smoothing_moves,
+            smoothing_refused: report.smoothing_refused,
+            flips: report.flips,
+            curved_edges_as_straight: report.curved_edges_as_straight,
+            budget_exhausted: report.budget_exhausted,
+            seconds_stages: (&report.times).into(),
+            seconds_reading: run.seconds_reading,
+            seconds_writing: run.seconds_writing,
+            options: JsonOptions {
+                method: match run.options.method {
+                    InteriorMethod::Direct => "direct",
+                },
+                alpha: run.options.alpha,
+                smoothing_iterations: run.options.smoothing_iterations,
+                relaxation: run.options.relaxation,
+                spacing_factor: run.options.spacing_factor,
+                max_nodes: run.options.max_nodes,
+            },
+        }
+    }
+}
