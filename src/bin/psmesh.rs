@@ -275,13 +275,31 @@ fn print_human_summary(run: &Run<'_>) {
         );
     }
     println!(
-        "  time (s)         validation {:.4}, boundary {:.4}, recovery {:.4}, interior {:.4}, smoothing {:.4}, output {:.4}",
-        times.validation, times.boundary, times.recovery, times.interior, times.smoothing, times.output
+        "  stage times      validation {}, boundary {}, recovery {}, interior {}, smoothing {}, output {}",
+        duration(times.validation),
+        duration(times.boundary),
+        duration(times.recovery),
+        duration(times.interior),
+        duration(times.smoothing),
+        duration(times.output)
     );
-    println!("  meshing time     {:.4} s", times.total);
-    println!("  reading time     {:.4} s", run.seconds_reading);
+    println!("  meshing time     {}", duration(times.total));
+    println!("  reading time     {}", duration(run.seconds_reading));
     if let (Some(output), Some(seconds)) = (&run.args.output, run.seconds_writing) {
-        println!("  written          {} in {seconds:.4} s", output.display());
+        println!(
+            "  written          {} in {}",
+            output.display(),
+            duration(seconds)
+        );
+    }
+}
+
+/// Seconds as "12.345 ms" below a tenth of a second, "1.234 s" above.
+fn duration(seconds: f64) -> String {
+    if seconds < 0.1 {
+        format!("{:.3} ms", seconds * 1e3)
+    } else {
+        format!("{seconds:.3} s")
     }
 }
 
