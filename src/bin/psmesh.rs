@@ -213,17 +213,17 @@ fn check_output_directory(output: &Path) -> Result<(), Failure> {
     }
 }
 
+/// Every [`MeshError`] means the input cannot be meshed as given: exit status 2.
 fn mesh_failure(geometry_path: &impl std::fmt::Display, error: MeshError) -> Failure {
-    match error {
-        MeshError::Geometry(e) => Failure::InvalidInput(format!("invalid geometry {geometry_path}: {e}")),
-        MeshError::InvalidOption { .. } => Failure::InvalidInput(format!("invalid option: {error}")),
-        MeshError::LimitReached { .. } => {
-            Failure::InvalidInput(format!("cannot mesh {geometry_path}: {error}"))
-        }
-        MeshError::Internal { .. } => Failure::InvalidInput(format!(
+    Failure::InvalidInput(match error {
+        MeshError::Geometry(e) => format!("invalid geometry {geometry_path}: {e}"),
+        MeshError::InvalidOption { .. } => format!("invalid option: {error}"),
+        MeshError::Internal { .. } => format!(
             "cannot mesh {geometry_path}: {error} (this is a bug in psmesh; please report it with the geometry file)"
-        )),
-    }
+        ),
+        // Coincident nodes, exhausted limits and any later refusal.
+        _ => format!("cannot mesh {geometry_path}: {error}"),
+    })
 }
 
 fn print_human_summary(run: &Run<'_>) {
