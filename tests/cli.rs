@@ -120,7 +120,7 @@ fn version_prints_the_crate_version() {
 #[test]
 fn ring_that_crosses_itself_is_exit_2_naming_the_ring() {
     let dir = TempDir::new("bowtie");
-    // Edge 2 ((3, 2) -> (1, -1)) crosses edge 0 ((0, 0) -> (3, 0)) at (5/3, 0).
+    // Edges 2 ((3, 2) -> (1, -1)) and 3 ((1, -1) -> (0, 2)) cross edge 0 ((0, 0) -> (3, 0)).
     // The signed area is 1.5, not 0, so a zero-area check cannot catch it first.
     let bowtie = one_ring_geometry(
         &[
@@ -162,6 +162,13 @@ fn negative_spacing_is_exit_2_naming_the_point() {
         message.contains("point") && message.contains('3'),
         "no point index: {message}"
     );
+}
+
+#[test]
+fn text_that_is_not_json_is_exit_2_naming_the_line() {
+    let dir = TempDir::new("not-json");
+    let message = expect_invalid(&dir, "{\n \"format\": psmesh\n}\n");
+    assert!(message.contains("line 2"), "no line: {message}");
 }
 
 #[test]
