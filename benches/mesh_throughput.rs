@@ -227,6 +227,7 @@ fn targets() -> Vec<usize> {
 }
 
 fn main() {
+    let rss_at_start = peak_rss_bytes();
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../shared/geometries/square.json"
@@ -284,6 +285,11 @@ fn main() {
             m.peak_rss_bytes as f64 / (1024.0 * 1024.0),
         );
     }
+
+    println!(
+        "(RSS MiB is the process's peak so far; it was {:.1} MiB before any meshing)",
+        rss_at_start as f64 / (1024.0 * 1024.0)
+    );
 
     println!();
     println!("stage seconds");
