@@ -214,6 +214,17 @@ fn missing_output_directory_is_exit_1_before_meshing() {
     assert!(dir.entries().is_empty());
 }
 
+#[test]
+fn output_name_without_vtu_extension_is_exit_2_before_meshing() {
+    let dir = TempDir::new("extension");
+    let output_path = dir.file("square.msh");
+    let run = psmesh(&["mesh", SQUARE, "-o", path_str(&output_path)]);
+    let stderr = text(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "stderr: {stderr}");
+    assert!(stderr.contains(".vtu"), "stderr: {stderr}");
+    assert!(dir.entries().is_empty());
+}
+
 fn json_run(extra: &[&str]) -> serde_json::Value {
     let mut args = vec!["mesh", SQUARE, "--json"];
     args.extend_from_slice(extra);

@@ -153,6 +153,7 @@ fn run_mesh(args: &MeshArgs) -> Result<(), Failure> {
 
     // Fail before meshing, not after, when the output cannot be placed.
     if let Some(output) = &args.output {
+        check_output_format(output)?;
         check_output_directory(output)?;
     }
 
@@ -195,6 +196,21 @@ fn run_mesh(args: &MeshArgs) -> Result<(), Failure> {
         print_human_summary(&run);
     }
     Ok(())
+}
+
+/// The format follows the file extension, so that more formats can be added
+/// without a new flag; a name that asks for another format is refused rather
+/// than silently given VTU content.
+fn check_output_format(output: &Path) -> Result<(), Failure> {
+    let extension = output.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if extension.eq_ignore_ascii_case("vtu") {
+        Ok(())
+    } else {
+        Err(Failure::InvalidInput(format!(
+            "cannot write {}: the output format follows the file extension, and the only one supported is .vtu",
+            output.display()
+        )))
+    }
 }
 
 fn check_output_directory(output: &Path) -> Result<(), Failure> {
