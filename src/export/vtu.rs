@@ -447,9 +447,11 @@ fn data_arrays<'a>(section: &'a str, section_name: &str) -> Result<Vec<DataArray
         })?;
         match element.attribute("format") {
             Some("ascii") => {}
-            Some(other) => return Err(unsupported(format!(
+            Some(other) => {
+                return Err(unsupported(format!(
                 "DataArray {label} in <{section_name}> has format=\"{other}\"; only ascii is read"
-            ))),
+            )))
+            }
             None => {
                 return Err(malformed(format!(
                     "DataArray {label} in <{section_name}> has no format"
