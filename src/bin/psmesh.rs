@@ -51,7 +51,7 @@ struct MeshArgs {
     #[arg(long, value_enum, default_value_t = Method::Direct)]
     method: Method,
 
-    /// Adjust parameter alpha of eq. (10), in [0.5, 1.0].
+    /// Adjust parameter alpha of eq. (10), in [0.5, 2.0]; values in [0.5, 1.0] reproduce the paper.
     #[arg(long, value_name = "A", default_value_t = Options::default().alpha)]
     alpha: f64,
 
