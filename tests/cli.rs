@@ -328,3 +328,25 @@ fn half_the_spacing_gives_about_four_times_the_triangles() {
     println!("triangles: {coarse} at factor 1.0, {fine} at 0.5, ratio {ratio:.3}");
     assert!((3.0..=5.0).contains(&ratio), "ratio {ratio}");
 }
+
+#[test]
+fn smooth_and_alpha_flags_reach_the_mesher() {
+    let default = json_run(&[]);
+    assert!(count(&default, "smoothing_moves") > 0, "{default}");
+    let unsmoothed = json_run(&["--smooth", "0"]);
+    assert_eq!(count(&unsmoothed, "smoothing_moves"), 0, "{unsmoothed}");
+    assert_eq!(
+        unsmoothed["options"]["smoothing_iterations"].as_u64(),
+        Some(0)
+    );
+
+    // A smaller alpha shrinks ps' in eq. (10), so fewer centroids are accepted.
+    let paper = json_run(&["--alpha", "0.5"]);
+    assert_eq!(paper["options"]["alpha"].as_f64(), Some(0.5));
+    assert!(
+        count(&paper, "triangles") < count(&default, "triangles"),
+        "alpha 0.5: {} triangles, default: {}",
+        count(&paper, "triangles"),
+        count(&default, "triangles")
+    );
+}
