@@ -1,0 +1,335 @@
+//! Tests of the checkers in `common` on tiny hand-built meshes: each checker
+//! must accept a correct mesh and catch the one fault planted in a copy.
+//! Included once (from `mesh_properties.rs`) so they do not run in every
+//! test binary.
+
+use psmesh::geometry::{Domain, Embedded, InputPoint, Ring};
+use psmesh::{BoundaryEdge, Geometry, Mesh, NO_NEIGHBOR};
+
+use crate::common::*;
+
+const NO: u32 = NO_NEIGHBOR;
+
+/// A one-domain geometry (id 1) with one outer ring over all its points.
+fn one_ring(points: &[[f64; 3]], ring: &[u32]) -> Geometry {
+    Geometry {
+        name: "hand-made".into(),
+        points: points
+            .iter()
+            .map(|p| InputPoint {
+                x: p[0],
+                y: p[1],
+                spacing: p[2],
+            })
+            .collect(),
+        domains: vec![Domain {
+            id: 1,
+            rings: vec![Ring {
+                points: ring.to_vec(),
+                curved: Vec::new(),
+            }],
+        }],
+        embedded: Embedded::default(),
+    }
+}
+
+/// Boundary edges of domain 1, ring 0: (from, to, input edge).
+fn ring_edges(edges: &[(u32, u32, u32)]) -> Vec<BoundaryEdge> {
+    edges
+        .iter()
+        .map(|&(a, b, k)| BoundaryEdge {
+            nodes: [a, b],
+            domain: 1,
+            ring: 0,
+            edge: k,
+        })
+        .collect()
+}
+
+/// Neighbour table from the triangle list (fixture builder; checked against a
+/// hand-written table in `fixture_builder_matches_hand_written_links`).
+fn link_neighbors(triangles: &[[u32; 3]]) -> Vec<[u32; 3]> {
+    let mut rows = vec![[NO; 3]; triangles.len()];
+    for (t, tri) in triangles.iter().enumerate() {
+        for i in 0..3 {
+            let (a, b) = (tri[(i + 1) % 3], tri[(i + 2) % 3]);
+            for (n, other) in triangles.iter().enumerate() {
+                if (0..3).any(|j| other[(j + 1) % 3] == b && other[(j + 2) % 3] == a) {
+                    rows[t][i] = n as u32;
+                }
+            }
+        }
+    }
+    rows
+}
+
+fn mesh(
+    nodes: &[[f64; 2]],
+    spacing: f64,
+    triangles: &[[u32; 3]],
+    boundary: &[(u32, u32, u32)],
+) -> Mesh {
+    Mesh {
+        nodes: nodes.to_vec(),
+        node_spacing: vec![spacing; nodes.len()],
+        triangles: triangles.to_vec(),
+        triangle_domain: vec![1; triangles.len()],
+        neighbors: link_neighbors(triangles),
+        boundary_edges: ring_edges(boundary),
+        ..Mesh::default()
+    }
+}
+
+/// Unit square split along 0-2:
+///
+/// ```text
+///  3 ----- 2
+///  |  T1 / |
+///  |   /   |
+///  | / T0  |
+///  0 ----- 1
+/// ```
+fn square() -> (Mesh, Geometry) {
+    let m = mesh(
+        &[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+        1.0,
+        &[[0, 1, 2], [0, 2, 3]],
+        &[(0, 1, 0), (1, 2, 1), (2, 3, 2), (3, 0, 3)],
+    );
+    let g = one_ring(
+        &[
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 1.0],
+            [1.0, 1.0, 1.0],
+            [0.0, 1.0, 1.0],
+        ],
+        &[0, 1, 2, 3],
+    );
+    (m, g)
+}
+
+/// A flat kite 0 (0,0), 3 (1,-0.5), 1 (2,0), 2 (1,0.5), split along the long
+/// diagonal 0-1 when `wrong_diagonal` (node 3 is then inside the circumcircle
+/// of triangle 0-1-2, centre (1,-0.75), radius 1.25), else along 2-3.
+fn kite(wrong_diagonal: bool, spacing: f64) -> (Mesh, Geometry) {
+    let nodes = [[0.0, 0.0], [2.0, 0.0], [1.0, 0.5], [1.0, -0.5]];
+    let triangles: &[[u32; 3]] = if wrong_diagonal {
+        &[[0, 1, 2], [1, 0, 3]]
+    } else {
+        &[[0, 3, 2], [3, 1, 2]]
+    };
+    let m = mesh(
+        &nodes,
+        spacing,
+        triangles,
+        &[(0, 3, 0), (3, 1, 1), (1, 2, 2), (2, 0, 3)],
+    );
+    let g = one_ring(&nodes.map(|p| [p[0], p[1], spacing]), &[0, 3, 1, 2]);
+    (m, g)
+}
+
+/// The square with edge 0-1 split at node 4 (0.5, 0) (moved `lift` off the edge).
+fn split_square(lift: f64) -> (Mesh, Geometry) {
+    let m = mesh(
+        &[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, lift]],
+        0.8,
+        &[[0, 4, 3], [4, 1, 2], [4, 2, 3]],
+        &[(0, 4, 0), (4, 1, 0), (1, 2, 1), (2, 3, 2), (3, 0, 3)],
+    );
+    let g = one_ring(
+        &[
+            [0.0, 0.0, 0.8],
+            [1.0, 0.0, 0.8],
+            [1.0, 1.0, 0.8],
+            [0.0, 1.0, 0.8],
+        ],
+        &[0, 1, 2, 3],
+    );
+    (m, g)
+}
+
+fn expect_err(result: Result<(), String>, needle: &str) {
+    match result {
+        Ok(()) => panic!("checker accepted a broken mesh (expected '{needle}')"),
+        Err(text) => assert!(text.contains(needle), "expected '{needle}' in:\n{text}"),
+    }
+}
+
+#[test]
+fn fixture_builder_matches_hand_written_links() {
+    let (m, _) = square();
+    assert_eq!(m.neighbors, vec![[NO, 1, NO], [NO, NO, 0]]);
+    let (m, _) = split_square(0.0);
+    assert_eq!(m.neighbors, vec![[2, NO, NO], [NO, 2, NO], [NO, 0, 1]]);
+}
+
+#[test]
+fn correct_meshes_pass_every_check() {
+    for (m, g) in [square(), kite(false, 1.0), split_square(0.0)] {
+        verify_mesh(&m, &g).unwrap_or_else(|e| panic!("{e}"));
+    }
+    let (m, g) = square();
+    assert_eq!(count_holes(&g), 0);
+    check_euler(&m, 0).unwrap();
+}
+
+#[test]
+fn catches_flipped_triangle() {
+    let (mut m, g) = square();
+    m.triangles[0] = [0, 2, 1];
+    m.neighbors = vec![[NO, NO, 1], [NO, NO, 0]]; // keep the links honest
+    expect_err(check_orientation(&m), "triangle 0 [0, 2, 1] is clockwise");
+    assert!(verify_mesh(&m, &g).is_err());
+}
+
+#[test]
+fn catches_collinear_triangle() {
+    let (mut m, _) = square();
+    // 0, 1, 2 all on y = x; 0, 2, 3 stays counter-clockwise.
+    m.nodes[1] = [0.25, 0.25];
+    m.nodes[2] = [0.5, 0.5];
+    expect_err(check_orientation(&m), "is collinear");
+}
+
+#[test]
+fn catches_asymmetric_neighbour() {
+    let (mut m, g) = square();
+    m.neighbors[1][2] = NO;
+    expect_err(check_neighbors(&m), "NO_NEIGHBOR but triangle 0 shares it");
+    let (mut m, _) = square();
+    m.neighbors[0][0] = 1; // T1 does not run 2->1
+    expect_err(check_neighbors(&m), "does not run 2->1");
+    // The unlinked edge also shows up as a stray open edge.
+    let (mut m, _) = square();
+    m.neighbors[1][2] = NO;
+    expect_err(
+        check_open_edges_are_boundary(&m),
+        "not a listed outer/hole edge",
+    );
+    assert!(verify_mesh(&m, &g).is_err());
+}
+
+#[test]
+fn catches_overlapping_triangles() {
+    let (mut m, _) = square();
+    m.triangles.push([0, 1, 3]);
+    m.triangle_domain.push(1);
+    m.neighbors.push([NO; 3]);
+    expect_err(check_neighbors(&m), "belongs to two triangles");
+}
+
+#[test]
+fn catches_missing_boundary_edge() {
+    let (mut m, g) = square();
+    m.boundary_edges.retain(|e| e.edge != 2);
+    expect_err(check_open_edges_are_boundary(&m), "edge 2->3");
+    expect_err(check_input_edges_present(&m, &g), "(1, 0, 2)");
+    assert!(verify_mesh(&m, &g).is_err());
+}
+
+#[test]
+fn catches_boundary_edge_in_the_wrong_direction() {
+    let (mut m, _) = square();
+    m.boundary_edges[0].nodes = [1, 0];
+    expect_err(
+        check_open_edges_are_boundary(&m),
+        "only the other way round",
+    );
+}
+
+#[test]
+fn catches_input_edge_not_on_its_segment() {
+    let (m, g) = split_square(0.01);
+    expect_err(check_input_edges_present(&m, &g), "off the segment");
+    // And a broken chain: one piece of the split edge missing.
+    let (mut m, g) = split_square(0.0);
+    m.boundary_edges.remove(1);
+    expect_err(check_input_edges_present(&m, &g), "chain stops at node 4");
+}
+
+#[test]
+fn catches_non_delaunay_edge() {
+    let (m, g) = kite(true, 1.0);
+    check_orientation(&m).unwrap();
+    check_neighbors(&m).unwrap();
+    expect_err(check_delaunay(&m), "edge 0-1: node 3");
+    assert!(verify_mesh(&m, &g).is_err());
+    // The same edge as a constrained (listed) edge is allowed.
+    let (mut m, _) = kite(true, 1.0);
+    m.boundary_edges.push(BoundaryEdge {
+        nodes: [0, 1],
+        domain: 0,
+        ring: 0,
+        edge: 0,
+    });
+    check_delaunay(&m).unwrap();
+}
+
+#[test]
+fn catches_wrong_area() {
+    let (m, mut g) = square();
+    g.points[2].y = 1.5; // the input says 1.25, the mesh covers 1
+    expect_err(check_area(&m, &g), "total");
+}
+
+#[test]
+fn catches_wrong_euler_characteristic() {
+    let (m, _) = square();
+    expect_err(check_euler(&m, 1), "want 0");
+}
+
+#[test]
+fn catches_close_nodes_along_an_edge_and_off_the_edges() {
+    let (m, _) = square();
+    let m = Mesh {
+        node_spacing: vec![2.5; 4],
+        ..m
+    };
+    expect_err(check_min_node_distance(&m), "edge 0-1");
+    // Kite nodes 2 and 3 are 1 apart and not joined by an edge: only the
+    // grid search can find them (edges are >= 1.118 long, 0.5 x 2.2 = 1.1).
+    let (m, _) = kite(true, 2.2);
+    expect_err(
+        check_min_node_distance(&m),
+        "nodes 2 [1.0, 0.5] and 3 [1.0, -0.5]",
+    );
+    let text = check_min_node_distance(&m).unwrap_err();
+    assert!(text.contains("1 violation"), "{text}");
+}
+
+#[test]
+fn grid_search_handles_graded_spacing() {
+    // A row of nodes with spacing growing 1.5x per node; gaps equal to the
+    // left node's spacing, so the pair rule holds everywhere, except one pair
+    // squeezed to 0.4 x the smaller spacing.
+    let mut nodes = Vec::new();
+    let mut spacing = Vec::new();
+    let (mut x, mut s) = (0.0, 0.01);
+    for _ in 0..20 {
+        nodes.push([x, 0.0]);
+        spacing.push(s);
+        x += s;
+        s *= 1.5;
+    }
+    let m = Mesh {
+        nodes: nodes.clone(),
+        node_spacing: spacing.clone(),
+        ..Mesh::default()
+    };
+    // No triangles: only check_arrays complains, so call the search on a copy
+    // with one triangle far away that uses fresh nodes.
+    let far = |mut m: Mesh| {
+        let n = m.nodes.len() as u32;
+        m.nodes
+            .extend([[1e3, 1e3], [1e3 + 1.0, 1e3], [1e3, 1e3 + 1.0]]);
+        m.node_spacing.extend([1.0; 3]);
+        m.triangles.push([n, n + 1, n + 2]);
+        m.triangle_domain.push(1);
+        m.neighbors.push([NO; 3]);
+        m
+    };
+    check_min_node_distance(&far(m.clone())).unwrap();
+    let mut squeezed = m;
+    squeezed.nodes[11][0] = squeezed.nodes[10][0] + 0.4 * squeezed.node_spacing[10];
+    expect_err(check_min_node_distance(&far(squeezed)), "nodes 10");
+}

@@ -1,0 +1,817 @@
+//! Shared test helpers: loading geometry cases and one checker per mesh
+//! invariant, plus [`verify_mesh`] that runs them all.
+//!
+//! The checkers are deliberately independent of the code under test: they
+//! read the raw [`Geometry`] (not the validated form), find edges from the
+//! triangle list (not from the neighbour links), and use the `robust` crate's
+//! exact predicates directly (not `psmesh::predicates`). Each returns
+//! `Err(text)` naming the invariant, the number of violations and the first
+//! few of them with triangle / node indices and coordinates, so a failing test
+//! reads as a bug report.
+#![allow(dead_code)] // each test binary uses a different subset
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+
+use psmesh::{Geometry, Mesh, Options, NO_NEIGHBOR};
+
+/// Path of a case in the team's shared geometry set.
+pub fn shared_case_path(file: &str) -> PathBuf {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/geometries")).join(file)
+}
+
+/// Path of a case in the project's own test data (`tests/data`).
+pub fn data_case_path(file: &str) -> PathBuf {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data")).join(file)
+}
+
+/// Reads a shared geometry case (e.g. `"square.json"`), panicking with the path on error.
+pub fn shared_case(file: &str) -> Geometry {
+    read_case(&shared_case_path(file))
+}
+
+/// Reads one of the project's own test geometries from `tests/data`.
+pub fn data_case(file: &str) -> Geometry {
+    read_case(&data_case_path(file))
+}
+
+fn read_case(path: &Path) -> Geometry {
+    Geometry::from_json_file(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Meshes `geometry` with the default options, panicking with the error.
+pub fn mesh_default(geometry: &Geometry) -> Mesh {
+    psmesh::generate(geometry, &Options::default())
+        .unwrap_or_else(|e| panic!("generate({:?}) failed: {e}", geometry.name))
+}
+
+// ---------------------------------------------------------------------------
+// Reporting
+
+/// How many violations of one invariant are spelled out in the message.
+const SHOWN: usize = 8;
+
+/// Collects the violations of one invariant.
+struct Problems {
+    check: &'static str,
+    count: usize,
+    shown: Vec<String>,
+}
+
+impl Problems {
+    fn new(check: &'static str) -> Self {
+        Self {
+            check,
+            count: 0,
+            shown: Vec::new(),
+        }
+    }
+
+    fn add(&mut self, problem: impl FnOnce() -> String) {
+        self.count += 1;
+        if self.shown.len() < SHOWN {
+            self.shown.push(problem());
+        }
+    }
+
+    fn finish(self) -> Result<(), String> {
+        if self.count == 0 {
+            return Ok(());
+        }
+        let mut text = format!("{}: {} violation(s)", self.check, self.count);
+        for p in &self.shown {
+            text.push_str("\n    ");
+            text.push_str(p);
+        }
+        if self.count > self.shown.len() {
+            text.push_str(&format!(
+                "\n    ... and {} more",
+                self.count - self.shown.len()
+            ));
+        }
+        Err(text)
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Exact predicates, straight from `robust`
+
+fn coord(p: [f64; 2]) -> robust::Coord<f64> {
+    robust::Coord { x: p[0], y: p[1] }
+}
+
+/// Twice the signed area of (a, b, c), exact in sign.
+pub fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    robust::orient2d(coord(a), coord(b), coord(c))
+}
+
+/// Positive when `d` is strictly inside the circle through the CCW (a, b, c).
+pub fn in_circle(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
+    robust::incircle(coord(a), coord(b), coord(c), coord(d))
+}
+
+// ---------------------------------------------------------------------------
+// Small helpers over the flat arrays
+
+/// The directed edge of triangle `tri` opposite its corner `i` (CCW order, so
+/// the triangle lies on its left).
+fn edge_opposite(tri: [u32; 3], i: usize) -> (u32, u32) {
+    (tri[(i + 1) % 3], tri[(i + 2) % 3])
+}
+
+fn undirected(a: u32, b: u32) -> (u32, u32) {
+    (a.min(b), a.max(b))
+}
+
+fn node(mesh: &Mesh, n: u32) -> [f64; 2] {
+    mesh.nodes[n as usize]
+}
+
+fn dist(p: [f64; 2], q: [f64; 2]) -> f64 {
+    (p[0] - q[0]).hypot(p[1] - q[1])
+}
+
+/// Every undirected edge of the triangles.
+pub fn triangle_edges(mesh: &Mesh) -> HashSet<(u32, u32)> {
+    let mut edges = HashSet::with_capacity(mesh.triangles.len() * 2);
+    for tri in &mesh.triangles {
+        for i in 0..3 {
+            let (a, b) = edge_opposite(*tri, i);
+            edges.insert(undirected(a, b));
+        }
+    }
+    edges
+}
+
+/// Directed triangle edge -> (triangle, corner opposite it). Duplicates (two
+/// triangles running the same directed edge: overlap or a non-manifold mesh)
+/// are returned separately.
+/// Directed edge -> (triangle, corner opposite the edge).
+type DirectedEdges = HashMap<(u32, u32), (usize, usize)>;
+
+fn directed_edges(mesh: &Mesh) -> (DirectedEdges, Vec<(u32, u32)>) {
+    let mut map = HashMap::with_capacity(mesh.triangles.len() * 3);
+    let mut duplicates = Vec::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for i in 0..3 {
+            if map.insert(edge_opposite(*tri, i), (t, i)).is_some() {
+                duplicates.push(edge_opposite(*tri, i));
+            }
+        }
+    }
+    (map, duplicates)
+}
+
+/// The undirected edges listed in `Mesh::boundary_edges` (rings and embedded
+/// segments): the constrained edges that Delaunay flips must keep.
+pub fn constrained_edges(mesh: &Mesh) -> HashSet<(u32, u32)> {
+    mesh.boundary_edges
+        .iter()
+        .map(|e| undirected(e.nodes[0], e.nodes[1]))
+        .collect()
+}
+
+/// The mesh node at input point (x, y), found by coordinates: the output is
+/// translated back from the local frame, so it may differ from the input in
+/// the last bits. `None` when no node is close or two nodes are.
+pub fn find_node(mesh: &Mesh, x: f64, y: f64, spacing: f64) -> Option<u32> {
+    let tolerance = 1e-7 * spacing + 16.0 * f64::EPSILON * x.abs().max(y.abs());
+    let mut found = None;
+    for (n, p) in mesh.nodes.iter().enumerate() {
+        if dist(*p, [x, y]) <= tolerance {
+            if found.is_some() {
+                return None;
+            }
+            found = Some(n as u32);
+        }
+    }
+    found
+}
+
+// ---------------------------------------------------------------------------
+// One checker per invariant
+
+/// Array lengths agree, indices are in range, values are finite, spacings
+/// positive, no triangle repeats a node. Every other checker runs this first
+/// so that none of them can index out of range.
+pub fn check_arrays(mesh: &Mesh) -> Result<(), String> {
+    let mut p = Problems::new("array shapes and ranges");
+    let nodes = mesh.nodes.len();
+    let triangles = mesh.triangles.len();
+    if mesh.node_spacing.len() != nodes {
+        p.add(|| format!("{} nodes but {} spacings", nodes, mesh.node_spacing.len()));
+    }
+    if mesh.triangle_domain.len() != triangles {
+        p.add(|| {
+            format!(
+                "{triangles} triangles but {} domain ids",
+                mesh.triangle_domain.len()
+            )
+        });
+    }
+    if mesh.neighbors.len() != triangles {
+        p.add(|| {
+            format!(
+                "{triangles} triangles but {} neighbour rows",
+                mesh.neighbors.len()
+            )
+        });
+    }
+    for (n, xy) in mesh.nodes.iter().enumerate() {
+        if !(xy[0].is_finite() && xy[1].is_finite()) {
+            p.add(|| format!("node {n} at {xy:?} is not finite"));
+        }
+    }
+    for (n, s) in mesh.node_spacing.iter().enumerate() {
+        if !(s.is_finite() && *s > 0.0) {
+            p.add(|| format!("node {n} has spacing {s}"));
+        }
+    }
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        if tri.iter().any(|&v| v as usize >= nodes) {
+            p.add(|| format!("triangle {t} {tri:?} names a node >= {nodes}"));
+        } else if tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] {
+            p.add(|| format!("triangle {t} {tri:?} repeats a node"));
+        }
+    }
+    for (t, row) in mesh.neighbors.iter().enumerate() {
+        if row
+            .iter()
+            .any(|&n| n != NO_NEIGHBOR && n as usize >= triangles)
+        {
+            p.add(|| format!("triangle {t} has neighbours {row:?}, out of range"));
+        }
+    }
+    for (k, e) in mesh.boundary_edges.iter().enumerate() {
+        if e.nodes.iter().any(|&v| v as usize >= nodes) || e.nodes[0] == e.nodes[1] {
+            p.add(|| format!("boundary edge {k} {e:?} has bad nodes"));
+        }
+    }
+    if triangles == 0 {
+        p.add(|| "the mesh has no triangles".to_string());
+    }
+    p.finish()
+}
+
+/// Every triangle is counter-clockwise with positive area, by exact orient2d.
+pub fn check_orientation(mesh: &Mesh) -> Result<(), String> {
+    check_arrays(mesh)?;
+    let mut p = Problems::new("triangles counter-clockwise with positive area (exact orient2d)");
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let [a, b, c] = tri.map(|v| node(mesh, v));
+        let o = orient(a, b, c);
+        if o <= 0.0 {
+            let kind = if o == 0.0 { "collinear" } else { "clockwise" };
+            p.add(|| format!("triangle {t} {tri:?} is {kind}: {a:?} {b:?} {c:?}"));
+        }
+    }
+    p.finish()
+}
+
+/// Neighbour links are symmetric and consistent: `neighbors[t][i] = n` means
+/// n runs the edge opposite corner i of t in the other direction and names t
+/// back across it; every edge shared by two triangles is linked; no directed
+/// edge belongs to two triangles.
+pub fn check_neighbors(mesh: &Mesh) -> Result<(), String> {
+    check_arrays(mesh)?;
+    let mut p = Problems::new("neighbour links symmetric and consistent");
+    let (directed, duplicates) = directed_edges(mesh);
+    for (a, b) in duplicates {
+        p.add(|| format!("directed edge {a}->{b} belongs to two triangles (overlap)"));
+    }
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for i in 0..3 {
+            let (a, b) = edge_opposite(*tri, i);
+            let link = mesh.neighbors[t][i];
+            let twin = directed.get(&(b, a)).copied();
+            match (link, twin) {
+                (NO_NEIGHBOR, None) => {}
+                (NO_NEIGHBOR, Some((n, _))) => p.add(|| {
+                    format!("triangle {t} edge {a}-{b}: NO_NEIGHBOR but triangle {n} shares it")
+                }),
+                (n, None) => p.add(|| {
+                    format!(
+                        "triangle {t} edge {a}-{b}: neighbour {n} {:?} does not run {b}->{a}",
+                        mesh.triangles[n as usize]
+                    )
+                }),
+                (n, Some((m, j))) => {
+                    if n as usize != m {
+                        p.add(|| {
+                            format!("triangle {t} edge {a}-{b}: neighbour {n}, but triangle {m} runs {b}->{a}")
+                        });
+                    } else if mesh.neighbors[m][j] as usize != t {
+                        p.add(|| {
+                            format!(
+                                "triangle {t} -> {m} across {a}-{b}, but {m} names {} back",
+                                mesh.neighbors[m][j]
+                            )
+                        });
+                    }
+                }
+            }
+            if link as usize == t {
+                p.add(|| format!("triangle {t} is its own neighbour"));
+            }
+        }
+    }
+    p.finish()
+}
+
+/// Every node is a corner of some triangle.
+pub fn check_no_orphan_nodes(mesh: &Mesh) -> Result<(), String> {
+    check_arrays(mesh)?;
+    let mut used = vec![false; mesh.nodes.len()];
+    for tri in &mesh.triangles {
+        for &v in tri {
+            used[v as usize] = true;
+        }
+    }
+    let mut p = Problems::new("every node is used by a triangle");
+    for (n, u) in used.iter().enumerate() {
+        if !u {
+            p.add(|| format!("node {n} at {:?} is in no triangle", mesh.nodes[n]));
+        }
+    }
+    p.finish()
+}
+
+/// The triangle edges with `NO_NEIGHBOR` are exactly the outer and hole
+/// boundary edges of `Mesh::boundary_edges` (ring edges not shared by two
+/// domains), in the same direction (domain on the left). Every ring boundary
+/// edge is a directed edge of a triangle of its domain; every embedded
+/// segment is a triangle edge.
+pub fn check_open_edges_are_boundary(mesh: &Mesh) -> Result<(), String> {
+    check_arrays(mesh)?;
+    let mut p = Problems::new("open triangle edges == listed outer/hole boundary edges");
+    let (directed, _) = directed_edges(mesh);
+    let all = triangle_edges(mesh);
+    let ring_edges: HashSet<(u32, u32)> = mesh
+        .boundary_edges
+        .iter()
+        .filter(|e| e.domain != 0)
+        .map(|e| (e.nodes[0], e.nodes[1]))
+        .collect();
+    for (k, e) in mesh.boundary_edges.iter().enumerate() {
+        let (a, b) = (e.nodes[0], e.nodes[1]);
+        if e.domain == 0 {
+            if !all.contains(&undirected(a, b)) {
+                p.add(|| format!("embedded segment {k} {e:?} is not a triangle edge"));
+            }
+            continue;
+        }
+        match directed.get(&(a, b)) {
+            None => p.add(|| {
+                let hint = if all.contains(&undirected(a, b)) {
+                    "only the other way round (domain on the wrong side)"
+                } else {
+                    "not at all"
+                };
+                format!("boundary edge {k} {e:?} is a triangle edge {hint}")
+            }),
+            Some(&(t, _)) if mesh.triangle_domain[t] != e.domain => p.add(|| {
+                format!(
+                    "boundary edge {k} {e:?}: triangle {t} on its left has domain {}",
+                    mesh.triangle_domain[t]
+                )
+            }),
+            Some(_) => {}
+        }
+    }
+    // Outer/hole edges: listed once, with no listed twin from another domain.
+    let outer: HashSet<(u32, u32)> = ring_edges
+        .iter()
+        .copied()
+        .filter(|&(a, b)| !ring_edges.contains(&(b, a)))
+        .collect();
+    let mut open = HashSet::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for i in 0..3 {
+            if mesh.neighbors[t][i] == NO_NEIGHBOR {
+                let (a, b) = edge_opposite(*tri, i);
+                open.insert((a, b));
+                if !outer.contains(&(a, b)) {
+                    p.add(|| {
+                        format!(
+                            "triangle {t} edge {a}->{b} ({:?} -> {:?}) has NO_NEIGHBOR but is not a listed outer/hole edge",
+                            node(mesh, a),
+                            node(mesh, b)
+                        )
+                    });
+                }
+            }
+        }
+    }
+    let mut missing: Vec<_> = outer.difference(&open).copied().collect();
+    missing.sort_unstable();
+    for (a, b) in missing {
+        p.add(|| format!("listed outer/hole edge {a}->{b} is not an open triangle edge"));
+    }
+    p.finish()
+}
+
+/// Every input ring edge (and embedded segment) is present as a chain of mesh
+/// edges: the `Mesh::boundary_edges` entries with its (domain, ring, edge)
+/// form one path from the mesh node at one end point to the node at the
+/// other, through nodes on the segment (within rounding) in order along it,
+/// all in one direction, and each of those is a raw triangle edge.
+pub fn check_input_edges_present(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
+    check_arrays(mesh)?;
+    let mut p = Problems::new("every input edge is a chain of mesh edges");
+    let all = triangle_edges(mesh);
+    let mut groups: HashMap<(i32, u32, u32), Vec<[u32; 2]>> = HashMap::new();
+    for e in &mesh.boundary_edges {
+        groups
+            .entry((e.domain, e.ring, e.edge))
+            .or_default()
+            .push(e.nodes);
+    }
+    // Every input edge: (key, point a, point b).
+    let mut wanted = Vec::new();
+    for d in &geometry.domains {
+        for (r, ring) in d.rings.iter().enumerate() {
+            let n = ring.points.len();
+            for k in 0..n {
+                let key = (d.id, r as u32, k as u32);
+                wanted.push((key, ring.points[k], ring.points[(k + 1) % n]));
+            }
+        }
+    }
+    for (l, line) in geometry.embedded.lines.iter().enumerate() {
+        for s in 0..line.len().saturating_sub(1) {
+            wanted.push(((0, l as u32, s as u32), line[s], line[s + 1]));
+        }
+    }
+    let wanted_keys: HashSet<_> = wanted.iter().map(|w| w.0).collect();
+    let mut stray: Vec<_> = groups
+        .keys()
+        .filter(|k| !wanted_keys.contains(k))
+        .copied()
+        .collect();
+    stray.sort_unstable();
+    for key in stray {
+        p.add(|| format!("boundary edges name (domain, ring, edge) = {key:?}, not in the input"));
+    }
+    for (key, pa, pb) in wanted {
+        let (Some(ia), Some(ib)) = (
+            geometry.points.get(pa as usize),
+            geometry.points.get(pb as usize),
+        ) else {
+            p.add(|| format!("input edge {key:?} names points {pa}, {pb} out of range"));
+            continue;
+        };
+        let (Some(na), Some(nb)) = (
+            find_node(mesh, ia.x, ia.y, ia.spacing),
+            find_node(mesh, ib.x, ib.y, ib.spacing),
+        ) else {
+            p.add(|| {
+                format!("input edge {key:?}: end point {pa} or {pb} is not (exactly one) mesh node")
+            });
+            continue;
+        };
+        let Some(chain) = groups.get(&key) else {
+            p.add(|| format!("input edge {key:?} (points {pa}->{pb}): no boundary edges at all"));
+            continue;
+        };
+        if let Err(why) = walk_chain(mesh, chain, na, nb, &all) {
+            p.add(|| format!("input edge {key:?} (points {pa}->{pb}, nodes {na}->{nb}): {why}"));
+        }
+    }
+    p.finish()
+}
+
+/// Follows `chain` from node `na` to node `nb` (or from `nb` to `na`, for a
+/// ring given the other way round), checking the path and its geometry.
+fn walk_chain(
+    mesh: &Mesh,
+    chain: &[[u32; 2]],
+    na: u32,
+    nb: u32,
+    all: &HashSet<(u32, u32)>,
+) -> Result<(), String> {
+    for e in chain {
+        if !all.contains(&undirected(e[0], e[1])) {
+            return Err(format!("listed edge {e:?} is not a triangle edge"));
+        }
+    }
+    // All listed in one direction: from the start node the chain runs forward.
+    let starts_at_a = chain.iter().any(|e| e[0] == na);
+    let (start, end) = if starts_at_a { (na, nb) } else { (nb, na) };
+    let next: HashMap<u32, u32> = chain.iter().map(|e| (e[0], e[1])).collect();
+    if next.len() != chain.len() {
+        return Err(format!("a node starts two edges: {chain:?}"));
+    }
+    let (a, b) = (node(mesh, start), node(mesh, end));
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let length = dx.hypot(dy);
+    let tolerance = 1e-9 * length + 16.0 * f64::EPSILON * a[0].abs().max(a[1].abs());
+    let mut at = start;
+    let mut last_t = 0.0;
+    let mut steps = 0;
+    // One more round than there are edges, so a missing link is found as such
+    // and a cycle cannot loop.
+    for _ in 0..=chain.len() {
+        steps += 1;
+        let Some(&to) = next.get(&at) else {
+            return Err(format!(
+                "chain stops at node {at} before node {end}, {} edges listed: {chain:?}",
+                chain.len()
+            ));
+        };
+        let q = node(mesh, to);
+        // Distance from the line a-b and position along it, from local differences.
+        let (qx, qy) = (q[0] - a[0], q[1] - a[1]);
+        let off_line = (dx * qy - dy * qx).abs() / length;
+        let t = (dx * qx + dy * qy) / (length * length);
+        if off_line > tolerance {
+            return Err(format!("node {to} {q:?} is {off_line:e} off the segment"));
+        }
+        if t <= last_t || (to != end && t >= 1.0) {
+            return Err(format!(
+                "node {to} {q:?} is out of order along the segment (t = {t})"
+            ));
+        }
+        last_t = t;
+        at = to;
+        if at == end {
+            break;
+        }
+    }
+    if at != end {
+        return Err(format!("chain does not reach node {end}: {chain:?}"));
+    }
+    if steps != chain.len() {
+        return Err(format!(
+            "{} edges listed but the path from {start} to {end} has {steps}: {chain:?}",
+            chain.len()
+        ));
+    }
+    Ok(())
+}
+
+/// Absolute area of a ring of input points, from differences to its first
+/// point so UTM-sized coordinates keep their precision.
+fn ring_area(geometry: &Geometry, ring: &[u32]) -> f64 {
+    let p = |i: usize| geometry.points[ring[i] as usize];
+    let o = p(0);
+    let mut twice = 0.0;
+    for i in 1..ring.len().saturating_sub(1) {
+        let (u, v) = (p(i), p(i + 1));
+        twice += (u.x - o.x) * (v.y - o.y) - (v.x - o.x) * (u.y - o.y);
+    }
+    0.5 * twice.abs()
+}
+
+/// Per domain id: outer ring area minus inner ring areas (an inner ring is a
+/// hole or a nested domain; either way it is not this domain's area).
+pub fn domain_areas(geometry: &Geometry) -> Vec<(i32, f64)> {
+    geometry
+        .domains
+        .iter()
+        .map(|d| {
+            let mut area = 0.0;
+            for (r, ring) in d.rings.iter().enumerate() {
+                let a = ring_area(geometry, &ring.points);
+                area += if r == 0 { a } else { -a };
+            }
+            (d.id, area)
+        })
+        .collect()
+}
+
+/// The triangle areas of each domain sum to that domain's area (shoelace of
+/// its input rings, outer minus inner) within 1e-9 relative, and so does the
+/// total.
+pub fn check_area(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
+    check_arrays(mesh)?;
+    let mut p = Problems::new("triangle areas sum to the domain area (1e-9 relative)");
+    let expected = domain_areas(geometry);
+    let total_expected: f64 = expected.iter().map(|e| e.1).sum();
+    let mut by_domain: HashMap<i32, f64> = HashMap::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let [a, b, c] = tri.map(|v| node(mesh, v));
+        *by_domain.entry(mesh.triangle_domain[t]).or_default() += 0.5 * orient(a, b, c);
+    }
+    let total: f64 = by_domain.values().sum();
+    let tolerance = 1e-9 * total_expected.abs();
+    if (total - total_expected).abs() > tolerance {
+        p.add(|| {
+            format!(
+                "total: triangles {total:.15e}, domains {total_expected:.15e}, relative difference {:e}",
+                (total - total_expected).abs() / total_expected.abs()
+            )
+        });
+    }
+    for (id, want) in &expected {
+        let got = by_domain.get(id).copied().unwrap_or(0.0);
+        if (got - want).abs() > tolerance {
+            p.add(|| format!("domain {id}: triangles {got:.15e}, rings {want:.15e}"));
+        }
+    }
+    let mut unknown: Vec<_> = by_domain
+        .keys()
+        .filter(|id| !expected.iter().any(|e| e.0 == **id))
+        .copied()
+        .collect();
+    unknown.sort_unstable();
+    for id in unknown {
+        p.add(|| format!("triangles carry domain id {id}, which the input does not have"));
+    }
+    p.finish()
+}
+
+/// Holes of the union of all domains: inner rings that are not the outer ring
+/// of another domain given in reverse (those are nested domains).
+pub fn count_holes(geometry: &Geometry) -> usize {
+    let point_set = |ring: &[u32]| {
+        let mut v = ring.to_vec();
+        v.sort_unstable();
+        v
+    };
+    let outers: Vec<Vec<u32>> = geometry
+        .domains
+        .iter()
+        .filter_map(|d| d.rings.first().map(|r| point_set(&r.points)))
+        .collect();
+    geometry
+        .domains
+        .iter()
+        .flat_map(|d| d.rings.iter().skip(1))
+        .filter(|r| !outers.contains(&point_set(&r.points)))
+        .count()
+}
+
+/// Euler's formula for one connected region with `holes` holes:
+/// V - E + F = 1 - holes (V: nodes used by triangles, E: unique edges, F: triangles).
+pub fn check_euler(mesh: &Mesh, holes: usize) -> Result<(), String> {
+    check_arrays(mesh)?;
+    let mut p = Problems::new("Euler V - E + F = 1 - holes");
+    let used: HashSet<u32> = mesh.triangles.iter().flatten().copied().collect();
+    let v = used.len() as i64;
+    let e = triangle_edges(mesh).len() as i64;
+    let f = mesh.triangles.len() as i64;
+    let want = 1 - holes as i64;
+    if v - e + f != want {
+        p.add(|| format!("V {v} - E {e} + F {f} = {}, want {want}", v - e + f));
+    }
+    p.finish()
+}
+
+/// Every non-constrained interior edge is locally Delaunay: the vertex of
+/// each adjacent triangle opposite the edge is not strictly inside the other
+/// triangle's circumcircle (exact incircle). Constrained edges are those in
+/// `Mesh::boundary_edges`.
+pub fn check_delaunay(mesh: &Mesh) -> Result<(), String> {
+    check_arrays(mesh)?;
+    let mut p = Problems::new("non-constrained interior edges locally Delaunay (exact incircle)");
+    let constrained = constrained_edges(mesh);
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for i in 0..3 {
+            let n = mesh.neighbors[t][i];
+            if n == NO_NEIGHBOR {
+                continue;
+            }
+            let (a, b) = edge_opposite(*tri, i);
+            if constrained.contains(&undirected(a, b)) {
+                continue;
+            }
+            let other = mesh.triangles[n as usize];
+            // The corner of the neighbour off the shared edge (if the links are
+            // broken there may be none: check_neighbors reports that).
+            let Some(&opposite) = other.iter().find(|&&v| v != a && v != b) else {
+                continue;
+            };
+            if other.iter().filter(|&&v| v == a || v == b).count() != 2 {
+                continue;
+            }
+            let [pa, pb, pc] = tri.map(|v| node(mesh, v));
+            let d = node(mesh, opposite);
+            if in_circle(pa, pb, pc, d) > 0.0 {
+                p.add(|| {
+                    format!(
+                        "edge {a}-{b}: node {opposite} {d:?} of triangle {n} is inside the circumcircle of triangle {t} {tri:?}"
+                    )
+                });
+            }
+        }
+    }
+    p.finish()
+}
+
+/// No two nodes are closer than 0.5 x the smaller of their spacings: first
+/// along every mesh edge, then over all pairs with a grid per spacing level
+/// (not O(n^2)). Node i only has to look within r_i = 0.5 s_i, and only for
+/// nodes with r_j >= r_i; nodes are bucketed by level L = floor(log2(s / s_min))
+/// into a grid of cell size s_min 2^L >= r for every node of that level, so
+/// node i looks at 3 x 3 cells of each level >= its own.
+pub fn check_min_node_distance(mesh: &Mesh) -> Result<(), String> {
+    check_arrays(mesh)?;
+    let mut p = Problems::new("no two nodes closer than 0.5 x the smaller spacing");
+    let s = &mesh.node_spacing;
+    let close = |i: usize, j: usize| {
+        let d = dist(mesh.nodes[i], mesh.nodes[j]);
+        (d < 0.5 * s[i].min(s[j])).then_some(d)
+    };
+    let mut reported: HashSet<(u32, u32)> = HashSet::new();
+    for (a, b) in triangle_edges(mesh) {
+        if let Some(d) = close(a as usize, b as usize) {
+            reported.insert((a, b));
+            p.add(|| {
+                format!(
+                    "edge {a}-{b}: length {d:e}, spacings {} and {}",
+                    s[a as usize], s[b as usize]
+                )
+            });
+        }
+    }
+    let n = mesh.nodes.len();
+    if n < 2 {
+        return p.finish();
+    }
+    let s_min = s.iter().copied().fold(f64::INFINITY, f64::min);
+    let (x0, y0) = mesh
+        .nodes
+        .iter()
+        .fold((f64::INFINITY, f64::INFINITY), |m, q| {
+            (m.0.min(q[0]), m.1.min(q[1]))
+        });
+    let level = |i: usize| ((s[i] / s_min).log2().floor().max(0.0) as u32).min(62);
+    let cell_size = |l: u32| s_min * (1u64 << l) as f64;
+    let cell = |i: usize, l: u32| {
+        let c = cell_size(l);
+        let q = mesh.nodes[i];
+        (
+            ((q[0] - x0) / c).floor() as i64,
+            ((q[1] - y0) / c).floor() as i64,
+        )
+    };
+    let mut grids: Vec<HashMap<(i64, i64), Vec<usize>>> = Vec::new();
+    for i in 0..n {
+        let l = level(i) as usize;
+        if grids.len() <= l {
+            grids.resize_with(l + 1, HashMap::new);
+        }
+        grids[l].entry(cell(i, l as u32)).or_default().push(i);
+    }
+    for i in 0..n {
+        let r_i = 0.5 * s[i];
+        // Cell size of level l is s_min 2^l >= s_i / 2 = r_i for l >= level(i).
+        for (l, grid) in grids.iter().enumerate().skip(level(i) as usize) {
+            let (cx, cy) = cell(i, l as u32);
+            for gx in cx - 1..=cx + 1 {
+                for gy in cy - 1..=cy + 1 {
+                    let Some(bucket) = grid.get(&(gx, gy)) else {
+                        continue;
+                    };
+                    for &j in bucket {
+                        // Each pair once: by the smaller radius, ties by index.
+                        if j == i || (0.5 * s[j] < r_i) || (s[j] == s[i] && j < i) {
+                            continue;
+                        }
+                        let key = undirected(i as u32, j as u32);
+                        if let Some(d) = close(i, j) {
+                            if reported.insert(key) {
+                                p.add(|| {
+                                    format!(
+                                        "nodes {i} {:?} and {j} {:?}: distance {d:e}, spacings {} and {}",
+                                        mesh.nodes[i], mesh.nodes[j], s[i], s[j]
+                                    )
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    p.finish()
+}
+
+/// Runs every checker and reports all failures together.
+pub fn verify_mesh(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
+    check_arrays(mesh)?;
+    let results = [
+        check_orientation(mesh),
+        check_neighbors(mesh),
+        check_no_orphan_nodes(mesh),
+        check_open_edges_are_boundary(mesh),
+        check_input_edges_present(mesh, geometry),
+        check_area(mesh, geometry),
+        check_euler(mesh, count_holes(geometry)),
+        check_delaunay(mesh),
+        check_min_node_distance(mesh),
+    ];
+    let failures: Vec<String> = results.into_iter().filter_map(Result::err).collect();
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "mesh of {:?} ({} nodes, {} triangles) breaks {} invariant(s):\n{}",
+            geometry.name,
+            mesh.nodes.len(),
+            mesh.triangles.len(),
+            failures.len(),
+            failures.join("\n")
+        ))
+    }
+}

@@ -1,0 +1,158 @@
+//! Determinism (issue 2): the same input twice gives bitwise-identical
+//! output; the input translated by (5e5, 4.2e6) (UTM-sized coordinates) gives
+//! the same connectivity and coordinates equal to the translated ones within
+//! 1e-6 x the node spacing.
+
+mod common;
+
+use common::*;
+use psmesh::{Geometry, Mesh, Report, StageTimes};
+
+const SHIFT: [f64; 2] = [5e5, 4.2e6];
+
+fn cases() -> Vec<Geometry> {
+    vec![
+        shared_case("square.json"),
+        shared_case("concave_slots.json"),
+        data_case("square_with_square_hole.json"),
+    ]
+}
+
+/// The report without its stage times (wall-clock, never reproducible).
+fn counts(report: &Report) -> Report {
+    Report {
+        times: StageTimes::default(),
+        ..report.clone()
+    }
+}
+
+/// First difference between two meshes, comparing every f64 by its bits.
+fn bitwise_difference(a: &Mesh, b: &Mesh) -> Option<String> {
+    if a.nodes.len() != b.nodes.len() || a.triangles.len() != b.triangles.len() {
+        return Some(format!(
+            "sizes differ: {} / {} nodes, {} / {} triangles",
+            a.nodes.len(),
+            b.nodes.len(),
+            a.triangles.len(),
+            b.triangles.len()
+        ));
+    }
+    let bits = |p: &[f64; 2]| p.map(f64::to_bits);
+    if let Some(n) = (0..a.nodes.len()).find(|&n| bits(&a.nodes[n]) != bits(&b.nodes[n])) {
+        return Some(format!("node {n}: {:?} vs {:?}", a.nodes[n], b.nodes[n]));
+    }
+    let spacing_bits = |m: &Mesh| {
+        m.node_spacing
+            .iter()
+            .map(|s| s.to_bits())
+            .collect::<Vec<_>>()
+    };
+    if spacing_bits(a) != spacing_bits(b) {
+        return Some("node_spacing differs".into());
+    }
+    connectivity_difference(a, b).or_else(|| {
+        (counts(&a.report) != counts(&b.report)).then(|| {
+            format!(
+                "reports differ: {:?} vs {:?}",
+                counts(&a.report),
+                counts(&b.report)
+            )
+        })
+    })
+}
+
+/// First difference in triangles, neighbours, domains or boundary edges.
+fn connectivity_difference(a: &Mesh, b: &Mesh) -> Option<String> {
+    if a.triangles.len() != b.triangles.len() || a.nodes.len() != b.nodes.len() {
+        return Some(format!(
+            "sizes differ: {} / {} nodes, {} / {} triangles",
+            a.nodes.len(),
+            b.nodes.len(),
+            a.triangles.len(),
+            b.triangles.len()
+        ));
+    }
+    let differing = (0..a.triangles.len())
+        .filter(|&t| a.triangles[t] != b.triangles[t])
+        .count();
+    if differing > 0 {
+        let t = (0..a.triangles.len())
+            .find(|&t| a.triangles[t] != b.triangles[t])
+            .unwrap_or_default();
+        return Some(format!(
+            "{differing} triangles differ, first {t}: {:?} vs {:?}",
+            a.triangles[t], b.triangles[t]
+        ));
+    }
+    if a.neighbors != b.neighbors {
+        return Some("neighbors differ".into());
+    }
+    if a.triangle_domain != b.triangle_domain {
+        return Some("triangle_domain differs".into());
+    }
+    if a.boundary_edges != b.boundary_edges {
+        return Some("boundary_edges differ".into());
+    }
+    None
+}
+
+fn translated(geometry: &Geometry) -> Geometry {
+    let mut moved = geometry.clone();
+    for p in &mut moved.points {
+        p.x += SHIFT[0];
+        p.y += SHIFT[1];
+    }
+    moved
+}
+
+#[test]
+fn same_input_twice_gives_bitwise_identical_mesh() {
+    for geometry in cases() {
+        let first = mesh_default(&geometry);
+        let second = mesh_default(&geometry);
+        if let Some(why) = bitwise_difference(&first, &second) {
+            panic!("{}: two runs differ: {why}", geometry.name);
+        }
+    }
+}
+
+#[test]
+fn translated_input_gives_same_connectivity_and_translated_nodes() {
+    for geometry in cases() {
+        let here = mesh_default(&geometry);
+        let far = mesh_default(&translated(&geometry));
+        if let Some(why) = connectivity_difference(&here, &far) {
+            panic!("{}: translated by {SHIFT:?}: {why}", geometry.name);
+        }
+        let mut worst = 0.0f64;
+        for (n, (p, q)) in here.nodes.iter().zip(&far.nodes).enumerate() {
+            let error = (q[0] - (p[0] + SHIFT[0]))
+                .abs()
+                .max((q[1] - (p[1] + SHIFT[1])).abs());
+            let relative = error / here.node_spacing[n];
+            worst = worst.max(relative);
+            assert!(
+                relative <= 1e-6,
+                "{}: node {n}: {p:?} translated is {q:?}, off by {error:e} = {relative:e} x spacing",
+                geometry.name
+            );
+            let spacing_error =
+                (far.node_spacing[n] - here.node_spacing[n]).abs() / here.node_spacing[n];
+            assert!(
+                spacing_error <= 1e-6,
+                "{}: node {n}: spacing {} vs {}",
+                geometry.name,
+                here.node_spacing[n],
+                far.node_spacing[n]
+            );
+        }
+        println!(
+            "{}: translated mesh: worst node offset {worst:e} x spacing",
+            geometry.name
+        );
+        // The translated mesh must itself be a valid mesh of the translated input.
+        if let Err(text) = verify_mesh(&far, &translated(&geometry)) {
+            panic!("{text}");
+        }
+    }
+}

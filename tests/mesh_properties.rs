@@ -1,0 +1,138 @@
+//! Mesh invariants on the shared cases `square` and `concave_slots` and on the
+//! project's own `square_with_square_hole`, meshed with `Options::default()`:
+//! orientation, neighbour links, boundary edges, input edges as chains, area,
+//! Euler characteristic, local Delaunay property, minimum node distance
+//! (issue 2, "Tests that must exist and pass"); lost-edge recovery on
+//! `concave_slots`; spacing conformance on `square`.
+//!
+//! Run with `--nocapture` to see the quality figures each test prints.
+
+#[path = "common/checker_tests.rs"]
+mod checker_tests;
+mod common;
+
+use std::collections::BTreeSet;
+
+use common::*;
+use psmesh::quality::{mesh_quality, min_angle_histogram};
+use psmesh::{Geometry, Mesh};
+
+/// Meshes `geometry`, prints its report and quality, and asserts every invariant.
+fn mesh_and_verify(geometry: &Geometry) -> Mesh {
+    let mesh = mesh_default(geometry);
+    let quality = mesh_quality(&mesh);
+    println!("{}: {:?}", geometry.name, mesh.report);
+    println!("{}: {quality}", geometry.name);
+    println!(
+        "{}: min-angle histogram (10 degree bins) {:?}",
+        geometry.name,
+        min_angle_histogram(&mesh, 6)
+    );
+    if let Err(text) = verify_mesh(&mesh, geometry) {
+        panic!("{text}");
+    }
+    assert_eq!(quality.degenerate_triangles, 0);
+    assert_eq!(quality.inverted_triangles, 0);
+    assert_eq!(mesh.report.nodes, mesh.nodes.len(), "report.nodes");
+    assert_eq!(
+        mesh.report.triangles,
+        mesh.triangles.len(),
+        "report.triangles"
+    );
+    mesh
+}
+
+#[test]
+fn square_meets_every_invariant() {
+    let geometry = shared_case("square.json");
+    let mesh = mesh_and_verify(&geometry);
+    // Unit square at spacing 0.05: equilateral triangles of side 0.05 would
+    // give 1 / (sqrt(3) / 4 * 0.05^2) ~ 924; a count far off that is not
+    // spacing-controlled.
+    assert!(
+        (400..2000).contains(&mesh.triangles.len()),
+        "{} triangles",
+        mesh.triangles.len()
+    );
+}
+
+#[test]
+fn concave_slots_meets_every_invariant() {
+    mesh_and_verify(&shared_case("concave_slots.json"));
+}
+
+#[test]
+fn square_with_square_hole_meets_every_invariant() {
+    let geometry = data_case("square_with_square_hole.json");
+    assert_eq!(count_holes(&geometry), 1);
+    let mesh = mesh_and_verify(&geometry);
+    // No triangle inside the hole (0.7..1.3)^2: area and Euler already say
+    // so globally; this names the offender.
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let c = tri.iter().fold([0.0, 0.0], |c, &v| {
+            let p = mesh.nodes[v as usize];
+            [c[0] + p[0] / 3.0, c[1] + p[1] / 3.0]
+        });
+        let inside = (0.7..1.3).contains(&c[0]) && (0.7..1.3).contains(&c[1]);
+        assert!(
+            !inside,
+            "triangle {t} {tri:?} has its centroid {c:?} in the hole"
+        );
+    }
+}
+
+#[test]
+fn concave_slots_recovers_lost_edges() {
+    let geometry = shared_case("concave_slots.json");
+    let mesh = mesh_default(&geometry);
+    let report = &mesh.report;
+    println!(
+        "concave_slots: lost edges {}, pseudo-points added {}, removed {}, left {}",
+        report.lost_edges,
+        report.pseudo_points_added,
+        report.pseudo_points_removed,
+        report.pseudo_points_left
+    );
+    assert!(report.lost_edges > 0, "no edge was lost: {report:?}");
+    assert!(
+        report.pseudo_points_added > 0,
+        "no pseudo-point added: {report:?}"
+    );
+    assert_eq!(
+        report.pseudo_points_added,
+        report.pseudo_points_removed + report.pseudo_points_left,
+        "pseudo-points added = removed + left"
+    );
+    // All 12 input edges are in the final mesh as chains of mesh edges ...
+    if let Err(text) = check_input_edges_present(&mesh, &geometry) {
+        panic!("{text}");
+    }
+    let edges: BTreeSet<(i32, u32, u32)> = mesh
+        .boundary_edges
+        .iter()
+        .map(|e| (e.domain, e.ring, e.edge))
+        .collect();
+    let expected: BTreeSet<(i32, u32, u32)> = (0..12).map(|k| (1, 0, k)).collect();
+    assert_eq!(edges, expected, "boundary edges by (domain, ring, edge)");
+    // ... and the whole boundary is closed: open edges == listed edges.
+    if let Err(text) = check_open_edges_are_boundary(&mesh) {
+        panic!("{text}");
+    }
+}
+
+#[test]
+fn square_spacing_efficiency_at_least_0_85() {
+    let geometry = shared_case("square.json");
+    let mesh = mesh_default(&geometry);
+    let quality = mesh_quality(&mesh);
+    println!(
+        "square (spacing 0.05): spacing efficiency tau = {:.4} over {} edges (l/s in [{:.3}, {:.3}])",
+        quality.spacing_efficiency, quality.edges, quality.min_length_ratio, quality.max_length_ratio
+    );
+    assert_eq!(quality.degenerate_edges, 0);
+    assert!(
+        quality.spacing_efficiency >= 0.85,
+        "tau = {} < 0.85",
+        quality.spacing_efficiency
+    );
+}
