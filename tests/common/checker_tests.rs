@@ -333,3 +333,153 @@ fn grid_search_handles_graded_spacing() {
     squeezed.nodes[11][0] = squeezed.nodes[10][0] + 0.4 * squeezed.node_spacing[10];
     expect_err(check_min_node_distance(&far(squeezed)), "nodes 10");
 }
+
+/// A structured mesh of the rectangle [0, nx h] x [0, ny h]: every cell split
+/// along its rising diagonal, the cells [i0, i1) x [j0, j1) left out as a
+/// hole, with the boundary edges of the outer ring (0..4) and of the hole
+/// ring (clockwise, points 4..8) as the mesher would list them. Big enough
+/// to exercise chains of many edges and the grid search.
+fn grid(nx: u32, ny: u32, h: f64, hole: Option<[u32; 4]>) -> (Mesh, Geometry) {
+    let id = |i: u32, j: u32| j * (nx + 1) + i;
+    let in_hole = |i: u32, j: u32| {
+        hole.is_some_and(|[i0, i1, j0, j1]| (i0..i1).contains(&i) && (j0..j1).contains(&j))
+    };
+    let mut triangles = Vec::new();
+    for j in 0..ny {
+        for i in 0..nx {
+            if !in_hole(i, j) {
+                triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+    }
+    // Keep only the nodes some triangle uses, in index order.
+    let mut new_index = vec![NO; ((nx + 1) * (ny + 1)) as usize];
+    for tri in &triangles {
+        for &v in tri {
+            new_index[v as usize] = 0;
+        }
+    }
+    let mut nodes = Vec::new();
+    for j in 0..=ny {
+        for i in 0..=nx {
+            if new_index[id(i, j) as usize] == 0 {
+                new_index[id(i, j) as usize] = nodes.len() as u32;
+                nodes.push([i as f64 * h, j as f64 * h]);
+            }
+        }
+    }
+    for tri in &mut triangles {
+        *tri = tri.map(|v| new_index[v as usize]);
+    }
+    // Boundary: walk each side of a ring from corner to corner.
+    let mut edges = Vec::new();
+    let mut side = |ring: u32, edge: u32, from: (u32, u32), to: (u32, u32)| {
+        let steps = from.0.abs_diff(to.0).max(from.1.abs_diff(to.1));
+        let at = |s: u32| {
+            let f = |a: u32, b: u32| if b >= a { a + s } else { a - s };
+            let i = if from.0 == to.0 {
+                from.0
+            } else {
+                f(from.0, to.0)
+            };
+            let j = if from.1 == to.1 {
+                from.1
+            } else {
+                f(from.1, to.1)
+            };
+            new_index[id(i, j) as usize]
+        };
+        for s in 0..steps {
+            edges.push(BoundaryEdge {
+                nodes: [at(s), at(s + 1)],
+                domain: 1,
+                ring,
+                edge,
+            });
+        }
+    };
+    let outer = [(0, 0), (nx, 0), (nx, ny), (0, ny)];
+    for k in 0..4 {
+        side(0, k as u32, outer[k], outer[(k + 1) % 4]);
+    }
+    let mut points: Vec<[f64; 3]> = outer
+        .iter()
+        .map(|&(i, j)| [i as f64 * h, j as f64 * h, h])
+        .collect();
+    let mut rings = vec![Ring {
+        points: vec![0, 1, 2, 3],
+        curved: Vec::new(),
+    }];
+    if let Some([i0, i1, j0, j1]) = hole {
+        let inner = [(i0, j0), (i0, j1), (i1, j1), (i1, j0)]; // clockwise
+        for k in 0..4 {
+            side(1, k as u32, inner[k], inner[(k + 1) % 4]);
+        }
+        points.extend(inner.iter().map(|&(i, j)| [i as f64 * h, j as f64 * h, h]));
+        rings.push(Ring {
+            points: vec![4, 5, 6, 7],
+            curved: Vec::new(),
+        });
+    }
+    let mut g = one_ring(&points, &[0, 1, 2, 3]);
+    g.domains[0].rings = rings;
+    let m = Mesh {
+        node_spacing: vec![h; nodes.len()],
+        nodes,
+        triangle_domain: vec![1; triangles.len()],
+        neighbors: link_neighbors(&triangles),
+        triangles,
+        boundary_edges: edges,
+        ..Mesh::default()
+    };
+    (m, g)
+}
+
+#[test]
+fn structured_square_and_square_with_hole_pass() {
+    let (m, g) = grid(20, 20, 0.05, None);
+    verify_mesh(&m, &g).unwrap_or_else(|e| panic!("{e}"));
+    let (m, g) = grid(10, 10, 0.2, Some([3, 7, 4, 7]));
+    assert_eq!(count_holes(&g), 1);
+    verify_mesh(&m, &g).unwrap_or_else(|e| panic!("{e}"));
+    // The same mesh claimed to have no hole fails Euler and area.
+    let mut no_hole = g.clone();
+    no_hole.domains[0].rings.truncate(1);
+    let text = verify_mesh(&m, &no_hole).unwrap_err();
+    assert!(text.contains("Euler"), "{text}");
+    assert!(text.contains("area"), "{text}");
+}
+
+#[test]
+fn structured_mesh_far_from_origin_passes() {
+    let (mut m, mut g) = grid(12, 8, 0.5, Some([2, 5, 3, 6]));
+    for p in &mut m.nodes {
+        p[0] += 5e5;
+        p[1] += 4.2e6;
+    }
+    for p in &mut g.points {
+        p.x += 5e5;
+        p.y += 4.2e6;
+    }
+    verify_mesh(&m, &g).unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn structured_mesh_quality_figures() {
+    use psmesh::quality::mesh_quality;
+    let (nx, ny) = (20u32, 20u32);
+    let (m, _) = grid(nx, ny, 0.05, None);
+    let q = mesh_quality(&m);
+    let edges = nx * (ny + 1) + ny * (nx + 1) + nx * ny;
+    assert_eq!(q.edges, edges as usize);
+    // Legs have l/s = 1, the nx ny diagonals l/s = sqrt 2.
+    let tau = (-f64::from(nx * ny) * 0.5 * 2f64.ln() / edges as f64).exp();
+    assert!(
+        (q.spacing_efficiency - tau).abs() < 1e-12,
+        "{} vs {tau}",
+        q.spacing_efficiency
+    );
+    assert!((q.min_angle_deg - 45.0).abs() < 1e-9);
+    assert!((q.total_area - 1.0).abs() < 1e-12);
+}
