@@ -50,11 +50,13 @@ impl TriangleQuality {
         area: 0.0,
     };
 
-    /// True when the triangle has no positive area (zero area or not finite).
-    /// A clockwise triangle with non-zero area is not degenerate: its shape
-    /// measures are those of its mirror image and its `area` is negative.
+    /// True when the triangle has no usable shape: zero area, a non-finite
+    /// corner, or side lengths whose products over- or underflow (radius
+    /// ratio 0). A clockwise triangle with non-zero area is not degenerate:
+    /// its shape measures are those of its mirror image and its `area` is
+    /// negative.
     pub fn is_degenerate(&self) -> bool {
-        self.area == 0.0
+        self.area == 0.0 || self.radius_ratio == 0.0
     }
 }
 
@@ -82,12 +84,15 @@ pub fn triangle_quality(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> TriangleQualit
     let min_angle_deg = angles.iter().copied().fold(f64::INFINITY, f64::min);
     let max_angle_deg = angles.iter().copied().fold(0.0, f64::max);
     let (l0, l1, l2) = (ab.length(), bc.length(), ca.length());
-    let perimeter = l0 + l1 + l2;
-    let denominator = perimeter * l0 * l1 * l2;
+    // Scale-free form: divide every length by the longest side first, so the
+    // fourth powers neither overflow nor underflow for tiny or huge triangles.
+    let longest = l0.max(l1).max(l2);
+    let (u0, u1, u2) = (l0 / longest, l1 / longest, l2 / longest);
+    let area_unit = abs2 / longest / longest;
     // 16 A^2 = 4 (2A)^2.
-    let mut radius_ratio = 4.0 * abs2 * abs2 / denominator;
+    let mut radius_ratio = 4.0 * area_unit * area_unit / ((u0 + u1 + u2) * u0 * u1 * u2);
     if !radius_ratio.is_finite() {
-        // Overflow or underflow of the products: no usable shape figure.
+        // Only reachable when a side length overflows (coordinates ~1e308).
         return TriangleQuality {
             area: 0.5 * twice_area,
             ..TriangleQuality::DEGENERATE
@@ -366,6 +371,26 @@ mod tests {
             assert_eq!(q, TriangleQuality::DEGENERATE, "{a:?} {b:?} {c:?}");
             assert!(q.is_degenerate());
         }
+    }
+
+    #[test]
+    fn tiny_and_huge_triangles_keep_their_shape() {
+        // Without scaling, 16 A^2 and the length products underflow (0 / 0)
+        // for sides ~1e-90 and overflow for sides ~1e90.
+        for scale in [1e-90, 1e-30, 1.0, 1e30, 1e90] {
+            let q = triangle_quality([0.0, 0.0], [scale, 0.0], [0.0, scale]);
+            assert!(!q.is_degenerate(), "{scale}");
+            assert!(q.area > 0.0);
+            assert!((q.min_angle_deg - 45.0).abs() < 1e-9, "{scale}");
+            assert!(
+                (q.radius_ratio - 2.0 * (2f64.sqrt() - 1.0)).abs() < 1e-12,
+                "{scale}"
+            );
+        }
+        // Overflowing side lengths: reported degenerate, not NaN.
+        let q = triangle_quality([-1e308, -1e308], [1e308, -1e308], [0.0, 1e308]);
+        assert!(q.is_degenerate());
+        assert!(!q.min_angle_deg.is_nan() && !q.radius_ratio.is_nan());
     }
 
     #[test]
