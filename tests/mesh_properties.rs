@@ -136,3 +136,42 @@ fn square_spacing_efficiency_at_least_0_85() {
         quality.spacing_efficiency
     );
 }
+
+/// The hole case built through the Geometry API instead of the JSON reader.
+fn square_with_square_hole_via_api() -> Geometry {
+    let mut g = Geometry::new();
+    let outer = g.add_point(0.0, 0.0, 0.2);
+    g.add_point(2.0, 0.0, 0.2);
+    g.add_point(2.0, 2.0, 0.2);
+    g.add_point(0.0, 2.0, 0.2);
+    let inner = g
+        .add_points(&[0.7, 0.7, 0.7, 1.3, 1.3, 1.3, 1.3, 0.7], &[0.1; 4])
+        .expect("add_points");
+    g.add_domain(1).expect("add_domain");
+    let ring = |first: u32| [first, first + 1, first + 2, first + 3];
+    assert_eq!(g.add_ring(1, &ring(outer), None).expect("outer ring"), 0);
+    assert_eq!(g.add_ring(1, &ring(inner), None).expect("inner ring"), 1);
+    g
+}
+
+#[test]
+fn hole_case_from_api_matches_json_and_meshes_alike() {
+    let api = square_with_square_hole_via_api();
+    let json = data_case("square_with_square_hole.json");
+    assert_eq!(api.points, json.points);
+    let rings = |g: &Geometry| -> Vec<(i32, Vec<u32>, bool)> {
+        g.domains
+            .iter()
+            .flat_map(|d| {
+                d.rings
+                    .iter()
+                    .map(|r| (d.id, r.points.clone(), r.curved.iter().any(|&c| c)))
+            })
+            .collect()
+    };
+    assert_eq!(rings(&api), rings(&json));
+    let from_api = mesh_default(&api);
+    let from_json = mesh_default(&json);
+    assert_eq!(from_api.triangles, from_json.triangles);
+    assert_eq!(from_api.nodes, from_json.nodes);
+}
