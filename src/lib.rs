@@ -40,6 +40,8 @@ pub mod recovery;
 pub mod smooth;
 pub mod triangulation;
 
-pub use geometry::{Geometry, GeometryError, ValidGeometry};
-pub use mesher::{generate, BoundaryEdge, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes};
+pub use geometry::{Geometry, GeometryError, GeometryErrorKind, ValidGeometry};
+pub use mesher::{
+    generate, BoundaryEdge, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes,
+};
 pub use triangulation::{NO_NEIGHBOR, NO_VERTEX};

@@ -22,10 +22,12 @@
 mod insert;
 mod locate;
 mod ops;
+mod reorder;
 mod verify;
 
 pub use insert::InsertError;
 pub use locate::Location;
+pub use ops::Fan;
 
 use glam::DVec2;
 
