@@ -81,6 +81,19 @@ fn square_with_square_hole_meets_every_invariant() {
     }
 }
 
+/// Three nested sub-domains with shared rings (beyond issue 2's list, but
+/// straight-edged, so every checker applies): interface edges must be listed
+/// once per domain in opposite directions and have triangles on both sides.
+#[test]
+fn nested_three_meets_every_invariant() {
+    let geometry = shared_case("nested_three.json");
+    assert_eq!(count_holes(&geometry), 0);
+    let mesh = mesh_and_verify(&geometry);
+    let domains: BTreeSet<i32> = mesh.triangle_domain.iter().copied().collect();
+    let expected: BTreeSet<i32> = geometry.domains.iter().map(|d| d.id).collect();
+    assert_eq!(domains, expected);
+}
+
 #[test]
 fn concave_slots_recovers_lost_edges() {
     let geometry = shared_case("concave_slots.json");

@@ -483,3 +483,22 @@ fn structured_mesh_quality_figures() {
     assert!((q.min_angle_deg - 45.0).abs() < 1e-9);
     assert!((q.total_area - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn curved_edges_only_need_a_path_and_embedded_points_must_be_nodes() {
+    // Node 4 lifted off edge 0: wrong for a straight edge, fine for a curved one.
+    let (m, mut g) = split_square(0.01);
+    g.domains[0].rings[0].curved = vec![true, false, false, false];
+    check_input_edges_present(&m, &g).unwrap();
+    // An embedded point at node 4 is found; one elsewhere is not.
+    let (m, mut g) = split_square(0.0);
+    g.points.push(InputPoint {
+        x: 0.5,
+        y: 0.0,
+        spacing: 0.8,
+    });
+    g.embedded.points.push(4);
+    check_embedded_points_are_nodes(&m, &g).unwrap();
+    g.points[4].y = 0.25;
+    expect_err(check_embedded_points_are_nodes(&m, &g), "embedded point 4");
+}

@@ -414,7 +414,8 @@ pub fn check_open_edges_are_boundary(mesh: &Mesh) -> Result<(), String> {
 /// edges: the `Mesh::boundary_edges` entries with its (domain, ring, edge)
 /// form one path from the mesh node at one end point to the node at the
 /// other, through nodes on the segment (within rounding) in order along it,
-/// all in one direction, and each of those is a raw triangle edge.
+/// all in one direction, and each of those is a raw triangle edge. For an
+/// edge flagged curved only the path is checked, not that it is straight.
 pub fn check_input_edges_present(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
     check_arrays(mesh)?;
     let mut p = Problems::new("every input edge is a chain of mesh edges");
@@ -433,13 +434,14 @@ pub fn check_input_edges_present(mesh: &Mesh, geometry: &Geometry) -> Result<(),
             let n = ring.points.len();
             for k in 0..n {
                 let key = (d.id, r as u32, k as u32);
-                wanted.push((key, ring.points[k], ring.points[(k + 1) % n]));
+                let curved = ring.curved.get(k).copied().unwrap_or(false);
+                wanted.push((key, ring.points[k], ring.points[(k + 1) % n], curved));
             }
         }
     }
     for (l, line) in geometry.embedded.lines.iter().enumerate() {
         for s in 0..line.len().saturating_sub(1) {
-            wanted.push(((0, l as u32, s as u32), line[s], line[s + 1]));
+            wanted.push(((0, l as u32, s as u32), line[s], line[s + 1], false));
         }
     }
     let wanted_keys: HashSet<_> = wanted.iter().map(|w| w.0).collect();
@@ -452,7 +454,7 @@ pub fn check_input_edges_present(mesh: &Mesh, geometry: &Geometry) -> Result<(),
     for key in stray {
         p.add(|| format!("boundary edges name (domain, ring, edge) = {key:?}, not in the input"));
     }
-    for (key, pa, pb) in wanted {
+    for (key, pa, pb, curved) in wanted {
         let (Some(ia), Some(ib)) = (
             geometry.points.get(pa as usize),
             geometry.points.get(pb as usize),
@@ -473,7 +475,7 @@ pub fn check_input_edges_present(mesh: &Mesh, geometry: &Geometry) -> Result<(),
             p.add(|| format!("input edge {key:?} (points {pa}->{pb}): no boundary edges at all"));
             continue;
         };
-        if let Err(why) = walk_chain(mesh, chain, na, nb, &all) {
+        if let Err(why) = walk_chain(mesh, chain, na, nb, &all, !curved) {
             p.add(|| format!("input edge {key:?} (points {pa}->{pb}, nodes {na}->{nb}): {why}"));
         }
     }
@@ -488,6 +490,7 @@ fn walk_chain(
     na: u32,
     nb: u32,
     all: &HashSet<(u32, u32)>,
+    straight: bool,
 ) -> Result<(), String> {
     for e in chain {
         if !all.contains(&undirected(e[0], e[1])) {
@@ -523,10 +526,10 @@ fn walk_chain(
         let (qx, qy) = (q[0] - a[0], q[1] - a[1]);
         let off_line = (dx * qy - dy * qx).abs() / length;
         let t = (dx * qx + dy * qy) / (length * length);
-        if off_line > tolerance {
+        if straight && off_line > tolerance {
             return Err(format!("node {to} {q:?} is {off_line:e} off the segment"));
         }
-        if t <= last_t || (to != end && t >= 1.0) {
+        if straight && (t <= last_t || (to != end && t >= 1.0)) {
             return Err(format!(
                 "node {to} {q:?} is out of order along the segment (t = {t})"
             ));
@@ -581,7 +584,8 @@ pub fn domain_areas(geometry: &Geometry) -> Vec<(i32, f64)> {
 
 /// The triangle areas of each domain sum to that domain's area (shoelace of
 /// its input rings, outer minus inner) within 1e-9 relative, and so does the
-/// total.
+/// total. Meant for straight-edged input: with curved edges the mesh covers
+/// the curved domain, not the polygon of its data points.
 pub fn check_area(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
     check_arrays(mesh)?;
     let mut p = Problems::new("triangle areas sum to the domain area (1e-9 relative)");
@@ -787,6 +791,28 @@ pub fn check_min_node_distance(mesh: &Mesh) -> Result<(), String> {
     p.finish()
 }
 
+/// Every embedded input point (well) is a mesh node.
+pub fn check_embedded_points_are_nodes(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
+    check_arrays(mesh)?;
+    let mut p = Problems::new("every embedded point is a mesh node");
+    for &k in &geometry.embedded.points {
+        match geometry.points.get(k as usize) {
+            None => p.add(|| format!("embedded point {k} is out of range")),
+            Some(q) => {
+                if find_node(mesh, q.x, q.y, q.spacing).is_none() {
+                    p.add(|| {
+                        format!(
+                            "embedded point {k} ({}, {}) is not (exactly one) mesh node",
+                            q.x, q.y
+                        )
+                    });
+                }
+            }
+        }
+    }
+    p.finish()
+}
+
 /// Runs every checker and reports all failures together.
 pub fn verify_mesh(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
     check_arrays(mesh)?;
@@ -796,6 +822,7 @@ pub fn verify_mesh(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
         check_no_orphan_nodes(mesh),
         check_open_edges_are_boundary(mesh),
         check_input_edges_present(mesh, geometry),
+        check_embedded_points_are_nodes(mesh, geometry),
         check_area(mesh, geometry),
         check_euler(mesh, count_holes(geometry)),
         check_delaunay(mesh),
