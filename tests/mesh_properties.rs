@@ -188,3 +188,83 @@ fn hole_case_from_api_matches_json_and_meshes_alike() {
     assert_eq!(from_api.triangles, from_json.triangles);
     assert_eq!(from_api.nodes, from_json.nodes);
 }
+
+/// The checkers are not vacuous on real meshes: faults planted in the mesh
+/// of `square` are caught, each by the checker meant for it.
+#[test]
+fn planted_faults_in_a_real_mesh_are_caught() {
+    let geometry = shared_case("square.json");
+    let mesh = mesh_default(&geometry);
+    verify_mesh(&mesh, &geometry).unwrap_or_else(|e| panic!("{e}"));
+    let constrained = constrained_edges(&mesh);
+
+    // 1. Flip one strictly Delaunay interior edge: the quad stays valid, the
+    //    new diagonal is strictly non-Delaunay.
+    let mut flipped = None;
+    'search: for (t, tri) in mesh.triangles.iter().enumerate() {
+        for i in 0..3 {
+            let n = mesh.neighbors[t][i];
+            let (b, c) = (tri[(i + 1) % 3], tri[(i + 2) % 3]);
+            if n == psmesh::NO_NEIGHBOR || constrained.contains(&(b.min(c), b.max(c))) {
+                continue;
+            }
+            let a = tri[i];
+            let other = mesh.triangles[n as usize];
+            let d = *other.iter().find(|&&v| v != b && v != c).unwrap();
+            let p = |v: u32| mesh.nodes[v as usize];
+            // New triangles (a, b, d) and (a, d, c) must be counter-clockwise.
+            if in_circle(p(a), p(b), p(c), p(d)) < 0.0
+                && orient(p(a), p(b), p(d)) > 0.0
+                && orient(p(a), p(d), p(c)) > 0.0
+            {
+                let mut m = mesh.clone();
+                m.triangles[t] = [a, b, d];
+                m.triangles[n as usize] = [a, d, c];
+                m.neighbors = checker_tests::link_neighbors(&m.triangles);
+                flipped = Some((m, b, c, a, d));
+                break 'search;
+            }
+        }
+    }
+    let (m, b, c, a, d) = flipped.expect("a flippable edge");
+    check_orientation(&m).unwrap();
+    check_neighbors(&m).unwrap();
+    check_area(&m, &geometry).unwrap();
+    let text = check_delaunay(&m).unwrap_err();
+    let (lo, hi) = (a.min(d), a.max(d));
+    assert!(
+        text.contains(&format!("edge {lo}-{hi}")) || text.contains(&format!("edge {hi}-{lo}")),
+        "flip of {b}-{c} to {a}-{d}: {text}"
+    );
+
+    // 2. One triangle removed: area, Euler and the open edges notice.
+    let mut m = mesh.clone();
+    let interior = (0..m.triangles.len())
+        .find(|&t| m.neighbors[t].iter().all(|&n| n != psmesh::NO_NEIGHBOR))
+        .expect("an interior triangle");
+    m.triangles.remove(interior);
+    m.triangle_domain.remove(interior);
+    m.neighbors = checker_tests::link_neighbors(&m.triangles);
+    assert!(check_area(&m, &geometry).is_err());
+    assert!(check_euler(&m, 0).is_err());
+    assert!(check_open_edges_are_boundary(&m).is_err());
+
+    // 3. An interior node moved most of the way to a neighbour: too close.
+    let mut m = mesh.clone();
+    let tri = m.triangles[interior];
+    let (u, v) = (tri[0] as usize, tri[1] as usize);
+    let (pu, pv) = (m.nodes[u], m.nodes[v]);
+    m.nodes[u] = [pu[0] + 0.8 * (pv[0] - pu[0]), pu[1] + 0.8 * (pv[1] - pu[1])];
+    assert!(check_min_node_distance(&m).is_err());
+
+    // 4. A triangle's corners swapped: clockwise.
+    let mut m = mesh.clone();
+    m.triangles[interior].swap(1, 2);
+    assert!(check_orientation(&m).is_err());
+
+    // 5. A boundary edge dropped from the list: the input edge chain breaks.
+    let mut m = mesh;
+    m.boundary_edges.remove(3);
+    assert!(check_input_edges_present(&m, &geometry).is_err());
+    assert!(check_open_edges_are_boundary(&m).is_err());
+}

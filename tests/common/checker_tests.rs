@@ -48,7 +48,7 @@ fn ring_edges(edges: &[(u32, u32, u32)]) -> Vec<BoundaryEdge> {
 
 /// Neighbour table from the triangle list (fixture builder; checked against a
 /// hand-written table in `fixture_builder_matches_hand_written_links`).
-fn link_neighbors(triangles: &[[u32; 3]]) -> Vec<[u32; 3]> {
+pub(crate) fn link_neighbors(triangles: &[[u32; 3]]) -> Vec<[u32; 3]> {
     let mut rows = vec![[NO; 3]; triangles.len()];
     for (t, tri) in triangles.iter().enumerate() {
         for i in 0..3 {
