@@ -1,0 +1,270 @@
+//! Mesh invariants on the shared cases `square` and `concave_slots` and on the
+//! project's own `square_with_square_hole`, meshed with `Options::default()`:
+//! orientation, neighbour links, boundary edges, input edges as chains, area,
+//! Euler characteristic, local Delaunay property, minimum node distance
+//! (issue 2, "Tests that must exist and pass"); lost-edge recovery on
+//! `concave_slots`; spacing conformance on `square`.
+//!
+//! Run with `--nocapture` to see the quality figures each test prints.
+
+#[path = "common/checker_tests.rs"]
+mod checker_tests;
+mod common;
+
+use std::collections::BTreeSet;
+
+use common::*;
+use psmesh::quality::{mesh_quality, min_angle_histogram};
+use psmesh::{Geometry, Mesh};
+
+/// Meshes `geometry`, prints its report and quality, and asserts every invariant.
+fn mesh_and_verify(geometry: &Geometry) -> Mesh {
+    let mesh = mesh_default(geometry);
+    let quality = mesh_quality(&mesh);
+    println!("{}: {:?}", geometry.name, mesh.report);
+    println!("{}: {quality}", geometry.name);
+    println!(
+        "{}: min-angle histogram (10 degree bins) {:?}",
+        geometry.name,
+        min_angle_histogram(&mesh, 6)
+    );
+    if let Err(text) = verify_mesh(&mesh, geometry) {
+        panic!("{text}");
+    }
+    assert_eq!(quality.degenerate_triangles, 0);
+    assert_eq!(quality.inverted_triangles, 0);
+    assert_eq!(mesh.report.nodes, mesh.nodes.len(), "report.nodes");
+    assert_eq!(
+        mesh.report.triangles,
+        mesh.triangles.len(),
+        "report.triangles"
+    );
+    mesh
+}
+
+#[test]
+fn square_meets_every_invariant() {
+    let geometry = shared_case("square.json");
+    let mesh = mesh_and_verify(&geometry);
+    // Unit square at spacing 0.05: equilateral triangles of side 0.05 would
+    // give 1 / (sqrt(3) / 4 * 0.05^2) ~ 924; a count far off that is not
+    // spacing-controlled.
+    assert!(
+        (400..2000).contains(&mesh.triangles.len()),
+        "{} triangles",
+        mesh.triangles.len()
+    );
+}
+
+#[test]
+fn concave_slots_meets_every_invariant() {
+    mesh_and_verify(&shared_case("concave_slots.json"));
+}
+
+#[test]
+fn square_with_square_hole_meets_every_invariant() {
+    let geometry = data_case("square_with_square_hole.json");
+    assert_eq!(count_holes(&geometry), 1);
+    let mesh = mesh_and_verify(&geometry);
+    // No triangle inside the hole (0.7..1.3)^2: area and Euler already say
+    // so globally; this names the offender.
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let c = tri.iter().fold([0.0, 0.0], |c, &v| {
+            let p = mesh.nodes[v as usize];
+            [c[0] + p[0] / 3.0, c[1] + p[1] / 3.0]
+        });
+        let inside = (0.7..1.3).contains(&c[0]) && (0.7..1.3).contains(&c[1]);
+        assert!(
+            !inside,
+            "triangle {t} {tri:?} has its centroid {c:?} in the hole"
+        );
+    }
+}
+
+/// Three nested sub-domains with shared rings (beyond issue 2's list, but
+/// straight-edged, so every checker applies): interface edges must be listed
+/// once per domain in opposite directions and have triangles on both sides.
+#[test]
+fn nested_three_meets_every_invariant() {
+    let geometry = shared_case("nested_three.json");
+    assert_eq!(count_holes(&geometry), 0);
+    let mesh = mesh_and_verify(&geometry);
+    let domains: BTreeSet<i32> = mesh.triangle_domain.iter().copied().collect();
+    let expected: BTreeSet<i32> = geometry.domains.iter().map(|d| d.id).collect();
+    assert_eq!(domains, expected);
+}
+
+#[test]
+fn concave_slots_recovers_lost_edges() {
+    let geometry = shared_case("concave_slots.json");
+    let mesh = mesh_default(&geometry);
+    let report = &mesh.report;
+    println!(
+        "concave_slots: lost edges {}, pseudo-points added {}, removed {}, left {}",
+        report.lost_edges,
+        report.pseudo_points_added,
+        report.pseudo_points_removed,
+        report.pseudo_points_left
+    );
+    assert!(report.lost_edges > 0, "no edge was lost: {report:?}");
+    assert!(
+        report.pseudo_points_added > 0,
+        "no pseudo-point added: {report:?}"
+    );
+    assert_eq!(
+        report.pseudo_points_added,
+        report.pseudo_points_removed + report.pseudo_points_left,
+        "pseudo-points added = removed + left"
+    );
+    // All 12 input edges are in the final mesh as chains of mesh edges ...
+    if let Err(text) = check_input_edges_present(&mesh, &geometry) {
+        panic!("{text}");
+    }
+    let edges: BTreeSet<(i32, u32, u32)> = mesh
+        .boundary_edges
+        .iter()
+        .map(|e| (e.domain, e.ring, e.edge))
+        .collect();
+    let expected: BTreeSet<(i32, u32, u32)> = (0..12).map(|k| (1, 0, k)).collect();
+    assert_eq!(edges, expected, "boundary edges by (domain, ring, edge)");
+    // ... and the whole boundary is closed: open edges == listed edges.
+    if let Err(text) = check_open_edges_are_boundary(&mesh) {
+        panic!("{text}");
+    }
+}
+
+#[test]
+fn square_spacing_efficiency_at_least_0_85() {
+    let geometry = shared_case("square.json");
+    let mesh = mesh_default(&geometry);
+    let quality = mesh_quality(&mesh);
+    println!(
+        "square (spacing 0.05): spacing efficiency tau = {:.4} over {} edges (l/s in [{:.3}, {:.3}])",
+        quality.spacing_efficiency, quality.edges, quality.min_length_ratio, quality.max_length_ratio
+    );
+    assert_eq!(quality.degenerate_edges, 0);
+    assert!(
+        quality.spacing_efficiency >= 0.85,
+        "tau = {} < 0.85",
+        quality.spacing_efficiency
+    );
+}
+
+/// The hole case built through the Geometry API instead of the JSON reader.
+fn square_with_square_hole_via_api() -> Geometry {
+    let mut g = Geometry::new();
+    let outer = g.add_point(0.0, 0.0, 0.2);
+    g.add_point(2.0, 0.0, 0.2);
+    g.add_point(2.0, 2.0, 0.2);
+    g.add_point(0.0, 2.0, 0.2);
+    let inner = g
+        .add_points(&[0.7, 0.7, 0.7, 1.3, 1.3, 1.3, 1.3, 0.7], &[0.1; 4])
+        .expect("add_points");
+    g.add_domain(1).expect("add_domain");
+    let ring = |first: u32| [first, first + 1, first + 2, first + 3];
+    assert_eq!(g.add_ring(1, &ring(outer), None).expect("outer ring"), 0);
+    assert_eq!(g.add_ring(1, &ring(inner), None).expect("inner ring"), 1);
+    g
+}
+
+#[test]
+fn hole_case_from_api_matches_json_and_meshes_alike() {
+    let api = square_with_square_hole_via_api();
+    let json = data_case("square_with_square_hole.json");
+    assert_eq!(api.points, json.points);
+    let rings = |g: &Geometry| -> Vec<(i32, Vec<u32>, bool)> {
+        g.domains
+            .iter()
+            .flat_map(|d| {
+                d.rings
+                    .iter()
+                    .map(|r| (d.id, r.points.clone(), r.curved.iter().any(|&c| c)))
+            })
+            .collect()
+    };
+    assert_eq!(rings(&api), rings(&json));
+    let from_api = mesh_default(&api);
+    let from_json = mesh_default(&json);
+    assert_eq!(from_api.triangles, from_json.triangles);
+    assert_eq!(from_api.nodes, from_json.nodes);
+}
+
+/// The checkers are not vacuous on real meshes: faults planted in the mesh
+/// of `square` are caught, each by the checker meant for it.
+#[test]
+fn planted_faults_in_a_real_mesh_are_caught() {
+    let geometry = shared_case("square.json");
+    let mesh = mesh_default(&geometry);
+    verify_mesh(&mesh, &geometry).unwrap_or_else(|e| panic!("{e}"));
+    let constrained = constrained_edges(&mesh);
+
+    // 1. Flip one strictly Delaunay interior edge: the quad stays valid, the
+    //    new diagonal is strictly non-Delaunay.
+    let mut flipped = None;
+    'search: for (t, tri) in mesh.triangles.iter().enumerate() {
+        for i in 0..3 {
+            let n = mesh.neighbors[t][i];
+            let (b, c) = (tri[(i + 1) % 3], tri[(i + 2) % 3]);
+            if n == psmesh::NO_NEIGHBOR || constrained.contains(&(b.min(c), b.max(c))) {
+                continue;
+            }
+            let a = tri[i];
+            let other = mesh.triangles[n as usize];
+            let d = *other.iter().find(|&&v| v != b && v != c).unwrap();
+            let p = |v: u32| mesh.nodes[v as usize];
+            // New triangles (a, b, d) and (a, d, c) must be counter-clockwise.
+            if in_circle(p(a), p(b), p(c), p(d)) < 0.0
+                && orient(p(a), p(b), p(d)) > 0.0
+                && orient(p(a), p(d), p(c)) > 0.0
+            {
+                let mut m = mesh.clone();
+                m.triangles[t] = [a, b, d];
+                m.triangles[n as usize] = [a, d, c];
+                m.neighbors = checker_tests::link_neighbors(&m.triangles);
+                flipped = Some((m, b, c, a, d));
+                break 'search;
+            }
+        }
+    }
+    let (m, b, c, a, d) = flipped.expect("a flippable edge");
+    check_orientation(&m).unwrap();
+    check_neighbors(&m).unwrap();
+    check_area(&m, &geometry).unwrap();
+    let text = check_delaunay(&m).unwrap_err();
+    let (lo, hi) = (a.min(d), a.max(d));
+    assert!(
+        text.contains(&format!("edge {lo}-{hi}")) || text.contains(&format!("edge {hi}-{lo}")),
+        "flip of {b}-{c} to {a}-{d}: {text}"
+    );
+
+    // 2. One triangle removed: area, Euler and the open edges notice.
+    let mut m = mesh.clone();
+    let interior = (0..m.triangles.len())
+        .find(|&t| m.neighbors[t].iter().all(|&n| n != psmesh::NO_NEIGHBOR))
+        .expect("an interior triangle");
+    m.triangles.remove(interior);
+    m.triangle_domain.remove(interior);
+    m.neighbors = checker_tests::link_neighbors(&m.triangles);
+    assert!(check_area(&m, &geometry).is_err());
+    assert!(check_euler(&m, 0).is_err());
+    assert!(check_open_edges_are_boundary(&m).is_err());
+
+    // 3. An interior node moved most of the way to a neighbour: too close.
+    let mut m = mesh.clone();
+    let tri = m.triangles[interior];
+    let (u, v) = (tri[0] as usize, tri[1] as usize);
+    let (pu, pv) = (m.nodes[u], m.nodes[v]);
+    m.nodes[u] = [pu[0] + 0.8 * (pv[0] - pu[0]), pu[1] + 0.8 * (pv[1] - pu[1])];
+    assert!(check_min_node_distance(&m).is_err());
+
+    // 4. A triangle's corners swapped: clockwise.
+    let mut m = mesh.clone();
+    m.triangles[interior].swap(1, 2);
+    assert!(check_orientation(&m).is_err());
+
+    // 5. A boundary edge dropped from the list: the input edge chain breaks.
+    let mut m = mesh;
+    m.boundary_edges.remove(3);
+    assert!(check_input_edges_present(&m, &geometry).is_err());
+    assert!(check_open_edges_are_boundary(&m).is_err());
+}
