@@ -40,7 +40,7 @@ trap 'rm -f "$log"' EXIT
 echo "== cargo test --release (Rust unit, integration and doc tests; C and Fortran drivers)"
 export PSMESH_REQUIRE_VALGRIND=1
 status=0
-cargo test --release 2>&1 | tee "$log" || status=$?
+cargo test --release --no-fail-fast 2>&1 | tee "$log" || status=$?
 
 echo
 echo "== what ran"
