@@ -270,6 +270,32 @@ fn json_summary_has_the_required_keys() {
     );
     assert!(count(&summary, "triangles") > 100, "{summary}");
     assert_eq!(summary["options"]["spacing_factor"].as_f64(), Some(1.0));
+
+    // The quality block describes the same mesh: the unit square's area, no
+    // bad triangles, angles of a real triangulation.
+    let quality = &summary["quality"];
+    let area = quality["total_area"].as_f64().expect("quality.total_area");
+    assert!((area - 1.0).abs() < 1e-9, "area {area}");
+    assert_eq!(quality["degenerate_triangles"].as_u64(), Some(0));
+    assert_eq!(quality["inverted_triangles"].as_u64(), Some(0));
+    let min_angle = quality["min_angle_deg"]
+        .as_f64()
+        .expect("quality.min_angle_deg");
+    let max_angle = quality["max_angle_deg"]
+        .as_f64()
+        .expect("quality.max_angle_deg");
+    assert!(
+        min_angle > 0.0 && min_angle <= 60.0,
+        "min angle {min_angle}"
+    );
+    assert!((60.0..180.0).contains(&max_angle), "max angle {max_angle}");
+    let efficiency = quality["spacing_efficiency"]
+        .as_f64()
+        .expect("spacing_efficiency");
+    assert!(
+        0.0 < efficiency && efficiency <= 1.0,
+        "spacing efficiency {efficiency}"
+    );
 }
 
 #[test]
@@ -314,7 +340,14 @@ fn human_summary_names_the_counts() {
     let run = psmesh(&["mesh", SQUARE]);
     assert!(run.status.success(), "stderr: {}", text(&run.stderr));
     let stdout = text(&run.stdout);
-    for label in ["nodes", "triangles", "pseudo-points", "meshing time"] {
+    for label in [
+        "nodes",
+        "triangles",
+        "pseudo-points",
+        "meshing time",
+        "quality",
+        "radius ratio",
+    ] {
         assert!(stdout.contains(label), "no {label:?} in:\n{stdout}");
     }
     assert!(serde_json::from_str::<serde_json::Value>(&stdout).is_err());

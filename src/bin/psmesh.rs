@@ -19,6 +19,7 @@ use std::time::Instant;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use psmesh::export::{write_vtu_file, VtuError};
+use psmesh::quality::{mesh_quality, MeshQuality};
 use psmesh::{Geometry, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes};
 use serde::Serialize;
 
@@ -132,6 +133,8 @@ struct Run<'a> {
     options: Options,
     name: String,
     mesh: Mesh,
+    quality: MeshQuality,
+    seconds_quality: f64,
     seconds_reading: f64,
     seconds_writing: Option<f64>,
 }
@@ -179,11 +182,18 @@ fn run_mesh(args: &MeshArgs) -> Result<(), Failure> {
         }
     };
 
+    // Measured after meshing, so `seconds_meshing` stays the mesher's time alone.
+    let started = Instant::now();
+    let quality = mesh_quality(&mesh);
+    let seconds_quality = started.elapsed().as_secs_f64();
+
     let run = Run {
         args,
         options,
         name: geometry.name.clone(),
         mesh,
+        quality,
+        seconds_quality,
         seconds_reading,
         seconds_writing,
     };
@@ -284,6 +294,25 @@ fn print_human_summary(run: &Run<'_>) {
             report.curved_edges_as_straight
         );
     }
+    let quality = &run.quality;
+    println!(
+        "  quality          angles {:.1} to {:.1} deg (mean smallest {:.1}), radius ratio min {:.3} mean {:.3}",
+        quality.min_angle_deg,
+        quality.max_angle_deg,
+        quality.mean_min_angle_deg,
+        quality.min_radius_ratio,
+        quality.mean_radius_ratio
+    );
+    println!(
+        "  spacing          efficiency {:.3}, edge length / spacing {:.2} to {:.2}",
+        quality.spacing_efficiency, quality.min_length_ratio, quality.max_length_ratio
+    );
+    if quality.degenerate_triangles + quality.inverted_triangles > 0 {
+        println!(
+            "  bad triangles    {} degenerate, {} inverted",
+            quality.degenerate_triangles, quality.inverted_triangles
+        );
+    }
     if report.budget_exhausted {
         println!(
             "  node budget      exhausted ({} nodes)",
@@ -301,6 +330,7 @@ fn print_human_summary(run: &Run<'_>) {
     );
     println!("  meshing time     {}", duration(times.total));
     println!("  reading time     {}", duration(run.seconds_reading));
+    println!("  quality time     {}", duration(run.seconds_quality));
     if let (Some(output), Some(seconds)) = (&run.args.output, run.seconds_writing) {
         println!(
             "  written          {} in {}",
@@ -346,8 +376,48 @@ struct JsonSummary<'a> {
     budget_exhausted: bool,
     seconds_stages: JsonStageTimes,
     seconds_reading: f64,
+    seconds_quality: f64,
     seconds_writing: Option<f64>,
     options: JsonOptions,
+    quality: JsonQuality,
+}
+
+/// [`MeshQuality`] for `--json` (the library type stays free of serde).
+#[derive(Serialize)]
+struct JsonQuality {
+    min_angle_deg: f64,
+    mean_min_angle_deg: f64,
+    max_angle_deg: f64,
+    min_radius_ratio: f64,
+    mean_radius_ratio: f64,
+    spacing_efficiency: f64,
+    min_length_ratio: f64,
+    max_length_ratio: f64,
+    edges: usize,
+    degenerate_triangles: usize,
+    inverted_triangles: usize,
+    degenerate_edges: usize,
+    total_area: f64,
+}
+
+impl From<&MeshQuality> for JsonQuality {
+    fn from(q: &MeshQuality) -> Self {
+        Self {
+            min_angle_deg: q.min_angle_deg,
+            mean_min_angle_deg: q.mean_min_angle_deg,
+            max_angle_deg: q.max_angle_deg,
+            min_radius_ratio: q.min_radius_ratio,
+            mean_radius_ratio: q.mean_radius_ratio,
+            spacing_efficiency: q.spacing_efficiency,
+            min_length_ratio: q.min_length_ratio,
+            max_length_ratio: q.max_length_ratio,
+            edges: q.edges,
+            degenerate_triangles: q.degenerate_triangles,
+            inverted_triangles: q.inverted_triangles,
+            degenerate_edges: q.degenerate_edges,
+            total_area: q.total_area,
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -412,6 +482,7 @@ impl<'a> JsonSummary<'a> {
             budget_exhausted: report.budget_exhausted,
             seconds_stages: (&report.times).into(),
             seconds_reading: run.seconds_reading,
+            seconds_quality: run.seconds_quality,
             seconds_writing: run.seconds_writing,
             options: JsonOptions {
                 method: match run.options.method {
@@ -423,6 +494,7 @@ impl<'a> JsonSummary<'a> {
                 spacing_factor: run.options.spacing_factor,
                 max_nodes: run.options.max_nodes,
             },
+            quality: (&run.quality).into(),
         }
     }
 }
