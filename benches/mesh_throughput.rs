@@ -9,7 +9,8 @@
 //! target number of triangles (triangles scale with 1 / factor^2), then one
 //! `psmesh::generate` run is measured: triangles per second of meshing time
 //! (`Report::times.total`) and of wall time around the call, peak heap bytes
-//! per triangle (a counting global allocator below), peak RSS (getrusage).
+//! per triangle (a counting global allocator below), peak RSS (getrusage, and
+//! VmHWM from /proc/self/status, which unlike ru_maxrss restarts at exec).
 //! The peer, measured in the same process on the same nodes: `spade`'s
 //! Delaunay bulk load of the final node set. Its ratio to psmesh says how far
 //! the full pipeline (boundary, recovery, interior insertion, smoothing) is
@@ -108,6 +109,17 @@ fn peak_rss_bytes() -> u64 {
     usage.ru_maxrss.max(0) as u64 * 1024
 }
 
+/// Peak resident set size of this process image, in bytes, from VmHWM in
+/// /proc/self/status (Linux). Unlike ru_maxrss, which survives execve and so
+/// starts at the size of the process that launched the bench (cargo), VmHWM
+/// starts afresh with the new image. None where /proc is not available.
+fn high_water_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
 /// A writer that only counts bytes: times `.vtu` formatting without the disk.
 struct ByteCounter(u64);
 
@@ -149,6 +161,7 @@ struct Measured {
     stage_seconds: [f64; 6],
     peak_heap_bytes: usize,
     peak_rss_bytes: u64,
+    high_water_rss_bytes: Option<u64>,
     spade_seconds: f64,
     spade_triangles: usize,
     spade_peak_heap_bytes: usize,
@@ -167,6 +180,7 @@ fn measure(geometry: &Geometry, target: usize, spacing_factor: f64) -> Measured 
     let seconds_wall = started.elapsed().as_secs_f64();
     let peak_heap_bytes = peak_above(baseline);
     let peak_rss_bytes = peak_rss_bytes();
+    let high_water_rss_bytes = high_water_rss_bytes();
     let report = &mesh.report;
     let times = report.times;
 
@@ -204,6 +218,7 @@ fn measure(geometry: &Geometry, target: usize, spacing_factor: f64) -> Measured 
         ],
         peak_heap_bytes,
         peak_rss_bytes,
+        high_water_rss_bytes,
         spade_seconds,
         spade_triangles,
         spade_peak_heap_bytes,
@@ -228,6 +243,7 @@ fn targets() -> Vec<usize> {
 
 fn main() {
     let rss_at_start = peak_rss_bytes();
+    let hwm_at_start = high_water_rss_bytes();
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../shared/geometries/square.json"
@@ -258,7 +274,7 @@ fn main() {
     println!();
     println!("psmesh::generate on square.json (one run per size, this machine, one thread)");
     println!(
-        "{:>9} {:>8} {:>9} {:>10} {:>9} {:>9} {:>12} {:>12} {:>9} {:>9}",
+        "{:>9} {:>8} {:>9} {:>10} {:>9} {:>9} {:>12} {:>12} {:>9} {:>9} {:>9}",
         "target",
         "factor",
         "nodes",
@@ -268,11 +284,12 @@ fn main() {
         "tri/s mesh",
         "tri/s wall",
         "heap B/t",
-        "RSS MiB"
+        "maxrss",
+        "VmHWM"
     );
     for m in &results {
         println!(
-            "{:>9} {:>8.5} {:>9} {:>10} {:>9.3} {:>9.3} {:>12.0} {:>12.0} {:>9.1} {:>9.1}",
+            "{:>9} {:>8.5} {:>9} {:>10} {:>9.3} {:>9.3} {:>12.0} {:>12.0} {:>9.1} {:>9.1} {:>9}",
             m.target,
             m.spacing_factor,
             m.nodes,
@@ -283,12 +300,19 @@ fn main() {
             m.triangles as f64 / m.seconds_wall,
             m.peak_heap_bytes as f64 / m.triangles as f64,
             m.peak_rss_bytes as f64 / (1024.0 * 1024.0),
+            m.high_water_rss_bytes
+                .map(|b| format!("{:.1}", b as f64 / (1024.0 * 1024.0)))
+                .unwrap_or_else(|| "n/a".to_owned()),
         );
     }
 
     println!(
-        "(RSS MiB is the process's peak so far; it was {:.1} MiB before any meshing)",
-        rss_at_start as f64 / (1024.0 * 1024.0)
+        "(peak RSS in MiB so far: maxrss from getrusage, {:.1} MiB before any meshing because it \
+         survives execve from cargo; VmHWM from /proc/self/status, {} MiB before any meshing)",
+        rss_at_start as f64 / (1024.0 * 1024.0),
+        hwm_at_start
+            .map(|b| format!("{:.1}", b as f64 / (1024.0 * 1024.0)))
+            .unwrap_or_else(|| "n/a".to_owned())
     );
 
     println!();
