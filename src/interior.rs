@@ -121,14 +121,14 @@ pub fn insert_direct(
             break;
         }
         let star = tri.prepare_cavity(m, t);
+        let near = |u: u32| {
+            let limit = TOO_CLOSE_FACTOR * spacing.min(tri.spacing[u as usize]);
+            m.distance_squared(tri.point(u)) < limit * limit
+        };
         let too_close = if star {
-            tri.cavity_vertices().any(|u| {
-                m.distance(tri.point(u)) < TOO_CLOSE_FACTOR * spacing.min(tri.spacing[u as usize])
-            })
+            tri.cavity_vertices().any(near)
         } else {
-            tr.v.iter().any(|&u| {
-                m.distance(tri.point(u)) < TOO_CLOSE_FACTOR * spacing.min(tri.spacing[u as usize])
-            })
+            tr.v.iter().any(|&u| near(u))
         };
         if too_close {
             counts.rejected_too_close += 1;

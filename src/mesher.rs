@@ -307,7 +307,23 @@ pub fn generate_valid(
     report.pseudo_points_left = recovery.pseudo_points_left;
     report.times.recovery = lap(&mut clock);
 
-    // III.F.1-3: interior points.
+    // III.F.1-3: interior points. Reserve for the expected node count so the
+    // tables grow once instead of doubling (an equilateral triangle of side s
+    // covers 0.433 s^2; a mesh has about half as many nodes as triangles).
+    let expected_nodes: f64 = tri
+        .live_triangles()
+        .map(|t| {
+            let [a, b, c] = tri.corners(t);
+            let v = tri.triangles[t as usize].v;
+            let s = (tri.spacing[v[0] as usize]
+                + tri.spacing[v[1] as usize]
+                + tri.spacing[v[2] as usize])
+                / 3.0;
+            0.5 * (b - a).perp_dot(c - a) / (0.433 * s * s) * 0.55
+        })
+        .sum();
+    let room = max_nodes.saturating_sub(tri.vertex_count());
+    tri.reserve((expected_nodes.max(0.0) as usize).min(room));
     match options.method {
         InteriorMethod::Direct => {
             let counts = crate::interior::insert_direct(
@@ -798,4 +814,3 @@ mod budget_tests {
         assert!((area - 1.0).abs() < 1e-9);
     }
 }
-

@@ -100,9 +100,9 @@ pub fn smooth(
                 if ok {
                     for i in 0..3 {
                         let (u, w) = (t.v[i] as usize, t.v[(i + 1) % 3] as usize);
+                        let shortest = MIN_DISTANCE_FACTOR * tri.spacing[u].min(tri.spacing[w]);
                         if (moved[u] || moved[w])
-                            && target[u].distance(target[w])
-                                < MIN_DISTANCE_FACTOR * tri.spacing[u].min(tri.spacing[w])
+                            && target[u].distance_squared(target[w]) < shortest * shortest
                         {
                             ok = false;
                         }
