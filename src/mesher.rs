@@ -24,11 +24,12 @@ pub struct Options {
     /// direct method stops refining a triangle once the mean distance from
     /// its centroid to its corners reaches the spacing, which leaves edges
     /// of 1.2 to 1.7 times the spacing: on the unit square with spacing 0.05
-    /// alpha = 1.0 gives 610 triangles and a spacing efficiency tau of 0.79,
-    /// alpha = 1.3 gives 926 triangles (an ideal equilateral mesh has 924)
-    /// and tau = 0.88; larger values over-refine (tau 0.85 at 1.5). psmesh
-    /// therefore accepts alpha up to 2.0 and defaults to 1.3; values in
-    /// [0.5, 1.0] reproduce the paper.
+    /// alpha = 1.0 gives 606 triangles and a spacing efficiency tau of 0.79,
+    /// alpha = 1.3 gives 940 triangles (an equilateral mesh has 924) and
+    /// tau = 0.87, the best of the range; larger values over-refine (tau
+    /// 0.85 at 1.5). psmesh therefore accepts alpha up to 2.0 and defaults
+    /// to 1.3; values in [0.5, 1.0] reproduce the paper. The table comes from
+    /// `cargo run --release --example alpha_study`.
     pub alpha: f64,
     /// Laplacian smoothing sweeps (eq. 14); 0 turns smoothing off. Default: 4.
     pub smoothing_iterations: u32,
@@ -625,128 +626,6 @@ mod tests {
             mesh.report.pseudo_points_added,
             mesh.report.pseudo_points_removed + mesh.report.pseudo_points_left
         );
-    }
-}
-
-#[cfg(test)]
-mod tuning {
-    use super::tests::valid_from_rings;
-    use super::*;
-
-    pub(crate) fn tau_and_angles(mesh: &Mesh) -> (f64, f64, f64, usize) {
-        let mut edges = std::collections::BTreeSet::new();
-        for t in &mesh.triangles {
-            for i in 0..3 {
-                let (a, b) = (t[i], t[(i + 1) % 3]);
-                edges.insert((a.min(b), a.max(b)));
-            }
-        }
-        let mut sum = 0.0;
-        for &(a, b) in &edges {
-            let pa = glam::DVec2::from(mesh.nodes[a as usize]);
-            let pb = glam::DVec2::from(mesh.nodes[b as usize]);
-            let l = pa.distance(pb);
-            let s = 0.5 * (mesh.node_spacing[a as usize] + mesh.node_spacing[b as usize]);
-            sum += (l / s).min(s / l).ln();
-        }
-        let mut min_angle = 180.0f64;
-        let mut mean_min = 0.0;
-        for t in &mesh.triangles {
-            let p = t.map(|v| glam::DVec2::from(mesh.nodes[v as usize]));
-            let ang = |a: glam::DVec2, b: glam::DVec2, c: glam::DVec2| {
-                let (u, v) = (b - a, c - a);
-                u.perp_dot(v).abs().atan2(u.dot(v)).to_degrees()
-            };
-            let m = ang(p[0], p[1], p[2])
-                .min(ang(p[1], p[2], p[0]))
-                .min(ang(p[2], p[0], p[1]));
-            min_angle = min_angle.min(m);
-            mean_min += m;
-        }
-        (
-            (sum / edges.len() as f64).exp(),
-            min_angle,
-            mean_min / mesh.triangles.len() as f64,
-            mesh.triangles.len(),
-        )
-    }
-
-    #[test]
-    #[ignore]
-    fn time_square_million() {
-        let s = 0.05 * 0.0304;
-        let g = valid_from_rings(&[vec![
-            [0.0, 0.0, s],
-            [1.0, 0.0, s],
-            [1.0, 1.0, s],
-            [0.0, 1.0, s],
-        ]]);
-        let mesh = generate_valid(&g, &Options::default()).unwrap();
-        let r = &mesh.report;
-        eprintln!(
-            "{} triangles in {:.3} s: {:.0} tri/s; {:?}",
-            r.triangles,
-            r.times.total,
-            r.triangles as f64 / r.times.total,
-            r.times
-        );
-    }
-
-    #[test]
-    #[ignore]
-    fn print_square_quality() {
-        let s = 0.05;
-        let g = valid_from_rings(&[vec![
-            [0.0, 0.0, s],
-            [1.0, 0.0, s],
-            [1.0, 1.0, s],
-            [0.0, 1.0, s],
-        ]]);
-        for alpha in [1.0, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8] {
-            for smooth in [4, 10] {
-                let o = Options {
-                    alpha,
-                    smoothing_iterations: smooth,
-                    ..Options::default()
-                };
-                let mesh = generate_valid(&g, &o).unwrap();
-                let (tau, mn, mean, n) = tau_and_angles(&mesh);
-                eprintln!("alpha {alpha} smooth {smooth}: tau {tau:.4} min angle {mn:.2} mean min {mean:.2} triangles {n} rej near {} close {}", mesh.report.interior_rejected_near_boundary, mesh.report.interior_rejected_too_close);
-            }
-        }
-    }
-}
-
-#[cfg(test)]
-mod shared_cases {
-    use super::*;
-
-    #[test]
-    #[ignore]
-    fn print_all_shared_cases() {
-        for name in [
-            "square",
-            "concave_slots",
-            "nested_three",
-            "curved_two_domains",
-            "nine_domains",
-            "flange",
-            "aquifer_utm",
-            "disk",
-        ] {
-            let path = format!(
-                "{}/../shared/geometries/{name}.json",
-                env!("CARGO_MANIFEST_DIR")
-            );
-            let g = Geometry::from_json_file(std::path::Path::new(&path)).unwrap();
-            match generate(&g, &Options::default()) {
-                Ok(mesh) => {
-                    let (tau, mn, mean, n) = super::tuning::tau_and_angles(&mesh);
-                    eprintln!("{name}: {n} triangles, {} nodes, tau {tau:.3}, min angle {mn:.1}, mean min {mean:.1}, lost {}, pseudo +{} -{} left {}", mesh.nodes.len(), mesh.report.lost_edges, mesh.report.pseudo_points_added, mesh.report.pseudo_points_removed, mesh.report.pseudo_points_left);
-                }
-                Err(e) => eprintln!("{name}: ERROR {e}"),
-            }
-        }
     }
 }
 
