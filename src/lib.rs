@@ -45,3 +45,8 @@ pub use mesher::{
     generate, BoundaryEdge, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes,
 };
 pub use triangulation::{NO_NEIGHBOR, NO_VERTEX};
+
+/// The README's Rust example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

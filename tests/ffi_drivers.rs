@@ -335,14 +335,14 @@ fn run_fortran_driver(linkage: Linkage) {
     assert!(output.contains("all checks passed"), "{output}");
 }
 
-/// The first fenced block of `language` in docs/c-and-fortran.md, written to a
+/// The first fenced block of `language` in README.md, written to a
 /// scratch file with `extension`.
 fn docs_example(language: &str, extension: &str) -> PathBuf {
-    let docs = include_str!("../docs/c-and-fortran.md");
+    let docs = include_str!("../README.md");
     let fence = format!("```{language}\n");
     let start = docs
         .find(&fence)
-        .unwrap_or_else(|| panic!("docs/c-and-fortran.md has no {language} example"))
+        .unwrap_or_else(|| panic!("README.md has no {language} example"))
         + fence.len();
     let length = docs[start..].find("```").expect("closed code fence");
     let path = scratch_dir("docs").join(format!("example.{extension}"));
@@ -356,7 +356,7 @@ fn docs_c_example() {
     for linkage in [Linkage::Static, Linkage::Shared] {
         let name = format!("docs-example-{linkage:?}").to_lowercase();
         let out = build_c_program(&source, &name, linkage);
-        let output = run_checked(Command::new(&out), "the C example of docs/c-and-fortran.md");
+        let output = run_checked(Command::new(&out), "the C example of README.md");
         assert!(output.contains("triangles; the first is"), "{output}");
     }
 }
@@ -368,7 +368,7 @@ fn docs_fortran_example() {
         let out = build_fortran_program(&source, "docs_example", linkage);
         let output = run_checked(
             Command::new(&out),
-            "the Fortran example of docs/c-and-fortran.md",
+            "the Fortran example of README.md",
         );
         assert!(
             output.contains(" nodes, ") && output.contains(" triangles"),
