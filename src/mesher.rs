@@ -295,12 +295,7 @@ pub fn generate_valid(
     recover_lost_edges(&mut tri, &mut boundary, max_nodes, &mut recovery)?;
     remove_exterior(&mut tri, &boundary, valid)?;
     remove_pseudo_points(&mut tri, &mut boundary, &mut recovery)?;
-    report.flips += tri
-        .legalize_all(64)
-        .map_err(|flips| MeshError::LimitReached {
-            stage: "boundary recovery",
-            detail: format!("Delaunay flips did not settle after {flips} flips"),
-        })?;
+    report.flips += legalize(&mut tri, "boundary recovery")?;
     tri.compact();
     report.lost_edges = recovery.lost_edges;
     report.pseudo_points_added = recovery.pseudo_points_added;
@@ -362,6 +357,22 @@ pub fn generate_valid(
     report.times.total = started.elapsed().as_secs_f64();
     mesh.report = report;
     Ok(mesh)
+}
+
+/// Flip budget of a legalisation pass, per triangle.
+const FLIPS_PER_TRIANGLE: usize = 64;
+
+/// Restores the Delaunay property of the unconstrained edges; a flip budget
+/// that runs out is reported as [`MeshError::LimitReached`] for `stage`.
+pub(crate) fn legalize(
+    tri: &mut crate::triangulation::Triangulation,
+    stage: &'static str,
+) -> Result<usize, MeshError> {
+    tri.legalize_all(FLIPS_PER_TRIANGLE)
+        .map_err(|flips| MeshError::LimitReached {
+            stage,
+            detail: format!("Delaunay flips did not settle after {flips} flips"),
+        })
 }
 
 /// Builds the flat output arrays: nodes renumbered densely in vertex order
@@ -519,6 +530,15 @@ mod tests {
         }
     }
 
+    fn ring_area(ring: &[[f64; 3]]) -> f64 {
+        (0..ring.len())
+            .map(|i| {
+                let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+                0.5 * (a[0] * b[1] - b[0] * a[1])
+            })
+            .sum()
+    }
+
     fn check(mesh: &Mesh, area: f64) {
         let mut sum = 0.0;
         for t in &mesh.triangles {
@@ -584,12 +604,7 @@ mod tests {
                 ]
             })
             .collect();
-        let area: f64 = (0..ring.len())
-            .map(|i| {
-                let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
-                0.5 * (a[0] * b[1] - b[0] * a[1])
-            })
-            .sum();
+        let area = ring_area(&ring);
         let g = valid_from_rings(&[ring]);
         let mesh = generate_valid(&g, &Options::default()).unwrap();
         check(&mesh, area);
@@ -610,12 +625,7 @@ mod tests {
             [3.0, 1.98, 0.05],
             [0.0, 1.95, 0.13],
         ];
-        let area: f64 = (0..ring.len())
-            .map(|i| {
-                let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
-                0.5 * (a[0] * b[1] - b[0] * a[1])
-            })
-            .sum();
+        let area = ring_area(&ring);
         let g = valid_from_rings(&[ring]);
         let mesh = generate_valid(&g, &Options::default()).unwrap();
         check(&mesh, area);

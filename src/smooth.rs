@@ -133,11 +133,6 @@ pub fn smooth(
         counts.moves += moved.iter().filter(|&&m| m).count();
         tri.points.copy_from_slice(&target);
     }
-    counts.flips += tri
-        .legalize_all(64)
-        .map_err(|flips| MeshError::LimitReached {
-            stage: "smoothing",
-            detail: format!("Delaunay flips did not settle after {flips} flips"),
-        })?;
+    counts.flips += crate::mesher::legalize(tri, "smoothing")?;
     Ok(counts)
 }

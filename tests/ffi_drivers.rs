@@ -366,10 +366,7 @@ fn docs_fortran_example() {
     let source = docs_example("fortran", "f90");
     for linkage in [Linkage::Static, Linkage::Shared] {
         let out = build_fortran_program(&source, "docs_example", linkage);
-        let output = run_checked(
-            Command::new(&out),
-            "the Fortran example of README.md",
-        );
+        let output = run_checked(Command::new(&out), "the Fortran example of README.md");
         assert!(
             output.contains(" nodes, ") && output.contains(" triangles"),
             "{output}"

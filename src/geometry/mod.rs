@@ -279,25 +279,7 @@ impl Geometry {
     /// index must refer to a point already added.
     pub fn add_embedded_line(&mut self, points: &[u32]) -> Result<usize, GeometryError> {
         let line = self.embedded.lines.len();
-        let point_count = self.points.len();
-        if let Some((position, &index)) = points
-            .iter()
-            .enumerate()
-            .find(|(_, &i)| i as usize >= point_count)
-        {
-            return Err(GeometryError::EmbeddedLinePointOutOfRange {
-                line,
-                position,
-                index,
-                point_count,
-            });
-        }
-        if points.len() < 2 {
-            return Err(GeometryError::EmbeddedLineTooShort {
-                line,
-                points: points.len(),
-            });
-        }
+        validate::check_embedded_line_shape(line, points, self.points.len())?;
         self.embedded.lines.push(points.to_vec());
         Ok(line)
     }

@@ -297,6 +297,33 @@ impl Checker<'_> {
     }
 }
 
+/// An embedded line refers to existing points and has at least two of them.
+pub(super) fn check_embedded_line_shape(
+    line: usize,
+    points: &[u32],
+    point_count: usize,
+) -> Result<(), GeometryError> {
+    if let Some((position, &index)) = points
+        .iter()
+        .enumerate()
+        .find(|(_, &i)| i as usize >= point_count)
+    {
+        return Err(GeometryError::EmbeddedLinePointOutOfRange {
+            line,
+            position,
+            index,
+            point_count,
+        });
+    }
+    if points.len() < 2 {
+        return Err(GeometryError::EmbeddedLineTooShort {
+            line,
+            points: points.len(),
+        });
+    }
+    Ok(())
+}
+
 fn bounding_box(checker: &Checker, points: &[u32]) -> (DVec2, DVec2) {
     let mut min = DVec2::splat(f64::INFINITY);
     let mut max = DVec2::splat(f64::NEG_INFINITY);
@@ -389,24 +416,7 @@ fn check_structure(g: &Geometry) -> Result<(), GeometryError> {
         }
     }
     for (line, points) in g.embedded.lines.iter().enumerate() {
-        if let Some((position, &index)) = points
-            .iter()
-            .enumerate()
-            .find(|(_, &i)| i as usize >= point_count)
-        {
-            return Err(GeometryError::EmbeddedLinePointOutOfRange {
-                line,
-                position,
-                index,
-                point_count,
-            });
-        }
-        if points.len() < 2 {
-            return Err(GeometryError::EmbeddedLineTooShort {
-                line,
-                points: points.len(),
-            });
-        }
+        check_embedded_line_shape(line, points, point_count)?;
         first_position.clear();
         for (position, &index) in points.iter().enumerate() {
             if let Some(&first) = first_position.get(&index) {

@@ -390,7 +390,7 @@ impl Triangulation {
             None => return,
         };
         let apex2 = other.v[j]; // other = (apex2, b, a)
-        let n_o_b = other.n[cw(j)]; // across (apex2, b)... side opposite a
+        let n_o_b = other.n[cw(j)]; // across (apex2, b), side opposite a
         let n_o_a = other.n[ccw(j)]; // across (a, apex2), side opposite b
                                      // nb becomes (v, a, apex2), t3 = (v, apex2, b)
         let t3 = self.alloc_triangle();
