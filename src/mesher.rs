@@ -350,7 +350,13 @@ pub fn generate_valid(
     report.flips += smooth.flips;
     report.times.smoothing = lap(&mut clock);
 
-    let mut mesh = build_output(&tri, &boundary, valid, &frame)?;
+    // Into the user's frame: input points take their exact input coordinates,
+    // the others local + origin, rounded. Rounding can tip a nearly
+    // cocircular quadrilateral, so the Delaunay property is restored once more
+    // in the coordinates the mesh is returned in; orientation is re-checked.
+    to_user_frame(&mut tri, &boundary, valid, &frame)?;
+    report.flips += legalize(&mut tri, "output")?;
+    let mut mesh = build_output(&tri, &boundary, valid)?;
     report.nodes = mesh.nodes.len();
     report.triangles = mesh.triangles.len();
     report.times.output = lap(&mut clock);
@@ -375,13 +381,45 @@ pub(crate) fn legalize(
         })
 }
 
+/// Moves every vertex of `tri` into the user's frame (see `generate_valid`)
+/// and checks that every triangle is still counter-clockwise there.
+fn to_user_frame(
+    tri: &mut crate::triangulation::Triangulation,
+    boundary: &crate::boundary::Boundary,
+    valid: &crate::geometry::ValidGeometry,
+    frame: &crate::predicates::LocalFrame,
+) -> Result<(), MeshError> {
+    use crate::predicates::{orient2d, Orientation};
+    for p in tri.points.iter_mut() {
+        *p = glam::DVec2::from(frame.to_user(*p));
+    }
+    for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
+        if v != crate::triangulation::NO_VERTEX {
+            let p = valid.points[i];
+            tri.points[v as usize] = glam::DVec2::new(p.x, p.y);
+        }
+    }
+    for t in tri.live_triangles() {
+        let [a, b, c] = tri.corners(t);
+        if orient2d(a, b, c) != Orientation::CounterClockwise {
+            return Err(MeshError::Internal {
+                stage: "output",
+                detail: format!(
+                    "triangle {t} is not counter-clockwise after translation to the user frame"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Builds the flat output arrays: nodes renumbered densely in vertex order
-/// (rectangle corners and removed vertices left out), triangles as in the table.
+/// (rectangle corners and removed vertices left out), triangles as in the
+/// table; `tri` is already in the user's frame.
 fn build_output(
     tri: &crate::triangulation::Triangulation,
     boundary: &crate::boundary::Boundary,
     valid: &crate::geometry::ValidGeometry,
-    frame: &crate::predicates::LocalFrame,
 ) -> Result<Mesh, MeshError> {
     use crate::geometry::EdgeKind;
     use crate::triangulation::NO_VERTEX;
@@ -392,24 +430,10 @@ fn build_output(
             node_of_vertex[v as usize] = 0;
         }
     }
-    // Input points come back with the user's coordinates, bit for bit.
-    let mut input_of_vertex = vec![NO_VERTEX; tri.vertex_count()];
-    for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
-        if v != NO_VERTEX {
-            input_of_vertex[v as usize] = i as u32;
-        }
-    }
     for (v, slot) in node_of_vertex.iter_mut().enumerate() {
         if *slot == 0 {
             *slot = mesh.nodes.len() as u32;
-            let xy = match input_of_vertex[v] {
-                NO_VERTEX => frame.to_user(tri.points[v]),
-                i => {
-                    let p = valid.points[i as usize];
-                    [p.x, p.y]
-                }
-            };
-            mesh.nodes.push(xy);
+            mesh.nodes.push(tri.points[v].to_array());
             mesh.node_spacing.push(tri.spacing[v]);
         }
     }

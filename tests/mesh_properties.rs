@@ -166,6 +166,43 @@ fn staggered_slot_loses_and_recovers_edges() {
     );
 }
 
+/// The slot of `staggered_slot` filled by a second domain: lost edges now lie
+/// on edges shared by two domains, so the pseudo-points that recover them
+/// have triangles of both domains around them and each side gets its own
+/// removal mode. The mesh stays conforming and tagged.
+#[test]
+fn pseudo_points_on_a_shared_edge_are_recovered_and_removed() {
+    let geometry = data_case("staggered_slot_two_domains.json");
+    let mesh = mesh_and_verify(&geometry);
+    let report = &mesh.report;
+    assert!(report.lost_edges > 0, "no edge was lost: {report:?}");
+    assert!(report.pseudo_points_removed > 0, "{report:?}");
+    assert_eq!(
+        report.pseudo_points_added,
+        report.pseudo_points_removed + report.pseudo_points_left
+    );
+    let domains: BTreeSet<i32> = mesh.triangle_domain.iter().copied().collect();
+    assert_eq!(domains, BTreeSet::from([1, 2]));
+    // Every shared wall edge is listed once per domain, in opposite directions.
+    for k in 4..7u32 {
+        let one: Vec<[u32; 2]> = mesh
+            .boundary_edges
+            .iter()
+            .filter(|e| e.domain == 1 && e.edge == k)
+            .map(|e| e.nodes)
+            .collect();
+        assert!(!one.is_empty());
+        for nodes in &one {
+            assert!(
+                mesh.boundary_edges
+                    .iter()
+                    .any(|e| e.domain == 2 && e.nodes == [nodes[1], nodes[0]]),
+                "domain 1 edge {k} piece {nodes:?} has no twin in domain 2"
+            );
+        }
+    }
+}
+
 /// Every shared case meshes and meets every invariant. Curved edges are
 /// meshed straight in this version, so the polygon of the data points is the
 /// domain whose area is checked.
