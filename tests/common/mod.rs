@@ -815,8 +815,21 @@ pub fn check_embedded_points_are_nodes(mesh: &Mesh, geometry: &Geometry) -> Resu
 
 /// Runs every checker and reports all failures together.
 pub fn verify_mesh(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
+    verify_mesh_with(mesh, geometry, true)
+}
+
+/// [`verify_mesh`], with the minimum-node-distance invariant left out when
+/// `min_distance` is false: boundary points on the two edges of a corner
+/// sharper than about 30 degrees are closer than half their spacing by
+/// geometry alone (eq. 5-6 does not grade the spacing down at corners).
+#[allow(dead_code)]
+pub fn verify_mesh_with(
+    mesh: &Mesh,
+    geometry: &Geometry,
+    min_distance: bool,
+) -> Result<(), String> {
     check_arrays(mesh)?;
-    let results = [
+    let mut results = vec![
         check_orientation(mesh),
         check_neighbors(mesh),
         check_no_orphan_nodes(mesh),
@@ -826,8 +839,10 @@ pub fn verify_mesh(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
         check_area(mesh, geometry),
         check_euler(mesh, count_holes(geometry)),
         check_delaunay(mesh),
-        check_min_node_distance(mesh),
     ];
+    if min_distance {
+        results.push(check_min_node_distance(mesh));
+    }
     let failures: Vec<String> = results.into_iter().filter_map(Result::err).collect();
     if failures.is_empty() {
         Ok(())
