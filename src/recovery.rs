@@ -31,7 +31,7 @@ const MAX_PSEUDO_DEPTH: u32 = 48;
 
 /// Finds every lost boundary segment and recovers it by recursive insertion
 /// of pseudo-points at midpoints (III.E.1). Present segments are marked
-/// constrained. `pseudo_chain[v]` records the chain of each pseudo-point.
+/// constrained; each pseudo-point joins its segment's chain.
 pub fn recover_lost_edges(
     tri: &mut Triangulation,
     boundary: &mut Boundary,
@@ -250,8 +250,8 @@ fn try_remove(tri: &mut Triangulation, p: u32, a: u32, b: u32, flags: u8) -> boo
         link.push(tr.v[cw(k)]);
     }
     let m = fan.triangles.len();
-    // Spoke j goes from p to link[j]; it is constrained when the side of the
-    // triangle fan[j] opposite link[j+1]... i.e. edge p-link[j] is flagged.
+    // Spoke j is the edge p-link[j]: a side of fan[j] (and of fan[j-1]); the
+    // last spoke of an open fan is a side of fan[m-1] only.
     let spoke_constrained = |j: usize| -> bool {
         let t = if j < m {
             fan.triangles[j]

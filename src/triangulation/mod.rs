@@ -213,12 +213,6 @@ impl Triangulation {
         [self.point(v[0]), self.point(v[1]), self.point(v[2])]
     }
 
-    /// Flags of the side opposite `v[i]` of triangle `t`.
-    #[inline]
-    pub fn side_flags(&self, t: u32, i: usize) -> u8 {
-        self.flags[t as usize][i]
-    }
-
     /// True when the side opposite `v[i]` of `t` is constrained.
     #[inline]
     pub fn is_constrained(&self, t: u32, i: usize) -> bool {
