@@ -361,3 +361,61 @@ fn planted_faults_in_a_real_mesh_are_caught() {
     assert!(check_input_edges_present(&m, &geometry).is_err());
     assert!(check_open_edges_are_boundary(&m).is_err());
 }
+
+/// `aquifer_utm`: the wells are nodes, and the river is a chain of mesh edges
+/// listed in `boundary_edges` with domain 0, one run of collinear pieces per
+/// input segment, with triangles of the aquifer on both sides.
+#[test]
+fn aquifer_wells_are_nodes_and_the_river_is_a_chain_of_edges() {
+    let geometry = shared_case("aquifer_utm.json");
+    let mesh = mesh_and_verify(&geometry);
+    let river = &geometry.embedded.lines[0];
+    let node_at = |p: &psmesh::geometry::InputPoint| {
+        mesh.nodes
+            .iter()
+            .position(|n| n[0] == p.x && n[1] == p.y)
+            .unwrap_or_else(|| panic!("no node at input point ({}, {})", p.x, p.y))
+    };
+    for &w in &geometry.embedded.points {
+        node_at(&geometry.points[w as usize]);
+    }
+    let pieces: Vec<_> = mesh
+        .boundary_edges
+        .iter()
+        .filter(|e| e.domain == 0)
+        .collect();
+    assert!(!pieces.is_empty());
+    // Every river piece is an interior mesh edge (two triangles share it).
+    let mut edge_uses = std::collections::BTreeMap::new();
+    for t in &mesh.triangles {
+        for i in 0..3 {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            *edge_uses.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+        }
+    }
+    for e in &pieces {
+        let [a, b] = e.nodes;
+        assert_eq!(
+            edge_uses.get(&(a.min(b), a.max(b))),
+            Some(&2),
+            "river piece {a}-{b}"
+        );
+    }
+    // The pieces of each segment run from its first to its last point.
+    for segment in 0..river.len() - 1 {
+        let mut chain: Vec<[u32; 2]> = pieces
+            .iter()
+            .filter(|e| e.ring == 0 && e.edge == segment as u32)
+            .map(|e| e.nodes)
+            .collect();
+        assert!(!chain.is_empty(), "segment {segment} has no pieces");
+        let start = node_at(&geometry.points[river[segment] as usize]) as u32;
+        let end = node_at(&geometry.points[river[segment + 1] as usize]) as u32;
+        let mut at = start;
+        while let Some(k) = chain.iter().position(|e| e[0] == at) {
+            at = chain.swap_remove(k)[1];
+        }
+        assert_eq!(at, end, "segment {segment} does not reach its end point");
+        assert!(chain.is_empty(), "segment {segment} has stray pieces");
+    }
+}
