@@ -8,7 +8,7 @@
 //! Rules every `extern "C"` function here follows (the style of rustls-ffi and
 //! hyper's C API):
 //!
-//! - its body runs inside [`ffi_boundary!`], which catches panics (the caller
+//! - its body runs inside `ffi_boundary!`, which catches panics (the caller
 //!   gets [`psm_status::PSM_INTERNAL`] and a message, never an abort or an
 //!   unwind into C), checks every pointer argument it is given for NULL, and
 //!   records the failure's text for [`psm_last_error_message`];
