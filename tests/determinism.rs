@@ -28,14 +28,8 @@ fn counts(report: &Report) -> Report {
 
 /// First difference between two meshes, comparing every f64 by its bits.
 fn bitwise_difference(a: &Mesh, b: &Mesh) -> Option<String> {
-    if a.nodes.len() != b.nodes.len() || a.triangles.len() != b.triangles.len() {
-        return Some(format!(
-            "sizes differ: {} / {} nodes, {} / {} triangles",
-            a.nodes.len(),
-            b.nodes.len(),
-            a.triangles.len(),
-            b.triangles.len()
-        ));
+    if let Some(difference) = connectivity_difference(a, b) {
+        return Some(difference);
     }
     let bits = |p: &[f64; 2]| p.map(f64::to_bits);
     if let Some(n) = (0..a.nodes.len()).find(|&n| bits(&a.nodes[n]) != bits(&b.nodes[n])) {
@@ -50,14 +44,12 @@ fn bitwise_difference(a: &Mesh, b: &Mesh) -> Option<String> {
     if spacing_bits(a) != spacing_bits(b) {
         return Some("node_spacing differs".into());
     }
-    connectivity_difference(a, b).or_else(|| {
-        (counts(&a.report) != counts(&b.report)).then(|| {
-            format!(
-                "reports differ: {:?} vs {:?}",
-                counts(&a.report),
-                counts(&b.report)
-            )
-        })
+    (counts(&a.report) != counts(&b.report)).then(|| {
+        format!(
+            "reports differ: {:?} vs {:?}",
+            counts(&a.report),
+            counts(&b.report)
+        )
     })
 }
 

@@ -208,16 +208,16 @@ fn pseudo_points_on_a_shared_edge_are_recovered_and_removed() {
 /// domain whose area is checked.
 #[test]
 fn every_shared_case_meets_every_invariant() {
-    for name in [
-        "square",
-        "concave_slots",
-        "nested_three",
-        "curved_two_domains",
-        "nine_domains",
-        "flange",
-        "aquifer_utm",
-        "disk",
-    ] {
+    let mut names: Vec<String> = std::fs::read_dir(shared_case_path(""))
+        .expect("shared geometries")
+        .filter_map(|entry| {
+            let name = entry.ok()?.file_name().into_string().ok()?;
+            name.strip_suffix(".json").map(str::to_owned)
+        })
+        .collect();
+    names.sort();
+    assert!(names.len() >= 8, "shared cases: {names:?}");
+    for name in &names {
         let geometry = shared_case(&format!("{name}.json"));
         let mesh = mesh_and_verify(&geometry);
         let quality = mesh_quality(&mesh);
