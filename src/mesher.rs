@@ -356,7 +356,8 @@ pub fn generate_valid(
     // in the coordinates the mesh is returned in; orientation is re-checked.
     to_user_frame(&mut tri, &boundary, valid, &frame)?;
     report.flips += legalize(&mut tri, "output")?;
-    let mut mesh = build_output(&tri, &boundary, valid)?;
+    tri.release_scratch();
+    let mut mesh = build_output(tri, &boundary, valid)?;
     report.nodes = mesh.nodes.len();
     report.triangles = mesh.triangles.len();
     report.times.output = lap(&mut clock);
@@ -417,39 +418,56 @@ fn to_user_frame(
 /// (rectangle corners and removed vertices left out), triangles as in the
 /// table; `tri` is already in the user's frame.
 fn build_output(
-    tri: &crate::triangulation::Triangulation,
+    tri: crate::triangulation::Triangulation,
     boundary: &crate::boundary::Boundary,
     valid: &crate::geometry::ValidGeometry,
 ) -> Result<Mesh, MeshError> {
     use crate::geometry::EdgeKind;
     use crate::triangulation::NO_VERTEX;
-    let mut node_of_vertex = vec![NO_VERTEX; tri.vertex_count()];
-    let mut mesh = Mesh::default();
-    for t in 0..tri.triangles.len() {
-        for &v in &tri.triangles[t].v {
+    // The table is consumed array by array, so the output and the table are
+    // never both whole in memory.
+    let crate::triangulation::Triangulation {
+        points,
+        spacing,
+        triangles,
+        domain,
+        ..
+    } = tri;
+    let mut node_of_vertex = vec![NO_VERTEX; points.len()];
+    for t in &triangles {
+        for &v in &t.v {
             node_of_vertex[v as usize] = 0;
         }
     }
+    let used = node_of_vertex.iter().filter(|&&n| n == 0).count();
+    let mut mesh = Mesh {
+        nodes: Vec::with_capacity(used),
+        node_spacing: Vec::with_capacity(used),
+        ..Mesh::default()
+    };
     for (v, slot) in node_of_vertex.iter_mut().enumerate() {
         if *slot == 0 {
             *slot = mesh.nodes.len() as u32;
-            mesh.nodes.push(tri.points[v].to_array());
-            mesh.node_spacing.push(tri.spacing[v]);
+            mesh.nodes.push(points[v].to_array());
+            mesh.node_spacing.push(spacing[v]);
         }
     }
-    mesh.triangles.reserve(tri.triangles.len());
-    for (t, tr) in tri.triangles.iter().enumerate() {
-        if !tr.is_alive() || tri.domain[t] == 0 {
-            return Err(MeshError::Internal {
-                stage: "output",
-                detail: format!("triangle slot {t} is dead or has no domain"),
-            });
-        }
-        mesh.triangles
-            .push(tr.v.map(|v| node_of_vertex[v as usize]));
-        mesh.neighbors.push(tr.n);
-        mesh.triangle_domain.push(tri.domain[t]);
+    drop(points);
+    drop(spacing);
+    if let Some(t) = (0..triangles.len()).find(|&t| !triangles[t].is_alive() || domain[t] == 0) {
+        return Err(MeshError::Internal {
+            stage: "output",
+            detail: format!("triangle slot {t} is dead or has no domain"),
+        });
     }
+    mesh.triangles = triangles
+        .iter()
+        .map(|tr| tr.v.map(|v| node_of_vertex[v as usize]))
+        .collect();
+    mesh.neighbors = triangles.iter().map(|tr| tr.n).collect();
+    drop(triangles);
+    mesh.triangle_domain = domain;
+    mesh.triangle_domain.shrink_to_fit();
     let node = |v: u32| node_of_vertex[v as usize];
     let mut embedded = Vec::new();
     for chain in &boundary.chains {

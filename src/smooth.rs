@@ -133,6 +133,8 @@ pub fn smooth(
         counts.moves += moved.iter().filter(|&&m| m).count();
         tri.points.copy_from_slice(&target);
     }
+    // The sweep buffers go before the flips' own work list is built.
+    drop((sum, degree, moved, target));
     counts.flips += crate::mesher::legalize(tri, "smoothing")?;
     Ok(counts)
 }

@@ -93,6 +93,9 @@ impl Triangulation {
     /// contain it) without changing the table. Returns false when the cavity
     /// is not star-shaped from `p` (possible only next to constrained edges).
     pub(crate) fn prepare_cavity(&mut self, p: DVec2, t: u32) -> bool {
+        if self.mark.len() < self.triangles.len() {
+            self.mark.resize(self.triangles.len(), 0); // after release_scratch
+        }
         self.stamp = self.stamp.wrapping_add(2);
         if self.stamp == 0 || self.stamp == u32::MAX {
             self.mark.iter_mut().for_each(|m| *m = 0);

@@ -318,6 +318,15 @@ impl Triangulation {
         self.repair_vertex_triangles();
     }
 
+    /// Frees the insertion scratch space (cavity marks, buffers, free list)
+    /// once no point will be inserted any more; the table stays valid.
+    pub fn release_scratch(&mut self) {
+        self.mark = Vec::new();
+        self.stamp = 0;
+        self.scratch = insert::Scratch::default();
+        self.free.shrink_to_fit();
+    }
+
     /// Recomputes [`Triangulation::vertex_triangle`] from the table.
     pub fn repair_vertex_triangles(&mut self) {
         for vt in self.vertex_triangle.iter_mut() {

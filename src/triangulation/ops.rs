@@ -176,7 +176,8 @@ impl Triangulation {
     /// is left (Lawson). Returns the number of flips, or `Err(flips)` when the
     /// flip budget (`budget_per_triangle` x triangles) ran out.
     pub fn legalize_all(&mut self, budget_per_triangle: usize) -> Result<usize, usize> {
-        let mut stack: Vec<(u32, u8)> = Vec::new();
+        // About 1.5 interior edges per triangle: reserve once, no doubling.
+        let mut stack: Vec<(u32, u8)> = Vec::with_capacity(self.triangles.len() * 3 / 2 + 16);
         for t in 0..self.triangles.len() as u32 {
             let tri = self.triangles[t as usize];
             if !tri.is_alive() {

@@ -47,6 +47,30 @@ impl HilbertGrid {
     }
 }
 
+/// Reorders `data` so that `data[new] = old data[old_of_new[new]]`, following
+/// the permutation's cycles instead of building a second array.
+fn permute_in_place<T: Copy>(data: &mut [T], old_of_new: &[u32], visited: &mut Vec<bool>) {
+    visited.clear();
+    visited.resize(data.len(), false);
+    for start in 0..data.len() {
+        if visited[start] {
+            continue;
+        }
+        let first = data[start];
+        let mut at = start;
+        loop {
+            visited[at] = true;
+            let from = old_of_new[at] as usize;
+            if from == start {
+                data[at] = first;
+                break;
+            }
+            data[at] = data[from];
+            at = from;
+        }
+    }
+}
+
 impl Triangulation {
     /// Renumbers vertices (except the rectangle corners, which keep 0..4) and
     /// triangles along a Hilbert curve. Returns `new_of_old` for vertices so
@@ -69,22 +93,18 @@ impl Triangulation {
             .map(|v| (grid.index(self.points[v as usize]), v))
             .collect();
         order.sort_unstable();
-        let mut new_of_old: Vec<u32> = (0..n as u32).collect();
-        for (k, &(_, v)) in order.iter().enumerate() {
-            new_of_old[v as usize] = RECTANGLE_VERTICES + k as u32;
-        }
-        // Gather in the new order: old id of each new id.
         let old_of_new: Vec<u32> = (0..RECTANGLE_VERTICES)
             .chain(order.iter().map(|&(_, v)| v))
             .collect();
-        self.points = old_of_new
-            .iter()
-            .map(|&v| self.points[v as usize])
-            .collect();
-        self.spacing = old_of_new
-            .iter()
-            .map(|&v| self.spacing[v as usize])
-            .collect();
+        drop(order);
+        let mut new_of_old: Vec<u32> = vec![0; n];
+        for (new, &old) in old_of_new.iter().enumerate() {
+            new_of_old[old as usize] = new as u32;
+        }
+        let mut visited = Vec::new();
+        permute_in_place(&mut self.points, &old_of_new, &mut visited);
+        permute_in_place(&mut self.spacing, &old_of_new, &mut visited);
+        drop(old_of_new);
         for tri in self.triangles.iter_mut() {
             for v in tri.v.iter_mut() {
                 *v = new_of_old[*v as usize];
@@ -98,19 +118,16 @@ impl Triangulation {
             })
             .collect();
         torder.sort_unstable();
+        let old_of_new_t: Vec<u32> = torder.iter().map(|&(_, t)| t).collect();
+        drop(torder);
         let mut new_t = vec![0u32; self.triangles.len()];
-        for (k, &(_, t)) in torder.iter().enumerate() {
-            new_t[t as usize] = k as u32;
+        for (new, &old) in old_of_new_t.iter().enumerate() {
+            new_t[old as usize] = new as u32;
         }
-        let old_tris = std::mem::take(&mut self.triangles);
-        let old_flags = std::mem::take(&mut self.flags);
-        let old_domain = std::mem::take(&mut self.domain);
-        self.triangles = torder.iter().map(|&(_, t)| old_tris[t as usize]).collect();
-        self.flags = torder.iter().map(|&(_, t)| old_flags[t as usize]).collect();
-        self.domain = torder
-            .iter()
-            .map(|&(_, t)| old_domain[t as usize])
-            .collect();
+        permute_in_place(&mut self.triangles, &old_of_new_t, &mut visited);
+        permute_in_place(&mut self.flags, &old_of_new_t, &mut visited);
+        permute_in_place(&mut self.domain, &old_of_new_t, &mut visited);
+        drop(old_of_new_t);
         for tri in self.triangles.iter_mut() {
             for nb in tri.n.iter_mut() {
                 if *nb != NO_NEIGHBOR {
@@ -131,6 +148,18 @@ impl Triangulation {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn permutation_in_place_matches_a_gather() {
+        let data: Vec<u32> = (0..50).map(|k| k * 7 + 3).collect();
+        let mut old_of_new: Vec<u32> = (0..50).collect();
+        // A permutation with several cycles and fixed points.
+        old_of_new.sort_by_key(|&k| ((k * 17) % 50, k));
+        let gathered: Vec<u32> = old_of_new.iter().map(|&k| data[k as usize]).collect();
+        let mut moved = data.clone();
+        permute_in_place(&mut moved, &old_of_new, &mut Vec::new());
+        assert_eq!(moved, gathered);
+    }
 
     #[test]
     fn hilbert_visits_neighbouring_cells_in_turn() {
