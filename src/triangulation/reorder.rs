@@ -71,6 +71,36 @@ fn permute_in_place<T: Copy>(data: &mut [T], old_of_new: &[u32], visited: &mut V
     }
 }
 
+/// [`permute_in_place`] of the three per-triangle arrays in one pass over
+/// the cycles.
+fn permute_triangles_in_place(
+    tri: &mut Triangulation,
+    old_of_new: &[u32],
+    visited: &mut Vec<bool>,
+) {
+    visited.clear();
+    visited.resize(tri.triangles.len(), false);
+    for start in 0..tri.triangles.len() {
+        if visited[start] {
+            continue;
+        }
+        let first = (tri.triangles[start], tri.flags[start], tri.domain[start]);
+        let mut at = start;
+        loop {
+            visited[at] = true;
+            let from = old_of_new[at] as usize;
+            if from == start {
+                (tri.triangles[at], tri.flags[at], tri.domain[at]) = first;
+                break;
+            }
+            tri.triangles[at] = tri.triangles[from];
+            tri.flags[at] = tri.flags[from];
+            tri.domain[at] = tri.domain[from];
+            at = from;
+        }
+    }
+}
+
 impl Triangulation {
     /// Renumbers vertices (except the rectangle corners, which keep 0..4) and
     /// triangles along a Hilbert curve. Returns `new_of_old` for vertices so
@@ -124,9 +154,7 @@ impl Triangulation {
         for (new, &old) in old_of_new_t.iter().enumerate() {
             new_t[old as usize] = new as u32;
         }
-        permute_in_place(&mut self.triangles, &old_of_new_t, &mut visited);
-        permute_in_place(&mut self.flags, &old_of_new_t, &mut visited);
-        permute_in_place(&mut self.domain, &old_of_new_t, &mut visited);
+        permute_triangles_in_place(self, &old_of_new_t, &mut visited);
         drop(old_of_new_t);
         for tri in self.triangles.iter_mut() {
             for nb in tri.n.iter_mut() {
