@@ -413,6 +413,11 @@ fn apply_removal(tri: &mut Triangulation, p: u32, sectors: &[Sector], modes: &[M
     for &t in spare {
         tri.kill_triangle(t);
     }
+    // The restored segment is the closing edge L_k -> L_0 of each sector.
+    let restored: Vec<(u32, u32)> = sectors
+        .iter()
+        .map(|sector| (sector.link[sector.link.len() - 1], sector.link[0]))
+        .collect();
     // Stitch every side of the new triangles.
     for idx in 0..new.len() {
         let t = reuse[idx];
@@ -426,17 +431,7 @@ fn apply_removal(tri: &mut Triangulation, p: u32, sectors: &[Sector], modes: &[M
             });
             if let Some(o) = twin {
                 tri.triangles[t as usize].n[i] = reuse[o];
-                let is_segment = (u, w)
-                    == (
-                        sectors[0].link[sectors[0].link.len() - 1],
-                        sectors[0].link[0],
-                    )
-                    || sectors.len() > 1
-                        && (u, w)
-                            == (
-                                sectors[1].link[sectors[1].link.len() - 1],
-                                sectors[1].link[0],
-                            );
+                let is_segment = restored.contains(&(u, w));
                 tri.flags[t as usize][i] = if is_segment { flags } else { 0 };
                 continue;
             }
