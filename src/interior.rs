@@ -19,9 +19,9 @@
 //! [`TOO_CLOSE_FACTOR`] x the smaller spacing to any node it would connect
 //! to. A hard node budget bounds the loop whatever the input.
 
-use crate::boundary::VertexKind;
+use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
-use crate::triangulation::{Triangulation, CONSTRAINED};
+use crate::triangulation::{Triangulation, VertexKind, CONSTRAINED};
 use glam::DVec2;
 use std::collections::VecDeque;
 
@@ -69,10 +69,9 @@ pub fn centroid_spacings(p: [DVec2; 3], s: [f64; 3], m: DVec2, alpha: f64) -> (f
 /// its centroid or the vertex count reaches `max_nodes`.
 pub fn insert_direct(
     tri: &mut Triangulation,
-    kind: &mut Vec<VertexKind>,
     alpha: f64,
     max_nodes: usize,
-) -> InteriorCounts {
+) -> Result<InteriorCounts, MeshError> {
     let mut counts = InteriorCounts::default();
     let mut queue: VecDeque<u32> = tri.live_triangles().collect();
     let pop_bound = 64usize.saturating_mul(max_nodes.max(queue.len()));
@@ -83,16 +82,12 @@ pub fn insert_direct(
             counts.budget_exhausted = true;
             break;
         }
-        let tr = tri.triangles[t as usize];
-        if !tr.is_alive() || tri.domain[t as usize] == 0 {
+        let tr = tri.triangle(t);
+        if !tr.is_alive() || tri.domain(t) == 0 {
             continue;
         }
         let p = tri.corners(t);
-        let s = [
-            tri.spacing[tr.v[0] as usize],
-            tri.spacing[tr.v[1] as usize],
-            tri.spacing[tr.v[2] as usize],
-        ];
+        let s = tr.v.map(|v| tri.spacing(v));
         let m = (p[0] + p[1] + p[2]) / 3.0;
         let (practical, spacing) = centroid_spacings(p, s, m, alpha);
         if practical <= s[0].min(s[1]).min(s[2]) {
@@ -105,7 +100,7 @@ pub fn insert_direct(
             continue;
         }
         let near_boundary = (0..3).any(|i| {
-            if tri.flags[t as usize][i] & CONSTRAINED == 0 {
+            if tri.edge_flags(t, i) & CONSTRAINED == 0 {
                 return false;
             }
             let (a, b) = (p[(i + 1) % 3], p[(i + 2) % 3]);
@@ -122,7 +117,7 @@ pub fn insert_direct(
         }
         let star = tri.prepare_cavity(m, t);
         let near = |u: u32| {
-            let limit = TOO_CLOSE_FACTOR * spacing.min(tri.spacing[u as usize]);
+            let limit = TOO_CLOSE_FACTOR * spacing.min(tri.spacing(u));
             m.distance_squared(tri.point(u)) < limit * limit
         };
         let too_close = if star {
@@ -134,17 +129,20 @@ pub fn insert_direct(
             counts.rejected_too_close += 1;
             continue;
         }
-        let v = tri.push_vertex(m, spacing);
-        kind.push(VertexKind::Interior);
+        let v = tri.push_vertex(m, spacing, VertexKind::Interior);
         if star {
             tri.commit_cavity(v);
         } else {
-            tri.insert_by_flips(v, t);
+            tri.insert_by_flips(v, t)
+                .map_err(|error| MeshError::LimitReached {
+                    stage: "interior points",
+                    detail: format!("inserting interior point {v}: {error:?}"),
+                })?;
         }
         counts.inserted += 1;
         queue.extend(tri.new_triangles().iter().copied());
     }
-    counts
+    Ok(counts)
 }
 
 #[cfg(test)]
@@ -158,29 +156,27 @@ mod tests {
     #[test]
     fn termination_rule_stops_insertion_along_a_long_boundary_edge() {
         let mut tri = Triangulation::with_bounds(DVec2::new(0.0, 0.0), DVec2::new(10.0, 1.0));
-        let a = tri.push_vertex(DVec2::new(0.0, 0.0), 2.0);
-        let b = tri.push_vertex(DVec2::new(10.0, 0.0), 2.0);
-        let c = tri.push_vertex(DVec2::new(5.0, 1.0), 0.05);
+        let a = tri.push_vertex(DVec2::new(0.0, 0.0), 2.0, VertexKind::Input);
+        let b = tri.push_vertex(DVec2::new(10.0, 0.0), 2.0, VertexKind::Input);
+        let c = tri.push_vertex(DVec2::new(5.0, 1.0), 0.05, VertexKind::Input);
         for v in [a, b, c] {
             tri.insert_vertex(v).unwrap();
         }
-        let mut kind = vec![VertexKind::Rectangle; RECTANGLE_VERTICES as usize];
-        kind.extend([VertexKind::Input; 3]);
         for (u, w) in [(a, b), (b, c), (c, a)] {
             let (t, i) = tri.find_edge(u, w).unwrap();
             tri.set_edge_flags(t, i, CONSTRAINED);
         }
         let (t, _) = tri.find_edge(a, b).unwrap();
-        tri.domain[t as usize] = 1;
-        let counts = insert_direct(&mut tri, &mut kind, 1.3, 1000);
+        tri.set_domain(t, 1);
+        let counts = insert_direct(&mut tri, 1.3, 1000).unwrap();
         assert!(!counts.budget_exhausted);
         assert!(counts.rejected_near_boundary >= 1, "{counts:?}");
         // No interior point sits closer to the long edge than half its spacing.
-        for v in 7..tri.vertex_count() {
+        for v in RECTANGLE_VERTICES + 3..tri.vertex_count() as u32 {
             assert!(
-                tri.points[v].y >= NEAR_BOUNDARY_FACTOR * tri.spacing[v] * 0.99,
+                tri.point(v).y >= NEAR_BOUNDARY_FACTOR * tri.spacing(v) * 0.99,
                 "{:?}",
-                tri.points[v]
+                tri.point(v)
             );
         }
         tri.verify_topology().unwrap();

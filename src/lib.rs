@@ -27,23 +27,30 @@
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod boundary;
+// The layers, from the bottom up (ARCHITECTURE.md has the rule of each;
+// tests/layer_rules.rs checks every import against it).
+mod boundary;
+pub mod error;
 pub mod export;
 #[allow(unsafe_code)]
 pub mod ffi;
 pub mod geometry;
-pub mod interior;
+mod interior;
+pub mod mesh;
 pub mod mesher;
 pub mod predicates;
 pub mod quality;
-pub mod recovery;
-pub mod smooth;
-pub mod triangulation;
+mod recovery;
+pub mod report;
+mod shape;
+mod smooth;
+mod triangulation;
 
+pub use error::MeshError;
 pub use geometry::{Geometry, GeometryError, GeometryErrorKind, ValidGeometry};
-pub use mesher::{
-    generate, BoundaryEdge, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes,
-};
+pub use mesh::{BoundaryEdge, Mesh};
+pub use mesher::{generate, generate_valid, InteriorMethod, Options};
+pub use report::{Report, StageTimes};
 pub use triangulation::{NO_NEIGHBOR, NO_VERTEX};
 
 /// The README's Rust example, compiled and run as a doc test.

@@ -7,11 +7,14 @@
 //! never cross a constrained segment, so a recovered segment is never lost
 //! again and the loop over segments is a single pass.
 
-use crate::boundary::{Boundary, VertexKind};
+use crate::boundary::Boundary;
+use crate::error::MeshError;
 use crate::geometry::ValidGeometry;
-use crate::mesher::MeshError;
 use crate::predicates::{orient2d, Orientation};
-use crate::triangulation::{ccw, cw, Triangulation, CONSTRAINED, NO_NEIGHBOR, TRANSPARENT};
+use crate::shape::min_angle_deg;
+use crate::triangulation::{
+    ccw, cw, NewTriangle, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR, TRANSPARENT,
+};
 
 /// Counts of the boundary-integrity stage.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -73,10 +76,9 @@ pub fn recover_lost_edges(
                     });
                 }
                 let m = 0.5 * (tri.point(a) + tri.point(b));
-                let s = 0.5 * (tri.spacing[a as usize] + tri.spacing[b as usize]);
-                let v = tri.push_vertex(m, s);
-                boundary.kind.push(VertexKind::Pseudo);
-                crate::boundary::insert_checked(tri, v)?;
+                let s = 0.5 * (tri.spacing(a) + tri.spacing(b));
+                let v = tri.push_vertex(m, s, VertexKind::Pseudo);
+                tri.insert_for_stage(v, "boundary recovery")?;
                 counts.pseudo_points_added += 1;
                 stack.push((v, b, depth + 1));
                 stack.push((a, v, depth + 1));
@@ -97,8 +99,8 @@ pub fn remove_exterior(
     boundary: &Boundary,
     valid: &ValidGeometry,
 ) -> Result<(), MeshError> {
-    for d in tri.domain.iter_mut() {
-        *d = 0;
+    for t in 0..tri.triangle_slots() as u32 {
+        tri.set_domain(t, 0);
     }
     let mut stack: Vec<u32> = Vec::new();
     for chain in &boundary.chains {
@@ -121,14 +123,14 @@ pub fn remove_exterior(
     }
     // Flood.
     while let Some(t) = stack.pop() {
-        let domain = tri.domain[t as usize];
-        let tr = tri.triangles[t as usize];
+        let domain = tri.domain(t);
+        let tr = tri.triangle(t);
         for i in 0..3 {
             let nb = tr.n[i];
             if nb == NO_NEIGHBOR {
                 continue;
             }
-            let f = tri.flags[t as usize][i];
+            let f = tri.edge_flags(t, i);
             if f & CONSTRAINED != 0 && f & TRANSPARENT == 0 {
                 continue;
             }
@@ -137,17 +139,9 @@ pub fn remove_exterior(
     }
     let dead: Vec<u32> = tri
         .live_triangles()
-        .filter(|&t| tri.domain[t as usize] == 0)
+        .filter(|&t| tri.domain(t) == 0)
         .collect();
-    for &t in &dead {
-        let tr = tri.triangles[t as usize];
-        for k in 0..3 {
-            tri.relink(tr.n[k], t, NO_NEIGHBOR);
-        }
-    }
-    for &t in &dead {
-        tri.kill_triangle(t);
-    }
+    tri.delete_triangles(&dead);
     tri.compact();
     Ok(())
 }
@@ -158,7 +152,7 @@ fn seed(
     domain: i32,
     stack: &mut Vec<u32>,
 ) -> Result<(), MeshError> {
-    let current = tri.domain[t as usize];
+    let current = tri.domain(t);
     if current == domain {
         return Ok(());
     }
@@ -168,7 +162,7 @@ fn seed(
             detail: format!("a region is claimed by domains {current} and {domain}"),
         });
     }
-    tri.domain[t as usize] = domain;
+    tri.set_domain(t, domain);
     stack.push(t);
     Ok(())
 }
@@ -208,7 +202,7 @@ pub fn remove_pseudo_points(
     let mut pseudo: Vec<(u32, usize)> = Vec::new();
     for (c, chain) in boundary.chains.iter().enumerate() {
         for &v in &chain.vertices {
-            if boundary.kind[v as usize] == VertexKind::Pseudo {
+            if tri.kind(v) == VertexKind::Pseudo {
                 pseudo.push((v, c));
             }
         }
@@ -223,7 +217,7 @@ pub fn remove_pseudo_points(
         let flags = chain.flags;
         if try_remove(tri, p, a, b, flags) {
             boundary.chains[c].vertices.remove(pos);
-            boundary.kind[p as usize] = VertexKind::Removed;
+            tri.set_kind(p, VertexKind::Removed);
             counts.pseudo_points_removed += 1;
         } else {
             counts.pseudo_points_left += 1;
@@ -242,7 +236,7 @@ fn try_remove(tri: &mut Triangulation, p: u32, a: u32, b: u32, flags: u8) -> boo
     // Link vertices and spoke flags.
     let mut link = Vec::with_capacity(fan.triangles.len() + 1);
     for (j, &t) in fan.triangles.iter().enumerate() {
-        let tr = tri.triangles[t as usize];
+        let tr = tri.triangle(t);
         let k = tr.index_of(p).expect("fan triangle holds p");
         if j == 0 {
             link.push(tr.v[ccw(k)]);
@@ -258,13 +252,13 @@ fn try_remove(tri: &mut Triangulation, p: u32, a: u32, b: u32, flags: u8) -> boo
         } else {
             fan.triangles[m - 1]
         };
-        let tr = tri.triangles[t as usize];
+        let tr = tri.triangle(t);
         let k = tr.index_of(p).expect("fan triangle holds p");
         // In fan[j], spoke to link[j] is the side opposite v[cw(k)] (edge p -> v[ccw(k)]).
         if j < m {
-            tri.flags[t as usize][cw(k)] & CONSTRAINED != 0
+            tri.edge_flags(t, cw(k)) & CONSTRAINED != 0
         } else {
-            tri.flags[t as usize][ccw(k)] & CONSTRAINED != 0
+            tri.edge_flags(t, ccw(k)) & CONSTRAINED != 0
         }
     };
     let spokes: Vec<usize> = if fan.closed {
@@ -319,7 +313,7 @@ fn try_remove(tri: &mut Triangulation, p: u32, a: u32, b: u32, flags: u8) -> boo
             None => return false,
         }
     }
-    apply_removal(tri, p, &sectors, &chosen, flags);
+    apply_removal(tri, &sectors, &chosen, flags);
     true
 }
 
@@ -375,98 +369,27 @@ fn best_mode(tri: &Triangulation, sector: &Sector) -> Option<Mode> {
     best
 }
 
-/// Replaces the sectors' triangles by the chosen modes' triangles and
-/// stitches the neighbour links.
-fn apply_removal(tri: &mut Triangulation, p: u32, sectors: &[Sector], modes: &[Mode], flags: u8) {
-    // Outside links: directed link edge (u, w) -> (outside triangle, flags).
-    let mut outside: Vec<((u32, u32), u32, u8)> = Vec::new();
-    let mut slots: Vec<u32> = Vec::new();
-    for sector in sectors {
-        for (j, &t) in sector.triangles.iter().enumerate() {
-            let tr = tri.triangles[t as usize];
-            let k = tr.index_of(p).expect("sector triangle holds p");
-            outside.push((
-                (sector.link[j], sector.link[j + 1]),
-                tr.n[k],
-                tri.flags[t as usize][k],
-            ));
-        }
-        slots.extend_from_slice(&sector.triangles);
-    }
-    let mut new: Vec<([u32; 3], i32)> = Vec::new();
-    for (sector, mode) in sectors.iter().zip(modes) {
-        let d = tri.domain[sector.triangles[0] as usize];
-        for &t in &mode.triangles {
-            new.push((t, d));
-        }
-    }
-    // Slots: reuse the first new.len() old triangles; free the rest.
-    let (reuse, spare) = slots.split_at(new.len());
-    let reuse = reuse.to_vec();
-    for (idx, &(v, d)) in new.iter().enumerate() {
-        let t = reuse[idx];
-        tri.triangles[t as usize].v = v;
-        tri.triangles[t as usize].n = [NO_NEIGHBOR; 3];
-        tri.flags[t as usize] = [0; 3];
-        tri.domain[t as usize] = d;
-    }
-    for &t in spare {
-        tri.kill_triangle(t);
-    }
-    // The restored segment is the closing edge L_k -> L_0 of each sector.
-    let restored: Vec<(u32, u32)> = sectors
+/// Replaces the sectors' triangles by the chosen modes' triangles
+/// ([`Triangulation::replace_region`]); the restored segment of each sector
+/// (its closing edge L_k -> L_0) carries the segment's flags.
+fn apply_removal(tri: &mut Triangulation, sectors: &[Sector], modes: &[Mode], flags: u8) {
+    let old: Vec<u32> = sectors
         .iter()
-        .map(|sector| (sector.link[sector.link.len() - 1], sector.link[0]))
+        .flat_map(|sector| sector.triangles.iter().copied())
         .collect();
-    // Stitch every side of the new triangles.
-    for idx in 0..new.len() {
-        let t = reuse[idx];
-        let v = new[idx].0;
-        for i in 0..3 {
-            let (u, w) = (v[ccw(i)], v[cw(i)]);
-            // Twin among the new triangles.
-            let twin = (0..new.len()).find(|&o| {
-                let ov = new[o].0;
-                (0..3).any(|j| ov[ccw(j)] == w && ov[cw(j)] == u)
-            });
-            if let Some(o) = twin {
-                tri.triangles[t as usize].n[i] = reuse[o];
-                let is_segment = restored.contains(&(u, w));
-                tri.flags[t as usize][i] = if is_segment { flags } else { 0 };
-                continue;
-            }
-            if let Some(&(_, out, f)) = outside.iter().find(|(e, _, _)| *e == (u, w)) {
-                tri.triangles[t as usize].n[i] = out;
-                tri.flags[t as usize][i] = f;
-                if out != NO_NEIGHBOR {
-                    let o = &mut tri.triangles[out as usize];
-                    for j in 0..3 {
-                        if o.v[ccw(j)] == w && o.v[cw(j)] == u {
-                            o.n[j] = t;
-                        }
-                    }
-                }
-                continue;
-            }
-            // The restored segment on the mesh boundary.
-            tri.triangles[t as usize].n[i] = NO_NEIGHBOR;
-            tri.flags[t as usize][i] = flags;
-        }
-        for &x in &v {
-            tri.vertex_triangle[x as usize] = t;
-        }
-    }
-    tri.vertex_triangle[p as usize] = NO_NEIGHBOR;
-}
-
-/// Smallest interior angle of triangle (a, b, c), in degrees (eq. 9).
-fn min_angle_deg(a: glam::DVec2, b: glam::DVec2, c: glam::DVec2) -> f64 {
-    let angle = |p: glam::DVec2, q: glam::DVec2, r: glam::DVec2| -> f64 {
-        let (u, v) = (q - p, r - p);
-        u.perp_dot(v).abs().atan2(u.dot(v))
-    };
-    angle(a, b, c)
-        .min(angle(b, c, a))
-        .min(angle(c, a, b))
-        .to_degrees()
+    let new: Vec<NewTriangle> = sectors
+        .iter()
+        .zip(modes)
+        .flat_map(|(sector, mode)| {
+            let domain = tri.domain(sector.triangles[0]);
+            mode.triangles
+                .iter()
+                .map(move |&v| NewTriangle { v, domain })
+        })
+        .collect();
+    let restored: Vec<((u32, u32), u8)> = sectors
+        .iter()
+        .map(|sector| ((sector.link[sector.link.len() - 1], sector.link[0]), flags))
+        .collect();
+    tri.replace_region(&old, &new, &restored);
 }

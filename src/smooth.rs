@@ -8,8 +8,7 @@
 //! neighbour, is not made. After the sweeps, unconstrained edges that are
 //! not locally Delaunay are flipped.
 
-use crate::boundary::VertexKind;
-use crate::mesher::MeshError;
+use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
 use crate::triangulation::{Triangulation, RECTANGLE_VERTICES};
 use glam::DVec2;
@@ -45,7 +44,6 @@ const MAX_UNDO_PASSES: usize = 64;
 /// every triangle passes.
 pub fn smooth(
     tri: &mut Triangulation,
-    kind: &[VertexKind],
     iterations: u32,
     relaxation: f64,
 ) -> Result<SmoothCounts, MeshError> {
@@ -57,28 +55,25 @@ pub fn smooth(
     let mut sum = vec![DVec2::ZERO; n];
     let mut degree = vec![0u32; n];
     let mut moved = vec![false; n];
-    let mut target = tri.points.clone();
+    let mut target = tri.points().to_vec();
     for _ in 0..iterations {
         sum.iter_mut().for_each(|s| *s = DVec2::ZERO);
         degree.iter_mut().for_each(|d| *d = 0);
-        for t in &tri.triangles {
+        for t in tri.triangles() {
             if !t.is_alive() {
                 continue;
             }
-            let c = (tri.points[t.v[0] as usize]
-                + tri.points[t.v[1] as usize]
-                + tri.points[t.v[2] as usize])
-                / 3.0;
+            let c = (tri.point(t.v[0]) + tri.point(t.v[1]) + tri.point(t.v[2])) / 3.0;
             for &v in &t.v {
                 sum[v as usize] += c;
                 degree[v as usize] += 1;
             }
         }
         for v in RECTANGLE_VERTICES as usize..n {
-            let p0 = tri.points[v];
+            let p0 = tri.point(v as u32);
             target[v] = p0;
             moved[v] = false;
-            if kind[v].is_fixed() || degree[v] < 3 {
+            if tri.kind(v as u32).is_fixed() || degree[v] < 3 {
                 continue;
             }
             let mean = sum[v] / degree[v] as f64;
@@ -91,7 +86,7 @@ pub fn smooth(
         let mut settled = false;
         for _ in 0..MAX_UNDO_PASSES {
             let mut undone = 0usize;
-            for t in &tri.triangles {
+            for t in tri.triangles() {
                 if !t.is_alive() || !t.v.iter().any(|&v| moved[v as usize]) {
                     continue;
                 }
@@ -100,7 +95,8 @@ pub fn smooth(
                 if ok {
                     for i in 0..3 {
                         let (u, w) = (t.v[i] as usize, t.v[(i + 1) % 3] as usize);
-                        let shortest = MIN_DISTANCE_FACTOR * tri.spacing[u].min(tri.spacing[w]);
+                        let shortest =
+                            MIN_DISTANCE_FACTOR * tri.spacing(u as u32).min(tri.spacing(w as u32));
                         if (moved[u] || moved[w])
                             && target[u].distance_squared(target[w]) < shortest * shortest
                         {
@@ -113,7 +109,7 @@ pub fn smooth(
                         let v = v as usize;
                         if moved[v] {
                             moved[v] = false;
-                            target[v] = tri.points[v];
+                            target[v] = tri.point(v as u32);
                             undone += 1;
                         }
                     }
@@ -127,14 +123,14 @@ pub fn smooth(
         }
         if !settled {
             // Give up this sweep's moves rather than risk an invalid mesh.
-            target.copy_from_slice(&tri.points);
+            target.copy_from_slice(tri.points());
             moved.iter_mut().for_each(|m| *m = false);
         }
         counts.moves += moved.iter().filter(|&&m| m).count();
-        tri.points.copy_from_slice(&target);
+        tri.set_positions(&target);
     }
     // The sweep buffers go before the flips' own work list is built.
     drop((sum, degree, moved, target));
-    counts.flips += crate::mesher::legalize(tri, "smoothing")?;
+    counts.flips += tri.legalize("smoothing")?;
     Ok(counts)
 }

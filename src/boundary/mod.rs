@@ -8,35 +8,16 @@
 //! counts them); segmentation at special corner points and B-splines
 //! (eq. 2-4) will replace [`subdivide_straight`] for curved chains.
 
+use crate::error::MeshError;
 use crate::geometry::{EdgeKind, ValidGeometry};
-use crate::mesher::MeshError;
 use crate::predicates::LocalFrame;
-use crate::triangulation::{InsertError, Triangulation, CONSTRAINED, NO_VERTEX, TRANSPARENT};
+use crate::triangulation::{
+    Triangulation, VertexKind, CONSTRAINED, NO_VERTEX, RECTANGLE_VERTICES, TRANSPARENT,
+};
+
+/// Stage name in errors.
+const STAGE: &str = "boundary points";
 use glam::DVec2;
-
-/// What a vertex of the triangle table stands for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum VertexKind {
-    /// A corner of the bounding rectangle (III.B); never in the output.
-    Rectangle,
-    /// An input data point.
-    Input,
-    /// A point added on an edge by eq. (5-6).
-    Boundary,
-    /// A pseudo-point added on a lost edge (III.E.1).
-    Pseudo,
-    /// An interior point (III.F).
-    Interior,
-    /// A vertex removed again (a pseudo-point taken out by a removal mode).
-    Removed,
-}
-
-impl VertexKind {
-    /// True for vertices that smoothing must not move.
-    pub fn is_fixed(self) -> bool {
-        !matches!(self, VertexKind::Interior)
-    }
-}
 
 /// The vertices of one edge of the global edge graph, from `a` to `b`.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,8 +37,6 @@ pub struct Boundary {
     pub vertex_of_input: Vec<u32>,
     /// One chain per graph edge, same order as [`ValidGeometry::edges`].
     pub chains: Vec<Chain>,
-    /// Kind of every vertex of the triangle table.
-    pub kind: Vec<VertexKind>,
     /// Points added on edges by eq. (5-6).
     pub boundary_points: usize,
 }
@@ -74,10 +53,6 @@ impl Boundary {
             for v in chain.vertices.iter_mut() {
                 *v = new_of_old[*v as usize];
             }
-        }
-        let old = self.kind.clone();
-        for (v, k) in old.into_iter().enumerate() {
-            self.kind[new_of_old[v] as usize] = k;
         }
     }
 }
@@ -129,50 +104,50 @@ pub fn insert_boundary_points(
     max_nodes: usize,
     tri: &mut Triangulation,
 ) -> Result<Boundary, MeshError> {
-    let mut kind = vec![VertexKind::Rectangle; tri.vertex_count()];
     let mut vertex_of_input = vec![NO_VERTEX; valid.points.len()];
     let mut chains = Vec::with_capacity(valid.edges.len());
     let mut boundary_points = 0usize;
     let mut pieces: Vec<(DVec2, f64)> = Vec::new();
 
-    let mut add_input = |tri: &mut Triangulation,
-                         kind: &mut Vec<VertexKind>,
-                         index: u32|
-     -> Result<u32, MeshError> {
+    let mut add_input = |tri: &mut Triangulation, index: u32| -> Result<u32, MeshError> {
         let slot = &mut vertex_of_input[index as usize];
         if *slot != NO_VERTEX {
             return Ok(*slot);
         }
         let p = valid.points[index as usize];
-        let v = tri.push_vertex(frame.to_local(p.x, p.y), p.spacing * spacing_factor);
-        kind.push(VertexKind::Input);
-        insert_checked(tri, v)?;
+        let v = tri.push_vertex(
+            frame.to_local(p.x, p.y),
+            p.spacing * spacing_factor,
+            VertexKind::Input,
+        );
+        tri.insert_for_stage(v, STAGE)?;
         *slot = v;
         Ok(v)
     };
 
     for (e, edge) in valid.edges.iter().enumerate() {
-        let va = add_input(tri, &mut kind, edge.a)?;
-        let vb = add_input(tri, &mut kind, edge.b)?;
+        let va = add_input(tri, edge.a)?;
+        let vb = add_input(tri, edge.b)?;
         pieces.clear();
         let (pa, pb) = (tri.point(va), tri.point(vb));
-        let (sa, sb) = (tri.spacing[va as usize], tri.spacing[vb as usize]);
+        let (sa, sb) = (tri.spacing(va), tri.spacing(vb));
         let room = max_nodes.saturating_sub(tri.vertex_count());
         if !subdivide_straight(pa, sa, pb, sb, MAX_SUBDIVISION_DEPTH, room, &mut pieces) {
             return Err(MeshError::LimitReached {
-                stage: "boundary points",
+                stage: STAGE,
                 detail: format!(
-                    "edge between input points {} and {}: more than max_nodes = {max_nodes} nodes on the boundary alone (spacing too small for the budget)",
-                    edge.a, edge.b
+                    "edge between input points {} and {}: more than max_nodes = {} nodes on the boundary alone (spacing too small for the budget)",
+                    edge.a,
+                    edge.b,
+                    max_nodes.saturating_sub(RECTANGLE_VERTICES as usize)
                 ),
             });
         }
         let mut vertices = Vec::with_capacity(pieces.len() + 2);
         vertices.push(va);
         for &(p, s) in &pieces {
-            let v = tri.push_vertex(p, s);
-            kind.push(VertexKind::Boundary);
-            insert_checked(tri, v)?;
+            let v = tri.push_vertex(p, s, VertexKind::Boundary);
+            tri.insert_for_stage(v, STAGE)?;
             vertices.push(v);
         }
         vertices.push(vb);
@@ -188,30 +163,13 @@ pub fn insert_boundary_points(
         });
     }
     for &p in &valid.embedded_points {
-        add_input(tri, &mut kind, p)?;
+        add_input(tri, p)?;
     }
     Ok(Boundary {
         vertex_of_input,
         chains,
-        kind,
         boundary_points,
     })
-}
-
-/// Inserts a vertex, turning a coincidence into a typed error.
-pub(crate) fn insert_checked(tri: &mut Triangulation, v: u32) -> Result<(), MeshError> {
-    match tri.insert_vertex(v) {
-        Ok(()) => Ok(()),
-        Err(InsertError::Duplicate { existing }) => Err(MeshError::CoincidentNodes {
-            x: tri.point(v).x,
-            y: tri.point(v).y,
-            detail: format!("a generated node coincides with node {existing}"),
-        }),
-        Err(InsertError::Outside) => Err(MeshError::Internal {
-            stage: "boundary points",
-            detail: "a point fell outside the bounding rectangle".into(),
-        }),
-    }
 }
 
 #[cfg(test)]

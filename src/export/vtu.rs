@@ -24,7 +24,7 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
-use crate::mesher::Mesh;
+use crate::mesh::Mesh;
 
 /// VTK cell type number of a linear triangle.
 const VTK_TRIANGLE: u8 = 5;

@@ -6,8 +6,8 @@ use std::ffi::CString;
 use std::panic::{self, AssertUnwindSafe};
 use std::sync::Once;
 
+use crate::error::MeshError;
 use crate::geometry::{GeometryError, GeometryErrorKind};
-use crate::mesher::MeshError;
 
 /// The result of every fallible psmesh C function.
 ///

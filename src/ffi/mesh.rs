@@ -3,7 +3,9 @@
 use super::boundary::{ffi_boundary, psm_status, Failure};
 use super::geometry::psm_geometry;
 use super::options::psm_options;
-use crate::mesher::{generate, Mesh, Report};
+use crate::mesh::Mesh;
+use crate::mesher::generate;
+use crate::report::Report;
 use crate::NO_NEIGHBOR;
 
 /// Opaque handle to a generated mesh. Made by `psm_generate`, read with the

@@ -23,7 +23,9 @@
 //! be; then insertion falls back to splitting the triangle and flipping
 //! (Lawson), which is always valid.
 
+use super::ops::Focus;
 use super::{ccw, cw, Location, Triangulation, CONSTRAINED, NO_NEIGHBOR};
+use crate::error::MeshError;
 use crate::predicates::{incircle, orient2d, CircleSide, Orientation};
 use glam::DVec2;
 
@@ -37,6 +39,12 @@ pub enum InsertError {
     },
     /// The point lies outside the triangulated region.
     Outside,
+    /// The Lawson flips after a split did not settle within their budget
+    /// (a bug: they always terminate); the table is valid but not Delaunay.
+    FlipsDidNotSettle {
+        /// Flips made before the budget ran out.
+        flips: usize,
+    },
 }
 
 /// One edge of the cavity boundary, counter-clockwise as seen from inside.
@@ -62,7 +70,7 @@ pub(crate) struct Scratch {
     /// New triangle whose boundary edge starts at a given vertex.
     pub starts_at: Vec<(u32, u32)>,
     pub new_triangles: Vec<u32>,
-    pub flip_stack: Vec<(u32, usize)>,
+    pub flip_stack: Vec<(u32, u8)>,
 }
 
 impl Triangulation {
@@ -75,17 +83,38 @@ impl Triangulation {
             Location::OnVertex(existing) => return Err(InsertError::Duplicate { existing }),
             Location::Outside => return Err(InsertError::Outside),
         };
-        self.insert_vertex_in(v, t);
-        Ok(())
+        self.insert_vertex_in(v, t)
+    }
+
+    /// [`Triangulation::insert_vertex`] for a stage of the mesher: each
+    /// [`InsertError`] becomes the [`MeshError`] that names `stage`.
+    pub fn insert_for_stage(&mut self, v: u32, stage: &'static str) -> Result<(), MeshError> {
+        match self.insert_vertex(v) {
+            Ok(()) => Ok(()),
+            Err(InsertError::Duplicate { existing }) => Err(MeshError::CoincidentNodes {
+                x: self.point(v).x,
+                y: self.point(v).y,
+                detail: format!("a generated node coincides with node {existing}"),
+            }),
+            Err(InsertError::Outside) => Err(MeshError::Internal {
+                stage,
+                detail: "a point fell outside the bounding rectangle".into(),
+            }),
+            Err(InsertError::FlipsDidNotSettle { flips }) => Err(MeshError::LimitReached {
+                stage,
+                detail: format!("Delaunay flips did not settle after {flips} flips"),
+            }),
+        }
     }
 
     /// Inserts vertex `v`, known to lie in the closed triangle `t` and not on
     /// one of its vertices.
-    pub fn insert_vertex_in(&mut self, v: u32, t: u32) {
+    pub fn insert_vertex_in(&mut self, v: u32, t: u32) -> Result<(), InsertError> {
         if !self.prepare_cavity(self.point(v), t) {
-            self.insert_by_flips(v, t);
+            self.insert_by_flips(v, t)
         } else {
             self.commit_cavity(v);
+            Ok(())
         }
     }
 
@@ -264,7 +293,7 @@ impl Triangulation {
     /// Fallback insertion: split the triangle holding `v` (or the two sharing
     /// the edge it lies on), then restore the constrained Delaunay property by
     /// Lawson flips across unconstrained edges.
-    pub(crate) fn insert_by_flips(&mut self, v: u32, t: u32) {
+    pub(crate) fn insert_by_flips(&mut self, v: u32, t: u32) -> Result<(), InsertError> {
         let p = self.point(v);
         let tri = self.triangles[t as usize];
         let mut on_side = None;
@@ -287,28 +316,7 @@ impl Triangulation {
             stack.push((c, 0));
         }
         let mut all_new = created.clone();
-        let bound = 64 * (self.triangles.len() + 16);
-        let mut steps = 0;
-        while let Some((c, _)) = stack.pop() {
-            steps += 1;
-            if steps > bound {
-                break;
-            }
-            let tri = self.triangles[c as usize];
-            let Some(i) = tri.index_of(v) else { continue };
-            if self.flags[c as usize][i] & CONSTRAINED != 0 || tri.n[i] == NO_NEIGHBOR {
-                continue;
-            }
-            if !self.edge_is_illegal(c, i) {
-                continue;
-            }
-            if let Some((t1, t2)) = self.flip(c, i) {
-                stack.push((t1, 0));
-                stack.push((t2, 0));
-                all_new.push(t1);
-                all_new.push(t2);
-            }
-        }
+        let settled = self.lawson(&mut stack, Focus::Around(v), Some(&mut all_new));
         all_new.sort_unstable();
         all_new.dedup();
         self.scratch.flip_stack = stack;
@@ -316,9 +324,23 @@ impl Triangulation {
         self.scratch.new_triangles.extend_from_slice(&all_new);
         self.vertex_triangle[v as usize] = created[0];
         self.last = created[0];
+        match settled {
+            Ok(_) => Ok(()),
+            Err(flips) => Err(InsertError::FlipsDidNotSettle { flips }),
+        }
     }
 
     /// Splits triangle `t` into three around interior vertex `v`.
+    ///
+    /// ```text
+    ///            c                       c
+    ///           / \                     /|\
+    ///          /   \                   / | \
+    ///         /  v  \      ==>        / t1|t \     t  = (v, b, c)
+    ///        /   .   \               /  .v.  \    t1 = (v, c, a)
+    ///       /         \             / .  t2 . \   t2 = (v, a, b)
+    ///      a-----------b           a-----------b
+    /// ```
     fn split_triangle(&mut self, v: u32, t: u32, created: &mut Vec<u32>) {
         let tri = self.triangles[t as usize];
         let f = self.flags[t as usize];
@@ -352,7 +374,19 @@ impl Triangulation {
         created.extend_from_slice(&[t, t1, t2]);
     }
 
-    /// Splits the edge opposite `v[i]` of `t` (and the triangle across it) at vertex `v`.
+    /// Splits the edge opposite `v[i]` of `t` (and the triangle across it) at
+    /// vertex `v`; a constrained edge stays constrained in both halves.
+    ///
+    /// ```text
+    ///            apex                      apex
+    ///            /  \                      /|\
+    ///           / t  \                    / | \         t  = (v, b, apex)
+    ///          /      \                  /t1| t \        t1 = (v, apex, a)
+    ///         a---v----b       ==>       a---v---b       nb = (v, a, apex2)
+    ///          \  nb  /                   \nb| t3/        t3 = (v, apex2, b)
+    ///           \    /                     \ | /
+    ///            apex2                     apex2
+    /// ```
     fn split_edge(&mut self, v: u32, t: u32, i: usize, created: &mut Vec<u32>) {
         let tri = self.triangles[t as usize];
         let ft = self.flags[t as usize];

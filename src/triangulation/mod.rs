@@ -11,7 +11,7 @@
 //!              n[2]
 //! ```
 //!
-//! Topology code takes indices; geometry is looked up in [`Triangulation::points`]
+//! Topology code takes indices; geometry is looked up with [`Triangulation::point`]
 //! (local frame, see [`crate::predicates::LocalFrame`]). Triangle slots freed by
 //! removal are marked with [`NO_VERTEX`] and reused; [`Triangulation::compact`]
 //! squeezes them out.
@@ -22,12 +22,14 @@
 mod insert;
 mod locate;
 mod ops;
+mod remove;
 mod reorder;
 mod verify;
 
-pub use insert::InsertError;
+#[cfg(test)]
+use insert::InsertError;
 pub use locate::Location;
-pub use ops::Fan;
+pub use remove::NewTriangle;
 
 use glam::DVec2;
 
@@ -41,6 +43,31 @@ pub const NO_VERTEX: u32 = u32::MAX;
 pub const CONSTRAINED: u8 = 1;
 /// Edge flag: a constrained edge that does not separate domains (an embedded line).
 pub const TRANSPARENT: u8 = 2;
+
+/// What a vertex of the triangle table stands for. The table stores one per
+/// vertex, so no stage keeps an array in step with it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VertexKind {
+    /// A corner of the bounding rectangle (III.B); never in the output.
+    Rectangle,
+    /// An input data point.
+    Input,
+    /// A point added on a boundary edge by eq. (5) and eq. (6).
+    Boundary,
+    /// A pseudo-point added on a lost edge (III.E.1).
+    Pseudo,
+    /// An interior point (III.F).
+    Interior,
+    /// A vertex removed again (a pseudo-point taken out by a removal mode).
+    Removed,
+}
+
+impl VertexKind {
+    /// True for vertices that smoothing must not move.
+    pub fn is_fixed(self) -> bool {
+        !matches!(self, VertexKind::Interior)
+    }
+}
 
 /// One entry of the triangle table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -97,22 +124,27 @@ pub(crate) fn cw(i: usize) -> usize {
     }
 }
 
-/// The triangle table with its vertices.
+/// The triangle table with its vertices. Its fields are private: stages
+/// read it through accessors and change it only through the local operations
+/// of this module (insert, split, flip, delete, replace a region), so the
+/// links stay symmetric whatever a stage does.
 #[derive(Debug, Clone)]
 pub struct Triangulation {
     /// Vertex positions in the local frame. Vertices 0..4 are the corners of
     /// the bounding rectangle (III.B).
-    pub points: Vec<DVec2>,
+    points: Vec<DVec2>,
     /// Point spacing of every vertex.
-    pub spacing: Vec<f64>,
+    spacing: Vec<f64>,
+    /// What every vertex stands for.
+    kind: Vec<VertexKind>,
     /// The triangle table.
-    pub triangles: Vec<Triangle>,
+    triangles: Vec<Triangle>,
     /// `flags[t][i]`: flags of the side opposite `triangles[t].v[i]`.
-    pub flags: Vec<[u8; 3]>,
+    flags: Vec<[u8; 3]>,
     /// Domain id of every triangle (0 while unknown or outside every domain).
-    pub domain: Vec<i32>,
+    domain: Vec<i32>,
     /// One live triangle incident to each vertex, or [`NO_NEIGHBOR`].
-    pub vertex_triangle: Vec<u32>,
+    vertex_triangle: Vec<u32>,
     /// Free triangle slots.
     free: Vec<u32>,
     /// Last triangle touched: where the next walk starts (III.D step 1).
@@ -123,6 +155,19 @@ pub struct Triangulation {
     /// Deterministic pseudo-random state for the stochastic walk.
     rng: u64,
     scratch: insert::Scratch,
+}
+
+/// The arrays of a finished table (see [`Triangulation::into_parts`]).
+#[derive(Debug)]
+pub struct TableParts {
+    /// Vertex positions, by vertex id.
+    pub points: Vec<DVec2>,
+    /// Point spacing, by vertex id.
+    pub spacing: Vec<f64>,
+    /// The triangle table, by triangle id.
+    pub triangles: Vec<Triangle>,
+    /// Domain id, by triangle id.
+    pub domain: Vec<i32>,
 }
 
 /// Number of corner vertices of the bounding rectangle.
@@ -157,6 +202,7 @@ impl Triangulation {
         Self {
             points,
             spacing: vec![size; 4],
+            kind: vec![VertexKind::Rectangle; 4],
             flags: vec![[0; 3]; 2],
             domain: vec![0; 2],
             vertex_triangle: vec![0, 0, 0, 1],
@@ -177,14 +223,16 @@ impl Triangulation {
     }
 
     /// Number of live triangles.
+    #[cfg(test)]
     pub fn live_triangle_count(&self) -> usize {
         self.triangles.len() - self.free.len()
     }
 
-    /// Appends a vertex without inserting it into the triangulation.
-    pub fn push_vertex(&mut self, p: DVec2, spacing: f64) -> u32 {
+    /// Appends a vertex of kind `kind` without inserting it into the triangulation.
+    pub fn push_vertex(&mut self, p: DVec2, spacing: f64, kind: VertexKind) -> u32 {
         self.points.push(p);
         self.spacing.push(spacing);
+        self.kind.push(kind);
         self.vertex_triangle.push(NO_NEIGHBOR);
         (self.points.len() - 1) as u32
     }
@@ -193,6 +241,7 @@ impl Triangulation {
     pub fn reserve(&mut self, extra_vertices: usize) {
         self.points.reserve(extra_vertices);
         self.spacing.reserve(extra_vertices);
+        self.kind.reserve(extra_vertices);
         self.vertex_triangle.reserve(extra_vertices);
         self.triangles.reserve(2 * extra_vertices);
         self.flags.reserve(2 * extra_vertices);
@@ -206,6 +255,84 @@ impl Triangulation {
         self.points[v as usize]
     }
 
+    /// Positions of all vertices, by vertex id.
+    #[inline]
+    pub fn points(&self) -> &[DVec2] {
+        &self.points
+    }
+
+    /// Moves every vertex to `positions[v]`. The caller guarantees that every
+    /// live triangle stays counter-clockwise (smoothing checks each move; the
+    /// change of frame re-checks after it).
+    pub fn set_positions(&mut self, positions: &[DVec2]) {
+        self.points.copy_from_slice(positions);
+    }
+
+    /// Moves vertex `v` to `p` (same guarantee as [`Triangulation::set_positions`]).
+    #[inline]
+    pub fn set_position(&mut self, v: u32, p: DVec2) {
+        self.points[v as usize] = p;
+    }
+
+    /// Point spacing of vertex `v`.
+    #[inline]
+    pub fn spacing(&self, v: u32) -> f64 {
+        self.spacing[v as usize]
+    }
+
+    /// What vertex `v` stands for.
+    #[inline]
+    pub fn kind(&self, v: u32) -> VertexKind {
+        self.kind[v as usize]
+    }
+
+    /// Marks vertex `v` as a `kind` (a pseudo-point removed again).
+    #[inline]
+    pub fn set_kind(&mut self, v: u32, kind: VertexKind) {
+        self.kind[v as usize] = kind;
+    }
+
+    /// Number of vertices of kind `kind`.
+    pub fn count_kind(&self, kind: VertexKind) -> usize {
+        self.kind.iter().filter(|&&k| k == kind).count()
+    }
+
+    /// Number of triangle slots (live and dead); triangle ids are below it.
+    #[inline]
+    pub fn triangle_slots(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// Entry `t` of the triangle table (forming points and neighbours).
+    #[inline]
+    pub fn triangle(&self, t: u32) -> Triangle {
+        self.triangles[t as usize]
+    }
+
+    /// The whole triangle table, by triangle id (dead slots included).
+    #[inline]
+    pub fn triangles(&self) -> &[Triangle] {
+        &self.triangles
+    }
+
+    /// Domain id of triangle `t` (0 while unknown).
+    #[inline]
+    pub fn domain(&self, t: u32) -> i32 {
+        self.domain[t as usize]
+    }
+
+    /// Tags triangle `t` with domain `domain`.
+    #[inline]
+    pub fn set_domain(&mut self, t: u32, domain: i32) {
+        self.domain[t as usize] = domain;
+    }
+
+    /// Flags of the side opposite `v[i]` of triangle `t`.
+    #[inline]
+    pub fn edge_flags(&self, t: u32, i: usize) -> u8 {
+        self.flags[t as usize][i]
+    }
+
     /// The three corner positions of triangle `t`.
     #[inline]
     pub fn corners(&self, t: u32) -> [DVec2; 3] {
@@ -214,7 +341,7 @@ impl Triangulation {
     }
 
     /// True when the side opposite `v[i]` of `t` is constrained.
-    #[inline]
+    #[cfg(test)]
     pub fn is_constrained(&self, t: u32, i: usize) -> bool {
         self.flags[t as usize][i] & CONSTRAINED != 0
     }
@@ -231,7 +358,7 @@ impl Triangulation {
     }
 
     /// Allocates a triangle slot (reusing a freed one first).
-    pub(crate) fn alloc_triangle(&mut self) -> u32 {
+    fn alloc_triangle(&mut self) -> u32 {
         if let Some(t) = self.free.pop() {
             t
         } else {
@@ -243,8 +370,9 @@ impl Triangulation {
         }
     }
 
-    /// Frees a triangle slot. Neighbours still pointing at it must be fixed by the caller.
-    pub(crate) fn kill_triangle(&mut self, t: u32) {
+    /// Frees a triangle slot. Neighbours still pointing at it must be fixed by
+    /// the operation that calls this.
+    fn kill_triangle(&mut self, t: u32) {
         self.triangles[t as usize] = Triangle::DEAD;
         self.flags[t as usize] = [0; 3];
         self.domain[t as usize] = 0;
@@ -253,7 +381,7 @@ impl Triangulation {
 
     /// In triangle `nb`, replaces the neighbour link `old` by `new`.
     #[inline]
-    pub(crate) fn relink(&mut self, nb: u32, old: u32, new: u32) {
+    fn relink(&mut self, nb: u32, old: u32, new: u32) {
         if nb == NO_NEIGHBOR {
             return;
         }
@@ -318,6 +446,17 @@ impl Triangulation {
         self.repair_vertex_triangles();
     }
 
+    /// Takes the table apart array by array, so that the output can be built
+    /// without the table and the output both whole in memory.
+    pub fn into_parts(self) -> TableParts {
+        TableParts {
+            points: self.points,
+            spacing: self.spacing,
+            triangles: self.triangles,
+            domain: self.domain,
+        }
+    }
+
     /// Frees the insertion scratch space (cavity marks, buffers, free list)
     /// once no point will be inserted any more; the table stays valid.
     pub fn release_scratch(&mut self) {
@@ -327,8 +466,8 @@ impl Triangulation {
         self.free.shrink_to_fit();
     }
 
-    /// Recomputes [`Triangulation::vertex_triangle`] from the table.
-    pub fn repair_vertex_triangles(&mut self) {
+    /// Recomputes the incident triangle of every vertex from the table.
+    fn repair_vertex_triangles(&mut self) {
         for vt in self.vertex_triangle.iter_mut() {
             *vt = NO_NEIGHBOR;
         }
@@ -343,7 +482,7 @@ impl Triangulation {
 
     /// Deterministic pseudo-random number (xorshift64*).
     #[inline]
-    pub(crate) fn next_random(&mut self) -> u64 {
+    fn next_random(&mut self) -> u64 {
         let mut x = self.rng;
         x ^= x >> 12;
         x ^= x << 25;

@@ -1,5 +1,5 @@
 //! Local operations on the table: edge flip, edge lookup, vertex fans and
-//! Lawson legalisation.
+//! Lawson legalisation (one loop, [`Triangulation::lawson`], for every stage).
 //!
 //! ```text
 //!  flip of the side (a, b) shared by t = (p, a, b) and u = (q, b, a):
@@ -15,6 +15,7 @@
 //! ```
 
 use super::{ccw, cw, Triangulation, CONSTRAINED, NO_NEIGHBOR};
+use crate::error::MeshError;
 use crate::predicates::{incircle, orient2d, CircleSide, Orientation};
 
 /// The triangles around a vertex, counter-clockwise.
@@ -172,10 +173,12 @@ impl Triangulation {
         fan.triangles.rotate_right(cw_part);
     }
 
-    /// Flips every unconstrained edge that is not locally Delaunay until none
-    /// is left (Lawson). Returns the number of flips, or `Err(flips)` when the
-    /// flip budget (`budget_per_triangle` x triangles) ran out.
-    pub fn legalize_all(&mut self, budget_per_triangle: usize) -> Result<usize, usize> {
+    /// Restores the Delaunay property of every unconstrained edge by Lawson
+    /// flips. Returns the number of flips; a flip budget of
+    /// [`FLIPS_PER_TRIANGLE`] per triangle that runs out (which would be a
+    /// bug: Lawson's flips terminate) is reported as
+    /// [`MeshError::LimitReached`] for `stage`.
+    pub fn legalize(&mut self, stage: &'static str) -> Result<usize, MeshError> {
         // About 1.5 interior edges per triangle: reserve once, no doubling.
         let mut stack: Vec<(u32, u8)> = Vec::with_capacity(self.triangles.len() * 3 / 2 + 16);
         for t in 0..self.triangles.len() as u32 {
@@ -189,20 +192,39 @@ impl Triangulation {
                 }
             }
         }
-        self.legalize_stack(stack, budget_per_triangle)
+        self.lawson(&mut stack, Focus::All, None)
+            .map_err(|flips| MeshError::LimitReached {
+                stage,
+                detail: format!("Delaunay flips did not settle after {flips} flips"),
+            })
     }
 
-    /// Lawson flips starting from the given sides.
-    pub fn legalize_stack(
+    /// The one Lawson loop: pops sides from `stack`, flips each that is
+    /// unconstrained and not locally Delaunay, and pushes the sides the flip
+    /// exposed. With [`Focus::All`] an entry `(t, i)` is side `i` of `t` and
+    /// a flip exposes the four outer sides; with [`Focus::Around`]`(v)` an
+    /// entry names a triangle of `v` whose side opposite `v` is examined, and
+    /// a flip exposes the two new sides opposite `v` (the star of a point
+    /// just inserted). Triangles a flip changes are appended to `touched`.
+    /// Returns the flip count, or `Err(flips)` when the budget of
+    /// [`FLIPS_PER_TRIANGLE`] per triangle ran out.
+    pub(crate) fn lawson(
         &mut self,
-        mut stack: Vec<(u32, u8)>,
-        budget_per_triangle: usize,
+        stack: &mut Vec<(u32, u8)>,
+        focus: Focus,
+        mut touched: Option<&mut Vec<u32>>,
     ) -> Result<usize, usize> {
-        let budget = budget_per_triangle.saturating_mul(self.triangles.len() + 16);
+        let budget = FLIPS_PER_TRIANGLE.saturating_mul(self.triangles.len() + 16);
         let mut flips = 0usize;
-        while let Some((t, i)) = stack.pop() {
-            let i = i as usize;
+        while let Some((t, side)) = stack.pop() {
             let tri = self.triangles[t as usize];
+            let i = match focus {
+                Focus::All => side as usize,
+                Focus::Around(v) => match tri.index_of(v) {
+                    Some(i) => i,
+                    None => continue,
+                },
+            };
             if !tri.is_alive() || tri.n[i] == NO_NEIGHBOR {
                 continue;
             }
@@ -214,9 +236,27 @@ impl Triangulation {
                 if flips > budget {
                     return Err(flips);
                 }
-                stack.extend_from_slice(&[(t1, 0), (t1, 2), (t2, 0), (t2, 2)]);
+                match focus {
+                    Focus::All => stack.extend_from_slice(&[(t1, 0), (t1, 2), (t2, 0), (t2, 2)]),
+                    Focus::Around(_) => stack.extend_from_slice(&[(t1, 0), (t2, 0)]),
+                }
+                if let Some(list) = touched.as_deref_mut() {
+                    list.extend_from_slice(&[t1, t2]);
+                }
             }
         }
         Ok(flips)
     }
+}
+
+/// Flip budget of a Lawson pass, per triangle of the table.
+pub const FLIPS_PER_TRIANGLE: usize = 64;
+
+/// Which sides a Lawson pass examines (see [`Triangulation::lawson`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Focus {
+    /// Every side pushed.
+    All,
+    /// The sides opposite this vertex.
+    Around(u32),
 }

@@ -134,6 +134,7 @@ impl Triangulation {
         let mut visited = Vec::new();
         permute_in_place(&mut self.points, &old_of_new, &mut visited);
         permute_in_place(&mut self.spacing, &old_of_new, &mut visited);
+        permute_in_place(&mut self.kind, &old_of_new, &mut visited);
         drop(old_of_new);
         for tri in self.triangles.iter_mut() {
             for v in tri.v.iter_mut() {

@@ -28,7 +28,7 @@ fn random_triangulation(n: usize, seed: u64) -> Triangulation {
     let mut s = seed;
     for _ in 0..n {
         let p = DVec2::new(lcg(&mut s), lcg(&mut s));
-        let v = tr.push_vertex(p, 0.1);
+        let v = tr.push_vertex(p, 0.1, VertexKind::Input);
         tr.insert_vertex(v).unwrap();
     }
     tr
@@ -55,13 +55,13 @@ fn grid_points_with_cocircular_quads() {
     let mut tr = Triangulation::with_bounds(DVec2::ZERO, DVec2::splat(10.0));
     for i in 0..=10 {
         for j in 0..=10 {
-            let v = tr.push_vertex(DVec2::new(i as f64, j as f64), 1.0);
+            let v = tr.push_vertex(DVec2::new(i as f64, j as f64), 1.0, VertexKind::Input);
             tr.insert_vertex(v).unwrap();
         }
     }
     tr.verify_topology().unwrap();
     assert_delaunay(&tr);
-    let v = tr.push_vertex(DVec2::new(3.0, 4.0), 1.0);
+    let v = tr.push_vertex(DVec2::new(3.0, 4.0), 1.0, VertexKind::Input);
     assert!(matches!(
         tr.insert_vertex(v),
         Err(InsertError::Duplicate { .. })
@@ -72,7 +72,7 @@ fn grid_points_with_cocircular_quads() {
 fn collinear_points_on_a_line() {
     let mut tr = Triangulation::with_bounds(DVec2::ZERO, DVec2::ONE);
     for k in [0.0, 1.0, 0.5, 0.25, 0.75, 0.125] {
-        let v = tr.push_vertex(DVec2::new(k, 0.0), 0.1);
+        let v = tr.push_vertex(DVec2::new(k, 0.0), 0.1, VertexKind::Input);
         tr.insert_vertex(v).unwrap();
     }
     tr.verify_topology().unwrap();
@@ -105,8 +105,8 @@ fn find_edge_and_fans() {
 #[test]
 fn constrained_edge_survives_insertion() {
     let mut tr = Triangulation::with_bounds(DVec2::ZERO, DVec2::ONE);
-    let a = tr.push_vertex(DVec2::new(0.0, 0.5), 0.1);
-    let b = tr.push_vertex(DVec2::new(1.0, 0.5), 0.1);
+    let a = tr.push_vertex(DVec2::new(0.0, 0.5), 0.1, VertexKind::Input);
+    let b = tr.push_vertex(DVec2::new(1.0, 0.5), 0.1, VertexKind::Input);
     tr.insert_vertex(a).unwrap();
     tr.insert_vertex(b).unwrap();
     let (t, i) = tr.find_edge(a, b).expect("edge a-b");
@@ -114,14 +114,14 @@ fn constrained_edge_survives_insertion() {
     let mut s = 3u64;
     for _ in 0..500 {
         let p = DVec2::new(lcg(&mut s), lcg(&mut s));
-        let v = tr.push_vertex(p, 0.1);
+        let v = tr.push_vertex(p, 0.1, VertexKind::Input);
         tr.insert_vertex(v).unwrap();
     }
     tr.verify_topology().unwrap();
     assert!(tr.find_edge(a, b).is_some(), "constrained edge was lost");
     assert_delaunay(&tr);
     // A point exactly on the constrained edge splits it into two constrained halves.
-    let m = tr.push_vertex(DVec2::new(0.5, 0.5), 0.1);
+    let m = tr.push_vertex(DVec2::new(0.5, 0.5), 0.1, VertexKind::Input);
     tr.insert_vertex(m).unwrap();
     tr.verify_topology().unwrap();
     let (t1, i1) = tr.find_edge(a, m).expect("a-m");
@@ -143,7 +143,7 @@ fn flips_and_legalize_restore_delaunay() {
         }
     }
     tr.verify_topology().unwrap();
-    let flips = tr.legalize_all(100).unwrap();
+    let flips = tr.legalize("test").unwrap();
     assert!(flips > 0);
     tr.verify_topology().unwrap();
     assert_delaunay(&tr);

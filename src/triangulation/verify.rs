@@ -1,6 +1,8 @@
-//! `verify_topology`: the one consistency check every test and debug run uses.
+//! `verify_topology`: the one consistency check every test and debug run
+//! uses, and `verify_mesh`, which adds what holds once the exterior is
+//! removed (domains, the Delaunay property).
 
-use super::{ccw, cw, Triangulation, NO_NEIGHBOR};
+use super::{ccw, cw, Triangulation, CONSTRAINED, NO_NEIGHBOR, TRANSPARENT};
 use crate::predicates::{orient2d, Orientation};
 
 impl Triangulation {
@@ -52,6 +54,40 @@ impl Triangulation {
                 .ok_or(format!("vertex {v}: triangle {t} out of range"))?;
             if tri.index_of(v as u32).is_none() {
                 return Err(format!("vertex {v}: its triangle {t} does not hold it"));
+            }
+        }
+        Ok(())
+    }
+
+    /// [`Triangulation::verify_topology`], and what ARCHITECTURE.md promises
+    /// after exterior removal outside the recovery stage: every live triangle
+    /// has a non-zero domain id; two triangles across an edge that does not
+    /// separate domains (unconstrained or transparent) have the same domain;
+    /// every unconstrained edge is locally Delaunay (exact incircle).
+    pub fn verify_mesh(&self) -> Result<(), String> {
+        self.verify_topology()?;
+        for t in self.live_triangles() {
+            let d = self.domain[t as usize];
+            if d == 0 {
+                return Err(format!("triangle {t} has no domain"));
+            }
+            let tri = self.triangles[t as usize];
+            for i in 0..3 {
+                let nb = tri.n[i];
+                if nb == NO_NEIGHBOR {
+                    continue;
+                }
+                let f = self.flags[t as usize][i];
+                let separates = f & CONSTRAINED != 0 && f & TRANSPARENT == 0;
+                if !separates && self.domain[nb as usize] != d {
+                    return Err(format!(
+                        "triangles {t} (domain {d}) and {nb} (domain {}) meet across an edge that does not separate domains",
+                        self.domain[nb as usize]
+                    ));
+                }
+                if f & CONSTRAINED == 0 && self.edge_is_illegal(t, i) {
+                    return Err(format!("edge {i} of triangle {t} is not locally Delaunay"));
+                }
             }
         }
         Ok(())

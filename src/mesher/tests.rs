@@ -1,0 +1,242 @@
+//! End-to-end tests of the stage order on small geometries built without
+//! validation.
+
+pub(crate) mod cases {
+    use crate::geometry::{
+        EdgeKind, EdgeUse, GraphEdge, InputPoint, ValidDomain, ValidGeometry, ValidRing,
+    };
+    use crate::mesh::Mesh;
+    use crate::mesher::{generate_valid, Options};
+
+    /// One domain (id 1) from canonical rings of (x, y, spacing), no validation.
+    pub(crate) fn valid_from_rings(rings: &[Vec<[f64; 3]>]) -> ValidGeometry {
+        let mut points = Vec::new();
+        let mut edges = Vec::new();
+        let mut valid_rings = Vec::new();
+        for (r, ring) in rings.iter().enumerate() {
+            let base = points.len() as u32;
+            let n = ring.len() as u32;
+            let mut ring_edges = Vec::new();
+            for (k, p) in ring.iter().enumerate() {
+                points.push(InputPoint {
+                    x: p[0],
+                    y: p[1],
+                    spacing: p[2],
+                });
+                let k = k as u32;
+                ring_edges.push((edges.len() as u32, true));
+                edges.push(GraphEdge {
+                    a: base + k,
+                    b: base + (k + 1) % n,
+                    left_domain: Some(1),
+                    right_domain: None,
+                    curved: false,
+                    kind: EdgeKind::Ring,
+                    uses: vec![EdgeUse {
+                        domain: 1,
+                        ring: r as u32,
+                        edge: k,
+                        forward: true,
+                    }],
+                });
+            }
+            valid_rings.push(ValidRing {
+                input_ring: r as u32,
+                reversed: false,
+                points: (base..base + n).collect(),
+                edges: ring_edges,
+            });
+        }
+        let mut min = [f64::INFINITY; 2];
+        let mut max = [f64::NEG_INFINITY; 2];
+        for p in &points {
+            min = [min[0].min(p.x), min[1].min(p.y)];
+            max = [max[0].max(p.x), max[1].max(p.y)];
+        }
+        ValidGeometry {
+            points,
+            edges,
+            domains: vec![ValidDomain {
+                id: 1,
+                rings: valid_rings,
+            }],
+            embedded_points: vec![],
+            curved_edges: 0,
+            min,
+            max,
+        }
+    }
+
+    fn ring_area(ring: &[[f64; 3]]) -> f64 {
+        (0..ring.len())
+            .map(|i| {
+                let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+                0.5 * (a[0] * b[1] - b[0] * a[1])
+            })
+            .sum()
+    }
+
+    fn check(mesh: &Mesh, area: f64) {
+        let mut sum = 0.0;
+        for t in &mesh.triangles {
+            let [a, b, c] = t.map(|v| glam::DVec2::from(mesh.nodes[v as usize]));
+            let o = crate::predicates::orient2d_value(a, b, c);
+            assert!(o > 0.0, "triangle {t:?} not CCW");
+            sum += 0.5 * (b - a).perp_dot(c - a);
+        }
+        assert!((sum - area).abs() < 1e-9 * area, "area {sum} != {area}");
+        for (t, n) in mesh.neighbors.iter().enumerate() {
+            for &nb in n {
+                if nb != crate::NO_NEIGHBOR {
+                    assert!(mesh.neighbors[nb as usize].contains(&(t as u32)));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn square_end_to_end() {
+        let s = 0.05;
+        let g = valid_from_rings(&[vec![
+            [0.0, 0.0, s],
+            [1.0, 0.0, s],
+            [1.0, 1.0, s],
+            [0.0, 1.0, s],
+        ]]);
+        let mesh = generate_valid(&g, &Options::default()).unwrap();
+        check(&mesh, 1.0);
+        assert!(mesh.triangles.len() > 300, "{:?}", mesh.report);
+        eprintln!("{:?}", mesh.report);
+    }
+
+    #[test]
+    fn square_with_hole_end_to_end() {
+        let s = 0.05;
+        let g = valid_from_rings(&[
+            vec![[0.0, 0.0, s], [1.0, 0.0, s], [1.0, 1.0, s], [0.0, 1.0, s]],
+            vec![[0.3, 0.3, s], [0.3, 0.7, s], [0.7, 0.7, s], [0.7, 0.3, s]],
+        ]);
+        let mesh = generate_valid(&g, &Options::default()).unwrap();
+        check(&mesh, 1.0 - 0.16);
+        eprintln!("{:?}", mesh.report);
+    }
+
+    #[test]
+    fn concave_slots_end_to_end() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../shared/geometries/concave_slots.json"
+        ))
+        .unwrap();
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let ring: Vec<[f64; 3]> = json["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| {
+                [
+                    p[0].as_f64().unwrap(),
+                    p[1].as_f64().unwrap(),
+                    p[2].as_f64().unwrap(),
+                ]
+            })
+            .collect();
+        let area = ring_area(&ring);
+        let g = valid_from_rings(&[ring]);
+        let mesh = generate_valid(&g, &Options::default()).unwrap();
+        check(&mesh, area);
+    }
+
+    #[test]
+    fn staggered_slot_loses_and_recovers_edges() {
+        // A narrow slot whose two sides are discretised with different spacings:
+        // the points of one side fall opposite the middle of the other side's
+        // pieces and encroach on them.
+        let ring = vec![
+            [0.0, 0.0, 0.5],
+            [4.0, 0.0, 0.5],
+            [4.0, 4.0, 0.5],
+            [0.0, 4.0, 0.5],
+            [0.0, 2.05, 0.5],
+            [3.0, 2.02, 0.05],
+            [3.0, 1.98, 0.05],
+            [0.0, 1.95, 0.13],
+        ];
+        let area = ring_area(&ring);
+        let g = valid_from_rings(&[ring]);
+        let mesh = generate_valid(&g, &Options::default()).unwrap();
+        check(&mesh, area);
+        eprintln!("{:?}", mesh.report);
+        assert!(mesh.report.lost_edges > 0);
+        assert!(mesh.report.pseudo_points_added > 0);
+        assert_eq!(
+            mesh.report.pseudo_points_added,
+            mesh.report.pseudo_points_removed + mesh.report.pseudo_points_left
+        );
+    }
+}
+
+mod budget {
+    use super::cases::valid_from_rings;
+    use crate::error::MeshError;
+    use crate::mesher::{generate_valid, Options};
+
+    #[test]
+    fn tiny_spacing_hits_the_node_budget_quickly() {
+        let s = 1e-12;
+        let g = valid_from_rings(&[vec![
+            [0.0, 0.0, s],
+            [1.0, 0.0, s],
+            [1.0, 1.0, s],
+            [0.0, 1.0, s],
+        ]]);
+        let err = generate_valid(
+            &g,
+            &Options {
+                max_nodes: 10_000,
+                ..Options::default()
+            },
+        )
+        .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                MeshError::LimitReached {
+                    stage: "boundary points",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn interior_budget_is_reported_not_an_error() {
+        let s = 0.01;
+        let g = valid_from_rings(&[vec![
+            [0.0, 0.0, s],
+            [1.0, 0.0, s],
+            [1.0, 1.0, s],
+            [0.0, 1.0, s],
+        ]]);
+        let mesh = generate_valid(
+            &g,
+            &Options {
+                max_nodes: 2_000,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        assert!(mesh.report.budget_exhausted);
+        assert!(mesh.nodes.len() <= 2_000);
+        let area: f64 = mesh
+            .triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| glam::DVec2::from(mesh.nodes[v as usize]));
+                0.5 * (b - a).perp_dot(c - a)
+            })
+            .sum();
+        assert!((area - 1.0).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,65 @@
+//! [`Report`]: what each stage did and how long it took. One shape for every
+//! consumer: the C struct `psm_report`, the Fortran type `psm_report_t` and
+//! the CLI's `--json` (through the `serde` feature) all mirror it, and
+//! `tests/report_shape.rs` checks that they do.
+
+/// Wall-clock time of each stage, in seconds.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct StageTimes {
+    /// Geometry validation.
+    pub validation: f64,
+    /// Boundary points by spacing and their insertion.
+    pub boundary: f64,
+    /// Lost edges, pseudo-points, exterior removal, pseudo-point removal.
+    pub recovery: f64,
+    /// Interior points.
+    pub interior: f64,
+    /// Laplacian smoothing and Delaunay flips.
+    pub smoothing: f64,
+    /// Building the output arrays.
+    pub output: f64,
+    /// Sum of all stages (the meshing time alone).
+    pub total: f64,
+}
+
+/// Counts per stage.
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Report {
+    /// Data points referenced by rings or embedded features.
+    pub input_points: usize,
+    /// Points added on boundary edges by recursive midpoint insertion (eq. 5-6).
+    pub boundary_points: usize,
+    /// Boundary segments found missing after boundary-point insertion (counted each time one is found missing).
+    pub lost_edges: usize,
+    /// Pseudo-points inserted to recover lost edges.
+    pub pseudo_points_added: usize,
+    /// Pseudo-points removed again by a removal mode.
+    pub pseudo_points_removed: usize,
+    /// Pseudo-points kept because no removal mode was valid.
+    pub pseudo_points_left: usize,
+    /// Interior points inserted.
+    pub interior_points: usize,
+    /// Interior candidates rejected by the termination rule (III.F.3 as psmesh reads it).
+    pub interior_rejected_near_boundary: usize,
+    /// Interior candidates rejected because an existing node was too close.
+    pub interior_rejected_too_close: usize,
+    /// Node moves made by smoothing (summed over sweeps).
+    pub smoothing_moves: usize,
+    /// Node moves refused because they would invert or flatten a triangle.
+    pub smoothing_refused: usize,
+    /// Edge flips made to restore the Delaunay property.
+    pub flips: usize,
+    /// Input edges marked curved that were meshed as straight edges.
+    pub curved_edges_as_straight: usize,
+    /// True when [`Options::max_nodes`] stopped point insertion.
+    pub budget_exhausted: bool,
+    /// Nodes in the mesh.
+    pub nodes: usize,
+    /// Triangles in the mesh.
+    pub triangles: usize,
+    /// Time of each stage (serialised as `seconds_stages`).
+    #[cfg_attr(feature = "serde", serde(rename = "seconds_stages"))]
+    pub times: StageTimes,
+}

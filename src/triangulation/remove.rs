@@ -1,0 +1,143 @@
+//! Removing triangles: deleting a region (the triangles outside every
+//! domain, III.E.1) and replacing a region by new triangles over the same
+//! polygon (a pseudo-point taken out by a removal mode, III.E.2).
+//!
+//! ```text
+//!  delete_triangles: the neighbours of a deleted triangle are relinked to
+//!  the outside (NO_NEIGHBOR); what is left is the mesh boundary there.
+//!
+//!        a-------b            a-------b
+//!       / \  x  / \          /         \
+//!      /   \   /   \   ==>  /           \      x: deleted
+//!     c-----d-e-----f      c-----d e-----f
+//!
+//!  replace_region: the old triangles (here the fan of pseudo-point p on the
+//!  segment L0-Lk) and the new ones (here fanned from the contracted point c
+//!  = L1) cover the same polygon L0 L1 ... Lk; the new triangles take the old
+//!  slots, link to each other across shared sides, to the old outside across
+//!  the polygon's sides, and a side that is neither (the restored segment
+//!  on the mesh boundary) is left on the boundary.
+//!
+//!        L2------L1                 L2------L1
+//!         \ \    | \                 \ `.    | \
+//!          \  \  |  \                 \   `. |  \
+//!   L3 ----- \  \|   \        L3 ------ `----c   \
+//!     \        `-p----L0  ==>   \             ` - L0
+//!      \      /  segment          \        / restored segment
+//!       L4---'                     L4---'
+//! ```
+
+use super::{ccw, cw, Triangulation, NO_NEIGHBOR};
+
+/// A triangle to create: its forming points (counter-clockwise) and domain.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NewTriangle {
+    /// Forming points, counter-clockwise.
+    pub v: [u32; 3],
+    /// Domain id.
+    pub domain: i32,
+}
+
+impl Triangulation {
+    /// Deletes the triangles `dead`, relinking their surviving neighbours to
+    /// the outside (see the module diagram). Vertices are kept.
+    pub fn delete_triangles(&mut self, dead: &[u32]) {
+        for &t in dead {
+            let tr = self.triangles[t as usize];
+            for k in 0..3 {
+                self.relink(tr.n[k], t, NO_NEIGHBOR);
+            }
+        }
+        for &t in dead {
+            self.kill_triangle(t);
+        }
+    }
+
+    /// Replaces the triangles `old` by `new`, which must cover the same
+    /// polygon (see the module diagram). The new triangles reuse the old
+    /// slots in order; a side shared by two new triangles or left on the
+    /// boundary gets the flags listed for its directed edge in
+    /// `segment_flags` (0 when not listed); a side along the polygon takes
+    /// the old side's neighbour and flags. Vertices of old triangles that no
+    /// new triangle uses (the removed point) are left without a triangle.
+    pub fn replace_region(
+        &mut self,
+        old: &[u32],
+        new: &[NewTriangle],
+        segment_flags: &[((u32, u32), u8)],
+    ) {
+        // The polygon's sides: directed edge (u, w) of an old triangle whose
+        // neighbour is not in the region -> (outside triangle, flags).
+        let mut outside: Vec<((u32, u32), u32, u8)> = Vec::new();
+        let mut gone: Vec<u32> = Vec::new();
+        for &t in old {
+            let tr = self.triangles[t as usize];
+            for k in 0..3 {
+                if tr.n[k] == NO_NEIGHBOR || !old.contains(&tr.n[k]) {
+                    outside.push((
+                        (tr.v[ccw(k)], tr.v[cw(k)]),
+                        tr.n[k],
+                        self.flags[t as usize][k],
+                    ));
+                }
+            }
+            gone.extend_from_slice(&tr.v);
+        }
+        let (reuse, spare) = old.split_at(new.len());
+        for (slot, triangle) in reuse.iter().zip(new) {
+            let t = *slot as usize;
+            self.triangles[t].v = triangle.v;
+            self.triangles[t].n = [NO_NEIGHBOR; 3];
+            self.flags[t] = [0; 3];
+            self.domain[t] = triangle.domain;
+        }
+        for &t in spare {
+            self.kill_triangle(t);
+        }
+        let listed = |edge: (u32, u32)| {
+            segment_flags
+                .iter()
+                .find(|(e, _)| *e == edge)
+                .map_or(0, |&(_, f)| f)
+        };
+        for (idx, triangle) in new.iter().enumerate() {
+            let t = reuse[idx];
+            let v = triangle.v;
+            for i in 0..3 {
+                let (u, w) = (v[ccw(i)], v[cw(i)]);
+                let twin = new.iter().position(|other| {
+                    let ov = other.v;
+                    (0..3).any(|j| ov[ccw(j)] == w && ov[cw(j)] == u)
+                });
+                if let Some(o) = twin {
+                    self.triangles[t as usize].n[i] = reuse[o];
+                    self.flags[t as usize][i] = listed((u, w));
+                    continue;
+                }
+                if let Some(&(_, out, f)) = outside.iter().find(|(e, _, _)| *e == (u, w)) {
+                    self.triangles[t as usize].n[i] = out;
+                    self.flags[t as usize][i] = f;
+                    if out != NO_NEIGHBOR {
+                        let o = &mut self.triangles[out as usize];
+                        for j in 0..3 {
+                            if o.v[ccw(j)] == w && o.v[cw(j)] == u {
+                                o.n[j] = t;
+                            }
+                        }
+                    }
+                    continue;
+                }
+                self.triangles[t as usize].n[i] = NO_NEIGHBOR;
+                self.flags[t as usize][i] = listed((u, w));
+            }
+            for &x in &v {
+                self.vertex_triangle[x as usize] = t;
+            }
+        }
+        for x in gone {
+            if !new.iter().any(|triangle| triangle.v.contains(&x)) {
+                self.vertex_triangle[x as usize] = NO_NEIGHBOR;
+            }
+        }
+    }
+}
