@@ -1,8 +1,8 @@
-//! Interior points by the direct method (III.F.1, eq. 10-11) with psmesh's
+//! Interior points by the direct method (III.F.1, eq. (10) and eq. (11)) with psmesh's
 //! reading of the termination rule (III.F.3).
 //!
 //! Each triangle proposes its centroid Pm. Its practical spacing is
-//! ps'(Pm) = alpha * sum(|Pm Pi| A_i) / sum(A_i) (eq. 10), A_i the area of the
+//! ps'(Pm) = alpha * sum(|Pm Pi| A_i) / sum(A_i) (eq. (10)), A_i the area of the
 //! triangle Pm forms with the two corners other than Pi. Pm is accepted when
 //! ps'(Pm) > min(ps(P1), ps(P2), ps(P3)) and then gets the area-weighted
 //! spacing of eq. (11). New triangles are queued and tested in turn, so the

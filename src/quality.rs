@@ -41,6 +41,7 @@ pub fn element_quality(mesh: &Mesh, t: usize) -> Option<TriangleQuality> {
 ///
 /// For an empty mesh every statistic is 0 (no NaN).
 #[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct MeshQuality {
     /// Number of triangles.
     pub triangles: usize,

@@ -1,6 +1,6 @@
 //! Boundary integrity (III.E): lost edges, pseudo-points, removal of the
 //! triangles outside every domain, and removal of pseudo-points by the best
-//! removal mode (Fig. 5, Table II, eq. 7-9).
+//! removal mode (Fig. 5, Table II, eq. (7), eq. (8) and eq. (9)).
 //!
 //! psmesh marks every boundary segment as constrained the moment it is found
 //! in the triangulation; later pseudo-points are inserted with cavities that
@@ -188,10 +188,10 @@ struct Mode {
 /// P-a, P-b into sectors (one on the mesh boundary, two on an edge shared by
 /// two domains). For each sector, each link vertex c is a contracted point:
 /// the sector's polygon L0..Lk (closed by the restored segment) is fanned from
-/// c. A mode whose triangles are not all of positive Jacobian (eq. 7-8; for a
+/// c. A mode whose triangles are not all of positive Jacobian (eq. (7) and eq. (8); for a
 /// linear triangle every nodal Jacobian equals twice its area, so the test is
 /// the exact orient2d) is rejected; among the valid ones the mode with the
-/// largest minimum angle (eq. 9) is applied. P stays where a sector has no
+/// largest minimum angle (eq. (9)) is applied. P stays where a sector has no
 /// valid mode.
 pub fn remove_pseudo_points(
     tri: &mut Triangulation,
@@ -350,7 +350,7 @@ fn best_mode(tri: &Triangulation, sector: &Sector) -> Option<Mode> {
             }
             let (pc, pu, pw) = (tri.point(c), tri.point(u), tri.point(w));
             if orient2d(pc, pu, pw) != Orientation::CounterClockwise {
-                valid = false; // Jacobian <= 0 (eq. 7-8)
+                valid = false; // Jacobian <= 0 (eq. (7) and eq. (8))
                 break;
             }
             min_angle = min_angle.min(min_angle_deg(pc, pu, pw));

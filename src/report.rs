@@ -29,7 +29,7 @@ pub struct StageTimes {
 pub struct Report {
     /// Data points referenced by rings or embedded features.
     pub input_points: usize,
-    /// Points added on boundary edges by recursive midpoint insertion (eq. 5-6).
+    /// Points added on boundary edges by recursive midpoint insertion (eq. (5) and eq. (6)).
     pub boundary_points: usize,
     /// Boundary segments found missing after boundary-point insertion (counted each time one is found missing).
     pub lost_edges: usize,

@@ -1,4 +1,4 @@
-//! Laplacian smoothing (III.F.4, eq. 14) that never inverts a triangle,
+//! Laplacian smoothing (III.F.4, eq. (14)) that never inverts a triangle,
 //! followed by Delaunay flips.
 //!
 //! Each free node moves to P0 + beta (C - P0), C the mean of the centroids

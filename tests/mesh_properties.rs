@@ -132,7 +132,7 @@ fn assert_recovered(geometry: &Geometry, input_edges: u32) -> Mesh {
 }
 
 /// `concave_slots`: all 12 input edges are in the final mesh. The paper's
-/// boundary rule (eq. 5-6) splits the two walls of each slot in step, so
+/// boundary rule (eq. (5) and eq. (6)) splits the two walls of each slot in step, so
 /// every boundary piece already has an empty diametral circle and no edge
 /// is lost on this case (the report's count is printed); the lost-edge path
 /// is exercised by `staggered_slot_loses_and_recovers_edges`.

@@ -20,7 +20,7 @@ use std::time::Instant;
 use clap::{Parser, Subcommand, ValueEnum};
 use psmesh::export::{write_vtu_file, VtuError};
 use psmesh::quality::{mesh_quality, MeshQuality};
-use psmesh::{Geometry, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes};
+use psmesh::{Geometry, InteriorMethod, Mesh, MeshError, Options, Report};
 use serde::Serialize;
 
 /// Spacing-controlled Delaunay triangular mesh generator (Sun, Yeh, Lin & Zhao 2013).
@@ -349,152 +349,40 @@ fn duration(seconds: f64) -> String {
     }
 }
 
-/// The `--json` summary: one object, meshing time without file I/O.
+/// The `--json` summary: one object, meshing time without file I/O. The
+/// library's own types serialise themselves (the `serde` feature), so the
+/// keys are the field names of [`Report`], [`Options`] and [`MeshQuality`].
 #[derive(Serialize)]
 struct JsonSummary<'a> {
     psmesh_version: &'static str,
     geometry: String,
     name: &'a str,
     output: Option<String>,
-    nodes: usize,
-    triangles: usize,
     /// Report.times.total: meshing alone, without reading or writing files.
     seconds_meshing: f64,
-    input_points: usize,
-    boundary_points: usize,
-    interior_points: usize,
-    interior_rejected_near_boundary: usize,
-    interior_rejected_too_close: usize,
-    lost_edges: usize,
-    pseudo_points_added: usize,
-    pseudo_points_removed: usize,
-    pseudo_points_left: usize,
-    smoothing_moves: usize,
-    smoothing_refused: usize,
-    flips: usize,
-    curved_edges_as_straight: usize,
-    budget_exhausted: bool,
-    seconds_stages: JsonStageTimes,
+    #[serde(flatten)]
+    report: &'a Report,
     seconds_reading: f64,
     seconds_quality: f64,
     seconds_writing: Option<f64>,
-    options: JsonOptions,
-    quality: JsonQuality,
-}
-
-/// [`MeshQuality`] for `--json` (the library type stays free of serde).
-#[derive(Serialize)]
-struct JsonQuality {
-    min_angle_deg: f64,
-    mean_min_angle_deg: f64,
-    max_angle_deg: f64,
-    min_radius_ratio: f64,
-    mean_radius_ratio: f64,
-    spacing_efficiency: f64,
-    min_length_ratio: f64,
-    max_length_ratio: f64,
-    edges: usize,
-    degenerate_triangles: usize,
-    inverted_triangles: usize,
-    degenerate_edges: usize,
-    total_area: f64,
-}
-
-impl From<&MeshQuality> for JsonQuality {
-    fn from(q: &MeshQuality) -> Self {
-        Self {
-            min_angle_deg: q.min_angle_deg,
-            mean_min_angle_deg: q.mean_min_angle_deg,
-            max_angle_deg: q.max_angle_deg,
-            min_radius_ratio: q.min_radius_ratio,
-            mean_radius_ratio: q.mean_radius_ratio,
-            spacing_efficiency: q.spacing_efficiency,
-            min_length_ratio: q.min_length_ratio,
-            max_length_ratio: q.max_length_ratio,
-            edges: q.edges,
-            degenerate_triangles: q.degenerate_triangles,
-            inverted_triangles: q.inverted_triangles,
-            degenerate_edges: q.degenerate_edges,
-            total_area: q.total_area,
-        }
-    }
-}
-
-#[derive(Serialize)]
-struct JsonStageTimes {
-    validation: f64,
-    boundary: f64,
-    recovery: f64,
-    interior: f64,
-    smoothing: f64,
-    output: f64,
-    total: f64,
-}
-
-impl From<&StageTimes> for JsonStageTimes {
-    fn from(t: &StageTimes) -> Self {
-        Self {
-            validation: t.validation,
-            boundary: t.boundary,
-            recovery: t.recovery,
-            interior: t.interior,
-            smoothing: t.smoothing,
-            output: t.output,
-            total: t.total,
-        }
-    }
-}
-
-#[derive(Serialize)]
-struct JsonOptions {
-    method: &'static str,
-    alpha: f64,
-    smoothing_iterations: u32,
-    relaxation: f64,
-    spacing_factor: f64,
-    max_nodes: usize,
+    options: &'a Options,
+    quality: &'a MeshQuality,
 }
 
 impl<'a> JsonSummary<'a> {
     fn new(run: &'a Run<'a>) -> Self {
-        let report: &Report = &run.mesh.report;
         Self {
             psmesh_version: env!("CARGO_PKG_VERSION"),
             geometry: run.args.geometry.display().to_string(),
             name: &run.name,
             output: run.args.output.as_ref().map(|p| p.display().to_string()),
-            nodes: report.nodes,
-            triangles: report.triangles,
-            seconds_meshing: report.times.total,
-            input_points: report.input_points,
-            boundary_points: report.boundary_points,
-            interior_points: report.interior_points,
-            interior_rejected_near_boundary: report.interior_rejected_near_boundary,
-            interior_rejected_too_close: report.interior_rejected_too_close,
-            lost_edges: report.lost_edges,
-            pseudo_points_added: report.pseudo_points_added,
-            pseudo_points_removed: report.pseudo_points_removed,
-            pseudo_points_left: report.pseudo_points_left,
-            smoothing_moves: report.smoothing_moves,
-            smoothing_refused: report.smoothing_refused,
-            flips: report.flips,
-            curved_edges_as_straight: report.curved_edges_as_straight,
-            budget_exhausted: report.budget_exhausted,
-            seconds_stages: (&report.times).into(),
+            seconds_meshing: run.mesh.report.times.total,
+            report: &run.mesh.report,
             seconds_reading: run.seconds_reading,
             seconds_quality: run.seconds_quality,
             seconds_writing: run.seconds_writing,
-            options: JsonOptions {
-                method: match run.options.method {
-                    InteriorMethod::Direct => "direct",
-                },
-                alpha: run.options.alpha,
-                smoothing_iterations: run.options.smoothing_iterations,
-                relaxation: run.options.relaxation,
-                spacing_factor: run.options.spacing_factor,
-                max_nodes: run.options.max_nodes,
-            },
-            quality: (&run.quality).into(),
+            options: &run.options,
+            quality: &run.quality,
         }
     }
 }

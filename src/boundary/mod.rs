@@ -1,4 +1,4 @@
-//! Boundary points by point spacing (III.C, eq. 5-6).
+//! Boundary points by point spacing (III.C, eq. (5) and eq. (6)).
 //!
 //! Every edge of the global edge graph is discretised exactly once, so an
 //! edge shared by two rings yields the same nodes for both. Each edge becomes
@@ -6,7 +6,7 @@
 //!
 //! Curved edges are meshed as straight ones in this version (the report
 //! counts them); segmentation at special corner points and B-splines
-//! (eq. 2-4) will replace [`subdivide_straight`] for curved chains.
+//! (eq. (2), eq. (3) and eq. (4)) will replace [`subdivide_straight`] for curved chains.
 
 use crate::error::MeshError;
 use crate::geometry::{EdgeKind, ValidGeometry};
@@ -37,7 +37,7 @@ pub struct Boundary {
     pub vertex_of_input: Vec<u32>,
     /// One chain per graph edge, same order as [`ValidGeometry::edges`].
     pub chains: Vec<Chain>,
-    /// Points added on edges by eq. (5-6).
+    /// Points added on edges by eq. (5) and eq. (6).
     pub boundary_points: usize,
 }
 
@@ -57,12 +57,12 @@ impl Boundary {
     }
 }
 
-/// Appends to `out` the points eq. (5-6) places strictly between `a` and `b`,
+/// Appends to `out` the points eq. (5) and eq. (6) places strictly between `a` and `b`,
 /// in order from `a` to `b`, each with its spacing.
 ///
 /// The midpoint m of an edge is accepted when its practical spacing
-/// ps'(m) = (|am| + |mb|) / 2 (eq. 5) exceeds min(ps(a), ps(b)); it then gets
-/// ps(m) = (ps(a)|mb| + ps(b)|am|) / (|am| + |mb|) (eq. 6) and both halves are
+/// ps'(m) = (|am| + |mb|) / 2 (eq. (5)) exceeds min(ps(a), ps(b)); it then gets
+/// ps(m) = (ps(a)|mb| + ps(b)|am|) / (|am| + |mb|) (eq. (6)) and both halves are
 /// treated the same way. Recursion depth is bounded by `max_depth` and the
 /// length of `out` by `max_points`; either bound makes it return false.
 pub fn subdivide_straight(
@@ -92,7 +92,7 @@ pub fn subdivide_straight(
     subdivide_straight(m, spacing_m, b, spacing_b, max_depth - 1, max_points, out)
 }
 
-/// Recursion bound of eq. (5-6): 2^60 pieces per edge is far beyond any budget.
+/// Recursion bound of eq. (5) and eq. (6): 2^60 pieces per edge is far beyond any budget.
 const MAX_SUBDIVISION_DEPTH: u32 = 60;
 
 /// Creates the vertices of all input points and boundary points and inserts

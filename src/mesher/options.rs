@@ -8,7 +8,7 @@ use crate::error::MeshError;
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum InteriorMethod {
-    /// The direct method (III.F.1, eq. 10-11): the centroid of a triangle is
+    /// The direct method (III.F.1, eq. (10) and eq. (11)): the centroid of a triangle is
     /// accepted when its practical spacing exceeds the smallest corner spacing.
     #[default]
     Direct,
@@ -33,7 +33,7 @@ pub struct Options {
     /// to 1.3; values in [0.5, 1.0] reproduce the paper. The table comes from
     /// `cargo run --release --example alpha_study`.
     pub alpha: f64,
-    /// Laplacian smoothing sweeps (eq. 14); 0 turns smoothing off. Default: 4.
+    /// Laplacian smoothing sweeps (eq. (14)); 0 turns smoothing off. Default: 4.
     pub smoothing_iterations: u32,
     /// Relaxation factor beta of eq. (14), in (0, 1]. Default: 0.8.
     pub relaxation: f64,
@@ -62,10 +62,14 @@ impl Options {
     pub fn validate(&self) -> Result<(), MeshError> {
         let bad = |name, value, rule| Err(MeshError::InvalidOption { name, value, rule });
         if !(0.5..=2.0).contains(&self.alpha) {
-            return bad("alpha", self.alpha, "must be in [0.5, 2.0] (eq. 10)");
+            return bad("alpha", self.alpha, "must be in [0.5, 2.0] (eq. (10))");
         }
         if !(self.relaxation > 0.0 && self.relaxation <= 1.0) {
-            return bad("relaxation", self.relaxation, "must be in (0, 1] (eq. 14)");
+            return bad(
+                "relaxation",
+                self.relaxation,
+                "must be in (0, 1] (eq. (14))",
+            );
         }
         if !(self.spacing_factor.is_finite() && self.spacing_factor > 0.0) {
             return bad(

@@ -123,23 +123,15 @@ pub(crate) mod cases {
 
     #[test]
     fn concave_slots_end_to_end() {
-        let text = std::fs::read_to_string(concat!(
+        let geometry = crate::geometry::Geometry::from_json_file(std::path::Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../shared/geometries/concave_slots.json"
-        ))
+        )))
         .unwrap();
-        let json: serde_json::Value = serde_json::from_str(&text).unwrap();
-        let ring: Vec<[f64; 3]> = json["points"]
-            .as_array()
-            .unwrap()
+        let ring: Vec<[f64; 3]> = geometry
+            .points
             .iter()
-            .map(|p| {
-                [
-                    p[0].as_f64().unwrap(),
-                    p[1].as_f64().unwrap(),
-                    p[2].as_f64().unwrap(),
-                ]
-            })
+            .map(|p| [p.x, p.y, p.spacing])
             .collect();
         let area = ring_area(&ring);
         let g = valid_from_rings(&[ring]);

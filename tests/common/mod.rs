@@ -821,7 +821,7 @@ pub fn verify_mesh(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
 /// [`verify_mesh`], with the minimum-node-distance invariant left out when
 /// `min_distance` is false: boundary points on the two edges of a corner
 /// sharper than about 30 degrees are closer than half their spacing by
-/// geometry alone (eq. 5-6 does not grade the spacing down at corners).
+/// geometry alone (eq. (5) and eq. (6) does not grade the spacing down at corners).
 #[allow(dead_code)]
 pub fn verify_mesh_with(
     mesh: &Mesh,
