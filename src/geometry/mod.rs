@@ -12,12 +12,14 @@
 
 mod error;
 mod json;
+mod segments;
 mod validate;
 
 #[cfg(test)]
 mod tests;
 
 pub use error::{GeometryError, GeometryErrorKind};
+pub use segments::{CurvedSegment, Segmentation};
 
 use std::path::Path;
 
@@ -158,8 +160,11 @@ pub struct ValidGeometry {
     pub domains: Vec<ValidDomain>,
     /// Embedded points (input point indices) that must become nodes.
     pub embedded_points: Vec<u32>,
-    /// Number of input edges marked curved (meshed as straight until curved boundaries land).
+    /// Number of input edges marked curved (an edge shared by two rings
+    /// counts once per ring).
     pub curved_edges: usize,
+    /// The boundary cut into segments at special corner points (III.C).
+    pub segmentation: Segmentation,
     /// Lower-left corner of the bounding box of all referenced points.
     pub min: [f64; 2],
     /// Upper-right corner of the bounding box of all referenced points.

@@ -62,6 +62,7 @@ pub(crate) mod cases {
             }],
             embedded_points: vec![],
             curved_edges: 0,
+            segmentation: Default::default(),
             min,
             max,
         }

@@ -212,8 +212,10 @@ pub(crate) fn validate(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
         .flat_map(|d| &d.rings)
         .map(|r| r.curved.iter().filter(|&&c| c).count())
         .sum();
+    let segmentation = super::segments::segment(&edges, g.points.len());
     Ok(ValidGeometry {
         points: g.points.clone(),
+        segmentation,
         edges,
         domains,
         embedded_points: g.embedded.points.clone(),
