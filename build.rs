@@ -4,6 +4,12 @@
 //! `tests/header_up_to_date.rs` compares it with the committed
 //! `include/psmesh.h`); only with `PSMESH_UPDATE_HEADER=1` is the committed
 //! copy rewritten, so an ordinary build never touches the source tree.
+//!
+//! The header must compile as C89 and C++98 with `-pedantic -Werror` (see
+//! `tests/header_dialects.rs`). cbindgen gets there through cbindgen.toml
+//! (C-style comments) except for two spots it always writes in C99 form: the
+//! comma after the last enumerator and the `//` labels of the `extern "C"`
+//! guards. [`strict_c89`] rewrites exactly those two.
 
 use std::env;
 use std::path::PathBuf;
@@ -35,8 +41,44 @@ fn main() {
         .with_src(ffi_dir.join("mod.rs"))
         .generate()
         .expect("cbindgen could not generate psmesh.h from src/ffi");
-    bindings.write_to_file(out_dir.join("psmesh.h"));
+    let mut generated = Vec::new();
+    bindings.write(&mut generated);
+    let header = strict_c89(&String::from_utf8(generated).expect("cbindgen writes UTF-8"));
+    write_if_changed(&out_dir.join("psmesh.h"), &header);
     if env::var("PSMESH_UPDATE_HEADER").as_deref() == Ok("1") {
-        bindings.write_to_file(manifest_dir.join("include/psmesh.h"));
+        write_if_changed(&manifest_dir.join("include/psmesh.h"), &header);
+    }
+}
+
+/// cbindgen's output with the C99-only spots made C89 (and C++98) clean:
+/// no comma after the last enumerator (`-pedantic` warns on it in C89 and
+/// C++98) and no `//` label after code (`#endif  // __cplusplus`,
+/// `}  // extern "C"`). Documentation comments are left alone.
+fn strict_c89(header: &str) -> String {
+    let lines: Vec<&str> = header.lines().collect();
+    let mut out = String::with_capacity(header.len());
+    for (i, line) in lines.iter().enumerate() {
+        let next_closes_enum = lines[i + 1..]
+            .iter()
+            .find(|next| !next.trim().is_empty())
+            .is_some_and(|next| next.trim_start().starts_with('}'));
+        let in_comment = line.trim_start().starts_with('*') || line.trim_start().starts_with("/*");
+        let line = match line.split_once("//") {
+            Some((code, label)) if !in_comment => format!("{code}/* {} */", label.trim()),
+            _ if next_closes_enum && line.ends_with(',') => line[..line.len() - 1].to_owned(),
+            _ => (*line).to_owned(),
+        };
+        out.push_str(&line);
+        out.push('\n');
+    }
+    out
+}
+
+/// Writes `text` to `path` unless it is already there (keeps timestamps, so
+/// nothing rebuilds for an unchanged header).
+fn write_if_changed(path: &std::path::Path, text: &str) {
+    if std::fs::read_to_string(path).ok().as_deref() != Some(text) {
+        std::fs::write(path, text)
+            .unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
     }
 }

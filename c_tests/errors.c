@@ -95,21 +95,78 @@ static void bad_indices(void) {
     psm_geometry_free(geometry);
 }
 
-static void negative_spacing(void) {
+/* Checks done when points, rings and lines are added: each failure names
+ * the place and leaves the geometry as it was (it still validates). */
+static void add_time_checks(void) {
+    psm_geometry *geometry = NULL;
+    static const double xy[] = {0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0, 0.5, 0.5, 0.25, 0.5};
+    static const double spacing[] = {0.2, 0.2, 0.2, 0.2, 0.2, 0.2};
+    const double bad_xy[] = {2.0, 2.0, 3.0, 3.0};
+    const double bad_spacing[] = {0.2, -0.2};
+    const int32_t ring[] = {0, 1, 2, 3};
+    const int32_t two[] = {0, 1};
+    const int32_t repeated[] = {0, 1, 2, 1};
+    const int32_t line_repeated[] = {4, 5, 4};
+    const int32_t line[] = {4, 5};
+    int32_t index = -7;
+    int32_t first = -7;
+
+    CHECK_STATUS(psm_geometry_new(&geometry), PSM_OK);
+    CHECK_STATUS(psm_geometry_add_points(geometry, xy, spacing, 6, &first), PSM_OK);
+    CHECK_STATUS(psm_geometry_add_point(geometry, 0.3, 0.3, -0.2, &index), PSM_INVALID_GEOMETRY);
+    CHECK_MESSAGE_HAS("psm_geometry_add_point: point 6: spacing -0.2");
+    CHECK(index == -7);
+    CHECK_STATUS(psm_geometry_add_point(geometry, 0.3, 0.3, 0.0, &index), PSM_INVALID_GEOMETRY);
+    CHECK_STATUS(psm_geometry_add_point(geometry, HUGE_VAL, 0.3, 0.2, &index),
+                 PSM_INVALID_GEOMETRY);
+    CHECK_MESSAGE_HAS("not finite");
+    /* the first point is fine, the second is not: neither is added */
+    CHECK_STATUS(psm_geometry_add_points(geometry, bad_xy, bad_spacing, 2, &first), PSM_INVALID_GEOMETRY);
+    CHECK_MESSAGE_HAS("point 7");
+    CHECK(first == 0 && index == -7);
+
+    CHECK_STATUS(psm_geometry_add_ring(geometry, 1, ring, 4, NULL), PSM_INVALID_INDEX);
+    CHECK_MESSAGE_HAS("psm_geometry_add_ring: domain 1 does not exist");
+    CHECK_STATUS(psm_geometry_add_domain(geometry, 1), PSM_OK);
+    CHECK_STATUS(psm_geometry_add_ring(geometry, 1, two, 2, NULL), PSM_INVALID_GEOMETRY);
+    CHECK_MESSAGE_HAS("domain 1, ring 0: only 2 points");
+    CHECK_STATUS(psm_geometry_add_ring(geometry, 1, two, 0, NULL), PSM_INVALID_GEOMETRY);
+    CHECK_STATUS(psm_geometry_add_ring(geometry, 1, repeated, 4, NULL), PSM_INVALID_GEOMETRY);
+    CHECK_MESSAGE_HAS("domain 1, ring 0: point 1 appears twice, at positions 1 and 3");
+    CHECK_STATUS(psm_geometry_add_ring(geometry, 1, ring, 4, NULL), PSM_OK);
+
+    CHECK_STATUS(psm_geometry_add_embedded_line(geometry, line, 1), PSM_INVALID_GEOMETRY);
+    CHECK_MESSAGE_HAS("embedded line 0: only 1 points");
+    CHECK_STATUS(psm_geometry_add_embedded_line(geometry, line_repeated, 3), PSM_INVALID_GEOMETRY);
+    CHECK_MESSAGE_HAS("embedded line 0: point 4 appears twice");
+    CHECK_STATUS(psm_geometry_add_embedded_point(geometry, 6), PSM_INVALID_INDEX);
+    CHECK_MESSAGE_HAS("embedded point 0 refers to point 6");
+    CHECK_STATUS(psm_geometry_add_embedded_line(geometry, line, 2), PSM_OK);
+    /* nothing refused above was kept */
+    CHECK_STATUS(psm_geometry_validate(geometry), PSM_OK);
+    psm_geometry_free(geometry);
+}
+
+/* A bad spacing that arrives in a file is reported by validation. */
+static void negative_spacing_in_a_file(const char *scratch_dir) {
+    char path[4096];
+    FILE *file;
     psm_geometry *geometry = NULL;
     psm_options *options = NULL;
     psm_mesh *mesh = NULL;
-    const int32_t ring[] = {0, 1, 2};
-    int32_t index = -1;
 
-    CHECK_STATUS(psm_geometry_new(&geometry), PSM_OK);
-    CHECK_STATUS(psm_geometry_add_point(geometry, 0.0, 0.0, 0.2, &index), PSM_OK);
-    CHECK_STATUS(psm_geometry_add_point(geometry, 1.0, 0.0, 0.2, &index), PSM_OK);
-    /* accepted here: values are checked when the geometry is validated */
-    CHECK_STATUS(psm_geometry_add_point(geometry, 0.0, 1.0, -0.2, &index), PSM_OK);
-    CHECK(index == 2);
-    CHECK_STATUS(psm_geometry_add_domain(geometry, 1), PSM_OK);
-    CHECK_STATUS(psm_geometry_add_ring(geometry, 1, ring, 3, NULL), PSM_OK);
+    snprintf(path, sizeof path, "%s/negative-spacing.json", scratch_dir);
+    file = fopen(path, "w");
+    CHECK(file != NULL);
+    if (file == NULL) return;
+    fputs("{\"format\": \"psmesh-geometry\", \"version\": 1,\n"
+          " \"points\": [[0, 0, 0.2], [1, 0, 0.2], [0, 1, -0.2]],\n"
+          " \"domains\": [{\"id\": 1, \"rings\": [{\"points\": [0, 1, 2]}]}]}\n",
+          file);
+    fclose(file);
+    CHECK_STATUS(psm_geometry_read_json(path, &geometry), PSM_OK);
+    remove(path);
+    if (geometry == NULL) return;
     CHECK_STATUS(psm_options_new(&options), PSM_OK);
     CHECK_STATUS(psm_generate(geometry, options, &mesh), PSM_INVALID_GEOMETRY);
     CHECK(mesh == NULL);
@@ -120,6 +177,107 @@ static void negative_spacing(void) {
     CHECK_MESSAGE_HAS("point 2");
     psm_options_free(options);
     psm_geometry_free(geometry);
+}
+
+/* Every getter reads back its setter's value; refused values change nothing. */
+static void option_getters(void) {
+    psm_options *options = NULL;
+    double real_value = -1.0;
+    int32_t int_value = -1;
+    int64_t budget = -1;
+
+    CHECK_STATUS(psm_options_new(&options), PSM_OK);
+    CHECK_STATUS(psm_options_get_method(options, &int_value), PSM_OK);
+    CHECK(int_value == PSM_METHOD_DIRECT);
+    CHECK_STATUS(psm_options_get_alpha(options, &real_value), PSM_OK);
+    CHECK(real_value == 1.3);
+    CHECK_STATUS(psm_options_get_smoothing_iterations(options, &int_value), PSM_OK);
+    CHECK(int_value == 4);
+    CHECK_STATUS(psm_options_get_relaxation(options, &real_value), PSM_OK);
+    CHECK(real_value == 0.8);
+    CHECK_STATUS(psm_options_get_spacing_factor(options, &real_value), PSM_OK);
+    CHECK(real_value == 1.0);
+    CHECK_STATUS(psm_options_get_max_nodes(options, &budget), PSM_OK);
+    CHECK(budget == 50000000);
+    CHECK_STATUS(psm_options_get_index_base(options, &int_value), PSM_OK);
+    CHECK(int_value == 0);
+
+    CHECK_STATUS(psm_options_set_alpha(options, 0.6), PSM_OK);
+    CHECK_STATUS(psm_options_set_alpha(options, 2.01), PSM_INVALID_ARGUMENT);
+    CHECK_STATUS(psm_options_get_alpha(options, &real_value), PSM_OK);
+    CHECK(real_value == 0.6);
+    CHECK_STATUS(psm_options_set_smoothing_iterations(options, 1000), PSM_OK);
+    CHECK_STATUS(psm_options_set_smoothing_iterations(options, 1001), PSM_INVALID_ARGUMENT);
+    CHECK_STATUS(psm_options_get_smoothing_iterations(options, &int_value), PSM_OK);
+    CHECK(int_value == 1000);
+    CHECK_STATUS(psm_options_set_relaxation(options, 0.25), PSM_OK);
+    CHECK_STATUS(psm_options_get_relaxation(options, &real_value), PSM_OK);
+    CHECK(real_value == 0.25);
+    CHECK_STATUS(psm_options_set_spacing_factor(options, 3.5), PSM_OK);
+    CHECK_STATUS(psm_options_get_spacing_factor(options, &real_value), PSM_OK);
+    CHECK(real_value == 3.5);
+    CHECK_STATUS(psm_options_set_max_nodes(options, 1073741823), PSM_OK);
+    CHECK_STATUS(psm_options_set_max_nodes(options, 1073741824), PSM_INVALID_ARGUMENT);
+    CHECK_MESSAGE_HAS("[3, 1073741823]");
+    CHECK_STATUS(psm_options_set_max_nodes(options, -5), PSM_INVALID_ARGUMENT);
+    CHECK_STATUS(psm_options_get_max_nodes(options, &budget), PSM_OK);
+    CHECK(budget == 1073741823);
+    CHECK_STATUS(psm_options_set_index_base(options, 1), PSM_OK);
+    CHECK_STATUS(psm_options_get_index_base(options, &int_value), PSM_OK);
+    CHECK(int_value == 1);
+
+    int_value = -9;
+    CHECK_STATUS(psm_options_get_alpha(NULL, &real_value), PSM_NULL_ARGUMENT);
+    CHECK_STATUS(psm_options_get_index_base(options, NULL), PSM_NULL_ARGUMENT);
+    CHECK_MESSAGE_HAS("`out_index_base`");
+    CHECK_STATUS(psm_options_get_method(NULL, &int_value), PSM_NULL_ARGUMENT);
+    CHECK(int_value == -9);
+    psm_options_free(options);
+}
+
+/* The budget fails generation when the boundary alone needs more nodes, and
+ * stops interior insertion (with a valid mesh) when only the interior does. */
+static void node_budget(void) {
+    psm_geometry *geometry = unit_square(0.01);
+    psm_options *options = NULL;
+    psm_mesh *mesh = NULL;
+    psm_report report;
+    size_t nodes = 0;
+    int32_t base = -1;
+
+    CHECK_STATUS(psm_options_new(&options), PSM_OK);
+    CHECK_STATUS(psm_options_set_max_nodes(options, 100), PSM_OK);
+    CHECK_STATUS(psm_generate(geometry, options, &mesh), PSM_LIMIT_REACHED);
+    CHECK_MESSAGE_HAS("max_nodes");
+    CHECK(mesh == NULL);
+    CHECK_STATUS(psm_options_set_max_nodes(options, 2000), PSM_OK);
+    CHECK_STATUS(psm_options_set_index_base(options, 1), PSM_OK);
+    CHECK_STATUS(psm_generate(geometry, options, &mesh), PSM_OK);
+    if (mesh != NULL) {
+        CHECK_STATUS(psm_mesh_report(mesh, &report), PSM_OK);
+        CHECK(report.budget_exhausted == 1);
+        CHECK_STATUS(psm_mesh_node_count(mesh, &nodes), PSM_OK);
+        CHECK(nodes <= 2000);
+        CHECK_STATUS(psm_mesh_index_base(mesh, &base), PSM_OK);
+        CHECK(base == 1);
+        CHECK_STATUS(psm_mesh_index_base(mesh, NULL), PSM_NULL_ARGUMENT);
+    }
+    psm_mesh_free(mesh);
+    psm_options_free(options);
+    psm_geometry_free(geometry);
+}
+
+/* A binding's own message becomes the thread's last error. */
+static void binding_messages(void) {
+    psm_options *options = NULL;
+    CHECK_STATUS(psm_options_new(&options), PSM_OK);
+    CHECK_STATUS(psm_options_set_alpha(options, 9.0), PSM_INVALID_ARGUMENT);
+    CHECK_MESSAGE_HAS("alpha");
+    CHECK_STATUS(psm_set_last_error_message("my_binding: xy has 3 rows"), PSM_OK);
+    CHECK(strcmp(psm_last_error_message(), "my_binding: xy has 3 rows") == 0);
+    CHECK_STATUS(psm_set_last_error_message(NULL), PSM_NULL_ARGUMENT);
+    CHECK_MESSAGE_HAS("psm_set_last_error_message: argument `message` is NULL");
+    psm_options_free(options);
 }
 
 static void bad_options(void) {
@@ -241,7 +399,11 @@ int main(int argc, char **argv) {
 
     null_arguments();
     bad_indices();
-    negative_spacing();
+    add_time_checks();
+    negative_spacing_in_a_file(argv[1]);
+    option_getters();
+    node_budget();
+    binding_messages();
     bad_options();
     small_buffers();
     files(argv[1]);

@@ -17,7 +17,15 @@
 !>   0 (PSM_OK) on success, else a PSM_* status; psm_last_error() returns
 !>   the details (rule broken and its place) as a Fortran string. Messages
 !>   come from the library and count points, rings and edges from 0, as the
-!>   JSON format does: "point 98" there is points(99) here.
+!>   JSON format does: "point 98" there is points(99) here. When a wrapper
+!>   finds an error itself before calling the library (arrays of mismatched
+!>   sizes), it stores its message in the library's per-thread last error
+!>   (psm_set_last_error_message), so psm_last_error() always describes the
+!>   most recent failure on the calling thread, whoever found it.
+!> - Integer arguments are default integers; where the C function takes an
+!>   int64_t (the node budget), the wrapper is generic and takes either
+!>   integer(c_int32_t) or integer(c_int64_t), so psm_set_max_nodes(o, 100000, ierr)
+!>   works with a default-kind literal.
 module psmesh
   use, intrinsic :: iso_c_binding, only: c_ptr, c_null_ptr, c_associated, c_loc, &
        c_f_pointer, c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char
@@ -90,10 +98,23 @@ module psmesh
   public :: psm_options_create, psm_options_destroy
   public :: psm_set_method, psm_set_alpha, psm_set_smoothing_iterations, psm_set_relaxation
   public :: psm_set_spacing_factor, psm_set_max_nodes, psm_set_index_base
+  public :: psm_get_method, psm_get_alpha, psm_get_smoothing_iterations, psm_get_relaxation
+  public :: psm_get_spacing_factor, psm_get_max_nodes, psm_get_index_base
   public :: psm_generate, psm_mesh_destroy
   public :: psm_mesh_nodes, psm_mesh_spacing, psm_mesh_triangles, psm_mesh_domains
-  public :: psm_mesh_neighbors, psm_mesh_boundary_edges, psm_mesh_report
+  public :: psm_mesh_neighbors, psm_mesh_boundary_edges, psm_mesh_report, psm_mesh_index_base
   public :: psm_last_error, psm_status_text, psm_library_version, psm_library_abi_version
+
+  !> Sets the node budget; takes a default (c_int32_t) or a c_int64_t integer.
+  interface psm_set_max_nodes
+     module procedure psm_set_max_nodes_int32, psm_set_max_nodes_int64
+  end interface psm_set_max_nodes
+
+  !> Reads the node budget into a default (c_int32_t) or a c_int64_t integer
+  !> (its range, [3, 1073741823], fits either).
+  interface psm_get_max_nodes
+     module procedure psm_get_max_nodes_int32, psm_get_max_nodes_int64
+  end interface psm_get_max_nodes
 
   interface
      function c_strlen(text) bind(C, name="strlen") result(length)
@@ -122,6 +143,13 @@ module psmesh
        import :: c_ptr
        type(c_ptr) :: text
      end function c_psm_last_error_message
+
+     function c_psm_set_last_error_message(message) &
+          bind(C, name="psm_set_last_error_message") result(status)
+       import :: c_int, c_char
+       character(kind=c_char), intent(in) :: message(*)
+       integer(c_int) :: status
+     end function c_psm_set_last_error_message
 
      function c_psm_geometry_new(geometry) bind(C, name="psm_geometry_new") result(status)
        import :: c_ptr, c_int
@@ -270,6 +298,62 @@ module psmesh
        integer(c_int) :: status
      end function c_psm_options_set_index_base
 
+     function c_psm_options_get_method(options, value) &
+          bind(C, name="psm_options_get_method") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_method
+
+     function c_psm_options_get_alpha(options, value) &
+          bind(C, name="psm_options_get_alpha") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_alpha
+
+     function c_psm_options_get_smoothing_iterations(options, value) &
+          bind(C, name="psm_options_get_smoothing_iterations") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_smoothing_iterations
+
+     function c_psm_options_get_relaxation(options, value) &
+          bind(C, name="psm_options_get_relaxation") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_relaxation
+
+     function c_psm_options_get_spacing_factor(options, value) &
+          bind(C, name="psm_options_get_spacing_factor") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_spacing_factor
+
+     function c_psm_options_get_max_nodes(options, value) &
+          bind(C, name="psm_options_get_max_nodes") result(status)
+       import :: c_ptr, c_int, c_int64_t
+       type(c_ptr), value :: options
+       integer(c_int64_t), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_max_nodes
+
+     function c_psm_options_get_index_base(options, value) &
+          bind(C, name="psm_options_get_index_base") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_index_base
+
      function c_psm_generate(geometry, options, mesh) bind(C, name="psm_generate") result(status)
        import :: c_ptr, c_int
        type(c_ptr), value :: geometry, options
@@ -358,6 +442,13 @@ module psmesh
        integer(c_int) :: status
      end function c_psm_mesh_boundary_edges
 
+     function c_psm_mesh_index_base(mesh, base) bind(C, name="psm_mesh_index_base") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), intent(out) :: base
+       integer(c_int) :: status
+     end function c_psm_mesh_index_base
+
      function c_psm_mesh_report(mesh, report) bind(C, name="psm_mesh_report") result(status)
        import :: c_ptr, c_int, psm_report_t
        type(c_ptr), value :: mesh
@@ -394,6 +485,28 @@ contains
     character(len=:), allocatable :: message
     message = from_c_string(c_psm_last_error_message())
   end function psm_last_error
+
+  !> Reports an error found by a wrapper itself: ierr = status, and message
+  !> (starting with the wrapper's name) becomes the thread's last error, as
+  !> for a failure inside the library.
+  subroutine wrapper_failure(status, message, ierr)
+    integer, intent(in) :: status
+    character(len=*), intent(in) :: message
+    integer, intent(out) :: ierr
+    integer(c_int) :: stored
+    stored = c_psm_set_last_error_message(message // c_null_char)
+    ! That call fails only for a NULL text, which a Fortran string never is.
+    ierr = status
+  end subroutine wrapper_failure
+
+  !> Decimal text of an integer, for wrapper messages.
+  function decimal(value) result(text)
+    integer, intent(in) :: value
+    character(len=:), allocatable :: text
+    character(len=24) :: buffer
+    write (buffer, '(i0)') value
+    text = trim(buffer)
+  end function decimal
 
   !> A short description of a status code (ierr).
   function psm_status_text(status) result(message)
@@ -478,7 +591,9 @@ contains
     integer(c_int32_t) :: zero_based
     first = 0
     if (size(xy, 1) /= 2 .or. size(xy, 2) /= size(spacing)) then
-       ierr = PSM_INVALID_ARGUMENT
+       call wrapper_failure(PSM_INVALID_ARGUMENT, 'psm_add_points: xy is ' // &
+            decimal(size(xy, 1)) // ' x ' // decimal(size(xy, 2)) // ' for ' // &
+            decimal(size(spacing)) // ' spacings (need xy(2, n) and spacing(n))', ierr)
        return
     end if
     zero_based = -1
@@ -519,7 +634,9 @@ contains
     integer(c_int32_t) :: zero_based(size(points))
     integer(c_int32_t), allocatable, target :: flags(:)
     if (size(curved) /= size(points)) then
-       ierr = PSM_INVALID_ARGUMENT
+       call wrapper_failure(PSM_INVALID_ARGUMENT, 'psm_add_curved_ring: domain ' // &
+            decimal(domain_id) // ': ' // decimal(size(curved)) // ' curved flags for ' // &
+            decimal(size(points)) // ' points (need one flag per edge)', ierr)
        return
     end if
     zero_based = int(points - 1, c_int32_t)
@@ -592,7 +709,8 @@ contains
     ierr = int(c_psm_options_set_alpha(options%ptr, alpha))
   end subroutine psm_set_alpha
 
-  !> Laplacian smoothing sweeps (eq. 14), >= 0; default 4.
+  !> Laplacian smoothing sweeps (eq. 14), in [0, 1000]; 0 turns smoothing
+  !> off; default 4. Out of range: PSM_INVALID_ARGUMENT.
   subroutine psm_set_smoothing_iterations(options, iterations, ierr)
     type(psm_options_t), intent(in) :: options
     integer, intent(in) :: iterations
@@ -616,13 +734,26 @@ contains
     ierr = int(c_psm_options_set_spacing_factor(options%ptr, factor))
   end subroutine psm_set_spacing_factor
 
-  !> Upper bound on mesh nodes, in [3, 2147483647]; default 50,000,000.
-  subroutine psm_set_max_nodes(options, max_nodes, ierr)
+  !> Node budget (upper bound on mesh nodes), in [3, 1073741823]; default
+  !> 50,000,000; out of range: PSM_INVALID_ARGUMENT. A budget too small for
+  !> the boundary alone (input, boundary and pseudo-points) makes psm_generate
+  !> FAIL with PSM_LIMIT_REACHED; one that runs out while interior points are
+  !> inserted stops that stage, and the mesh's report has budget_exhausted = 1.
+  !> Generic name psm_set_max_nodes; this one takes a default integer.
+  subroutine psm_set_max_nodes_int32(options, max_nodes, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer(c_int32_t), intent(in) :: max_nodes
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_max_nodes(options%ptr, int(max_nodes, c_int64_t)))
+  end subroutine psm_set_max_nodes_int32
+
+  !> As psm_set_max_nodes_int32, for an integer(c_int64_t) budget.
+  subroutine psm_set_max_nodes_int64(options, max_nodes, ierr)
     type(psm_options_t), intent(in) :: options
     integer(c_int64_t), intent(in) :: max_nodes
     integer, intent(out) :: ierr
     ierr = int(c_psm_options_set_max_nodes(options%ptr, max_nodes))
-  end subroutine psm_set_max_nodes
+  end subroutine psm_set_max_nodes_int64
 
   !> Index base (0 or 1) of the mesh outputs; psm_options_create sets 1.
   subroutine psm_set_index_base(options, base, ierr)
@@ -632,9 +763,101 @@ contains
     ierr = int(c_psm_options_set_index_base(options%ptr, int(base, c_int32_t)))
   end subroutine psm_set_index_base
 
+  !> The interior-point method (PSM_METHOD_DIRECT).
+  subroutine psm_get_method(options, method, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(out) :: method
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    method = -1
+    ierr = int(c_psm_options_get_method(options%ptr, value))
+    if (ierr == PSM_OK) method = int(value)
+  end subroutine psm_get_method
+
+  !> Alpha, the adjust parameter of eq. (10).
+  subroutine psm_get_alpha(options, alpha, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(out) :: alpha
+    integer, intent(out) :: ierr
+    real(c_double) :: value
+    alpha = 0.0_c_double
+    ierr = int(c_psm_options_get_alpha(options%ptr, value))
+    if (ierr == PSM_OK) alpha = value
+  end subroutine psm_get_alpha
+
+  !> The number of smoothing sweeps, in [0, 1000].
+  subroutine psm_get_smoothing_iterations(options, iterations, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(out) :: iterations
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    iterations = -1
+    ierr = int(c_psm_options_get_smoothing_iterations(options%ptr, value))
+    if (ierr == PSM_OK) iterations = int(value)
+  end subroutine psm_get_smoothing_iterations
+
+  !> The smoothing relaxation factor beta of eq. (14).
+  subroutine psm_get_relaxation(options, relaxation, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(out) :: relaxation
+    integer, intent(out) :: ierr
+    real(c_double) :: value
+    relaxation = 0.0_c_double
+    ierr = int(c_psm_options_get_relaxation(options%ptr, value))
+    if (ierr == PSM_OK) relaxation = value
+  end subroutine psm_get_relaxation
+
+  !> The factor on every input spacing.
+  subroutine psm_get_spacing_factor(options, factor, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(out) :: factor
+    integer, intent(out) :: ierr
+    real(c_double) :: value
+    factor = 0.0_c_double
+    ierr = int(c_psm_options_get_spacing_factor(options%ptr, value))
+    if (ierr == PSM_OK) factor = value
+  end subroutine psm_get_spacing_factor
+
+  !> The node budget, into a default integer (generic name psm_get_max_nodes).
+  subroutine psm_get_max_nodes_int32(options, max_nodes, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer(c_int32_t), intent(out) :: max_nodes
+    integer, intent(out) :: ierr
+    integer(c_int64_t) :: value
+    max_nodes = 0
+    ierr = int(c_psm_options_get_max_nodes(options%ptr, value))
+    ! The library keeps the budget in [3, 1073741823], inside c_int32_t.
+    if (ierr == PSM_OK) max_nodes = int(value, c_int32_t)
+  end subroutine psm_get_max_nodes_int32
+
+  !> The node budget, into an integer(c_int64_t).
+  subroutine psm_get_max_nodes_int64(options, max_nodes, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer(c_int64_t), intent(out) :: max_nodes
+    integer, intent(out) :: ierr
+    integer(c_int64_t) :: value
+    max_nodes = 0
+    ierr = int(c_psm_options_get_max_nodes(options%ptr, value))
+    if (ierr == PSM_OK) max_nodes = value
+  end subroutine psm_get_max_nodes_int64
+
+  !> The index base (0 or 1) of meshes made with these options.
+  subroutine psm_get_index_base(options, base, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(out) :: base
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    base = -1
+    ierr = int(c_psm_options_get_index_base(options%ptr, value))
+    if (ierr == PSM_OK) base = int(value)
+  end subroutine psm_get_index_base
+
   ! ---------------------------------------------------------------- mesh
 
   !> Meshes the geometry with the options; release the mesh with psm_mesh_destroy.
+  !> A node budget (psm_set_max_nodes) too small for the boundary alone gives
+  !> ierr = PSM_LIMIT_REACHED and no mesh; one that runs out during interior
+  !> points gives a valid, coarser mesh whose report has budget_exhausted = 1.
   subroutine psm_generate(geometry, options, mesh, ierr)
     type(psm_geometry_t), intent(in) :: geometry
     type(psm_options_t), intent(in) :: options
@@ -734,6 +957,18 @@ contains
     ierr = int(c_psm_mesh_boundary_edges(mesh%ptr, edges, 5 * count))
     if (ierr /= PSM_OK) deallocate (edges)
   end subroutine psm_mesh_boundary_edges
+
+  !> The index base (0 or 1) of the mesh's index outputs: the options' base
+  !> at psm_generate (1 unless changed with psm_set_index_base).
+  subroutine psm_mesh_index_base(mesh, base, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer, intent(out) :: base
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    base = -1
+    ierr = int(c_psm_mesh_index_base(mesh%ptr, value))
+    if (ierr == PSM_OK) base = int(value)
+  end subroutine psm_mesh_index_base
 
   !> The meshing report: counts per stage and stage times in seconds.
   subroutine psm_mesh_report(mesh, report, ierr)

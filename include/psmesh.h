@@ -9,461 +9,742 @@
 #include <stddef.h>
 #include <stdint.h>
 
-// The ABI version returned by `psm_abi_version`: raised whenever a function,
-// struct or status of this header changes meaning or layout.
+/**
+ * The ABI version returned by `psm_abi_version`: raised whenever a function,
+ * struct or status of this header changes meaning or layout.
+ */
 #define PSM_ABI_VERSION 1
 
-// What `psm_mesh_neighbors` writes across a mesh-boundary edge, whatever the
-// index base (0 or 1): -1 is never a valid triangle index in either.
+/**
+ * What `psm_mesh_neighbors` writes across a mesh-boundary edge, whatever the
+ * index base (0 or 1): -1 is never a valid triangle index in either.
+ */
 #define PSM_NO_NEIGHBOR -1
 
-// Values per boundary edge written by `psm_mesh_boundary_edges`:
-// node a, node b, domain id, ring position, edge position.
+/**
+ * Values per boundary edge written by `psm_mesh_boundary_edges`:
+ * node a, node b, domain id, ring position, edge position.
+ */
 #define PSM_BOUNDARY_EDGE_VALUES 5
 
-// `psm_options_set_method` value for the direct interior-point method
-// (paper III.F.1, eq. 10-11), the default.
+/**
+ * `psm_options_set_method` value for the direct interior-point method
+ * (paper III.F.1, eq. 10-11), the default.
+ */
 #define PSM_METHOD_DIRECT 0
 
-// The result of every fallible psmesh C function.
-//
-// The numbers are part of the ABI: they are never reused or renumbered, and
-// new codes are only ever added at the end.
+/**
+ * The result of every fallible psmesh C function.
+ *
+ * The numbers are part of the ABI: they are never reused or renumbered, and
+ * new codes are only ever added at the end.
+ */
 typedef enum psm_status {
-  // Success: the outputs have been written.
+  /**
+   * Success: the outputs have been written.
+   */
   PSM_OK = 0,
-  // A required pointer argument (handle, array or out-parameter) was NULL.
+  /**
+   * A required pointer argument (handle, array or out-parameter) was NULL.
+   */
   PSM_NULL_ARGUMENT = 1,
-  // A point index (or domain id) refers to nothing: negative, out of range or unknown.
+  /**
+   * A point index (or domain id) refers to nothing: negative, out of range or unknown.
+   */
   PSM_INVALID_INDEX = 2,
-  // The geometry breaks a rule of the format (crossing rings, bad spacing, ...).
+  /**
+   * The geometry breaks a rule of the format (crossing rings, bad spacing, ...).
+   */
   PSM_INVALID_GEOMETRY = 3,
-  // A caller array is smaller than the data to copy; nothing was written.
+  /**
+   * A caller array is smaller than the data to copy; nothing was written.
+   */
   PSM_BUFFER_TOO_SMALL = 4,
-  // A file could not be read.
+  /**
+   * A file could not be read.
+   */
   PSM_IO = 5,
-  // A work budget ran out before a stage could finish.
+  /**
+   * A work budget ran out before a stage could finish.
+   */
   PSM_LIMIT_REACHED = 6,
-  // A bug in psmesh (a broken invariant or a caught panic); please report it.
+  /**
+   * A bug in psmesh (a broken invariant or a caught panic); please report it.
+   */
   PSM_INTERNAL = 7,
-  // A plain argument (an option value, a count, an index base) is out of range.
+  /**
+   * A plain argument (an option value, a count, an index base) is out of range.
+   */
   PSM_INVALID_ARGUMENT = 8,
-  // A geometry file is not valid `psmesh-geometry` JSON.
-  PSM_PARSE = 9,
+  /**
+   * A geometry file is not valid `psmesh-geometry` JSON.
+   */
+  PSM_PARSE = 9
 } psm_status;
 
-// Opaque handle to a geometry being built: data points (x, y, spacing),
-// sub-domains and their rings. Create with `psm_geometry_new` or
-// `psm_geometry_read_json`, free with `psm_geometry_free`.
+/**
+ * Opaque handle to a geometry being built: data points (x, y, spacing),
+ * sub-domains and their rings. Create with `psm_geometry_new` or
+ * `psm_geometry_read_json`, free with `psm_geometry_free`.
+ */
 typedef struct psm_geometry psm_geometry;
 
-// Opaque handle to a generated mesh. Made by `psm_generate`, read with the
-// `psm_mesh_*` functions, freed with `psm_mesh_free`. It owns all its data
-// and does not depend on the geometry or options it was made from.
+/**
+ * Opaque handle to a generated mesh. Made by `psm_generate`, read with the
+ * `psm_mesh_*` functions, freed with `psm_mesh_free`. It owns all its data
+ * and does not depend on the geometry or options it was made from.
+ */
 typedef struct psm_mesh psm_mesh;
 
-// Opaque handle to meshing options. Created with every default in place by
-// `psm_options_new`, changed by the `psm_options_set_*` functions, freed
-// with `psm_options_free`.
+/**
+ * Opaque handle to meshing options. Created with every default in place by
+ * `psm_options_new`, changed by the `psm_options_set_*` functions, freed
+ * with `psm_options_free`.
+ */
 typedef struct psm_options psm_options;
 
-// The figures of one meshing run: counts per stage and stage times.
-// Plain data (C struct, Fortran `bind(C)` derived type), filled by
-// `psm_mesh_report`; counts are >= 0, times in seconds of wall-clock time.
+/**
+ * The figures of one meshing run: counts per stage and stage times.
+ * Plain data (C struct, Fortran `bind(C)` derived type), filled by
+ * `psm_mesh_report`; counts are >= 0, times in seconds of wall-clock time.
+ */
 typedef struct psm_report {
-  // Data points referenced by rings or embedded features.
+  /**
+   * Data points referenced by rings or embedded features.
+   */
   int64_t input_points;
-  // Points added on boundary edges by recursive midpoint insertion (eq. 5-6).
+  /**
+   * Points added on boundary edges by recursive midpoint insertion (eq. 5-6).
+   */
   int64_t boundary_points;
-  // Boundary segments found missing after boundary-point insertion.
+  /**
+   * Boundary segments found missing after boundary-point insertion.
+   */
   int64_t lost_edges;
-  // Pseudo-points inserted to recover lost edges.
+  /**
+   * Pseudo-points inserted to recover lost edges.
+   */
   int64_t pseudo_points_added;
-  // Pseudo-points removed again by a removal mode.
+  /**
+   * Pseudo-points removed again by a removal mode.
+   */
   int64_t pseudo_points_removed;
-  // Pseudo-points kept because no removal mode was valid.
+  /**
+   * Pseudo-points kept because no removal mode was valid.
+   */
   int64_t pseudo_points_left;
-  // Interior points inserted.
+  /**
+   * Interior points inserted.
+   */
   int64_t interior_points;
-  // Interior candidates rejected by the termination rule near the boundary.
+  /**
+   * Interior candidates rejected by the termination rule near the boundary.
+   */
   int64_t interior_rejected_near_boundary;
-  // Interior candidates rejected because an existing node was too close.
+  /**
+   * Interior candidates rejected because an existing node was too close.
+   */
   int64_t interior_rejected_too_close;
-  // Node moves made by smoothing (summed over sweeps).
+  /**
+   * Node moves made by smoothing (summed over sweeps).
+   */
   int64_t smoothing_moves;
-  // Node moves refused because they would invert or flatten a triangle.
+  /**
+   * Node moves refused because they would invert or flatten a triangle.
+   */
   int64_t smoothing_refused;
-  // Edge flips made to restore the Delaunay property.
+  /**
+   * Edge flips made to restore the Delaunay property.
+   */
   int64_t flips;
-  // Input edges marked curved that were meshed as straight edges.
+  /**
+   * Input edges marked curved that were meshed as straight edges.
+   */
   int64_t curved_edges_as_straight;
-  // Nodes in the mesh.
+  /**
+   * Nodes in the mesh.
+   */
   int64_t nodes;
-  // Triangles in the mesh.
+  /**
+   * Triangles in the mesh.
+   */
   int64_t triangles;
-  // 1 when the max-nodes option stopped point insertion, else 0.
+  /**
+   * 1 when the node budget (max nodes) stopped interior-point insertion,
+   * else 0 (a budget too small for the boundary fails `psm_generate` instead).
+   */
   int32_t budget_exhausted;
-  // Always 0; keeps the doubles below 8-byte aligned without hidden padding.
+  /**
+   * Always 0; keeps the doubles below 8-byte aligned without hidden padding.
+   */
   int32_t reserved;
-  // Seconds spent validating the geometry.
+  /**
+   * Seconds spent validating the geometry.
+   */
   double time_validation;
-  // Seconds spent placing and inserting boundary points.
+  /**
+   * Seconds spent placing and inserting boundary points.
+   */
   double time_boundary;
-  // Seconds spent recovering lost edges and removing exterior triangles.
+  /**
+   * Seconds spent recovering lost edges and removing exterior triangles.
+   */
   double time_recovery;
-  // Seconds spent inserting interior points.
+  /**
+   * Seconds spent inserting interior points.
+   */
   double time_interior;
-  // Seconds spent smoothing and flipping.
+  /**
+   * Seconds spent smoothing and flipping.
+   */
   double time_smoothing;
-  // Seconds spent building the output arrays.
+  /**
+   * Seconds spent building the output arrays.
+   */
   double time_output;
-  // Sum of all stages, in seconds.
+  /**
+   * Sum of all stages, in seconds.
+   */
   double time_total;
 } psm_report;
 
 #ifdef __cplusplus
 extern "C" {
-#endif // __cplusplus
+#endif /* __cplusplus */
 
-// Creates an empty geometry.
-//
-// On success writes a new handle to `*out_geometry`; the caller owns it and
-// frees it with `psm_geometry_free`. On failure `*out_geometry` is untouched.
-//
-// # Safety
-// `out_geometry` must be NULL or point to writable storage for one pointer.
+/**
+ * Creates an empty geometry.
+ *
+ * On success writes a new handle to `*out_geometry`; the caller owns it and
+ * frees it with `psm_geometry_free`. On failure `*out_geometry` is untouched.
+ *
+ * # Safety
+ * `out_geometry` must be NULL or point to writable storage for one pointer.
+ */
 enum psm_status psm_geometry_new(struct psm_geometry **out_geometry);
 
-// Frees a geometry made by `psm_geometry_new` or `psm_geometry_read_json`.
-// `psm_geometry_free(NULL)` does nothing. Meshes made from the geometry stay
-// valid: they own their data.
-//
-// # Safety
-// `geometry` must be NULL or a handle from psmesh not freed before.
+/**
+ * Frees a geometry made by `psm_geometry_new` or `psm_geometry_read_json`.
+ * `psm_geometry_free(NULL)` does nothing. Meshes made from the geometry stay
+ * valid: they own their data.
+ *
+ * # Safety
+ * `geometry` must be NULL or a handle from psmesh not freed before.
+ */
 void psm_geometry_free(struct psm_geometry *geometry);
 
-// Appends one data point at (`x`, `y`) with the wanted point `spacing` (the
-// distance to neighbouring nodes, > 0, in the unit of x and y) and writes its
-// 0-based index to `*out_index`.
-//
-// Values are not checked here: a spacing that is not positive and finite is
-// reported by `psm_geometry_validate` or `psm_generate` (`PSM_INVALID_GEOMETRY`).
-//
-// # Safety
-// `geometry` must be a live handle; `out_index` must point to one `int32_t`.
+/**
+ * Appends one data point at (`x`, `y`) with the wanted point `spacing` (the
+ * distance to neighbouring nodes, > 0, in the unit of x and y) and writes its
+ * 0-based index to `*out_index`.
+ *
+ * A coordinate that is not finite or a spacing that is not positive and
+ * finite gives `PSM_INVALID_GEOMETRY` naming the point (the index it would
+ * have had); the geometry is left unchanged.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `out_index` must point to one `int32_t`.
+ */
 enum psm_status psm_geometry_add_point(struct psm_geometry *geometry,
                                        double x,
                                        double y,
                                        double spacing,
                                        int32_t *out_index);
 
-// Appends `count` data points and writes the 0-based index of the first to
-// `*out_first` (the others follow in order).
-//
-// `xy` holds `2 * count` interleaved coordinates (x0, y0, x1, y1, ...);
-// `spacing` holds `count` wanted point spacings (> 0, unit of x and y). The
-// arrays stay owned by the caller and are only read during the call.
-//
-// # Safety
-// `geometry` must be a live handle; `xy` must point to `2 * count` doubles,
-// `spacing` to `count` doubles and `out_first` to one `int32_t`.
+/**
+ * Appends `count` data points and writes the 0-based index of the first to
+ * `*out_first` (the others follow in order).
+ *
+ * `xy` holds `2 * count` interleaved coordinates (x0, y0, x1, y1, ...);
+ * `spacing` holds `count` wanted point spacings (> 0, unit of x and y). The
+ * arrays stay owned by the caller and are only read during the call.
+ *
+ * Every point is checked before any is added: a coordinate that is not
+ * finite or a spacing that is not positive and finite gives
+ * `PSM_INVALID_GEOMETRY` naming the first such point (by the index it would
+ * have had), and the geometry is left unchanged.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `xy` must point to `2 * count` doubles,
+ * `spacing` to `count` doubles and `out_first` to one `int32_t`.
+ */
 enum psm_status psm_geometry_add_points(struct psm_geometry *geometry,
                                         const double *xy,
                                         const double *spacing,
                                         size_t count,
                                         int32_t *out_first);
 
-// Adds an empty sub-domain with the integer `id` (> 0, unique in the
-// geometry); every triangle meshed in it reports this id. Add its rings with
-// `psm_geometry_add_ring`, the outer one first.
-//
-// # Safety
-// `geometry` must be a live handle.
+/**
+ * Adds an empty sub-domain with the integer `id` (> 0, unique in the
+ * geometry); every triangle meshed in it reports this id. Add its rings with
+ * `psm_geometry_add_ring`, the outer one first.
+ *
+ * # Safety
+ * `geometry` must be a live handle.
+ */
 enum psm_status psm_geometry_add_domain(struct psm_geometry *geometry, int32_t id);
 
-// Adds a closed ring to the domain with id `domain_id`: the first ring of a
-// domain is its outer boundary (counter-clockwise), the others are inner
-// boundaries (clockwise); a ring given the other way round is reversed.
-//
-// `points` holds `count` (>= 3) 0-based point indices; edge k runs from
-// `points[k]` to `points[(k + 1) % count]`. `curved` is NULL (every edge
-// straight) or holds `count` flags, non-zero for a curved edge k. Both
-// arrays stay owned by the caller and are only read during the call.
-// A negative or out-of-range index gives `PSM_INVALID_INDEX`.
-//
-// # Safety
-// `geometry` must be a live handle; `points` must point to `count` `int32_t`;
-// `curved` must be NULL or point to `count` `int32_t`.
+/**
+ * Adds a closed ring to the domain with id `domain_id`: the first ring of a
+ * domain is its outer boundary (counter-clockwise), the others are inner
+ * boundaries (clockwise); a ring given the other way round is reversed.
+ *
+ * `points` holds `count` (>= 3) 0-based point indices, each point at most
+ * once; edge k runs from `points[k]` to `points[(k + 1) % count]`. `curved`
+ * is NULL (every edge straight) or holds `count` flags, non-zero for a
+ * curved edge k. Both arrays stay owned by the caller and are only read
+ * during the call.
+ *
+ * Checked here, in this order, each failure naming the domain, the ring
+ * (its position in the domain, 0 = outer) and the point: an unknown
+ * `domain_id` (`PSM_INVALID_INDEX`), fewer than 3 points
+ * (`PSM_INVALID_GEOMETRY`), a negative or out-of-range index
+ * (`PSM_INVALID_INDEX`), a point listed twice (`PSM_INVALID_GEOMETRY`). On
+ * any failure the geometry is left unchanged. The rules between rings
+ * (crossings, orientation, nesting) are checked by `psm_geometry_validate`
+ * and `psm_generate`.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `points` must point to `count` `int32_t`;
+ * `curved` must be NULL or point to `count` `int32_t`.
+ */
 enum psm_status psm_geometry_add_ring(struct psm_geometry *geometry,
                                       int32_t domain_id,
                                       const int32_t *points,
                                       size_t count,
                                       const int32_t *curved);
 
-// Adds an embedded point: the data point with 0-based index `point` (added
-// before) must become a mesh node, e.g. a well. It must lie inside a domain
-// (checked by `psm_geometry_validate` / `psm_generate`). A negative or
-// out-of-range index gives `PSM_INVALID_INDEX`.
-//
-// # Safety
-// `geometry` must be a live handle.
+/**
+ * Adds an embedded point: the data point with 0-based index `point` (added
+ * before) must become a mesh node, e.g. a well. It must lie inside a domain
+ * (checked by `psm_geometry_validate` / `psm_generate`). A negative or
+ * out-of-range index gives `PSM_INVALID_INDEX` naming the embedded point,
+ * and the geometry is left unchanged.
+ *
+ * # Safety
+ * `geometry` must be a live handle.
+ */
 enum psm_status psm_geometry_add_embedded_point(struct psm_geometry *geometry, int32_t point);
 
-// Adds an embedded line: the open chain through the `count` (>= 2) 0-based
-// point indices in `points` must become a chain of mesh edges, e.g. a river
-// or a fault. Its segments come back from `psm_mesh_boundary_edges` with
-// domain 0, the line's position (in the order lines were added) as the ring
-// and the segment position as the edge. The array stays owned by the caller
-// and is only read during the call. A negative or out-of-range index gives
-// `PSM_INVALID_INDEX`.
-//
-// # Safety
-// `geometry` must be a live handle; `points` must point to `count` `int32_t`.
+/**
+ * Adds an embedded line: the open chain through the `count` (>= 2) 0-based
+ * point indices in `points` must become a chain of mesh edges, e.g. a river
+ * or a fault. Its segments come back from `psm_mesh_boundary_edges` with
+ * domain 0, the line's position (in the order lines were added) as the ring
+ * and the segment position as the edge. The array stays owned by the caller
+ * and is only read during the call.
+ *
+ * Checked here, each failure naming the line (its position) and the point:
+ * fewer than 2 points (`PSM_INVALID_GEOMETRY`), a negative or out-of-range
+ * index (`PSM_INVALID_INDEX`), a point listed twice
+ * (`PSM_INVALID_GEOMETRY`). On any failure the geometry is left unchanged.
+ * Whether the line lies inside a domain and crosses nothing is checked by
+ * `psm_geometry_validate` and `psm_generate`.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `points` must point to `count` `int32_t`.
+ */
 enum psm_status psm_geometry_add_embedded_line(struct psm_geometry *geometry,
                                                const int32_t *points,
                                                size_t count);
 
-// Checks every rule of the geometry format without meshing. Returns
-// `PSM_OK`, or the status of the first broken rule with
-// `psm_last_error_message` naming it and its place (domain, ring, point, edge).
-//
-// # Safety
-// `geometry` must be a live handle.
+/**
+ * Checks every rule of the geometry format without meshing. Returns
+ * `PSM_OK`, or the status of the first broken rule with
+ * `psm_last_error_message` naming it and its place (domain, ring, point, edge).
+ *
+ * # Safety
+ * `geometry` must be a live handle.
+ */
 enum psm_status psm_geometry_validate(const struct psm_geometry *geometry);
 
-// Reads a geometry from the file at `path` (a NUL-terminated file name) in
-// the `psmesh-geometry` JSON format, version 1, and writes a new handle to
-// `*out_geometry`; the caller frees it with `psm_geometry_free`.
-//
-// A file that cannot be read gives `PSM_IO`, text that is not the format
-// gives `PSM_PARSE`. Point indices in the file are 0-based.
-//
-// # Safety
-// `path` must be a NUL-terminated string; `out_geometry` must point to
-// writable storage for one pointer.
+/**
+ * Reads a geometry from the file at `path` (a NUL-terminated file name) in
+ * the `psmesh-geometry` JSON format, version 1, and writes a new handle to
+ * `*out_geometry`; the caller frees it with `psm_geometry_free`.
+ *
+ * A file that cannot be read gives `PSM_IO`, text that is not the format
+ * gives `PSM_PARSE`. Point indices in the file are 0-based.
+ *
+ * # Safety
+ * `path` must be a NUL-terminated string; `out_geometry` must point to
+ * writable storage for one pointer.
+ */
 enum psm_status psm_geometry_read_json(const char *path, struct psm_geometry **out_geometry);
 
-// The psmesh library version, e.g. "0.1.0": a static NUL-terminated string
-// owned by the library (never free it).
+/**
+ * The psmesh library version, e.g. "0.1.0": a static NUL-terminated string
+ * owned by the library (never free it).
+ */
 const char *psm_version(void);
 
-// The ABI version of the library (`PSM_ABI_VERSION` of the header it was
-// built with); a program can compare it with the header's at start-up.
+/**
+ * The ABI version of the library (`PSM_ABI_VERSION` of the header it was
+ * built with); a program can compare it with the header's at start-up.
+ */
 int32_t psm_abi_version(void);
 
-// A short description of a status code, e.g. "the output array is too
-// small": a static NUL-terminated string owned by the library (never free
-// it). A number that is no `psm_status` gives "unknown status".
+/**
+ * A short description of a status code, e.g. "the output array is too
+ * small": a static NUL-terminated string owned by the library (never free
+ * it). A number that is no `psm_status` gives "unknown status".
+ */
 const char *psm_status_message(int32_t status);
 
-// The details of the last failure on the calling thread: the function, the
-// rule broken and its place (domain, ring, point, edge), e.g.
-// "psm_geometry_add_ring: domain 1, ring 0: point at position 2 is -1, a
-// negative index". Empty before any failure; successful calls do not clear
-// it. The NUL-terminated text is owned by the library and stays valid until
-// the next failing psmesh call on this thread (copy it to keep it; never free it).
+/**
+ * The details of the last failure on the calling thread: the function, the
+ * rule broken and its place (domain, ring, point, edge), e.g.
+ * "psm_geometry_add_ring: domain 1, ring 0: point at position 2 is -1, a
+ * negative index". Empty before any failure; successful calls do not clear
+ * it. The NUL-terminated text is owned by the library and stays valid until
+ * the next failing psmesh call (or `psm_set_last_error_message`) on this
+ * thread (copy it to keep it; never free it).
+ */
 const char *psm_last_error_message(void);
 
-// Meshes `geometry` with `options` and writes a new mesh handle to
-// `*out_mesh`; the caller frees it with `psm_mesh_free`. The geometry and
-// options are only read (they may be freed or reused afterwards).
-//
-// A broken geometry rule gives `PSM_INVALID_GEOMETRY` (or
-// `PSM_INVALID_INDEX`), with `psm_last_error_message` naming the rule and
-// its place; a work budget that runs out gives `PSM_LIMIT_REACHED`, a bug
-// in psmesh `PSM_INTERNAL`. `*out_mesh` is untouched on any failure. The
-// max-nodes option does not fail: it stops refinement and sets
-// `budget_exhausted` in the report. The mesh's queries use the index base
-// of `options`.
-//
-// # Safety
-// `geometry` and `options` must be live handles not changed by another
-// thread during the call; `out_mesh` must point to storage for one pointer.
+/**
+ * Stores `message` (a NUL-terminated string, copied; invalid UTF-8 becomes
+ * U+FFFD) as the calling thread's last error, so that a binding which finds
+ * an error itself before calling psmesh (the Fortran module's size checks,
+ * for one) reports it through `psm_last_error_message` like the library's
+ * own failures, per thread and in order. By convention the text starts with
+ * the name of the function that failed, e.g. "psm_add_points: ...".
+ *
+ * Returns `PSM_OK`, or `PSM_NULL_ARGUMENT` (and the last error says so)
+ * for a NULL `message`.
+ *
+ * # Safety
+ * `message` must be NULL or a NUL-terminated string.
+ */
+enum psm_status psm_set_last_error_message(const char *message);
+
+/**
+ * Meshes `geometry` with `options` and writes a new mesh handle to
+ * `*out_mesh`; the caller frees it with `psm_mesh_free`. The geometry and
+ * options are only read (they may be freed or reused afterwards).
+ *
+ * A broken geometry rule gives `PSM_INVALID_GEOMETRY` (or
+ * `PSM_INVALID_INDEX`), with `psm_last_error_message` naming the rule and
+ * its place; a work budget that runs out gives `PSM_LIMIT_REACHED`, a bug
+ * in psmesh `PSM_INTERNAL`. `*out_mesh` is untouched on any failure.
+ *
+ * The node budget (`psm_options_set_max_nodes`) can fail the call: when the
+ * boundary alone (input points, boundary points, pseudo-points of edge
+ * recovery) needs more nodes than the budget, the result is
+ * `PSM_LIMIT_REACHED` and no mesh. When it runs out during interior-point
+ * insertion, that stage stops, the (valid, coarser) mesh is made and its
+ * report has `budget_exhausted` = 1. The mesh's queries use the index base
+ * of `options` (`psm_mesh_index_base` reads it back).
+ *
+ * # Safety
+ * `geometry` and `options` must be live handles not changed by another
+ * thread during the call; `out_mesh` must point to storage for one pointer.
+ */
 enum psm_status psm_generate(const struct psm_geometry *geometry,
                              const struct psm_options *options,
                              struct psm_mesh **out_mesh);
 
-// Frees a mesh made by `psm_generate`. `psm_mesh_free(NULL)` does nothing.
-//
-// # Safety
-// `mesh` must be NULL or a handle from psmesh not freed before.
+/**
+ * Frees a mesh made by `psm_generate`. `psm_mesh_free(NULL)` does nothing.
+ *
+ * # Safety
+ * `mesh` must be NULL or a handle from psmesh not freed before.
+ */
 void psm_mesh_free(struct psm_mesh *mesh);
 
-// Writes the number of mesh nodes to `*out_count`.
-//
-// # Safety
-// `mesh` must be a live handle; `out_count` must point to one `size_t`.
+/**
+ * Writes the number of mesh nodes to `*out_count`.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_count` must point to one `size_t`.
+ */
 enum psm_status psm_mesh_node_count(const struct psm_mesh *mesh, size_t *out_count);
 
-// Writes the number of triangles to `*out_count`.
-//
-// # Safety
-// `mesh` must be a live handle; `out_count` must point to one `size_t`.
+/**
+ * Writes the number of triangles to `*out_count`.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_count` must point to one `size_t`.
+ */
 enum psm_status psm_mesh_triangle_count(const struct psm_mesh *mesh, size_t *out_count);
 
-// Writes the number of boundary edges to `*out_count`: one per ring use (an
-// edge shared by two domains counts once for each), then embedded line segments.
-//
-// # Safety
-// `mesh` must be a live handle; `out_count` must point to one `size_t`.
+/**
+ * Writes the number of boundary edges to `*out_count`: one per ring use (an
+ * edge shared by two domains counts once for each), then embedded line segments.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_count` must point to one `size_t`.
+ */
 enum psm_status psm_mesh_boundary_edge_count(const struct psm_mesh *mesh, size_t *out_count);
 
-// Copies the node coordinates, interleaved (x0, y0, x1, y1, ...), in the
-// unit and frame of the input, into `out_xy`, which holds `capacity`
-// doubles (>= 2 * node count, else `PSM_BUFFER_TOO_SMALL` and nothing is
-// written). Node i (0-based position in this array) is index i + base in
-// the connectivity queries. The caller owns `out_xy`.
-//
-// # Safety
-// `mesh` must be a live handle; `out_xy` must point to `capacity` doubles.
+/**
+ * Writes the index base (0 or 1) of the mesh's index outputs to
+ * `*out_index_base`: the options' base at `psm_generate`, added to every
+ * node, triangle, ring and edge index the `psm_mesh_*` copies write.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_index_base` must point to one `int32_t`.
+ */
+enum psm_status psm_mesh_index_base(const struct psm_mesh *mesh, int32_t *out_index_base);
+
+/**
+ * Copies the node coordinates, interleaved (x0, y0, x1, y1, ...), in the
+ * unit and frame of the input, into `out_xy`, which holds `capacity`
+ * doubles (>= 2 * node count, else `PSM_BUFFER_TOO_SMALL` and nothing is
+ * written). Node i (0-based position in this array) is index i + base in
+ * the connectivity queries. The caller owns `out_xy`.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_xy` must point to `capacity` doubles.
+ */
 enum psm_status psm_mesh_node_xy(const struct psm_mesh *mesh, double *out_xy, size_t capacity);
 
-// Copies the point spacing of each node (> 0, unit of x and y) into
-// `out_spacing`, which holds `capacity` doubles (>= node count, else
-// `PSM_BUFFER_TOO_SMALL` and nothing is written). The caller owns the array.
-//
-// # Safety
-// `mesh` must be a live handle; `out_spacing` must point to `capacity` doubles.
+/**
+ * Copies the point spacing of each node (> 0, unit of x and y) into
+ * `out_spacing`, which holds `capacity` doubles (>= node count, else
+ * `PSM_BUFFER_TOO_SMALL` and nothing is written). The caller owns the array.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_spacing` must point to `capacity` doubles.
+ */
 enum psm_status psm_mesh_node_spacing(const struct psm_mesh *mesh,
                                       double *out_spacing,
                                       size_t capacity);
 
-// Copies the triangles, 3 node indices per triangle, counter-clockwise
-// (positive area), with the options' index base added, into `out_triangles`,
-// which holds `capacity` `int32_t` (>= 3 * triangle count, else
-// `PSM_BUFFER_TOO_SMALL` and nothing is written). The caller owns the array.
-//
-// # Safety
-// `mesh` must be a live handle; `out_triangles` must point to `capacity` `int32_t`.
+/**
+ * Copies the triangles, 3 node indices per triangle, counter-clockwise
+ * (positive area), with the options' index base added, into `out_triangles`,
+ * which holds `capacity` `int32_t` (>= 3 * triangle count, else
+ * `PSM_BUFFER_TOO_SMALL` and nothing is written). The caller owns the array.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_triangles` must point to `capacity` `int32_t`.
+ */
 enum psm_status psm_mesh_triangles(const struct psm_mesh *mesh,
                                    int32_t *out_triangles,
                                    size_t capacity);
 
-// Copies the domain id of each triangle (the id given to
-// `psm_geometry_add_domain`, never shifted by the index base) into
-// `out_domains`, which holds `capacity` `int32_t` (>= triangle count, else
-// `PSM_BUFFER_TOO_SMALL` and nothing is written). The caller owns the array.
-//
-// # Safety
-// `mesh` must be a live handle; `out_domains` must point to `capacity` `int32_t`.
+/**
+ * Copies the domain id of each triangle (the id given to
+ * `psm_geometry_add_domain`, never shifted by the index base) into
+ * `out_domains`, which holds `capacity` `int32_t` (>= triangle count, else
+ * `PSM_BUFFER_TOO_SMALL` and nothing is written). The caller owns the array.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_domains` must point to `capacity` `int32_t`.
+ */
 enum psm_status psm_mesh_triangle_domains(const struct psm_mesh *mesh,
                                           int32_t *out_domains,
                                           size_t capacity);
 
-// Copies the neighbours, 3 triangle indices per triangle, with the options'
-// index base added: entry 3t+i is the triangle across the edge opposite
-// corner i of triangle t, or `PSM_NO_NEIGHBOR` (-1, for either base) on the
-// mesh boundary. `out_neighbors` holds `capacity` `int32_t` (>= 3 *
-// triangle count, else `PSM_BUFFER_TOO_SMALL` and nothing is written). The
-// caller owns the array.
-//
-// # Safety
-// `mesh` must be a live handle; `out_neighbors` must point to `capacity` `int32_t`.
+/**
+ * Copies the neighbours, 3 triangle indices per triangle, with the options'
+ * index base added: entry 3t+i is the triangle across the edge opposite
+ * corner i of triangle t, or `PSM_NO_NEIGHBOR` (-1, for either base) on the
+ * mesh boundary. `out_neighbors` holds `capacity` `int32_t` (>= 3 *
+ * triangle count, else `PSM_BUFFER_TOO_SMALL` and nothing is written). The
+ * caller owns the array.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_neighbors` must point to `capacity` `int32_t`.
+ */
 enum psm_status psm_mesh_neighbors(const struct psm_mesh *mesh,
                                    int32_t *out_neighbors,
                                    size_t capacity);
 
-// Copies the boundary edges, `PSM_BOUNDARY_EDGE_VALUES` (5) `int32_t` per
-// edge: node a, node b (index base added; the domain lies on the left of
-// a->b), domain id (not shifted; 0 for a segment of an embedded line), ring
-// position in that domain as the rings were added (0 = outer, index base
-// added; the embedded line's position for domain 0), edge position k in that
-// ring (edge k runs from ring point k to k+1; index base added; segment
-// position for an embedded line). An edge of the input is split into
-// several mesh edges with the same ring and edge.
-//
-// `out_edges` holds `capacity` `int32_t` (>= 5 * boundary edge count, else
-// `PSM_BUFFER_TOO_SMALL` and nothing is written). The caller owns it.
-//
-// # Safety
-// `mesh` must be a live handle; `out_edges` must point to `capacity` `int32_t`.
+/**
+ * Copies the boundary edges, `PSM_BOUNDARY_EDGE_VALUES` (5) `int32_t` per
+ * edge: node a, node b (index base added; the domain lies on the left of
+ * a->b), domain id (not shifted; 0 for a segment of an embedded line), ring
+ * position in that domain as the rings were added (0 = outer, index base
+ * added; the embedded line's position for domain 0), edge position k in that
+ * ring (edge k runs from ring point k to k+1; index base added; segment
+ * position for an embedded line). An edge of the input is split into
+ * several mesh edges with the same ring and edge.
+ *
+ * `out_edges` holds `capacity` `int32_t` (>= 5 * boundary edge count, else
+ * `PSM_BUFFER_TOO_SMALL` and nothing is written). The caller owns it.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_edges` must point to `capacity` `int32_t`.
+ */
 enum psm_status psm_mesh_boundary_edges(const struct psm_mesh *mesh,
                                         int32_t *out_edges,
                                         size_t capacity);
 
-// Writes the meshing report (counts per stage, stage times in seconds) to
-// `*out_report`, a struct the caller owns.
-//
-// # Safety
-// `mesh` must be a live handle; `out_report` must point to one `psm_report`.
+/**
+ * Writes the meshing report (counts per stage, stage times in seconds) to
+ * `*out_report`, a struct the caller owns.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_report` must point to one `psm_report`.
+ */
 enum psm_status psm_mesh_report(const struct psm_mesh *mesh, struct psm_report *out_report);
 
-// Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
-// alpha 1.3, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
-// max nodes 50,000,000, index base 0.
-//
-// On success writes a new handle to `*out_options`; the caller frees it with
-// `psm_options_free`. On failure `*out_options` is untouched.
-//
-// # Safety
-// `out_options` must be NULL or point to writable storage for one pointer.
+/**
+ * Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
+ * alpha 1.3, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
+ * max nodes 50,000,000, index base 0. Every setter has a matching
+ * `psm_options_get_*` that reads the value back.
+ *
+ * On success writes a new handle to `*out_options`; the caller frees it with
+ * `psm_options_free`. On failure `*out_options` is untouched.
+ *
+ * # Safety
+ * `out_options` must be NULL or point to writable storage for one pointer.
+ */
 enum psm_status psm_options_new(struct psm_options **out_options);
 
-// Frees options made by `psm_options_new`. `psm_options_free(NULL)` does
-// nothing. Meshes made with the options stay valid.
-//
-// # Safety
-// `options` must be NULL or a handle from psmesh not freed before.
+/**
+ * Frees options made by `psm_options_new`. `psm_options_free(NULL)` does
+ * nothing. Meshes made with the options stay valid.
+ *
+ * # Safety
+ * `options` must be NULL or a handle from psmesh not freed before.
+ */
 void psm_options_free(struct psm_options *options);
 
-// Sets the interior-point method: `PSM_METHOD_DIRECT` (0, the default) is
-// the only one so far; any other value gives `PSM_INVALID_ARGUMENT`.
-//
-// # Safety
-// `options` must be a live handle not used by another thread during the call.
+/**
+ * Sets the interior-point method: `PSM_METHOD_DIRECT` (0, the default) is
+ * the only one so far; any other value gives `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
 enum psm_status psm_options_set_method(struct psm_options *options, int32_t method);
 
-// Sets alpha, the adjust parameter of eq. (10) (dimensionless), in
-// [0.5, 2.0]; default 1.3 (the paper's range [0.5, 1.0] reproduces the
-// paper; larger values refine more). Out of range: `PSM_INVALID_ARGUMENT`.
-//
-// # Safety
-// `options` must be a live handle not used by another thread during the call.
+/**
+ * Sets alpha, the adjust parameter of eq. (10) (dimensionless), in
+ * [0.5, 2.0]; default 1.3 (the paper's range [0.5, 1.0] reproduces the
+ * paper; larger values refine more). Out of range: `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
 enum psm_status psm_options_set_alpha(struct psm_options *options, double alpha);
 
-// Sets the number of Laplacian smoothing sweeps (eq. 14), in [0, 1000]; 0
-// turns smoothing off; default 4. Out of range: `PSM_INVALID_ARGUMENT`.
-//
-// # Safety
-// `options` must be a live handle not used by another thread during the call.
+/**
+ * Sets the number of Laplacian smoothing sweeps (eq. 14), in [0, 1000]; 0
+ * turns smoothing off; default 4. Out of range (negative or above 1000):
+ * `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
 enum psm_status psm_options_set_smoothing_iterations(struct psm_options *options,
                                                      int32_t iterations);
 
-// Sets the smoothing relaxation factor beta of eq. (14) (dimensionless), in
-// (0, 1]; default 0.8. Out of range: `PSM_INVALID_ARGUMENT`.
-//
-// # Safety
-// `options` must be a live handle not used by another thread during the call.
+/**
+ * Sets the smoothing relaxation factor beta of eq. (14) (dimensionless), in
+ * (0, 1]; default 0.8. Out of range: `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
 enum psm_status psm_options_set_relaxation(struct psm_options *options, double relaxation);
 
-// Sets the factor that multiplies every input spacing (dimensionless, as
-// Gmsh's -clscale), finite and > 0; default 1.0. Values below 1 refine.
-// Out of range: `PSM_INVALID_ARGUMENT`.
-//
-// # Safety
-// `options` must be a live handle not used by another thread during the call.
+/**
+ * Sets the factor that multiplies every input spacing (dimensionless, as
+ * Gmsh's -clscale), finite and > 0; default 1.0. Values below 1 refine.
+ * Out of range: `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
 enum psm_status psm_options_set_spacing_factor(struct psm_options *options, double factor);
 
-// Sets the upper bound on mesh nodes, in [3, 1073741823]; reaching it stops
-// point insertion and sets `budget_exhausted` in the report; default
-// 50,000,000. Out of range: `PSM_INVALID_ARGUMENT`.
-//
-// # Safety
-// `options` must be a live handle not used by another thread during the call.
+/**
+ * Sets the node budget, the upper bound on mesh nodes, in [3, 1073741823]
+ * (2^30 - 1); default 50,000,000. Out of range: `PSM_INVALID_ARGUMENT`.
+ *
+ * The budget does not always end in a mesh: when the boundary alone (input
+ * points, boundary points and the pseudo-points of edge recovery) needs more
+ * nodes, `psm_generate` FAILS with `PSM_LIMIT_REACHED` and makes no mesh.
+ * When the budget runs out while interior points are inserted, that stage
+ * stops, the mesh is made and valid (coarser than asked inside), and its
+ * report has `budget_exhausted` = 1.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
 enum psm_status psm_options_set_max_nodes(struct psm_options *options, int64_t max_nodes);
 
-// Sets the index base, 0 (C, the default) or 1 (Fortran), that meshes made
-// with these options add to every index they write: node indices of
-// triangles and boundary edges, triangle indices of neighbours, and the ring
-// and edge positions of boundary edges. Domain ids are never shifted, and
-// `PSM_NO_NEIGHBOR` stays -1. Other values: `PSM_INVALID_ARGUMENT`.
-//
-// # Safety
-// `options` must be a live handle not used by another thread during the call.
+/**
+ * Sets the index base, 0 (C, the default) or 1 (Fortran), that meshes made
+ * with these options add to every index they write: node indices of
+ * triangles and boundary edges, triangle indices of neighbours, and the ring
+ * and edge positions of boundary edges. Domain ids are never shifted, and
+ * `PSM_NO_NEIGHBOR` stays -1. Other values: `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
 enum psm_status psm_options_set_index_base(struct psm_options *options, int32_t index_base);
 
+/**
+ * Writes the interior-point method (`PSM_METHOD_DIRECT`) to `*out_method`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_method` must point to one `int32_t`.
+ */
+enum psm_status psm_options_get_method(const struct psm_options *options, int32_t *out_method);
+
+/**
+ * Writes alpha, the adjust parameter of eq. (10), to `*out_alpha`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_alpha` must point to one `double`.
+ */
+enum psm_status psm_options_get_alpha(const struct psm_options *options, double *out_alpha);
+
+/**
+ * Writes the number of smoothing sweeps (0 to 1000) to `*out_iterations`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_iterations` must point to one `int32_t`.
+ */
+enum psm_status psm_options_get_smoothing_iterations(const struct psm_options *options,
+                                                     int32_t *out_iterations);
+
+/**
+ * Writes the smoothing relaxation factor beta of eq. (14) to `*out_relaxation`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_relaxation` must point to one `double`.
+ */
+enum psm_status psm_options_get_relaxation(const struct psm_options *options,
+                                           double *out_relaxation);
+
+/**
+ * Writes the factor on every input spacing to `*out_factor`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_factor` must point to one `double`.
+ */
+enum psm_status psm_options_get_spacing_factor(const struct psm_options *options,
+                                               double *out_factor);
+
+/**
+ * Writes the node budget (3 to 1073741823) to `*out_max_nodes`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_max_nodes` must point to one `int64_t`.
+ */
+enum psm_status psm_options_get_max_nodes(const struct psm_options *options,
+                                          int64_t *out_max_nodes);
+
+/**
+ * Writes the index base (0 or 1) that meshes made with these options use
+ * to `*out_index_base`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_index_base` must point to one `int32_t`.
+ */
+enum psm_status psm_options_get_index_base(const struct psm_options *options,
+                                           int32_t *out_index_base);
+
 #ifdef __cplusplus
-}  // extern "C"
-#endif  // __cplusplus
+}  /* extern "C" */
+#endif  /* __cplusplus */
 
 #endif  /* PSMESH_H */

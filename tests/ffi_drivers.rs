@@ -475,9 +475,10 @@ fn shared_library_exports_only_psm_symbols() {
         exported.push(name.to_owned());
     }
     let header = include_str!("../include/psmesh.h");
-    let declared: Vec<&str> = header
+    let code = without_comments(header);
+    let declared: Vec<&str> = code
         .lines()
-        .filter(|line| !line.starts_with("//") && line.contains(" psm_") && line.contains('('))
+        .filter(|line| line.contains(" psm_") && line.contains('('))
         .filter_map(|line| {
             let before_arguments = &line[..line.find('(')?];
             let name = before_arguments.rsplit([' ', '*']).next()?;
@@ -491,4 +492,18 @@ fn shared_library_exports_only_psm_symbols() {
             "`{name}` is declared but not exported"
         );
     }
+}
+
+/// C source with every `/* ... */` comment removed (the header's docs mention
+/// function names too).
+fn without_comments(source: &str) -> String {
+    let mut code = String::with_capacity(source.len());
+    let mut rest = source;
+    while let Some(start) = rest.find("/*") {
+        code.push_str(&rest[..start]);
+        let end = rest[start..].find("*/").expect("closed comment") + start + 2;
+        rest = &rest[end..];
+    }
+    code.push_str(rest);
+    code
 }

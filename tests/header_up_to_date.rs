@@ -30,8 +30,10 @@ fn header_declares_every_status_with_its_fixed_number() {
         ("PSM_INVALID_ARGUMENT", 8),
         ("PSM_PARSE", 9),
     ] {
+        // The last enumerator has no comma (C89 and C++98 forbid a trailing one).
+        let line = format!("  {name} = {number}");
         assert!(
-            header.contains(&format!("  {name} = {number},")),
+            header.contains(&format!("{line},\n")) || header.contains(&format!("{line}\n}}")),
             "{name} = {number} missing from include/psmesh.h"
         );
     }
@@ -42,9 +44,9 @@ fn header_declares_every_status_with_its_fixed_number() {
 fn every_header_function_has_a_fortran_interface() {
     let header = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/include/psmesh.h"));
     let module = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/fortran/psmesh.f90"));
-    let functions: Vec<&str> = header
+    let code = without_comments(header);
+    let functions: Vec<&str> = code
         .lines()
-        .filter(|line| !line.starts_with("//"))
         .filter_map(|line| {
             let before_arguments = &line[..line.find('(')?];
             let name = before_arguments.rsplit([' ', '*']).next()?;
@@ -58,4 +60,18 @@ fn every_header_function_has_a_fortran_interface() {
             "fortran/psmesh.f90 has no bind(C) interface for {name}"
         );
     }
+}
+
+/// C source with every `/* ... */` comment removed (the header's docs mention
+/// function names too).
+fn without_comments(source: &str) -> String {
+    let mut code = String::with_capacity(source.len());
+    let mut rest = source;
+    while let Some(start) = rest.find("/*") {
+        code.push_str(&rest[..start]);
+        let end = rest[start..].find("*/").expect("closed comment") + start + 2;
+        rest = &rest[end..];
+    }
+    code.push_str(rest);
+    code
 }

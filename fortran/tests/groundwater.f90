@@ -3,9 +3,11 @@
 !> with a lake as a hole), meshed through the psmesh module. Checks 1-based
 !> connectivity, positive (counter-clockwise) areas adding up to the domain
 !> area, neighbours and boundary edges, and that an invalid ring gives a
-!> non-zero ierr with a readable message. Stops with code 1 on any failure.
+!> non-zero ierr with a readable message; then the option getters, the
+!> generic node-budget setter, the budget's failure mode, add-time ring
+!> checks and the wrappers' own error messages. Stops with code 1 on any failure.
 program groundwater
-  use, intrinsic :: iso_c_binding, only: c_double, c_int32_t, c_sizeof
+  use, intrinsic :: iso_c_binding, only: c_double, c_int32_t, c_int64_t, c_sizeof
   use psmesh
   implicit none
 
@@ -31,14 +33,16 @@ program groundwater
        502200.0_c_double, 4200850.0_c_double], [2, n_lake])
 
   type(psm_geometry_t) :: geometry, broken, never_created
-  type(psm_options_t) :: options
+  type(psm_options_t) :: options, tuned
   type(psm_mesh_t) :: mesh, no_mesh
   type(psm_report_t) :: report
   real(c_double), allocatable :: xy(:, :), spacing(:)
   integer(c_int32_t), allocatable :: triangles(:, :), neighbors(:, :), domains(:), edges(:, :)
   real(c_double) :: outer_spacing(n_outer), lake_spacing(n_lake)
   real(c_double) :: area, total_area, expected_area
-  integer :: ierr, first_outer, first_lake, i, t, k, n, failures
+  integer :: ierr, first_outer, first_lake, i, t, k, n, failures, value, first_extra
+  integer(c_int64_t) :: budget64
+  real(c_double) :: real_value
   integer :: outer_ring(n_outer), lake_ring(n_lake)
   character(len=:), allocatable :: message
 
@@ -135,6 +139,84 @@ program groundwater
 
   write (*, '(a, i0, a, i0, a, i0, a)') 'groundwater: ', n, ' nodes, ', size(triangles, 2), &
        ' triangles, ', size(edges, 2), ' boundary edges'
+
+  call psm_mesh_index_base(mesh, value, ierr)
+  call expect_ok('psm_mesh_index_base')
+  call check(value == 1, 'the mesh reports index base 1')
+
+  ! Every option reads back what was set; the node budget takes either kind.
+  call psm_options_create(tuned, ierr)
+  call expect_ok('psm_options_create (tuned)')
+  call psm_get_max_nodes(tuned, value, ierr)
+  call expect_ok('psm_get_max_nodes (default)')
+  call check(value == 50000000, 'default node budget 50,000,000')
+  call psm_set_max_nodes(tuned, 100000, ierr)
+  call expect_ok('psm_set_max_nodes (default-kind literal)')
+  call psm_get_max_nodes(tuned, budget64, ierr)
+  call expect_ok('psm_get_max_nodes (int64)')
+  call check(budget64 == 100000_c_int64_t, 'node budget 100000 read back as int64')
+  call psm_set_max_nodes(tuned, 1073741823_c_int64_t, ierr)
+  call expect_ok('psm_set_max_nodes (int64, the largest)')
+  call psm_set_max_nodes(tuned, 1073741824_c_int64_t, ierr)
+  call check(ierr == PSM_INVALID_ARGUMENT, 'node budget 2^30 is refused')
+  call check(index(psm_last_error(), '1073741823') > 0, 'the message gives the range')
+  call psm_get_max_nodes(tuned, value, ierr)
+  call check(ierr == PSM_OK .and. value == 1073741823, 'a refused budget leaves the old one')
+  call psm_set_alpha(tuned, 0.75_c_double, ierr)
+  call psm_get_alpha(tuned, real_value, ierr)
+  call check(ierr == PSM_OK .and. real_value == 0.75_c_double, 'alpha read back')
+  call psm_set_relaxation(tuned, 0.5_c_double, ierr)
+  call psm_get_relaxation(tuned, real_value, ierr)
+  call check(ierr == PSM_OK .and. real_value == 0.5_c_double, 'relaxation read back')
+  call psm_set_spacing_factor(tuned, 2.0_c_double, ierr)
+  call psm_get_spacing_factor(tuned, real_value, ierr)
+  call check(ierr == PSM_OK .and. real_value == 2.0_c_double, 'spacing factor read back')
+  call psm_set_smoothing_iterations(tuned, 1000, ierr)
+  call expect_ok('psm_set_smoothing_iterations (1000)')
+  call psm_set_smoothing_iterations(tuned, 1001, ierr)
+  call check(ierr == PSM_INVALID_ARGUMENT, '1001 smoothing sweeps are refused')
+  call psm_get_smoothing_iterations(tuned, value, ierr)
+  call check(ierr == PSM_OK .and. value == 1000, 'smoothing iterations read back')
+  call psm_get_method(tuned, value, ierr)
+  call check(ierr == PSM_OK .and. value == PSM_METHOD_DIRECT, 'method read back')
+  call psm_get_index_base(tuned, value, ierr)
+  call check(ierr == PSM_OK .and. value == 1, 'psm_options_create sets index base 1')
+  call psm_set_index_base(tuned, 0, ierr)
+  call psm_get_index_base(tuned, value, ierr)
+  call check(ierr == PSM_OK .and. value == 0, 'index base read back')
+
+  ! A budget below the boundary's own nodes fails generation.
+  call psm_set_max_nodes(tuned, 3, ierr)
+  call expect_ok('psm_set_max_nodes (3)')
+  call psm_generate(geometry, tuned, no_mesh, ierr)
+  call check(ierr == PSM_LIMIT_REACHED, 'a budget of 3 nodes gives PSM_LIMIT_REACHED')
+  call psm_options_destroy(tuned)
+
+  ! Errors a wrapper finds itself replace an older library message.
+  call psm_set_alpha(options, 9.0_c_double, ierr)
+  call check(index(psm_last_error(), 'alpha') > 0, 'the library names alpha')
+  call psm_add_points(geometry, outer_xy(:, 1:3), outer_spacing(1:2), first_extra, ierr)
+  call check(ierr == PSM_INVALID_ARGUMENT, 'mismatched point arrays give PSM_INVALID_ARGUMENT')
+  message = psm_last_error()
+  write (*, '(2a)') 'wrapper error: ', message
+  call check(index(message, 'psm_add_points') > 0, 'the message names psm_add_points')
+  call check(index(message, 'alpha') == 0, 'the older alpha message is gone')
+  call psm_add_curved_ring(geometry, 1, outer_ring, [.true.], ierr)
+  call check(ierr == PSM_INVALID_ARGUMENT, 'one curved flag for 10 edges is refused')
+  call check(index(psm_last_error(), 'psm_add_curved_ring') > 0, &
+       'the message names psm_add_curved_ring')
+
+  ! Ring checks at add time, naming the domain and ring; nothing is added.
+  call psm_add_ring(geometry, 1, [1, 2], ierr)
+  call check(ierr == PSM_INVALID_GEOMETRY, 'a 2-point ring gives PSM_INVALID_GEOMETRY at once')
+  call check(index(psm_last_error(), 'domain 1, ring 2') > 0, 'the message names domain and ring')
+  call psm_add_ring(geometry, 1, [1, 2, 3, 2], ierr)
+  call check(ierr == PSM_INVALID_GEOMETRY, 'a ring visiting point 2 twice is refused at once')
+  call psm_add_ring(geometry, 7, [1, 2, 3], ierr)
+  call check(ierr == PSM_INVALID_INDEX, 'a ring of an unknown domain is refused')
+  call check(index(psm_last_error(), 'domain 7') > 0, 'the message names domain 7')
+  call psm_validate(geometry, ierr)
+  call expect_ok('psm_validate after the refused rings (geometry unchanged)')
 
   ! An invalid ring: point 99 does not exist.
   call psm_geometry_create(broken, ierr)

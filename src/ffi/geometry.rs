@@ -3,7 +3,7 @@
 use std::ffi::{c_char, CStr};
 
 use super::boundary::{ffi_boundary, index_from_c, psm_status, Failure};
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, GeometryError};
 
 /// Opaque handle to a geometry being built: data points (x, y, spacing),
 /// sub-domains and their rings. Create with `psm_geometry_new` or
@@ -52,8 +52,9 @@ pub unsafe extern "C" fn psm_geometry_free(geometry: *mut psm_geometry) {
 /// distance to neighbouring nodes, > 0, in the unit of x and y) and writes its
 /// 0-based index to `*out_index`.
 ///
-/// Values are not checked here: a spacing that is not positive and finite is
-/// reported by `psm_geometry_validate` or `psm_generate` (`PSM_INVALID_GEOMETRY`).
+/// A coordinate that is not finite or a spacing that is not positive and
+/// finite gives `PSM_INVALID_GEOMETRY` naming the point (the index it would
+/// have had); the geometry is left unchanged.
 ///
 /// # Safety
 /// `geometry` must be a live handle; `out_index` must point to one `int32_t`.
@@ -69,6 +70,7 @@ pub unsafe extern "C" fn psm_geometry_add_point(
         // SAFETY: checked non-NULL; the caller guarantees a live, unshared handle.
         let geometry = unsafe { &mut (*geometry).inner };
         check_room(geometry, 1)?;
+        check_point_values(geometry.points.len(), &[x, y], &[spacing])?;
         let index = geometry.add_point(x, y, spacing);
         // SAFETY: checked non-NULL; the caller guarantees it is writable.
         unsafe { *out_index = index as i32 };
@@ -82,6 +84,11 @@ pub unsafe extern "C" fn psm_geometry_add_point(
 /// `xy` holds `2 * count` interleaved coordinates (x0, y0, x1, y1, ...);
 /// `spacing` holds `count` wanted point spacings (> 0, unit of x and y). The
 /// arrays stay owned by the caller and are only read during the call.
+///
+/// Every point is checked before any is added: a coordinate that is not
+/// finite or a spacing that is not positive and finite gives
+/// `PSM_INVALID_GEOMETRY` naming the first such point (by the index it would
+/// have had), and the geometry is left unchanged.
 ///
 /// # Safety
 /// `geometry` must be a live handle; `xy` must point to `2 * count` doubles,
@@ -108,6 +115,7 @@ pub unsafe extern "C" fn psm_geometry_add_points(
                     std::slice::from_raw_parts(spacing, count),
                 )
             };
+            check_point_values(geometry.points.len(), xy, spacing)?;
             let first = geometry.add_points(xy, spacing)?;
             // SAFETY: checked non-NULL; the caller guarantees it is writable.
             unsafe { *out_first = first as i32 };
@@ -139,11 +147,20 @@ pub unsafe extern "C" fn psm_geometry_add_domain(
 /// domain is its outer boundary (counter-clockwise), the others are inner
 /// boundaries (clockwise); a ring given the other way round is reversed.
 ///
-/// `points` holds `count` (>= 3) 0-based point indices; edge k runs from
-/// `points[k]` to `points[(k + 1) % count]`. `curved` is NULL (every edge
-/// straight) or holds `count` flags, non-zero for a curved edge k. Both
-/// arrays stay owned by the caller and are only read during the call.
-/// A negative or out-of-range index gives `PSM_INVALID_INDEX`.
+/// `points` holds `count` (>= 3) 0-based point indices, each point at most
+/// once; edge k runs from `points[k]` to `points[(k + 1) % count]`. `curved`
+/// is NULL (every edge straight) or holds `count` flags, non-zero for a
+/// curved edge k. Both arrays stay owned by the caller and are only read
+/// during the call.
+///
+/// Checked here, in this order, each failure naming the domain, the ring
+/// (its position in the domain, 0 = outer) and the point: an unknown
+/// `domain_id` (`PSM_INVALID_INDEX`), fewer than 3 points
+/// (`PSM_INVALID_GEOMETRY`), a negative or out-of-range index
+/// (`PSM_INVALID_INDEX`), a point listed twice (`PSM_INVALID_GEOMETRY`). On
+/// any failure the geometry is left unchanged. The rules between rings
+/// (crossings, orientation, nesting) are checked by `psm_geometry_validate`
+/// and `psm_generate`.
 ///
 /// # Safety
 /// `geometry` must be a live handle; `points` must point to `count` `int32_t`;
@@ -165,7 +182,16 @@ pub unsafe extern "C" fn psm_geometry_add_ring(
             .domains
             .iter()
             .find(|domain| domain.id == domain_id)
-            .map_or(0, |domain| domain.rings.len());
+            .map(|domain| domain.rings.len())
+            .ok_or(GeometryError::UnknownDomain { id: domain_id })?;
+        if count < 3 {
+            return Err(GeometryError::RingTooShort {
+                domain: domain_id,
+                ring: ring_position,
+                points: count,
+            }
+            .into());
+        }
         let indices = given
             .iter()
             .enumerate()
@@ -178,6 +204,25 @@ pub unsafe extern "C" fn psm_geometry_add_ring(
                 )
             })
             .collect::<Result<Vec<u32>, Failure>>()?;
+        check_range(geometry, &indices, |position, index, point_count| {
+            GeometryError::RingPointOutOfRange {
+                domain: domain_id,
+                ring: ring_position,
+                position,
+                index,
+                point_count,
+            }
+        })?;
+        if let Some((index, first, second)) = first_repeat(&indices) {
+            return Err(GeometryError::RepeatedRingPoint {
+                domain: domain_id,
+                ring: ring_position,
+                index,
+                first,
+                second,
+            }
+            .into());
+        }
         let flags = if curved.is_null() {
             None
         } else {
@@ -193,7 +238,8 @@ pub unsafe extern "C" fn psm_geometry_add_ring(
 /// Adds an embedded point: the data point with 0-based index `point` (added
 /// before) must become a mesh node, e.g. a well. It must lie inside a domain
 /// (checked by `psm_geometry_validate` / `psm_generate`). A negative or
-/// out-of-range index gives `PSM_INVALID_INDEX`.
+/// out-of-range index gives `PSM_INVALID_INDEX` naming the embedded point,
+/// and the geometry is left unchanged.
 ///
 /// # Safety
 /// `geometry` must be a live handle.
@@ -217,8 +263,14 @@ pub unsafe extern "C" fn psm_geometry_add_embedded_point(
 /// or a fault. Its segments come back from `psm_mesh_boundary_edges` with
 /// domain 0, the line's position (in the order lines were added) as the ring
 /// and the segment position as the edge. The array stays owned by the caller
-/// and is only read during the call. A negative or out-of-range index gives
-/// `PSM_INVALID_INDEX`.
+/// and is only read during the call.
+///
+/// Checked here, each failure naming the line (its position) and the point:
+/// fewer than 2 points (`PSM_INVALID_GEOMETRY`), a negative or out-of-range
+/// index (`PSM_INVALID_INDEX`), a point listed twice
+/// (`PSM_INVALID_GEOMETRY`). On any failure the geometry is left unchanged.
+/// Whether the line lies inside a domain and crosses nothing is checked by
+/// `psm_geometry_validate` and `psm_generate`.
 ///
 /// # Safety
 /// `geometry` must be a live handle; `points` must point to `count` `int32_t`.
@@ -234,6 +286,13 @@ pub unsafe extern "C" fn psm_geometry_add_embedded_line(
         // SAFETY: checked non-NULL; the caller guarantees the length.
         let given = unsafe { std::slice::from_raw_parts(points, count) };
         let line = geometry.embedded.lines.len();
+        if count < 2 {
+            return Err(GeometryError::EmbeddedLineTooShort {
+                line,
+                points: count,
+            }
+            .into());
+        }
         let indices = given
             .iter()
             .enumerate()
@@ -244,6 +303,23 @@ pub unsafe extern "C" fn psm_geometry_add_embedded_line(
                 )
             })
             .collect::<Result<Vec<u32>, Failure>>()?;
+        check_range(geometry, &indices, |position, index, point_count| {
+            GeometryError::EmbeddedLinePointOutOfRange {
+                line,
+                position,
+                index,
+                point_count,
+            }
+        })?;
+        if let Some((index, first, second)) = first_repeat(&indices) {
+            return Err(GeometryError::RepeatedLinePoint {
+                line,
+                index,
+                first,
+                second,
+            }
+            .into());
+        }
         geometry.add_embedded_line(&indices)?;
         Ok(())
     })
@@ -318,4 +394,48 @@ fn check_room(geometry: &Geometry, more: usize) -> Result<(), Failure> {
         ));
     }
     Ok(())
+}
+
+/// The add-time form of the point rule of validation: finite coordinates and
+/// a positive finite spacing. `first` is the index the first point would get.
+/// `xy` has two values per spacing (the caller's slices).
+fn check_point_values(first: usize, xy: &[f64], spacing: &[f64]) -> Result<(), Failure> {
+    for (offset, (p, &spacing)) in xy.chunks_exact(2).zip(spacing).enumerate() {
+        let point = u32::try_from(first + offset).unwrap_or(u32::MAX);
+        let (x, y) = (p[0], p[1]);
+        if !x.is_finite() || !y.is_finite() {
+            return Err(GeometryError::NonFiniteCoordinate { point, x, y }.into());
+        }
+        if !(spacing > 0.0 && spacing.is_finite()) {
+            return Err(GeometryError::InvalidSpacing { point, spacing }.into());
+        }
+    }
+    Ok(())
+}
+
+/// The first index that is not a point of `geometry`, as the error `error`
+/// builds from (position, index, point count).
+fn check_range(
+    geometry: &Geometry,
+    indices: &[u32],
+    error: impl FnOnce(usize, u32, usize) -> GeometryError,
+) -> Result<(), Failure> {
+    let point_count = geometry.points.len();
+    match indices
+        .iter()
+        .enumerate()
+        .find(|(_, &index)| index as usize >= point_count)
+    {
+        Some((position, &index)) => Err(error(position, index, point_count).into()),
+        None => Ok(()),
+    }
+}
+
+/// The first point listed twice: (point, first position, second position).
+fn first_repeat(indices: &[u32]) -> Option<(u32, usize, usize)> {
+    let mut seen = std::collections::HashMap::with_capacity(indices.len());
+    indices.iter().enumerate().find_map(|(position, &index)| {
+        seen.insert(index, position)
+            .map(|first| (index, first, position))
+    })
 }

@@ -61,7 +61,8 @@ pub struct psm_report {
     pub nodes: i64,
     /// Triangles in the mesh.
     pub triangles: i64,
-    /// 1 when the max-nodes option stopped point insertion, else 0.
+    /// 1 when the node budget (max nodes) stopped interior-point insertion,
+    /// else 0 (a budget too small for the boundary fails `psm_generate` instead).
     pub budget_exhausted: i32,
     /// Always 0; keeps the doubles below 8-byte aligned without hidden padding.
     pub reserved: i32,
@@ -120,10 +121,15 @@ impl From<&Report> for psm_report {
 /// A broken geometry rule gives `PSM_INVALID_GEOMETRY` (or
 /// `PSM_INVALID_INDEX`), with `psm_last_error_message` naming the rule and
 /// its place; a work budget that runs out gives `PSM_LIMIT_REACHED`, a bug
-/// in psmesh `PSM_INTERNAL`. `*out_mesh` is untouched on any failure. The
-/// max-nodes option does not fail: it stops refinement and sets
-/// `budget_exhausted` in the report. The mesh's queries use the index base
-/// of `options`.
+/// in psmesh `PSM_INTERNAL`. `*out_mesh` is untouched on any failure.
+///
+/// The node budget (`psm_options_set_max_nodes`) can fail the call: when the
+/// boundary alone (input points, boundary points, pseudo-points of edge
+/// recovery) needs more nodes than the budget, the result is
+/// `PSM_LIMIT_REACHED` and no mesh. When it runs out during interior-point
+/// insertion, that stage stops, the (valid, coarser) mesh is made and its
+/// report has `budget_exhausted` = 1. The mesh's queries use the index base
+/// of `options` (`psm_mesh_index_base` reads it back).
 ///
 /// # Safety
 /// `geometry` and `options` must be live handles not changed by another
@@ -217,6 +223,24 @@ pub unsafe extern "C" fn psm_mesh_boundary_edge_count(
     ffi_boundary!("psm_mesh_boundary_edge_count", [mesh, out_count], {
         // SAFETY: checked non-NULL; the caller guarantees live, writable storage.
         unsafe { *out_count = (*mesh).inner.boundary_edges.len() };
+        Ok(())
+    })
+}
+
+/// Writes the index base (0 or 1) of the mesh's index outputs to
+/// `*out_index_base`: the options' base at `psm_generate`, added to every
+/// node, triangle, ring and edge index the `psm_mesh_*` copies write.
+///
+/// # Safety
+/// `mesh` must be a live handle; `out_index_base` must point to one `int32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_mesh_index_base(
+    mesh: *const psm_mesh,
+    out_index_base: *mut i32,
+) -> psm_status {
+    ffi_boundary!("psm_mesh_index_base", [mesh, out_index_base], {
+        // SAFETY: checked non-NULL; the caller guarantees live, writable storage.
+        unsafe { *out_index_base = (*mesh).index_base as i32 };
         Ok(())
     })
 }

@@ -31,7 +31,10 @@ pub mod options;
 
 pub use boundary::psm_status;
 pub use geometry::psm_geometry;
-pub use info::{psm_abi_version, psm_last_error_message, psm_status_message, psm_version};
+pub use info::{
+    psm_abi_version, psm_last_error_message, psm_set_last_error_message, psm_status_message,
+    psm_version,
+};
 pub use mesh::{psm_mesh, psm_report, PSM_NO_NEIGHBOR};
 pub use options::psm_options;
 

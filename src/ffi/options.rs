@@ -21,7 +21,8 @@ pub const PSM_METHOD_DIRECT: i32 = 0;
 
 /// Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
 /// alpha 1.3, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
-/// max nodes 50,000,000, index base 0.
+/// max nodes 50,000,000, index base 0. Every setter has a matching
+/// `psm_options_get_*` that reads the value back.
 ///
 /// On success writes a new handle to `*out_options`; the caller frees it with
 /// `psm_options_free`. On failure `*out_options` is untouched.
@@ -127,7 +128,8 @@ pub unsafe extern "C" fn psm_options_set_alpha(
 }
 
 /// Sets the number of Laplacian smoothing sweeps (eq. 14), in [0, 1000]; 0
-/// turns smoothing off; default 4. Out of range: `PSM_INVALID_ARGUMENT`.
+/// turns smoothing off; default 4. Out of range (negative or above 1000):
+/// `PSM_INVALID_ARGUMENT`.
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.
@@ -182,9 +184,15 @@ pub unsafe extern "C" fn psm_options_set_spacing_factor(
     })
 }
 
-/// Sets the upper bound on mesh nodes, in [3, 1073741823]; reaching it stops
-/// point insertion and sets `budget_exhausted` in the report; default
-/// 50,000,000. Out of range: `PSM_INVALID_ARGUMENT`.
+/// Sets the node budget, the upper bound on mesh nodes, in [3, 1073741823]
+/// (2^30 - 1); default 50,000,000. Out of range: `PSM_INVALID_ARGUMENT`.
+///
+/// The budget does not always end in a mesh: when the boundary alone (input
+/// points, boundary points and the pseudo-points of edge recovery) needs more
+/// nodes, `psm_generate` FAILS with `PSM_LIMIT_REACHED` and makes no mesh.
+/// When the budget runs out while interior points are inserted, that stage
+/// stops, the mesh is made and valid (coarser than asked inside), and its
+/// report has `budget_exhausted` = 1.
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.
@@ -228,5 +236,146 @@ pub unsafe extern "C" fn psm_options_set_index_base(
         // SAFETY: checked non-NULL; the caller guarantees a live, unshared handle.
         unsafe { (*options).index_base = index_base };
         Ok(())
+    })
+}
+
+/// Reads one value out of the options and writes it to `*out` (the boundary
+/// has checked both pointers).
+///
+/// # Safety
+/// `options` must be a live handle; `out` must point to one writable `T`.
+unsafe fn read<T>(
+    options: *const psm_options,
+    out: *mut T,
+    value: impl FnOnce(&psm_options) -> T,
+) -> Result<(), Failure> {
+    // SAFETY: checked non-NULL by the boundary; the caller guarantees a live handle.
+    let value = value(unsafe { &*options });
+    // SAFETY: checked non-NULL by the boundary; the caller guarantees it is writable.
+    unsafe { *out = value };
+    Ok(())
+}
+
+/// Writes the interior-point method (`PSM_METHOD_DIRECT`) to `*out_method`.
+///
+/// # Safety
+/// `options` must be a live handle; `out_method` must point to one `int32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_get_method(
+    options: *const psm_options,
+    out_method: *mut i32,
+) -> psm_status {
+    ffi_boundary!("psm_options_get_method", [options, out_method], {
+        // SAFETY: both checked non-NULL; the caller guarantees the rest.
+        unsafe {
+            read(options, out_method, |o| match o.inner.method {
+                InteriorMethod::Direct => PSM_METHOD_DIRECT,
+            })
+        }
+    })
+}
+
+/// Writes alpha, the adjust parameter of eq. (10), to `*out_alpha`.
+///
+/// # Safety
+/// `options` must be a live handle; `out_alpha` must point to one `double`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_get_alpha(
+    options: *const psm_options,
+    out_alpha: *mut f64,
+) -> psm_status {
+    ffi_boundary!("psm_options_get_alpha", [options, out_alpha], {
+        // SAFETY: both checked non-NULL; the caller guarantees the rest.
+        unsafe { read(options, out_alpha, |o| o.inner.alpha) }
+    })
+}
+
+/// Writes the number of smoothing sweeps (0 to 1000) to `*out_iterations`.
+///
+/// # Safety
+/// `options` must be a live handle; `out_iterations` must point to one `int32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_get_smoothing_iterations(
+    options: *const psm_options,
+    out_iterations: *mut i32,
+) -> psm_status {
+    ffi_boundary!(
+        "psm_options_get_smoothing_iterations",
+        [options, out_iterations],
+        {
+            // SAFETY: both checked non-NULL; the caller guarantees the rest.
+            unsafe {
+                read(options, out_iterations, |o| {
+                    // Options::validate keeps it at most 1000.
+                    i32::try_from(o.inner.smoothing_iterations).unwrap_or(i32::MAX)
+                })
+            }
+        }
+    )
+}
+
+/// Writes the smoothing relaxation factor beta of eq. (14) to `*out_relaxation`.
+///
+/// # Safety
+/// `options` must be a live handle; `out_relaxation` must point to one `double`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_get_relaxation(
+    options: *const psm_options,
+    out_relaxation: *mut f64,
+) -> psm_status {
+    ffi_boundary!("psm_options_get_relaxation", [options, out_relaxation], {
+        // SAFETY: both checked non-NULL; the caller guarantees the rest.
+        unsafe { read(options, out_relaxation, |o| o.inner.relaxation) }
+    })
+}
+
+/// Writes the factor on every input spacing to `*out_factor`.
+///
+/// # Safety
+/// `options` must be a live handle; `out_factor` must point to one `double`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_get_spacing_factor(
+    options: *const psm_options,
+    out_factor: *mut f64,
+) -> psm_status {
+    ffi_boundary!("psm_options_get_spacing_factor", [options, out_factor], {
+        // SAFETY: both checked non-NULL; the caller guarantees the rest.
+        unsafe { read(options, out_factor, |o| o.inner.spacing_factor) }
+    })
+}
+
+/// Writes the node budget (3 to 1073741823) to `*out_max_nodes`.
+///
+/// # Safety
+/// `options` must be a live handle; `out_max_nodes` must point to one `int64_t`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_get_max_nodes(
+    options: *const psm_options,
+    out_max_nodes: *mut i64,
+) -> psm_status {
+    ffi_boundary!("psm_options_get_max_nodes", [options, out_max_nodes], {
+        // SAFETY: both checked non-NULL; the caller guarantees the rest.
+        unsafe {
+            read(options, out_max_nodes, |o| {
+                // Options::validate keeps it at most 2^30 - 1.
+                i64::try_from(o.inner.max_nodes).unwrap_or(i64::MAX)
+            })
+        }
+    })
+}
+
+/// Writes the index base (0 or 1) that meshes made with these options use
+/// to `*out_index_base`.
+///
+/// # Safety
+/// `options` must be a live handle; `out_index_base` must point to one `int32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_get_index_base(
+    options: *const psm_options,
+    out_index_base: *mut i32,
+) -> psm_status {
+    ffi_boundary!("psm_options_get_index_base", [options, out_index_base], {
+        // SAFETY: both checked non-NULL; the caller guarantees the rest.
+        unsafe { read(options, out_index_base, |o| o.index_base as i32) }
     })
 }

@@ -184,3 +184,251 @@ fn report_layout_has_no_hidden_padding() {
     assert_eq!(std::mem::size_of::<psm_report>(), 15 * 8 + 2 * 4 + 7 * 8);
     assert_eq!(std::mem::align_of::<psm_report>(), 8);
 }
+
+#[test]
+fn every_getter_reads_back_its_setter() {
+    let mut handle: *mut psm_options = ptr::null_mut();
+    let (mut method, mut iterations, mut base) = (-1, -1, -1);
+    let (mut alpha, mut relaxation, mut factor) = (0.0, 0.0, 0.0);
+    let mut budget = 0i64;
+    // SAFETY: a valid out-pointer and live outputs; the handle is freed at the end.
+    unsafe {
+        assert_eq!(psm_options_new(&mut handle), psm_status::PSM_OK);
+        assert_eq!(psm_options_set_alpha(handle, 1.75), psm_status::PSM_OK);
+        assert_eq!(
+            psm_options_set_smoothing_iterations(handle, 1000),
+            psm_status::PSM_OK
+        );
+        assert_eq!(psm_options_set_relaxation(handle, 0.3), psm_status::PSM_OK);
+        assert_eq!(
+            psm_options_set_spacing_factor(handle, 0.125),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_set_max_nodes(handle, 1_073_741_823),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_set_max_nodes(handle, 1_073_741_824),
+            psm_status::PSM_INVALID_ARGUMENT
+        );
+        assert!(last_error().contains("[3, 1073741823]"), "{}", last_error());
+        assert_eq!(psm_options_set_index_base(handle, 1), psm_status::PSM_OK);
+
+        assert_eq!(
+            psm_options_get_method(handle, &mut method),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_get_alpha(handle, &mut alpha),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_get_smoothing_iterations(handle, &mut iterations),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_get_relaxation(handle, &mut relaxation),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_get_spacing_factor(handle, &mut factor),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_get_max_nodes(handle, &mut budget),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_get_index_base(handle, &mut base),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_get_alpha(handle, ptr::null_mut()),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        psm_options_free(handle);
+    }
+    assert_eq!(method, PSM_METHOD_DIRECT);
+    assert_eq!(alpha, 1.75);
+    assert_eq!(iterations, 1000);
+    assert_eq!(relaxation, 0.3);
+    assert_eq!(factor, 0.125);
+    assert_eq!(budget, 1_073_741_823);
+    assert_eq!(base, 1);
+}
+
+#[test]
+fn a_binding_message_becomes_the_last_error() {
+    // SAFETY: NUL-terminated literals, and NULL, which the boundary refuses.
+    unsafe {
+        assert_eq!(
+            psm_set_last_error_message(c"psm_add_points: xy is 3 x 4".as_ptr()),
+            psm_status::PSM_OK
+        );
+        assert_eq!(last_error(), "psm_add_points: xy is 3 x 4");
+        assert_eq!(
+            psm_set_last_error_message(ptr::null()),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+    }
+    assert_eq!(
+        last_error(),
+        "psm_set_last_error_message: argument `message` is NULL"
+    );
+}
+
+mod add_time_checks {
+    use super::*;
+    use crate::ffi::geometry::*;
+
+    /// A geometry with points 0..=5 (a unit square and two inner points)
+    /// and domain 1 without rings.
+    fn square_points() -> *mut psm_geometry {
+        let xy = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0, 0.5, 0.5, 0.25, 0.5];
+        let spacing = [0.2; 6];
+        let mut geometry = ptr::null_mut();
+        let mut first = -1;
+        // SAFETY: valid out-pointers and arrays of the stated lengths.
+        unsafe {
+            assert_eq!(psm_geometry_new(&mut geometry), psm_status::PSM_OK);
+            assert_eq!(
+                psm_geometry_add_points(geometry, xy.as_ptr(), spacing.as_ptr(), 6, &mut first),
+                psm_status::PSM_OK
+            );
+            assert_eq!(psm_geometry_add_domain(geometry, 1), psm_status::PSM_OK);
+        }
+        geometry
+    }
+
+    /// Runs `add` on a fresh geometry; checks its status, that the last error
+    /// contains `message` and that the geometry did not change.
+    fn refused(
+        add: impl FnOnce(*mut psm_geometry) -> psm_status,
+        status: psm_status,
+        message: &str,
+    ) {
+        let geometry = square_points();
+        // SAFETY: a live handle from square_points, freed below.
+        let before = unsafe { (*geometry).inner.clone() };
+        assert_eq!(add(geometry), status, "{}", last_error());
+        assert!(last_error().contains(message), "{}", last_error());
+        // SAFETY: as above.
+        unsafe {
+            assert_eq!(
+                (*geometry).inner,
+                before,
+                "a refused add changed the geometry"
+            );
+            psm_geometry_free(geometry);
+        }
+    }
+
+    #[test]
+    fn rings() {
+        let ring = |domain: i32, points: &'static [i32]| {
+            // SAFETY: `points` holds `points.len()` indices; no curved flags.
+            move |g| unsafe {
+                psm_geometry_add_ring(g, domain, points.as_ptr(), points.len(), ptr::null())
+            }
+        };
+        refused(
+            ring(2, &[0, 1, 2]),
+            psm_status::PSM_INVALID_INDEX,
+            "psm_geometry_add_ring: domain 2 does not exist",
+        );
+        refused(
+            ring(1, &[0, 1]),
+            psm_status::PSM_INVALID_GEOMETRY,
+            "domain 1, ring 0: only 2 points (a ring needs at least 3)",
+        );
+        refused(
+            ring(1, &[]),
+            psm_status::PSM_INVALID_GEOMETRY,
+            "domain 1, ring 0: only 0 points",
+        );
+        refused(
+            ring(1, &[0, 1, 6]),
+            psm_status::PSM_INVALID_INDEX,
+            "domain 1, ring 0: position 2 refers to point 6, but there are only 6 points",
+        );
+        refused(
+            ring(1, &[0, -3, 2]),
+            psm_status::PSM_INVALID_INDEX,
+            "domain 1, ring 0: point at position 1 is -3",
+        );
+        refused(
+            ring(1, &[0, 1, 1, 2]),
+            psm_status::PSM_INVALID_GEOMETRY,
+            "domain 1, ring 0: point 1 appears twice, at positions 1 and 2",
+        );
+        refused(
+            ring(1, &[0, 1, 2, 3, 0]),
+            psm_status::PSM_INVALID_GEOMETRY,
+            "point 0 appears twice, at positions 0 and 4",
+        );
+    }
+
+    #[test]
+    fn embedded_points_and_lines() {
+        let line = |points: &'static [i32]| {
+            // SAFETY: `points` holds `points.len()` indices.
+            move |g| unsafe { psm_geometry_add_embedded_line(g, points.as_ptr(), points.len()) }
+        };
+        refused(
+            line(&[4]),
+            psm_status::PSM_INVALID_GEOMETRY,
+            "embedded line 0: only 1 points",
+        );
+        refused(
+            line(&[4, 9]),
+            psm_status::PSM_INVALID_INDEX,
+            "embedded line 0: position 1 refers to point 9",
+        );
+        refused(
+            line(&[4, 5, 4]),
+            psm_status::PSM_INVALID_GEOMETRY,
+            "embedded line 0: point 4 appears twice, at positions 0 and 2",
+        );
+        refused(
+            // SAFETY: a live handle.
+            |g| unsafe { psm_geometry_add_embedded_point(g, 6) },
+            psm_status::PSM_INVALID_INDEX,
+            "embedded point 0 refers to point 6",
+        );
+        refused(
+            // SAFETY: a live handle.
+            |g| unsafe { psm_geometry_add_embedded_point(g, -1) },
+            psm_status::PSM_INVALID_INDEX,
+            "embedded point 0 is -1",
+        );
+    }
+
+    #[test]
+    fn point_values() {
+        let mut index = -7;
+        refused(
+            // SAFETY: a live handle and a writable index.
+            |g| unsafe { psm_geometry_add_point(g, 0.5, 0.5, 0.0, &mut index) },
+            psm_status::PSM_INVALID_GEOMETRY,
+            "point 6: spacing 0 is not allowed",
+        );
+        refused(
+            // SAFETY: a live handle and a writable index.
+            |g| unsafe { psm_geometry_add_point(g, f64::NAN, 0.5, 0.1, &mut index) },
+            psm_status::PSM_INVALID_GEOMETRY,
+            "point 6: coordinates (NaN, 0.5) are not finite",
+        );
+        assert_eq!(index, -7, "outputs untouched on failure");
+        let xy = [2.0, 2.0, 3.0, f64::INFINITY];
+        let spacing = [0.1, 0.1];
+        let mut first = -7;
+        refused(
+            // SAFETY: arrays of 2 points and a writable index.
+            |g| unsafe { psm_geometry_add_points(g, xy.as_ptr(), spacing.as_ptr(), 2, &mut first) },
+            psm_status::PSM_INVALID_GEOMETRY,
+            "point 7: coordinates (3, inf) are not finite",
+        );
+        assert_eq!(first, -7);
+    }
+}
