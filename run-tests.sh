@@ -4,16 +4,20 @@
 # Runs every Rust test (unit, integration, doc tests) in release mode, and
 # with them the C drivers (c_tests/) and the Fortran driver (fortran/tests/),
 # each linked against libpsmesh.a and against libpsmesh.so, the C drivers
-# under valgrind, and the check that libpsmesh.so exports only psm_ symbols.
-# Nothing is skipped: a missing gfortran or valgrind is installed with
-# apt-get when running as root, otherwise the script stops and says so.
+# under valgrind, the check that libpsmesh.so exports only psm_ symbols, and
+# the header compiled as C89 (gcc), C++98 (g++) and C99 under clang -Weverything.
+# Nothing is skipped: a missing gcc, g++, clang, gfortran or valgrind is
+# installed with apt-get when running as root, otherwise the script stops and
+# says so.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
 have() { command -v "$1" >/dev/null 2>&1; }
 
 missing=()
-have cc || missing+=(gcc)
+{ have cc && have gcc; } || missing+=(gcc)
+have g++ || missing+=(g++)
+have clang || missing+=(clang)
 have gfortran || missing+=(gfortran)
 have valgrind || missing+=(valgrind)
 { have nm && have readelf; } || missing+=(binutils)
@@ -28,7 +32,8 @@ if [ "${#missing[@]}" -gt 0 ]; then
     apt-get update -qq
     apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
-echo "== tools: $(cc --version | head -n1); $(gfortran --version | head -n1); $(valgrind --version)"
+echo "== tools: $(cc --version | head -n1); $(g++ --version | head -n1); $(clang --version | head -n1);" \
+     "$(gfortran --version | head -n1); $(valgrind --version)"
 
 # `cargo test` does not refresh the cdylib and staticlib the drivers link
 # against: build them first, with the same profile as the tests.
@@ -44,7 +49,7 @@ cargo test --release --no-fail-fast 2>&1 | tee "$log" || status=$?
 
 echo
 echo "== what ran"
-grep -E '^test (c_|fortran_|valgrind_|docs_|shared_library_|every_extern|every_header|committed_header)' "$log" | sed 's/^test /  /' || true
+grep -E '^test (c_|fortran_|valgrind_|docs_|shared_library_|every_extern|every_header|committed_header|header_compiles)' "$log" | sed 's/^test /  /' || true
 grep -E '^     Running|^   Doc-tests' "$log" | sed 's/^ *//; s/^/  /' || true
 passed=0
 failed=0
