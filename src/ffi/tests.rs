@@ -432,3 +432,70 @@ mod add_time_checks {
         assert_eq!(first, -7);
     }
 }
+
+/// Two x coordinates one unit in the last place apart stay two different
+/// points through psm_geometry_read_json, each the nearest double to its
+/// text, and the used one comes out of psm_mesh_node_xy bit for bit.
+#[test]
+fn json_numbers_one_ulp_apart_stay_apart_through_the_c_abi() {
+    use super::geometry::{psm_geometry_read_json, psm_geometry_validate};
+    use super::mesh::{psm_generate, psm_mesh_node_count, psm_mesh_node_xy};
+
+    let (near, other) = ("-10846.774642989145", "-10846.774642989143");
+    let text = format!(
+        r#"{{"format": "psmesh-geometry", "version": 1,
+            "points": [[{near}, 5321.0987654321094, 20], [-10746.5, 5321.0987654321094, 20],
+                       [-10746.5, 5421.25, 20], [{near}, 5421.25, 20], [{other}, 0.0, 20]],
+            "domains": [{{"id": 1, "rings": [{{"points": [0, 1, 2, 3]}}]}}]}}"#
+    );
+    let path = std::env::temp_dir().join(format!("psmesh-ffi-ulp-{}.json", std::process::id()));
+    std::fs::write(&path, text).expect("write the scratch file");
+    let c_path = std::ffi::CString::new(path.to_str().expect("UTF-8 temp path")).unwrap();
+    let mut geometry: *mut psm_geometry = ptr::null_mut();
+    let mut options: *mut psm_options = ptr::null_mut();
+    let mut mesh: *mut psm_mesh = ptr::null_mut();
+    let mut count = 0usize;
+    // SAFETY: a NUL-terminated path, valid out-pointers; every handle is freed below.
+    let xy = unsafe {
+        let status = psm_geometry_read_json(c_path.as_ptr(), &mut geometry);
+        let _ = std::fs::remove_file(&path);
+        assert_eq!(status, psm_status::PSM_OK, "{}", last_error());
+        let points = &(*geometry).inner.points;
+        assert_eq!(
+            points[0].x.to_bits(),
+            near.parse::<f64>().unwrap().to_bits()
+        );
+        assert_eq!(
+            points[4].x.to_bits(),
+            other.parse::<f64>().unwrap().to_bits()
+        );
+        assert_eq!(points[0].x.to_bits().abs_diff(points[4].x.to_bits()), 1);
+        assert_eq!(psm_geometry_validate(geometry), psm_status::PSM_OK);
+        assert_eq!(psm_options_new(&mut options), psm_status::PSM_OK);
+        assert_eq!(
+            psm_generate(geometry, options, &mut mesh),
+            psm_status::PSM_OK,
+            "{}",
+            last_error()
+        );
+        assert_eq!(psm_mesh_node_count(mesh, &mut count), psm_status::PSM_OK);
+        let mut xy = vec![0.0; 2 * count];
+        assert_eq!(
+            psm_mesh_node_xy(mesh, xy.as_mut_ptr(), xy.len()),
+            psm_status::PSM_OK
+        );
+        psm_mesh_free(mesh);
+        psm_options_free(options);
+        psm_geometry_free(geometry);
+        xy
+    };
+    let near_bits = near.parse::<f64>().unwrap().to_bits();
+    let corner_nodes = xy
+        .chunks_exact(2)
+        .filter(|node| node[0].to_bits() == near_bits)
+        .count();
+    assert!(
+        corner_nodes >= 2,
+        "the corners at x = {near} reach the mesh bit for bit ({corner_nodes} nodes)"
+    );
+}

@@ -4,7 +4,10 @@
 //! The text is read twice: first only `format` and `version` (so that a file
 //! of another format or version gets that message, not a confusing field
 //! error), then the whole document. Unknown fields are ignored so that later
-//! versions can add optional data. The geometry is built through the public
+//! versions can add optional data. Numbers are read correctly rounded (the
+//! nearest double to the decimal text, serde_json's `float_roundtrip`), so a
+//! coordinate written with 17 significant digits comes back bit for bit; a
+//! UTF-8 byte-order mark before the text is skipped. The geometry is built through the public
 //! `add_*` helpers, so index errors read the same as for API users.
 
 use super::{Geometry, GeometryError};
@@ -60,7 +63,13 @@ fn json_error(error: serde_json::Error) -> GeometryError {
     }
 }
 
+/// UTF-8 byte-order mark: some Windows editors start every file with it.
+const BYTE_ORDER_MARK: char = '\u{feff}';
+
 pub(crate) fn parse(text: &str) -> Result<Geometry, GeometryError> {
+    // JSON (RFC 8259, section 8.1) lets a reader ignore a leading mark; only
+    // there is it not part of the text.
+    let text = text.strip_prefix(BYTE_ORDER_MARK).unwrap_or(text);
     let header: Header = serde_json::from_str(text).map_err(json_error)?;
     match &header.format {
         Some(Value::String(s)) if s == FORMAT => {}
@@ -137,4 +146,89 @@ pub(crate) fn read_file(path: &std::path::Path) -> Result<Geometry, GeometryErro
         message: e.to_string(),
     })?;
     parse(&text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A one-square geometry whose first two points have x given as text.
+    fn square_with_x(first_x: &str, second_x: &str) -> String {
+        format!(
+            r#"{{"format": "psmesh-geometry", "version": 1,
+                "points": [[{first_x}, 0.5, 1.0], [{second_x}, 2.5, 1.0],
+                           [0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 1.0]],
+                "domains": [{{"id": 1, "rings": [{{"points": [2, 3, 4]}}]}}]}}"#
+        )
+    }
+
+    #[test]
+    fn numbers_one_ulp_apart_stay_apart_and_correctly_rounded() {
+        let (a, b) = ("-10846.774642989145", "-10846.774642989143");
+        let expected: [f64; 2] = [a.parse().unwrap(), b.parse().unwrap()];
+        assert_eq!(
+            expected[0].to_bits().abs_diff(expected[1].to_bits()),
+            1,
+            "the two texts are neighbouring doubles"
+        );
+        let geometry = parse(&square_with_x(a, b)).expect("valid JSON");
+        assert_eq!(geometry.points[0].x.to_bits(), expected[0].to_bits(), "{a}");
+        assert_eq!(geometry.points[1].x.to_bits(), expected[1].to_bits(), "{b}");
+    }
+
+    #[test]
+    fn hard_decimal_texts_read_as_the_nearest_double() {
+        // Texts near halfway cases and at the ends of the range, where a fast
+        // but inexact reader is off by one unit in the last place.
+        let texts = [
+            "-10846.774642989145",
+            "9007199254740993",
+            "2.2250738585072011e-308",
+            "2.2250738585072012e-308",
+            "1.7976931348623157e308",
+            "0.30000000000000004",
+            "4.9406564584124654e-324",
+            "123456789012345.67890123456789",
+            "0.1000000000000000055511151231257827021181583404541015625",
+            "1e23",
+            "8.41e21",
+            "5.0e-324",
+            "4503599627370496.5",
+            "4503599627370497.5",
+            "1.00000000000000011102230246251565404236316680908203125",
+            "1.00000000000000011102230246251565404236316680908203124",
+            "7.3177701707893310e+15",
+            "-1.7693604452723277e-300",
+        ];
+        for text in texts {
+            let expected: f64 = text.parse().unwrap();
+            let geometry = parse(&square_with_x(text, "3.0")).expect("valid JSON");
+            assert_eq!(
+                geometry.points[0].x.to_bits(),
+                expected.to_bits(),
+                "{text} read as {:e}, the nearest double is {expected:e}",
+                geometry.points[0].x
+            );
+        }
+    }
+
+    #[test]
+    fn a_utf8_byte_order_mark_is_accepted() {
+        let text = square_with_x("0.25", "0.75");
+        let with_mark = format!("\u{feff}{text}");
+        assert_eq!(
+            parse(&with_mark).expect("a leading byte-order mark is skipped"),
+            parse(&text).expect("valid JSON")
+        );
+        // Only at the very start: elsewhere it is an error in the text.
+        let inside = text.replacen('{', "{\u{feff}", 1);
+        assert!(matches!(parse(&inside), Err(GeometryError::Json { .. })));
+        // Through a file too, where the mark arrives as the bytes EF BB BF.
+        let path = std::env::temp_dir().join(format!("psmesh-bom-{}.json", std::process::id()));
+        std::fs::write(&path, [&[0xEF, 0xBB, 0xBF][..], text.as_bytes()].concat())
+            .expect("write the scratch file");
+        let read = read_file(&path);
+        let _ = std::fs::remove_file(&path);
+        assert_eq!(read.expect("file with a BOM"), parse(&text).unwrap());
+    }
 }
