@@ -567,7 +567,9 @@ contains
   end subroutine psm_validate
 
   !> Appends a data point at (x, y) with the wanted point spacing (> 0, unit
-  !> of x and y); index is its 1-based index.
+  !> of x and y); index is its 1-based index. A coordinate that is not finite
+  !> or a spacing that is not positive and finite gives PSM_INVALID_GEOMETRY
+  !> at once, and nothing is added.
   subroutine psm_add_point(geometry, x, y, spacing, index, ierr)
     type(psm_geometry_t), intent(in) :: geometry
     real(c_double), intent(in) :: x, y, spacing
@@ -581,7 +583,9 @@ contains
   end subroutine psm_add_point
 
   !> Appends the points xy(:, k) with spacing(k); first is the 1-based index
-  !> of xy(:, 1), the others follow in order.
+  !> of xy(:, 1), the others follow in order. Arrays of mismatched sizes give
+  !> PSM_INVALID_ARGUMENT, a non-finite coordinate or a bad spacing
+  !> PSM_INVALID_GEOMETRY; either way no point is added.
   subroutine psm_add_points(geometry, xy, spacing, first, ierr)
     type(psm_geometry_t), intent(in) :: geometry
     real(c_double), intent(in) :: xy(:, :)
@@ -612,6 +616,9 @@ contains
 
   !> Adds a closed ring of straight edges to domain domain_id; points holds
   !> 1-based point indices (the first ring of a domain is its outer boundary).
+  !> Refused at once, with nothing added: an unknown domain or an index out
+  !> of range (PSM_INVALID_INDEX), fewer than 3 points or a point listed
+  !> twice (PSM_INVALID_GEOMETRY).
   subroutine psm_add_ring(geometry, domain_id, points, ierr)
     type(psm_geometry_t), intent(in) :: geometry
     integer, intent(in) :: domain_id
@@ -655,7 +662,9 @@ contains
   end subroutine psm_add_embedded_point
 
   !> Makes the open chain through the 1-based point indices points(:) a
-  !> chain of mesh edges (e.g. a river or a fault).
+  !> chain of mesh edges (e.g. a river or a fault). Refused at once, with
+  !> nothing added: an index out of range (PSM_INVALID_INDEX), fewer than 2
+  !> points or a point listed twice (PSM_INVALID_GEOMETRY).
   subroutine psm_add_embedded_line(geometry, points, ierr)
     type(psm_geometry_t), intent(in) :: geometry
     integer, intent(in) :: points(:)
