@@ -387,6 +387,16 @@ pub enum GeometryError {
         /// Segment in the second line.
         segment_b: usize,
     },
+    /// A curved segment, once discretised, crosses or touches itself, another
+    /// boundary or an embedded feature: the interpolating B-spline overshoots
+    /// between its data points.
+    #[error("the curve through points {points:?} {breaks} once discretised (the interpolating B-spline overshoots there; add data points to the curve where it bends, or move it away from what it meets)")]
+    CurveCrosses {
+        /// The curved segment's data points, in its direction.
+        points: Vec<u32>,
+        /// What happens, e.g. "crosses domain 2, ring 1, edge 3".
+        breaks: String,
+    },
     /// A file could not be read.
     #[error("cannot read {path}: {message}")]
     Io {
