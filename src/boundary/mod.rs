@@ -8,6 +8,7 @@
 //! counts them); segmentation at special corner points and B-splines
 //! (eq. 2-4) will replace [`subdivide_straight`] for curved chains.
 
+pub mod bspline;
 use crate::geometry::{EdgeKind, ValidGeometry};
 use crate::mesher::MeshError;
 use crate::predicates::LocalFrame;
