@@ -46,6 +46,7 @@ mod shape;
 mod smooth;
 mod triangulation;
 
+pub use boundary::bspline;
 pub use error::MeshError;
 pub use geometry::{Geometry, GeometryError, GeometryErrorKind, ValidGeometry};
 pub use mesh::{BoundaryEdge, Mesh};

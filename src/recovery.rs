@@ -13,7 +13,8 @@ use crate::geometry::ValidGeometry;
 use crate::predicates::{orient2d, Orientation};
 use crate::shape::min_angle_deg;
 use crate::triangulation::{
-    ccw, cw, NewTriangle, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR, TRANSPARENT,
+    ccw, cw, NewTriangle, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR,
+    RECTANGLE_VERTICES, TRANSPARENT,
 };
 
 /// Counts of the boundary-integrity stage.
@@ -41,20 +42,28 @@ pub fn recover_lost_edges(
     max_nodes: usize,
     counts: &mut RecoveryCounts,
 ) -> Result<(), MeshError> {
-    let mut stack: Vec<(u32, u32, u32)> = Vec::new(); // (a, b, depth)
+    // Open pieces (a, u_a, b, u_b, depth); u is the curve parameter of a
+    // curved chain's vertex (0 on a straight chain).
+    let mut stack: Vec<(u32, f64, u32, f64, u32)> = Vec::new();
     for c in 0..boundary.chains.len() {
         let flags = boundary.chains[c].flags;
         let old = std::mem::take(&mut boundary.chains[c].vertices);
+        let mut curve = boundary.chains[c].curve.take();
+        let old_parameters = curve.as_mut().map(|(_, u)| std::mem::take(u));
+        let parameter = |k: usize| old_parameters.as_ref().map_or(0.0, |u| u[k]);
         let mut rebuilt = Vec::with_capacity(old.len());
+        let mut rebuilt_parameters = Vec::with_capacity(old.len());
         rebuilt.push(old[0]);
-        for w in old.windows(2) {
+        rebuilt_parameters.push(parameter(0));
+        for k in 0..old.len() - 1 {
             stack.clear();
-            stack.push((w[0], w[1], 0));
+            stack.push((old[k], parameter(k), old[k + 1], parameter(k + 1), 0));
             // In-order processing: pop the left-most open piece first.
-            while let Some((a, b, depth)) = stack.pop() {
+            while let Some((a, ua, b, ub, depth)) = stack.pop() {
                 if let Some((t, i)) = tri.find_edge(a, b) {
                     tri.set_edge_flags(t, i, flags);
                     rebuilt.push(b);
+                    rebuilt_parameters.push(ub);
                     continue;
                 }
                 counts.lost_edges += 1;
@@ -71,20 +80,28 @@ pub fn recover_lost_edges(
                     return Err(MeshError::LimitReached {
                         stage: "boundary recovery",
                         detail: format!(
-                            "max_nodes = {max_nodes} reached while adding pseudo-points"
+                            "max_nodes = {} reached while adding pseudo-points",
+                            max_nodes.saturating_sub(RECTANGLE_VERTICES as usize)
                         ),
                     });
                 }
-                let m = 0.5 * (tri.point(a) + tri.point(b));
+                // The pseudo-point: the midpoint of the chord, or on a curve
+                // the point at the parameter midpoint (III.E).
+                let um = 0.5 * (ua + ub);
+                let m = match &curve {
+                    Some((s, _)) => boundary.curves[*s as usize].point(um),
+                    None => 0.5 * (tri.point(a) + tri.point(b)),
+                };
                 let s = 0.5 * (tri.spacing(a) + tri.spacing(b));
                 let v = tri.push_vertex(m, s, VertexKind::Pseudo);
                 tri.insert_for_stage(v, "boundary recovery")?;
                 counts.pseudo_points_added += 1;
-                stack.push((v, b, depth + 1));
-                stack.push((a, v, depth + 1));
+                stack.push((v, um, b, ub, depth + 1));
+                stack.push((a, ua, v, um, depth + 1));
             }
         }
         boundary.chains[c].vertices = rebuilt;
+        boundary.chains[c].curve = curve.map(|(s, _)| (s, rebuilt_parameters));
     }
     Ok(())
 }
@@ -217,6 +234,9 @@ pub fn remove_pseudo_points(
         let flags = chain.flags;
         if try_remove(tri, p, a, b, flags) {
             boundary.chains[c].vertices.remove(pos);
+            if let Some((_, parameters)) = &mut boundary.chains[c].curve {
+                parameters.remove(pos);
+            }
             tri.set_kind(p, VertexKind::Removed);
             counts.pseudo_points_removed += 1;
         } else {

@@ -216,7 +216,7 @@ pub(super) fn check_discretised(
     let line_edge = |line: usize, segment: usize| line_edges.get(line)?.get(segment).copied();
     use GeometryError as E;
     let (mine, other): (Option<u32>, Option<u32>) = match &error {
-        E::RingSelfIntersect {
+        E::RingSelfIntersection {
             domain,
             ring,
             first_edge,

@@ -1,12 +1,20 @@
-//! Boundary points by point spacing (III.C, eq. (5) and eq. (6)).
+//! Boundary points by point spacing (III.C, eq. (5) and eq. (6)), on
+//! straight edges and on curved segments.
 //!
 //! Every edge of the global edge graph is discretised exactly once, so an
 //! edge shared by two rings yields the same nodes for both. Each edge becomes
-//! a [`Chain`] of vertices from its end `a` to its end `b`.
+//! a [`Chain`] of vertices from its end `a` to its end `b`. A curved edge is
+//! a piece of its segment's interpolating B-spline ([`bspline`], eq. (2),
+//! eq. (3) and eq. (4)); its boundary points are placed by recursive midpoint
+//! insertion in parameter space, and the chain keeps each vertex's
+//! parameter so that pseudo-points (III.E) go on the curve too.
 //!
-//! Curved edges are meshed as straight ones in this version (the report
-//! counts them); segmentation at special corner points and B-splines
-//! (eq. (2), eq. (3) and eq. (4)) will replace [`subdivide_straight`] for curved chains.
+//! The stage first plans every chain, then (when there are curves) checks
+//! that the discretised boundary still obeys the rules of the format, and
+//! only then inserts the points into the triangle table, edge by edge.
+
+pub mod bspline;
+mod curves;
 
 use crate::error::MeshError;
 use crate::geometry::{EdgeKind, ValidGeometry};
@@ -14,10 +22,26 @@ use crate::predicates::LocalFrame;
 use crate::triangulation::{
     Triangulation, VertexKind, CONSTRAINED, NO_VERTEX, RECTANGLE_VERTICES, TRANSPARENT,
 };
+use bspline::BSpline;
+use curves::{build_curves, check_discretised, curvature_cap, edge_parameters, CurvePoint};
+use glam::DVec2;
 
 /// Stage name in errors.
 const STAGE: &str = "boundary points";
-use glam::DVec2;
+
+/// What the boundary stage needs of the options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoundarySettings {
+    /// Multiplies every input spacing.
+    pub spacing_factor: f64,
+    /// Degree of the interpolating B-splines (3: cubic).
+    pub spline_degree: usize,
+    /// Curvature option: the spacing on a curve is capped at 2 pi R / N for
+    /// this N (0: off).
+    pub min_points_per_turn: f64,
+    /// Vertex budget of the table, rectangle corners included.
+    pub max_vertices: usize,
+}
 
 /// The vertices of one edge of the global edge graph, from `a` to `b`.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +52,9 @@ pub struct Chain {
     pub vertices: Vec<u32>,
     /// Flags every segment of the chain carries in the triangle table.
     pub flags: u8,
+    /// For a curved edge: its curve (index into [`Boundary::curves`]) and
+    /// the parameter of every vertex, in step with `vertices`.
+    pub curve: Option<(u32, Vec<f64>)>,
 }
 
 /// Result of the boundary stage.
@@ -37,6 +64,9 @@ pub struct Boundary {
     pub vertex_of_input: Vec<u32>,
     /// One chain per graph edge, same order as [`ValidGeometry::edges`].
     pub chains: Vec<Chain>,
+    /// The interpolating B-spline of every curved segment (local frame),
+    /// same order as the segmentation's curved segments.
+    pub curves: Vec<BSpline>,
     /// Points added on edges by eq. (5) and eq. (6).
     pub boundary_points: usize,
 }
@@ -95,20 +125,118 @@ pub fn subdivide_straight(
 /// Recursion bound of eq. (5) and eq. (6): 2^60 pieces per edge is far beyond any budget.
 const MAX_SUBDIVISION_DEPTH: u32 = 60;
 
+/// The planned points of one graph edge, strictly between its ends.
+struct PlannedChain {
+    /// Position, spacing and (on a curve) parameter of each point.
+    points: Vec<(DVec2, f64, f64)>,
+    /// Parameters of the edge's ends on its curve.
+    ends: Option<(f64, f64)>,
+}
+
 /// Creates the vertices of all input points and boundary points and inserts
 /// them into the triangle table (III.D), edge by edge.
 pub fn insert_boundary_points(
     valid: &ValidGeometry,
     frame: &LocalFrame,
-    spacing_factor: f64,
-    max_nodes: usize,
+    settings: &BoundarySettings,
     tri: &mut Triangulation,
 ) -> Result<Boundary, MeshError> {
+    let curves = build_curves(valid, frame, settings.spline_degree)?;
+    let segmentation = &valid.segmentation;
+    let per_turn = settings.min_points_per_turn;
+    // The spacing of every input point, capped by the curvature of the
+    // curves through it when the curvature option is on.
+    let mut input_spacing: Vec<f64> = valid
+        .points
+        .iter()
+        .map(|p| p.spacing * settings.spacing_factor)
+        .collect();
+    if per_turn > 0.0 {
+        for (segment, curve) in segmentation.curved.iter().zip(&curves) {
+            for (k, &point) in segment.points.iter().enumerate() {
+                let cap = curvature_cap(curve, curve.parameters()[k], per_turn);
+                let slot = &mut input_spacing[point as usize];
+                *slot = slot.min(cap);
+            }
+        }
+    }
+
+    // Plan every chain, counting vertices in the order they will be made.
+    let mut planned: Vec<PlannedChain> = Vec::with_capacity(valid.edges.len());
+    let mut seen = vec![false; valid.points.len()];
+    let mut vertices = tri.vertex_count();
+    let mut curved_chains = false;
+    for edge in &valid.edges {
+        for end in [edge.a, edge.b] {
+            if !std::mem::replace(&mut seen[end as usize], true) {
+                vertices += 1;
+            }
+        }
+        let local = |i: u32| {
+            let p = valid.points[i as usize];
+            frame.to_local(p.x, p.y)
+        };
+        let (sa, sb) = (input_spacing[edge.a as usize], input_spacing[edge.b as usize]);
+        let room = settings.max_vertices.saturating_sub(vertices);
+        let mut points = Vec::new();
+        let mut ends = None;
+        let fits = match segmentation.segment_of_edge[planned.len()] {
+            Some((s, k)) => {
+                curved_chains = true;
+                let curve = &curves[s as usize];
+                let (ua, ub) = edge_parameters(curve, &segmentation.curved[s as usize], k as usize);
+                ends = Some((ua, ub));
+                curves::subdivide_curved(
+                    curve,
+                    CurvePoint { u: ua, spacing: sa },
+                    CurvePoint { u: ub, spacing: sb },
+                    per_turn,
+                    MAX_SUBDIVISION_DEPTH,
+                    room,
+                    &mut points,
+                )
+            }
+            None => {
+                let mut straight = Vec::new();
+                let fits = subdivide_straight(
+                    local(edge.a),
+                    sa,
+                    local(edge.b),
+                    sb,
+                    MAX_SUBDIVISION_DEPTH,
+                    room,
+                    &mut straight,
+                );
+                points.extend(straight.into_iter().map(|(p, s)| (p, s, 0.0)));
+                fits
+            }
+        };
+        if !fits {
+            return Err(MeshError::LimitReached {
+                stage: STAGE,
+                detail: format!(
+                    "edge between input points {} and {}: more than max_nodes = {} nodes on the boundary alone (spacing too small for the budget)",
+                    edge.a,
+                    edge.b,
+                    settings.max_vertices.saturating_sub(RECTANGLE_VERTICES as usize)
+                ),
+            });
+        }
+        vertices += points.len();
+        planned.push(PlannedChain { points, ends });
+    }
+    if curved_chains {
+        let positions: Vec<Vec<DVec2>> = planned
+            .iter()
+            .map(|c| c.points.iter().map(|&(p, _, _)| p).collect())
+            .collect();
+        check_discretised(valid, frame, &positions)?;
+    }
+
+    // Insert, edge by edge.
     let mut vertex_of_input = vec![NO_VERTEX; valid.points.len()];
     let mut chains = Vec::with_capacity(valid.edges.len());
     let mut boundary_points = 0usize;
-    let mut pieces: Vec<(DVec2, f64)> = Vec::new();
-
     let mut add_input = |tri: &mut Triangulation, index: u32| -> Result<u32, MeshError> {
         let slot = &mut vertex_of_input[index as usize];
         if *slot != NO_VERTEX {
@@ -117,49 +245,41 @@ pub fn insert_boundary_points(
         let p = valid.points[index as usize];
         let v = tri.push_vertex(
             frame.to_local(p.x, p.y),
-            p.spacing * spacing_factor,
+            input_spacing[index as usize],
             VertexKind::Input,
         );
         tri.insert_for_stage(v, STAGE)?;
         *slot = v;
         Ok(v)
     };
-
-    for (e, edge) in valid.edges.iter().enumerate() {
+    for (e, (edge, plan)) in valid.edges.iter().zip(&planned).enumerate() {
         let va = add_input(tri, edge.a)?;
         let vb = add_input(tri, edge.b)?;
-        pieces.clear();
-        let (pa, pb) = (tri.point(va), tri.point(vb));
-        let (sa, sb) = (tri.spacing(va), tri.spacing(vb));
-        let room = max_nodes.saturating_sub(tri.vertex_count());
-        if !subdivide_straight(pa, sa, pb, sb, MAX_SUBDIVISION_DEPTH, room, &mut pieces) {
-            return Err(MeshError::LimitReached {
-                stage: STAGE,
-                detail: format!(
-                    "edge between input points {} and {}: more than max_nodes = {} nodes on the boundary alone (spacing too small for the budget)",
-                    edge.a,
-                    edge.b,
-                    max_nodes.saturating_sub(RECTANGLE_VERTICES as usize)
-                ),
-            });
-        }
-        let mut vertices = Vec::with_capacity(pieces.len() + 2);
+        let mut vertices = Vec::with_capacity(plan.points.len() + 2);
         vertices.push(va);
-        for &(p, s) in &pieces {
+        for &(p, s, _) in &plan.points {
             let v = tri.push_vertex(p, s, VertexKind::Boundary);
             tri.insert_for_stage(v, STAGE)?;
             vertices.push(v);
         }
         vertices.push(vb);
-        boundary_points += pieces.len();
+        boundary_points += plan.points.len();
         let flags = match edge.kind {
             EdgeKind::Ring => CONSTRAINED,
             EdgeKind::Embedded { .. } => CONSTRAINED | TRANSPARENT,
         };
+        let curve = segmentation.segment_of_edge[e].zip(plan.ends).map(|((s, _), (ua, ub))| {
+            let mut parameters = Vec::with_capacity(vertices.len());
+            parameters.push(ua);
+            parameters.extend(plan.points.iter().map(|&(_, _, u)| u));
+            parameters.push(ub);
+            (s, parameters)
+        });
         chains.push(Chain {
             edge: e as u32,
             vertices,
             flags,
+            curve,
         });
     }
     for &p in &valid.embedded_points {
@@ -168,6 +288,7 @@ pub fn insert_boundary_points(
     Ok(Boundary {
         vertex_of_input,
         chains,
+        curves,
         boundary_points,
     })
 }

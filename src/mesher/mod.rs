@@ -10,7 +10,7 @@ pub use options::{InteriorMethod, Options};
 
 use std::time::Instant;
 
-use crate::boundary::insert_boundary_points;
+use crate::boundary::{insert_boundary_points, BoundarySettings};
 use crate::error::MeshError;
 use crate::geometry::{Geometry, ValidGeometry};
 use crate::interior::insert_direct;
@@ -67,8 +67,13 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         .saturating_add(RECTANGLE_VERTICES as usize);
 
     // III.C-D: boundary points.
-    let mut boundary =
-        insert_boundary_points(valid, &frame, options.spacing_factor, max_nodes, &mut tri)?;
+    let settings = BoundarySettings {
+        spacing_factor: options.spacing_factor,
+        spline_degree: options.spline_degree as usize,
+        min_points_per_turn: options.min_points_per_turn,
+        max_vertices: max_nodes,
+    };
+    let mut boundary = insert_boundary_points(valid, &frame, &settings, &mut tri)?;
     report.input_points = tri.count_kind(VertexKind::Input);
     report.boundary_points = boundary.boundary_points;
     report.times.boundary = lap(&mut clock);

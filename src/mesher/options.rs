@@ -39,9 +39,22 @@ pub struct Options {
     pub relaxation: f64,
     /// Multiplies every input spacing (as Gmsh's -clscale), > 0. Default: 1.0.
     pub spacing_factor: f64,
-    /// Upper bound on the number of mesh nodes; reaching it stops point
-    /// insertion and sets [`Report::budget_exhausted`]. Default: 50,000,000.
+    /// Upper bound on the number of mesh nodes, in [3, 1073741823]. When the
+    /// boundary alone (input points, boundary points, pseudo-points) needs
+    /// more, meshing fails with [`MeshError::LimitReached`]; when interior
+    /// insertion reaches it, insertion stops, the mesh is returned and
+    /// [`crate::Report::budget_exhausted`] is set. Default: 50,000,000.
     pub max_nodes: usize,
+    /// Degree of the interpolating B-splines of curved segments (eq. (3),
+    /// eq. (4)), in [1, 7]: 3 (cubic) by default. A segment with fewer data
+    /// points than the degree needs gets a lower degree (an open segment of
+    /// 3 points is a quadratic, of 2 a straight line). Default: 3.
+    pub spline_degree: u32,
+    /// Curvature refinement, as Gmsh's `MeshSizeFromCurvature`: when N > 0,
+    /// the spacing on a curved segment is capped at 2 pi R / N, R the local
+    /// radius of curvature, so a full turn gets at least N boundary points.
+    /// 0 turns it off; otherwise in [1, 10000]. Default: 0.
+    pub min_points_per_turn: f64,
 }
 
 impl Default for Options {
@@ -53,6 +66,8 @@ impl Default for Options {
             relaxation: 0.8,
             spacing_factor: 1.0,
             max_nodes: 50_000_000,
+            spline_degree: 3,
+            min_points_per_turn: 0.0,
         }
     }
 }
@@ -90,6 +105,21 @@ impl Options {
                 "smoothing_iterations",
                 self.smoothing_iterations as f64,
                 "must be at most 1000",
+            );
+        }
+        if !(1..=7).contains(&self.spline_degree) {
+            return bad(
+                "spline_degree",
+                self.spline_degree as f64,
+                "must be in [1, 7]",
+            );
+        }
+        let n = self.min_points_per_turn;
+        if !(n == 0.0 || (1.0..=10_000.0).contains(&n)) {
+            return bad(
+                "min_points_per_turn",
+                n,
+                "must be 0 (off) or in [1, 10000]",
             );
         }
         Ok(())
