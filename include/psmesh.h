@@ -158,9 +158,9 @@ typedef struct psm_report {
    */
   int64_t flips;
   /**
-   * Input edges marked curved that were meshed as straight edges.
+   * Curved segments of the boundary, each meshed on its interpolating B-spline.
    */
-  int64_t curved_edges_as_straight;
+  int64_t curved_segments;
   /**
    * Nodes in the mesh.
    */

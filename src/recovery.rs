@@ -13,8 +13,8 @@ use crate::geometry::ValidGeometry;
 use crate::predicates::{orient2d, Orientation};
 use crate::shape::min_angle_deg;
 use crate::triangulation::{
-    ccw, cw, NewTriangle, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR,
-    RECTANGLE_VERTICES, TRANSPARENT,
+    ccw, cw, NewTriangle, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR, RECTANGLE_VERTICES,
+    TRANSPARENT,
 };
 
 /// Counts of the boundary-integrity stage.

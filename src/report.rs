@@ -51,9 +51,10 @@ pub struct Report {
     pub smoothing_refused: usize,
     /// Edge flips made to restore the Delaunay property.
     pub flips: usize,
-    /// Input edges marked curved that were meshed as straight edges.
-    pub curved_edges_as_straight: usize,
-    /// True when [`Options::max_nodes`] stopped point insertion.
+    /// Curved segments of the boundary, each meshed on its interpolating
+    /// B-spline (III.C).
+    pub curved_segments: usize,
+    /// True when [`crate::Options::max_nodes`] stopped interior point insertion.
     pub budget_exhausted: bool,
     /// Nodes in the mesh.
     pub nodes: usize,

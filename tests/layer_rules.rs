@@ -105,10 +105,21 @@ fn root_reexports() -> BTreeMap<String, String> {
 }
 
 /// Every module and crate a source text refers to, with the line, comments
-/// (doc links included) left out.
+/// (doc links included) left out. A module's unit tests (`#[cfg(test)]`
+/// followed by `mod ...`, at the end of a file by the house style) may use
+/// anything and are not read.
 fn references(source: &str, reexports: &BTreeMap<String, String>) -> Vec<(usize, String)> {
     let mut found = Vec::new();
-    for (number, line) in source.lines().enumerate() {
+    let lines: Vec<&str> = source.lines().collect();
+    for (number, line) in lines.iter().enumerate() {
+        if line.trim() == "#[cfg(test)]"
+            && lines[number + 1..]
+                .iter()
+                .find(|l| !l.trim().is_empty())
+                .is_some_and(|l| l.trim_start().starts_with("mod "))
+        {
+            break;
+        }
         let code = line.split("//").next().unwrap_or_default();
         let words: Vec<&str> = code
             .split(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':' || c == '$'))
@@ -167,6 +178,9 @@ fn every_import_is_allowed_by_the_module_table() {
         let Some(module) = module_of(path) else {
             continue;
         };
+        if path.file_name().is_some_and(|n| n == "tests.rs") {
+            continue; // a module's unit tests, kept in their own file
+        }
         let row = rows.iter().find(|r| r.module == module).unwrap_or_else(|| {
             panic!(
                 "{}: module `{module}` has no row in ARCHITECTURE.md",
@@ -196,7 +210,7 @@ fn the_reference_reader_sees_what_it_must() {
         Some("error")
     );
     let found = references(
-        "use crate::mesher::Options;\n// crate::ffi in a comment\nlet p = glam::DVec2::ZERO;\nlet e: crate::MeshError;\nlet n = crate::NO_NEIGHBOR;",
+        "use crate::mesher::Options;\n// crate::ffi in a comment\nlet p = glam::DVec2::ZERO;\nlet e: crate::MeshError;\nlet n = crate::NO_NEIGHBOR;\n#[cfg(test)]\n\nmod tests {\n use crate::ffi;\n}",
         &reexports,
     );
     assert_eq!(

@@ -288,10 +288,10 @@ fn print_human_summary(run: &Run<'_>) {
         "  smoothing        {} moves, {} refused; {} flips",
         report.smoothing_moves, report.smoothing_refused, report.flips
     );
-    if report.curved_edges_as_straight > 0 {
+    if report.curved_segments > 0 {
         println!(
-            "  curved edges     {} meshed as straight edges",
-            report.curved_edges_as_straight
+            "  curves           {} curved segments on B-splines",
+            report.curved_segments
         );
     }
     let quality = &run.quality;

@@ -92,8 +92,7 @@ pub(super) fn subdivide_curved(
     let mb = curve.arc_length(um.min(b.u), um.max(b.u));
     let practical = 0.5 * (am + mb); // eq. (5), along the curve
     let cap = curvature_cap(curve, um, points_per_turn);
-    if practical <= a.spacing.min(b.spacing).min(cap) || am + mb == 0.0 || um == a.u || um == b.u
-    {
+    if practical <= a.spacing.min(b.spacing).min(cap) || am + mb == 0.0 || um == a.u || um == b.u {
         return true;
     }
     let spacing = ((a.spacing * mb + b.spacing * am) / (am + mb)).min(cap); // eq. (6)
@@ -201,7 +200,9 @@ pub(super) fn check_discretised(
             .map_err(MeshError::Geometry)?;
     }
     for &p in &valid.embedded_points {
-        synthetic.add_embedded_point(p).map_err(MeshError::Geometry)?;
+        synthetic
+            .add_embedded_point(p)
+            .map_err(MeshError::Geometry)?;
     }
     let Err(error) = synthetic.validate() else {
         return Ok(());
@@ -242,16 +243,16 @@ pub(super) fn check_discretised(
             domain,
             ring,
             edge,
-        } => (
-            ring_edge(*domain, *ring, *edge),
-            line_edge(*line, *segment),
-        ),
+        } => (ring_edge(*domain, *ring, *edge), line_edge(*line, *segment)),
         E::EmbeddedLinesCross {
             line_a,
             segment_a,
             line_b,
             segment_b,
-        } => (line_edge(*line_a, *segment_a), line_edge(*line_b, *segment_b)),
+        } => (
+            line_edge(*line_a, *segment_a),
+            line_edge(*line_b, *segment_b),
+        ),
         E::CoincidentPoints { first, second, .. } => {
             (graph_edge_of_point(*first), graph_edge_of_point(*second))
         }
@@ -284,11 +285,17 @@ pub(super) fn check_discretised(
         (Some(a), Some(b)) if a == b => (a, "crosses or touches itself".to_owned()),
         (Some(a), _) => (
             a,
-            format!("crosses or touches {}", other.map_or("another boundary".into(), describe)),
+            format!(
+                "crosses or touches {}",
+                other.map_or("another boundary".into(), describe)
+            ),
         ),
         (None, Some(b)) => (
             b,
-            format!("crosses or touches {}", mine.map_or("another boundary".into(), describe)),
+            format!(
+                "crosses or touches {}",
+                mine.map_or("another boundary".into(), describe)
+            ),
         ),
         (None, None) => {
             // A rule not about two edges (an inner ring pushed outside its

@@ -129,8 +129,8 @@ const MAX_SUBDIVISION_DEPTH: u32 = 60;
 struct PlannedChain {
     /// Position, spacing and (on a curve) parameter of each point.
     points: Vec<(DVec2, f64, f64)>,
-    /// Parameters of the edge's ends on its curve.
-    ends: Option<(f64, f64)>,
+    /// The edge's curve and the parameters of its ends there.
+    ends: Option<(u32, f64, f64)>,
 }
 
 /// Creates the vertices of all input points and boundary points and inserts
@@ -176,16 +176,24 @@ pub fn insert_boundary_points(
             let p = valid.points[i as usize];
             frame.to_local(p.x, p.y)
         };
-        let (sa, sb) = (input_spacing[edge.a as usize], input_spacing[edge.b as usize]);
+        let (sa, sb) = (
+            input_spacing[edge.a as usize],
+            input_spacing[edge.b as usize],
+        );
         let room = settings.max_vertices.saturating_sub(vertices);
         let mut points = Vec::new();
         let mut ends = None;
-        let fits = match segmentation.segment_of_edge[planned.len()] {
+        let fits = match segmentation
+            .segment_of_edge
+            .get(planned.len())
+            .copied()
+            .flatten()
+        {
             Some((s, k)) => {
                 curved_chains = true;
                 let curve = &curves[s as usize];
                 let (ua, ub) = edge_parameters(curve, &segmentation.curved[s as usize], k as usize);
-                ends = Some((ua, ub));
+                ends = Some((s, ua, ub));
                 curves::subdivide_curved(
                     curve,
                     CurvePoint { u: ua, spacing: sa },
@@ -268,7 +276,7 @@ pub fn insert_boundary_points(
             EdgeKind::Ring => CONSTRAINED,
             EdgeKind::Embedded { .. } => CONSTRAINED | TRANSPARENT,
         };
-        let curve = segmentation.segment_of_edge[e].zip(plan.ends).map(|((s, _), (ua, ub))| {
+        let curve = plan.ends.map(|(s, ua, ub)| {
             let mut parameters = Vec::with_capacity(vertices.len());
             parameters.push(ua);
             parameters.extend(plan.points.iter().map(|&(_, _, u)| u));

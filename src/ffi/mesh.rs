@@ -57,8 +57,8 @@ pub struct psm_report {
     pub smoothing_refused: i64,
     /// Edge flips made to restore the Delaunay property.
     pub flips: i64,
-    /// Input edges marked curved that were meshed as straight edges.
-    pub curved_edges_as_straight: i64,
+    /// Curved segments of the boundary, each meshed on its interpolating B-spline.
+    pub curved_segments: i64,
     /// Nodes in the mesh.
     pub nodes: i64,
     /// Triangles in the mesh.
@@ -100,7 +100,7 @@ impl From<&Report> for psm_report {
             smoothing_moves: count(report.smoothing_moves),
             smoothing_refused: count(report.smoothing_refused),
             flips: count(report.flips),
-            curved_edges_as_straight: count(report.curved_edges_as_straight),
+            curved_segments: count(report.curved_segments),
             nodes: count(report.nodes),
             triangles: count(report.triangles),
             budget_exhausted: i32::from(report.budget_exhausted),

@@ -52,7 +52,7 @@ fn lap(clock: &mut Instant) -> f64 {
 fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshError> {
     let started = Instant::now();
     let mut report = Report {
-        curved_edges_as_straight: valid.curved_edges,
+        curved_segments: valid.segmentation.curved.len(),
         ..Report::default()
     };
     let mut clock = Instant::now();

@@ -116,11 +116,7 @@ impl Options {
         }
         let n = self.min_points_per_turn;
         if !(n == 0.0 || (1.0..=10_000.0).contains(&n)) {
-            return bad(
-                "min_points_per_turn",
-                n,
-                "must be 0 (off) or in [1, 10000]",
-            );
+            return bad("min_points_per_turn", n, "must be 0 (off) or in [1, 10000]");
         }
         Ok(())
     }

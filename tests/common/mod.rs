@@ -582,14 +582,54 @@ pub fn domain_areas(geometry: &Geometry) -> Vec<(i32, f64)> {
         .collect()
 }
 
-/// The triangle areas of each domain sum to that domain's area (shoelace of
-/// its input rings, outer minus inner) within 1e-9 relative, and so does the
-/// total. Meant for straight-edged input: with curved edges the mesh covers
-/// the curved domain, not the polygon of its data points.
+/// True when some ring edge of `geometry` is flagged curved.
+pub fn has_curves(geometry: &Geometry) -> bool {
+    geometry
+        .domains
+        .iter()
+        .flat_map(|d| &d.rings)
+        .any(|r| r.curved.iter().any(|&c| c))
+}
+
+/// Per domain id: the area inside the domain's discretised boundary, the
+/// shoelace sum over its entries of `Mesh::boundary_edges` (each runs with
+/// the domain on its left, so holes and nested domains subtract), taken
+/// from the first node so that UTM-sized coordinates keep their precision.
+pub fn discretised_domain_areas(mesh: &Mesh, geometry: &Geometry) -> Vec<(i32, f64)> {
+    let origin = mesh.nodes.first().copied().unwrap_or_default();
+    geometry
+        .domains
+        .iter()
+        .map(|d| {
+            let twice: f64 = mesh
+                .boundary_edges
+                .iter()
+                .filter(|e| e.domain == d.id)
+                .map(|e| {
+                    let [a, b] = e.nodes.map(|n| mesh.nodes[n as usize]);
+                    (a[0] - origin[0]) * (b[1] - origin[1])
+                        - (b[0] - origin[0]) * (a[1] - origin[1])
+                })
+                .sum();
+            (d.id, 0.5 * twice)
+        })
+        .collect()
+}
+
+/// The triangle areas of each domain sum to that domain's area within 1e-9
+/// relative, and so does the total. The domain's area is the shoelace of its
+/// input rings (outer minus inner) for straight-edged input; with curved
+/// edges the mesh covers the curved domain, not the polygon of its data
+/// points, so the area is the one inside the discretised boundary
+/// ([`discretised_domain_areas`]).
 pub fn check_area(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
     check_arrays(mesh)?;
     let mut p = Problems::new("triangle areas sum to the domain area (1e-9 relative)");
-    let expected = domain_areas(geometry);
+    let expected = if has_curves(geometry) {
+        discretised_domain_areas(mesh, geometry)
+    } else {
+        domain_areas(geometry)
+    };
     let total_expected: f64 = expected.iter().map(|e| e.1).sum();
     let mut by_domain: HashMap<i32, f64> = HashMap::new();
     for (t, tri) in mesh.triangles.iter().enumerate() {
