@@ -100,6 +100,8 @@ module psmesh
   public :: psm_set_spacing_factor, psm_set_max_nodes, psm_set_index_base
   public :: psm_get_method, psm_get_alpha, psm_get_smoothing_iterations, psm_get_relaxation
   public :: psm_get_spacing_factor, psm_get_max_nodes, psm_get_index_base
+  public :: psm_set_spline_degree, psm_get_spline_degree
+  public :: psm_set_min_points_per_turn, psm_get_min_points_per_turn
   public :: psm_generate, psm_mesh_destroy
   public :: psm_mesh_nodes, psm_mesh_spacing, psm_mesh_triangles, psm_mesh_domains
   public :: psm_mesh_neighbors, psm_mesh_boundary_edges, psm_mesh_report, psm_mesh_index_base
@@ -257,6 +259,38 @@ module psmesh
        real(c_double), value :: value
        integer(c_int) :: status
      end function c_psm_options_set_alpha
+
+     function c_psm_options_set_spline_degree(options, value) &
+          bind(C, name="psm_options_set_spline_degree") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_spline_degree
+
+     function c_psm_options_get_spline_degree(options, value) &
+          bind(C, name="psm_options_get_spline_degree") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_spline_degree
+
+     function c_psm_options_set_min_points_per_turn(options, value) &
+          bind(C, name="psm_options_set_min_points_per_turn") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_min_points_per_turn
+
+     function c_psm_options_get_min_points_per_turn(options, value) &
+          bind(C, name="psm_options_get_min_points_per_turn") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_min_points_per_turn
 
      function c_psm_options_set_smoothing_iterations(options, value) &
           bind(C, name="psm_options_set_smoothing_iterations") result(status)
@@ -718,7 +752,48 @@ contains
     ierr = int(c_psm_options_set_alpha(options%ptr, alpha))
   end subroutine psm_set_alpha
 
-  !> Laplacian smoothing sweeps (eq. 14), in [0, 1000]; 0 turns smoothing
+  !> Degree of the interpolating B-splines of curved segments, in [1, 7];
+  !> default 3 (cubic). Out of range: PSM_INVALID_ARGUMENT.
+  subroutine psm_set_spline_degree(options, degree, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(in) :: degree
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_spline_degree(options%ptr, int(degree, c_int32_t)))
+  end subroutine psm_set_spline_degree
+
+  !> The B-spline degree of curved segments.
+  subroutine psm_get_spline_degree(options, degree, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(out) :: degree
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    degree = -1
+    ierr = int(c_psm_options_get_spline_degree(options%ptr, value))
+    if (ierr == PSM_OK) degree = int(value)
+  end subroutine psm_get_spline_degree
+
+  !> Curvature refinement N: the spacing on a curve is capped at 2 pi R / N
+  !> (R the radius of curvature); 0 turns it off (the default), otherwise
+  !> N is in [1, 10000]. Out of range: PSM_INVALID_ARGUMENT.
+  subroutine psm_set_min_points_per_turn(options, points_per_turn, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(in) :: points_per_turn
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_min_points_per_turn(options%ptr, points_per_turn))
+  end subroutine psm_set_min_points_per_turn
+
+  !> The curvature refinement N (0: off).
+  subroutine psm_get_min_points_per_turn(options, points_per_turn, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(out) :: points_per_turn
+    integer, intent(out) :: ierr
+    real(c_double) :: value
+    points_per_turn = 0.0_c_double
+    ierr = int(c_psm_options_get_min_points_per_turn(options%ptr, value))
+    if (ierr == PSM_OK) points_per_turn = value
+  end subroutine psm_get_min_points_per_turn
+
+  !> Laplacian smoothing sweeps (eq. (14)), in [0, 1000]; 0 turns smoothing
   !> off; default 4. Out of range: PSM_INVALID_ARGUMENT.
   subroutine psm_set_smoothing_iterations(options, iterations, ierr)
     type(psm_options_t), intent(in) :: options

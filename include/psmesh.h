@@ -29,7 +29,7 @@
 
 /**
  * `psm_options_set_method` value for the direct interior-point method
- * (paper III.F.1, eq. 10-11), the default.
+ * (paper III.F.1, eq. (10) and eq. (11)), the default.
  */
 #define PSM_METHOD_DIRECT 0
 
@@ -114,7 +114,7 @@ typedef struct psm_report {
    */
   int64_t input_points;
   /**
-   * Points added on boundary edges by recursive midpoint insertion (eq. 5-6).
+   * Points added on boundary edges by recursive midpoint insertion (eq. (5) and eq. (6)).
    */
   int64_t boundary_points;
   /**
@@ -211,6 +211,48 @@ typedef struct psm_report {
 #ifdef __cplusplus
 extern "C" {
 #endif /* __cplusplus */
+
+/**
+ * Sets the degree of the interpolating B-splines of curved segments, in
+ * [1, 7]; default 3 (cubic). A segment with too few data points for the
+ * degree gets a lower one (3 points: a quadratic, 2: a straight line).
+ * Out of range: `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
+enum psm_status psm_options_set_spline_degree(struct psm_options *options, int32_t degree);
+
+/**
+ * Writes the B-spline degree to `*out_degree`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_degree` must point to one `int32_t`.
+ */
+enum psm_status psm_options_get_spline_degree(const struct psm_options *options,
+                                              int32_t *out_degree);
+
+/**
+ * Sets the curvature refinement N (as Gmsh's MeshSizeFromCurvature): when
+ * N > 0 the spacing on a curved segment is capped at 2 pi R / N, R the
+ * local radius of curvature, so a full turn gets at least N boundary
+ * points. 0 turns it off (the default); otherwise N is in [1, 10000]. Out of
+ * range: `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
+enum psm_status psm_options_set_min_points_per_turn(struct psm_options *options,
+                                                    double points_per_turn);
+
+/**
+ * Writes the curvature refinement N (0: off) to `*out_points_per_turn`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_points_per_turn` must point to one `double`.
+ */
+enum psm_status psm_options_get_min_points_per_turn(const struct psm_options *options,
+                                                    double *out_points_per_turn);
 
 /**
  * Creates an empty geometry.
@@ -624,7 +666,7 @@ enum psm_status psm_options_set_method(struct psm_options *options, int32_t meth
 enum psm_status psm_options_set_alpha(struct psm_options *options, double alpha);
 
 /**
- * Sets the number of Laplacian smoothing sweeps (eq. 14), in [0, 1000]; 0
+ * Sets the number of Laplacian smoothing sweeps (eq. (14)), in [0, 1000]; 0
  * turns smoothing off; default 4. Out of range (negative or above 1000):
  * `PSM_INVALID_ARGUMENT`.
  *

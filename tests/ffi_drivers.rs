@@ -435,6 +435,21 @@ fn valgrind_c_threads_shared() {
 }
 
 #[test]
+fn c_curved_static() {
+    run_c_driver("curved", Linkage::Static);
+}
+
+#[test]
+fn c_curved_shared() {
+    run_c_driver("curved", Linkage::Shared);
+}
+
+#[test]
+fn valgrind_c_curved_shared() {
+    run_c_driver_under_valgrind("curved");
+}
+
+#[test]
 fn fortran_groundwater_static() {
     run_fortran_driver(Linkage::Static);
 }

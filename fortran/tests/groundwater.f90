@@ -241,6 +241,8 @@ program groundwater
   call check(ierr == PSM_NULL_ARGUMENT, 'an uncreated geometry gives PSM_NULL_ARGUMENT')
   call check(index(psm_last_error(), 'geometry') > 0, 'the message names the argument')
 
+  call curved_island()
+
   call psm_geometry_destroy(broken)
   call psm_mesh_destroy(mesh)
   call psm_mesh_destroy(no_mesh)
@@ -255,6 +257,81 @@ program groundwater
   write (*, '(a)') 'groundwater: all checks passed'
 
 contains
+
+  !> A round island aquifer (radius 1000 m, 16 data points) with a round lake
+  !> (radius 300 m, 10 data points), every edge curved: the mesh follows the
+  !> interpolating B-splines, so its area is the annulus's own, not the
+  !> polygons' (1.6 % smaller), and its boundary nodes lie on the circles.
+  subroutine curved_island()
+    integer, parameter :: n_shore = 16, n_pond = 10
+    real(c_double), parameter :: pi = 3.14159265358979323846_c_double
+    type(psm_geometry_t) :: island
+    type(psm_options_t) :: defaults
+    type(psm_mesh_t) :: island_mesh
+    type(psm_report_t) :: island_report
+    real(c_double) :: shore(2, n_shore), pond(2, n_pond), s_shore(n_shore), s_pond(n_pond)
+    real(c_double), allocatable :: nodes(:, :)
+    integer(c_int32_t), allocatable :: corners(:, :), rims(:, :)
+    real(c_double) :: annulus, mesh_area, radius, worst
+    integer :: first_shore, first_pond, j, e
+    do j = 1, n_shore
+       shore(:, j) = 1000.0_c_double * [cos(2 * pi * (j - 1) / n_shore), sin(2 * pi * (j - 1) / n_shore)]
+    end do
+    do j = 1, n_pond ! clockwise: a hole
+       pond(:, j) = 300.0_c_double * [cos(-2 * pi * (j - 1) / n_pond), sin(-2 * pi * (j - 1) / n_pond)]
+    end do
+    s_shore = 60.0_c_double
+    s_pond = 30.0_c_double
+    call psm_geometry_create(island, ierr)
+    call expect_ok('psm_geometry_create (island)')
+    call psm_add_points(island, shore, s_shore, first_shore, ierr)
+    call expect_ok('psm_add_points (shore)')
+    call psm_add_points(island, pond, s_pond, first_pond, ierr)
+    call expect_ok('psm_add_points (pond)')
+    call psm_add_domain(island, 1, ierr)
+    call expect_ok('psm_add_domain (island)')
+    call psm_add_curved_ring(island, 1, [(first_shore + j - 1, j = 1, n_shore)], &
+         [(.true., j = 1, n_shore)], ierr)
+    call expect_ok('psm_add_curved_ring (shore)')
+    call psm_add_curved_ring(island, 1, [(first_pond + j - 1, j = 1, n_pond)], &
+         [(.true., j = 1, n_pond)], ierr)
+    call expect_ok('psm_add_curved_ring (pond)')
+    call psm_options_create(defaults, ierr)
+    call expect_ok('psm_options_create (island)')
+    call psm_generate(island, defaults, island_mesh, ierr)
+    call expect_ok('psm_generate (island)')
+    call psm_mesh_nodes(island_mesh, nodes, ierr)
+    call expect_ok('psm_mesh_nodes (island)')
+    call psm_mesh_triangles(island_mesh, corners, ierr)
+    call expect_ok('psm_mesh_triangles (island)')
+    call psm_mesh_boundary_edges(island_mesh, rims, ierr)
+    call expect_ok('psm_mesh_boundary_edges (island)')
+    call psm_mesh_report(island_mesh, island_report, ierr)
+    call expect_ok('psm_mesh_report (island)')
+    if (failures == 0) then
+       mesh_area = 0.0_c_double
+       do j = 1, size(corners, 2)
+          mesh_area = mesh_area + signed_area(nodes(:, corners(1, j)), nodes(:, corners(2, j)), &
+               nodes(:, corners(3, j)))
+       end do
+       annulus = pi * (1000.0_c_double**2 - 300.0_c_double**2)
+       worst = 0.0_c_double
+       do e = 1, size(rims, 2)
+          radius = norm2(nodes(:, rims(1, e)))
+          worst = max(worst, min(abs(radius - 1000.0_c_double), abs(radius - 300.0_c_double)))
+       end do
+       write (*, '(a, i0, a, f0.3, a, f0.3, a, es9.2, a)') 'curved island: ', size(corners, 2), &
+            ' triangles, area ', mesh_area, ' m2 (annulus ', annulus, '), nodes within ', worst, &
+            ' m of the circles'
+       call check(island_report%curved_segments == 2, 'two curved segments')
+       call check(abs(mesh_area - annulus) <= 2.0e-3_c_double * annulus, &
+            'the island mesh has the area of the curves')
+       call check(worst <= 1.0_c_double, 'boundary nodes on the circles')
+    end if
+    call psm_mesh_destroy(island_mesh)
+    call psm_options_destroy(defaults)
+    call psm_geometry_destroy(island)
+  end subroutine curved_island
 
   subroutine check(condition, what)
     logical, intent(in) :: condition

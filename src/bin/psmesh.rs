@@ -56,7 +56,7 @@ struct MeshArgs {
     #[arg(long, value_name = "A", default_value_t = Options::default().alpha)]
     alpha: f64,
 
-    /// Laplacian smoothing sweeps (eq. 14); 0 turns smoothing off.
+    /// Laplacian smoothing sweeps (eq. (14)); 0 turns smoothing off.
     #[arg(long, value_name = "N", default_value_t = Options::default().smoothing_iterations)]
     smooth: u32,
 
@@ -72,7 +72,7 @@ struct MeshArgs {
 /// Interior point methods selectable on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Method {
-    /// The direct method (III.F.1, eq. 10-11).
+    /// The direct method (III.F.1, eq. (10) and eq. (11)).
     Direct,
 }
 

@@ -35,7 +35,7 @@ pub const PSM_BOUNDARY_EDGE_VALUES: usize = 5;
 pub struct psm_report {
     /// Data points referenced by rings or embedded features.
     pub input_points: i64,
-    /// Points added on boundary edges by recursive midpoint insertion (eq. 5-6).
+    /// Points added on boundary edges by recursive midpoint insertion (eq. (5) and eq. (6)).
     pub boundary_points: i64,
     /// Boundary segments found missing after boundary-point insertion.
     pub lost_edges: i64,

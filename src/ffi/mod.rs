@@ -24,6 +24,7 @@
 //! queries write indices with the index base chosen in the options (0 or 1).
 
 mod boundary;
+pub mod curve_options;
 pub mod geometry;
 pub mod info;
 pub mod mesh;

@@ -16,7 +16,7 @@ pub struct psm_options {
 }
 
 /// `psm_options_set_method` value for the direct interior-point method
-/// (paper III.F.1, eq. 10-11), the default.
+/// (paper III.F.1, eq. (10) and eq. (11)), the default.
 pub const PSM_METHOD_DIRECT: i32 = 0;
 
 /// Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
@@ -63,7 +63,7 @@ pub unsafe extern "C" fn psm_options_free(options: *mut psm_options) {
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.
-unsafe fn update(
+pub(super) unsafe fn update(
     options: *mut psm_options,
     change: impl FnOnce(&mut Options),
 ) -> Result<(), Failure> {
@@ -127,7 +127,7 @@ pub unsafe extern "C" fn psm_options_set_alpha(
     })
 }
 
-/// Sets the number of Laplacian smoothing sweeps (eq. 14), in [0, 1000]; 0
+/// Sets the number of Laplacian smoothing sweeps (eq. (14)), in [0, 1000]; 0
 /// turns smoothing off; default 4. Out of range (negative or above 1000):
 /// `PSM_INVALID_ARGUMENT`.
 ///
@@ -244,7 +244,7 @@ pub unsafe extern "C" fn psm_options_set_index_base(
 ///
 /// # Safety
 /// `options` must be a live handle; `out` must point to one writable `T`.
-unsafe fn read<T>(
+pub(super) unsafe fn read<T>(
     options: *const psm_options,
     out: *mut T,
     value: impl FnOnce(&psm_options) -> T,

@@ -499,3 +499,50 @@ fn json_numbers_one_ulp_apart_stay_apart_through_the_c_abi() {
         "the corners at x = {near} reach the mesh bit for bit ({corner_nodes} nodes)"
     );
 }
+
+#[test]
+fn curve_options_read_back_and_refuse_their_out_of_range_values() {
+    use super::curve_options::*;
+    let mut handle: *mut psm_options = ptr::null_mut();
+    let (mut degree, mut per_turn) = (-1i32, -1.0f64);
+    // SAFETY: a valid out-pointer and live outputs; the handle is freed at the end.
+    unsafe {
+        assert_eq!(psm_options_new(&mut handle), psm_status::PSM_OK);
+        assert_eq!(
+            psm_options_get_spline_degree(handle, &mut degree),
+            psm_status::PSM_OK
+        );
+        assert_eq!(degree, 3);
+        assert_eq!(psm_options_set_spline_degree(handle, 5), psm_status::PSM_OK);
+        for bad in [-1, 0, 8] {
+            assert_eq!(
+                psm_options_set_spline_degree(handle, bad),
+                psm_status::PSM_INVALID_ARGUMENT
+            );
+            assert!(last_error().contains("spline_degree"), "{}", last_error());
+        }
+        assert_eq!(
+            psm_options_get_spline_degree(handle, &mut degree),
+            psm_status::PSM_OK
+        );
+        assert_eq!(degree, 5);
+        assert_eq!(
+            psm_options_set_min_points_per_turn(handle, 24.0),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_set_min_points_per_turn(handle, 0.5),
+            psm_status::PSM_INVALID_ARGUMENT
+        );
+        assert_eq!(
+            psm_options_get_min_points_per_turn(handle, &mut per_turn),
+            psm_status::PSM_OK
+        );
+        assert_eq!(per_turn, 24.0);
+        assert_eq!(
+            psm_options_get_spline_degree(handle, ptr::null_mut()),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        psm_options_free(handle);
+    }
+}
