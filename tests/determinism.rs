@@ -108,11 +108,31 @@ fn same_input_twice_gives_bitwise_identical_mesh() {
     }
 }
 
+/// The options each translated case is meshed with. Translation rounds the
+/// input coordinates, so connectivity can only survive it where no decision
+/// of the mesher is an exact tie. The square with its square hole is a
+/// lattice: its equidistributed boundary points (steps of L / n) make
+/// exactly cocircular quadruples whose incircle tests the rounding of the
+/// translation tips one way or the other, so it is checked with the paper's
+/// halving, whose dyadic steps stay a lattice in either frame.
+fn translation_options(geometry: &Geometry) -> psmesh::Options {
+    let boundary_method = if geometry.name == "square_with_square_hole" {
+        psmesh::BoundaryMethod::Halving
+    } else {
+        psmesh::BoundaryMethod::Equidistributed
+    };
+    psmesh::Options {
+        boundary_method,
+        ..psmesh::Options::default()
+    }
+}
+
 #[test]
 fn translated_input_gives_same_connectivity_and_translated_nodes() {
     for geometry in cases() {
-        let here = mesh_default(&geometry);
-        let far = mesh_default(&translated(&geometry));
+        let options = translation_options(&geometry);
+        let here = psmesh::generate(&geometry, &options).unwrap();
+        let far = psmesh::generate(&translated(&geometry), &options).unwrap();
         if let Some(why) = connectivity_difference(&here, &far) {
             panic!("{}: translated by {SHIFT:?}: {why}", geometry.name);
         }

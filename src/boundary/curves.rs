@@ -104,6 +104,47 @@ pub(super) fn subdivide_curved(
     subdivide_curved(curve, m, b, points_per_turn, max_depth - 1, max_points, out)
 }
 
+/// Appends to `out` the points equidistributed in the spacing metric
+/// strictly between `a` and `b` on `curve` (see `equidistribute`): distances
+/// along the curve, the spacing linear in arc length between the ends as
+/// eq. (6) gives it, capped by the curvature option. Returns false when
+/// more than `max_points` points would be needed.
+pub(super) fn equidistribute_curved(
+    curve: &BSpline,
+    a: CurvePoint,
+    b: CurvePoint,
+    points_per_turn: f64,
+    max_points: usize,
+    out: &mut Vec<(DVec2, f64, f64)>,
+) -> bool {
+    let length = curve.arc_length(a.u, b.u).abs();
+    // The parameter at distance s from a along the curve, measured from the
+    // end with the lower parameter so the inversion always runs forward.
+    let at = |s: f64| {
+        if a.u <= b.u {
+            curve.parameter_at_arc_length(a.u, s)
+        } else {
+            curve.parameter_at_arc_length(b.u, length - s)
+        }
+    };
+    let cap = |s: f64| curvature_cap(curve, at(s), points_per_turn);
+    let capped: Option<&dyn Fn(f64) -> f64> = if points_per_turn > 0.0 {
+        Some(&cap)
+    } else {
+        None
+    };
+    match super::equidistribute::equidistribute(length, a.spacing, b.spacing, capped, max_points) {
+        Some(along) => {
+            out.extend(along.into_iter().map(|(s, h)| {
+                let u = at(s);
+                (curve.point(u), h, u)
+            }));
+            true
+        }
+        None => false,
+    }
+}
+
 /// The parameters of the ends of graph edge `k` of `segment` on its curve,
 /// in the direction of the graph edge (from its `a` to its `b`).
 pub(super) fn edge_parameters(curve: &BSpline, segment: &CurvedSegment, k: usize) -> (f64, f64) {

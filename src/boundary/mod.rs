@@ -15,6 +15,7 @@
 
 pub mod bspline;
 mod curves;
+mod equidistribute;
 
 use crate::error::MeshError;
 use crate::geometry::{EdgeKind, ValidGeometry};
@@ -29,9 +30,26 @@ use glam::DVec2;
 /// Stage name in errors.
 const STAGE: &str = "boundary points";
 
+/// How boundary points are placed along each edge (III.C).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum BoundaryMethod {
+    /// The paper's recursive midpoint insertion, eq. (5) and eq. (6): pieces
+    /// of L / 2^k, between 1 and 2 times the spacing.
+    Halving,
+    /// Equidistribution in the spacing metric: the whole number of pieces
+    /// nearest to the integral of 1 / h along the edge, at equal steps of
+    /// that integral, so pieces match the spacing (the default).
+    #[default]
+    Equidistributed,
+}
+
 /// What the boundary stage needs of the options.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoundarySettings {
+    /// How points are placed along each edge.
+    pub method: BoundaryMethod,
     /// Multiplies every input spacing.
     pub spacing_factor: f64,
     /// Degree of the interpolating B-splines (3: cubic).
@@ -183,28 +201,35 @@ pub fn insert_boundary_points(
         let room = settings.max_vertices.saturating_sub(vertices);
         let mut points = Vec::new();
         let mut ends = None;
-        let fits = match segmentation
+        let segment = segmentation
             .segment_of_edge
             .get(planned.len())
             .copied()
-            .flatten()
-        {
-            Some((s, k)) => {
+            .flatten();
+        let fits = match (segment, settings.method) {
+            (Some((s, k)), method) => {
                 curved_chains = true;
                 let curve = &curves[s as usize];
                 let (ua, ub) = edge_parameters(curve, &segmentation.curved[s as usize], k as usize);
                 ends = Some((s, ua, ub));
-                curves::subdivide_curved(
-                    curve,
-                    CurvePoint { u: ua, spacing: sa },
-                    CurvePoint { u: ub, spacing: sb },
-                    per_turn,
-                    MAX_SUBDIVISION_DEPTH,
-                    room,
-                    &mut points,
-                )
+                let a = CurvePoint { u: ua, spacing: sa };
+                let b = CurvePoint { u: ub, spacing: sb };
+                match method {
+                    BoundaryMethod::Halving => curves::subdivide_curved(
+                        curve,
+                        a,
+                        b,
+                        per_turn,
+                        MAX_SUBDIVISION_DEPTH,
+                        room,
+                        &mut points,
+                    ),
+                    BoundaryMethod::Equidistributed => {
+                        curves::equidistribute_curved(curve, a, b, per_turn, room, &mut points)
+                    }
+                }
             }
-            None => {
+            (None, BoundaryMethod::Halving) => {
                 let mut straight = Vec::new();
                 let fits = subdivide_straight(
                     local(edge.a),
@@ -217,6 +242,21 @@ pub fn insert_boundary_points(
                 );
                 points.extend(straight.into_iter().map(|(p, s)| (p, s, 0.0)));
                 fits
+            }
+            (None, BoundaryMethod::Equidistributed) => {
+                let (pa, pb) = (local(edge.a), local(edge.b));
+                let length = pa.distance(pb);
+                match equidistribute::equidistribute(length, sa, sb, None, room) {
+                    Some(along) => {
+                        points.extend(
+                            along
+                                .into_iter()
+                                .map(|(s, h)| (pa + (pb - pa) * (s / length), h, 0.0)),
+                        );
+                        true
+                    }
+                    None => false,
+                }
             }
         };
         if !fits {

@@ -6,7 +6,7 @@
 mod options;
 mod output;
 
-pub use options::{InteriorMethod, Options};
+pub use options::{BoundaryMethod, InteriorMethod, Options};
 
 use std::time::Instant;
 
@@ -68,6 +68,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
 
     // III.C-D: boundary points.
     let settings = BoundarySettings {
+        method: options.boundary_method,
         spacing_factor: options.spacing_factor,
         spline_degree: options.spline_degree as usize,
         min_points_per_turn: options.min_points_per_turn,

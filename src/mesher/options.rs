@@ -1,6 +1,7 @@
 //! [`Options`]: every knob of the mesher with its documented default and
 //! range, checked once by [`Options::validate`] before any stage runs.
 
+pub use crate::boundary::BoundaryMethod;
 use crate::error::MeshError;
 
 /// How interior points are generated (paper III.F).
@@ -45,6 +46,11 @@ pub struct Options {
     /// insertion reaches it, insertion stops, the mesh is returned and
     /// [`crate::Report::budget_exhausted`] is set. Default: 50,000,000.
     pub max_nodes: usize,
+    /// How boundary points are placed along each edge. Default:
+    /// [`BoundaryMethod::Equidistributed`] (pieces that match the spacing);
+    /// [`BoundaryMethod::Halving`] is the paper's recursive midpoint
+    /// insertion of eq. (5) and eq. (6).
+    pub boundary_method: BoundaryMethod,
     /// Degree of the interpolating B-splines of curved segments (eq. (3),
     /// eq. (4)), in [1, 7]: 3 (cubic) by default. A segment with fewer data
     /// points than the degree needs gets a lower degree (an open segment of
@@ -66,6 +72,7 @@ impl Default for Options {
             relaxation: 0.8,
             spacing_factor: 1.0,
             max_nodes: 50_000_000,
+            boundary_method: BoundaryMethod::Equidistributed,
             spline_degree: 3,
             min_points_per_turn: 0.0,
         }

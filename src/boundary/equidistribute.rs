@@ -1,0 +1,201 @@
+//! Boundary points that match the spacing: each edge (straight or a piece
+//! of a curve) gets the whole number of pieces nearest to its length in the
+//! spacing metric, n = round(integral of ds / h(s)), and its points sit at
+//! equal steps of that integral, so every piece is as close to its local
+//! spacing as a whole number of pieces allows. Recursive halving (eq. (5),
+//! eq. (6)) can only give pieces of L / 2^k, between 1 and 2 times the
+//! spacing.
+//!
+//! The spacing h(s) along an edge is the one eq. (6) gives at every point:
+//! linear in the distance along the edge between the spacings of its ends,
+//! capped by the curvature option on curves. Without the cap the integral
+//! and its inverse have a closed form; with it they are summed over a fine
+//! sampling of the edge.
+
+/// Most samples the capped integral takes per edge.
+const MAX_SAMPLES: usize = 1 << 16;
+
+/// Fewest samples the capped integral takes per edge.
+const MIN_SAMPLES: usize = 64;
+
+/// The distances from the edge's first end (in [0, length]) and the
+/// spacings of the points strictly inside an edge of `length` whose ends
+/// have spacings `h0` and `h1`; `cap(s)` bounds the spacing at distance `s`
+/// (`None`: no cap). `None` when more than `max_points` points would be
+/// needed, or the figures are not finite.
+pub(super) fn equidistribute(
+    length: f64,
+    h0: f64,
+    h1: f64,
+    cap: Option<&dyn Fn(f64) -> f64>,
+    max_points: usize,
+) -> Option<Vec<(f64, f64)>> {
+    if !(length.is_finite() && length > 0.0 && h0 > 0.0 && h1 > 0.0) {
+        return Some(Vec::new());
+    }
+    let linear = |s: f64| h0 + (h1 - h0) * (s / length);
+    match cap {
+        None => {
+            // integral_0^s ds / h = (L / dh) ln(h(s) / h0), or s / h0 when dh = 0.
+            let dh = h1 - h0;
+            let flat = dh.abs() <= 1e-12 * h0.max(h1);
+            let total = if flat {
+                length / h0
+            } else {
+                length / dh * (h1 / h0).ln()
+            };
+            let pieces = pieces_for(total, max_points)?;
+            Some(
+                (1..pieces)
+                    .map(|k| {
+                        let t = total * k as f64 / pieces as f64;
+                        let s = if flat {
+                            t * h0
+                        } else {
+                            h0 * ((t * dh / length).exp() - 1.0) * length / dh
+                        };
+                        let s = s.clamp(0.0, length);
+                        (s, linear(s))
+                    })
+                    .collect(),
+            )
+        }
+        Some(cap) => {
+            let h = |s: f64| linear(s).min(cap(s));
+            // Enough samples that each is a fraction of the smallest spacing
+            // met at the sample points (bounded either way).
+            let coarse = (0..=MIN_SAMPLES)
+                .map(|k| h(length * k as f64 / MIN_SAMPLES as f64))
+                .fold(f64::INFINITY, f64::min);
+            let wanted = (8.0 * length / coarse).ceil();
+            let samples = if wanted.is_finite() {
+                (wanted as usize).clamp(MIN_SAMPLES, MAX_SAMPLES)
+            } else {
+                MAX_SAMPLES
+            };
+            // Cumulative integral by the trapezoidal rule.
+            let step = length / samples as f64;
+            let mut cumulative = Vec::with_capacity(samples + 1);
+            cumulative.push(0.0);
+            let mut previous = 1.0 / h(0.0);
+            for k in 1..=samples {
+                let here = 1.0 / h(step * k as f64);
+                let last = cumulative[k - 1];
+                cumulative.push(last + 0.5 * (previous + here) * step);
+                previous = here;
+            }
+            let total = cumulative[samples];
+            let pieces = pieces_for(total, max_points)?;
+            let mut out = Vec::with_capacity(pieces.saturating_sub(1));
+            let mut at = 0usize;
+            for k in 1..pieces {
+                let t = total * k as f64 / pieces as f64;
+                while at + 1 < samples && cumulative[at + 1] < t {
+                    at += 1;
+                }
+                let (c0, c1) = (cumulative[at], cumulative[at + 1]);
+                let fraction = if c1 > c0 { (t - c0) / (c1 - c0) } else { 0.0 };
+                let s = (step * (at as f64 + fraction)).clamp(0.0, length);
+                out.push((s, h(s)));
+            }
+            Some(out)
+        }
+    }
+}
+
+/// Half-way cases within this relative distance of a tie round down, so
+/// that the rounding of coordinates (a geometry translated to UTM
+/// coordinates, a change of frame) cannot flip the number of pieces of an
+/// edge whose length is an odd multiple of half its spacing.
+const TIE_MARGIN: f64 = 1e-7;
+
+/// The whole number of pieces nearest to `total` (at least 1; ties and
+/// near-ties round down), or `None` when the points it needs exceed
+/// `max_points` or `total` is not finite.
+fn pieces_for(total: f64, max_points: usize) -> Option<usize> {
+    if !total.is_finite() {
+        return None;
+    }
+    let pieces = (total * (1.0 - TIE_MARGIN)).round().max(1.0);
+    if pieces - 1.0 > max_points as f64 {
+        return None;
+    }
+    Some(pieces as usize)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uniform_spacing_gives_equal_pieces_of_about_the_spacing() {
+        // Length 2, spacing 0.15: 13.33 -> 13 pieces of 0.1538 (halving: 0.25).
+        let points = equidistribute(2.0, 0.15, 0.15, None, 1000).unwrap();
+        assert_eq!(points.len(), 12);
+        let mut last = 0.0;
+        for &(s, h) in points.iter().chain(std::iter::once(&(2.0, 0.15))) {
+            assert!((s - last - 2.0 / 13.0).abs() < 1e-12, "{s} {last}");
+            assert_eq!(h, 0.15);
+            last = s;
+        }
+    }
+
+    #[test]
+    fn graded_spacing_gives_pieces_that_follow_it() {
+        let (length, h0, h1) = (1.0, 0.01, 0.1);
+        let points = equidistribute(length, h0, h1, None, 10_000).unwrap();
+        let total = length / (h1 - h0) * (h1 / h0).ln();
+        assert_eq!(points.len() + 1, total.round() as usize);
+        let mut ends = vec![(0.0, h0)];
+        ends.extend(points.iter().copied());
+        ends.push((length, h1));
+        for w in ends.windows(2) {
+            let piece = w[1].0 - w[0].0;
+            let mid = 0.5 * (w[0].1 + w[1].1);
+            let ratio = piece / mid;
+            assert!(
+                (0.9..1.1).contains(&ratio),
+                "piece {piece} vs spacing {mid}"
+            );
+        }
+    }
+
+    #[test]
+    fn half_way_lengths_round_down_whatever_the_rounding() {
+        for length in [0.9 * (1.0 - 1e-12), 0.9, 0.9 * (1.0 + 1e-12)] {
+            assert_eq!(
+                equidistribute(length, 0.2, 0.2, None, 100).unwrap().len(),
+                3
+            );
+        }
+        assert_eq!(equidistribute(0.91, 0.2, 0.2, None, 100).unwrap().len(), 4);
+    }
+
+    #[test]
+    fn short_edges_stay_one_piece_and_budgets_hold() {
+        assert!(equidistribute(0.1, 1.0, 1.0, None, 10).unwrap().is_empty());
+        assert!(equidistribute(1.0, 1e-9, 1e-9, None, 1000).is_none());
+        assert!(equidistribute(1.0, 1e-300, 1.0, None, usize::MAX).is_some());
+        assert!(equidistribute(f64::NAN, 1.0, 1.0, None, 10)
+            .unwrap()
+            .is_empty());
+    }
+
+    #[test]
+    fn a_cap_refines_where_it_bites() {
+        let cap = |s: f64| if s < 0.5 { 0.01 } else { f64::INFINITY };
+        let points = equidistribute(1.0, 0.1, 0.1, Some(&cap), 10_000).unwrap();
+        let below = points.iter().filter(|p| p.0 < 0.5).count();
+        let above = points.len() - below;
+        assert!((45..=55).contains(&below), "{below}");
+        assert!((3..=7).contains(&above), "{above}");
+        // The sampled integral matches the closed form without a cap.
+        let none = |_s: f64| f64::INFINITY;
+        let sampled = equidistribute(1.0, 0.01, 0.1, Some(&none), 10_000).unwrap();
+        let exact = equidistribute(1.0, 0.01, 0.1, None, 10_000).unwrap();
+        assert_eq!(sampled.len(), exact.len());
+        for (a, b) in sampled.iter().zip(&exact) {
+            assert!((a.0 - b.0).abs() < 1e-4, "{a:?} {b:?}");
+        }
+    }
+}
