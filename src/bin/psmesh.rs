@@ -1,24 +1,39 @@
 //! `psmesh`: the command-line program.
 //!
 //! ```text
-//! psmesh mesh GEOMETRY.json [-o MESH.vtu] [--method direct] [--alpha A]
-//!             [--smooth N] [--spacing-factor F] [--json]
+//! psmesh mesh GEOMETRY.json [-o OUT.{vtu,msh,node,disv,svg}]... [--format F]
+//!             [--method direct] [--alpha A] [--smooth N] [--spacing-factor F]
+//!             [--json] [--quiet] [writer options]
+//! psmesh check GEOMETRY.json [--json]
+//! psmesh info MESH.{vtu,msh,node} [--json]
 //! psmesh --version
 //! ```
 //!
 //! The library prints nothing; this program is where psmesh talks to people.
 //! Exit status: 0 on success, 2 when the input is invalid (a geometry rule or
-//! an option range is broken, or the mesher refuses the input: the message on
-//! stderr names the rule and the place), 1 when a file cannot be read or
-//! written. On any failure no output file is left behind.
+//! an option range is broken, the mesher refuses the input, or a mesh file
+//! is malformed: the message on stderr names the rule and the place), 1 when
+//! a file cannot be read or written, 130 / 143 when SIGINT / SIGTERM stopped
+//! it. On any failure no partial output file is left behind: files are
+//! written to a temporary file in the target's directory and renamed when
+//! complete, and a signal during writing removes the temporary file. This
+//! program installs the signal handlers; the library never does.
 
 use std::fs;
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand, ValueEnum};
-use psmesh::export::{write_vtu_file, VtuError};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use psmesh::export::{
+    read_file, write_file_cancellable, ExportError, Format, ShortFloat, SvgColoring, VtuEncoding,
+    WriteOptions,
+};
+use psmesh::geometry::EdgeKind;
 use psmesh::quality::{mesh_quality, MeshQuality};
 use psmesh::{Geometry, InteriorMethod, Mesh, MeshError, Options, Report, StageTimes};
 use serde::Serialize;
@@ -33,8 +48,12 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Mesh a geometry (psmesh-geometry JSON, version 1) and print a summary.
+    /// Mesh a geometry (psmesh-geometry JSON, version 1), write it and print a summary.
     Mesh(MeshArgs),
+    /// Validate a geometry and print what it holds, without meshing.
+    Check(CheckArgs),
+    /// Print the counts and the quality of a mesh file (.vtu, .msh, .node).
+    Info(InfoArgs),
 }
 
 /// Options of `psmesh mesh`; each default is the library's [`Options::default`].
@@ -44,25 +63,95 @@ struct MeshArgs {
     #[arg(value_name = "GEOMETRY.json")]
     geometry: PathBuf,
 
-    /// Write the mesh as a VTK XML unstructured grid (.vtu).
-    #[arg(short, long, value_name = "MESH.vtu")]
-    output: Option<PathBuf>,
+    /// Write the mesh to this file, in the format of its extension: .vtu (VTK),
+    /// .msh (Gmsh 4.1), .node (Triangle: also .ele, .neigh, .poly), .disv
+    /// (MODFLOW 6, one cell per triangle), .svg (picture). May be repeated.
+    #[arg(short, long, value_name = "OUT")]
+    output: Vec<PathBuf>,
+
+    /// Write every output in this format, whatever its extension.
+    #[arg(long, value_enum, value_name = "F")]
+    format: Option<FormatArg>,
 
     /// Interior point method (paper III.F).
     #[arg(long, value_enum, default_value_t = Method::Direct)]
     method: Method,
 
     /// Adjust parameter alpha of eq. (10), in [0.5, 2.0]; values in [0.5, 1.0] reproduce the paper.
-    #[arg(long, value_name = "A", default_value_t = Options::default().alpha)]
+    #[arg(long, value_name = "A", default_value_t = Options::default().alpha, allow_negative_numbers = true)]
     alpha: f64,
 
-    /// Laplacian smoothing sweeps (eq. 14); 0 turns smoothing off.
-    #[arg(long, value_name = "N", default_value_t = Options::default().smoothing_iterations)]
-    smooth: u32,
+    /// Laplacian smoothing sweeps (eq. 14), in [0, 1000]; 0 turns smoothing off.
+    #[arg(long, value_name = "N", default_value_t = i64::from(Options::default().smoothing_iterations), allow_negative_numbers = true)]
+    smooth: i64,
 
     /// Multiply every input spacing by F (> 0), as Gmsh's -clscale does.
-    #[arg(long, value_name = "F", default_value_t = Options::default().spacing_factor)]
+    #[arg(long, value_name = "F", default_value_t = Options::default().spacing_factor, allow_negative_numbers = true)]
     spacing_factor: f64,
+
+    /// Print one JSON object on stdout instead of the human summary.
+    #[arg(long)]
+    json: bool,
+
+    /// No progress display on stderr (it only appears on a terminal, after about a second).
+    #[arg(short, long)]
+    quiet: bool,
+
+    /// VTU data encoding: auto = ASCII up to 100,000 triangles, raw appended binary above.
+    #[arg(long, value_enum, default_value_t = EncodingArg::Auto)]
+    vtu_encoding: EncodingArg,
+
+    /// Add per-triangle quality arrays to the VTU (min_angle, max_angle, radius_ratio, area).
+    #[arg(long)]
+    quality_arrays: bool,
+
+    /// Leave the boundary edges (line cells) out of the VTU, e.g. for an OpenGeoSys bulk mesh.
+    #[arg(long)]
+    no_boundary_lines: bool,
+
+    /// First index in Triangle files, 0 or 1.
+    #[arg(long, value_name = "B", default_value_t = 1, allow_negative_numbers = true)]
+    index_base: i64,
+
+    /// Top elevation of the DISV layer.
+    #[arg(long, value_name = "Z", default_value_t = WriteOptions::default().top, allow_negative_numbers = true)]
+    top: f64,
+
+    /// Bottom elevation of the DISV layer (below --top).
+    #[arg(long, value_name = "Z", default_value_t = WriteOptions::default().botm, allow_negative_numbers = true)]
+    botm: f64,
+
+    /// Write .disv outputs as the Voronoi dual (one cell per node) instead of one cell per triangle.
+    #[arg(long)]
+    voronoi: bool,
+
+    /// What the SVG colours show.
+    #[arg(long, value_enum, default_value_t = ColorArg::Domain)]
+    svg_color: ColorArg,
+}
+
+/// Options of `psmesh check`.
+#[derive(Debug, clap::Args)]
+struct CheckArgs {
+    /// Geometry file in the psmesh-geometry JSON format, version 1.
+    #[arg(value_name = "GEOMETRY.json")]
+    geometry: PathBuf,
+
+    /// Multiply every input spacing by F for the expected triangle count.
+    #[arg(long, value_name = "F", default_value_t = 1.0, allow_negative_numbers = true)]
+    spacing_factor: f64,
+
+    /// Print one JSON object on stdout instead of the human summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Options of `psmesh info`.
+#[derive(Debug, clap::Args)]
+struct InfoArgs {
+    /// A mesh file written by psmesh: .vtu, .msh (4.1 or 2.2) or .node (with .ele, .poly).
+    #[arg(value_name = "MESH")]
+    mesh: PathBuf,
 
     /// Print one JSON object on stdout instead of the human summary.
     #[arg(long)]
@@ -76,26 +165,158 @@ enum Method {
     Direct,
 }
 
-impl MeshArgs {
-    fn options(&self) -> Options {
-        Options {
-            method: match self.method {
-                Method::Direct => InteriorMethod::Direct,
-            },
-            alpha: self.alpha,
-            smoothing_iterations: self.smooth,
-            spacing_factor: self.spacing_factor,
-            ..Options::default()
+/// `--format` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum FormatArg {
+    /// VTK XML unstructured grid.
+    Vtu,
+    /// Gmsh MSH 4.1 ASCII.
+    Msh,
+    /// Gmsh MSH 4.1 ASCII.
+    Msh41,
+    /// Gmsh MSH 2.2 ASCII.
+    Msh22,
+    /// Triangle .node/.ele/.neigh/.poly.
+    Triangle,
+    /// MODFLOW 6 DISV, one cell per triangle.
+    Disv,
+    /// MODFLOW 6 DISV, one cell per node (Voronoi dual).
+    DisvVoronoi,
+    /// SVG picture.
+    Svg,
+}
+
+impl From<FormatArg> for Format {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Vtu => Format::Vtu,
+            FormatArg::Msh | FormatArg::Msh41 => Format::Msh41,
+            FormatArg::Msh22 => Format::Msh22,
+            FormatArg::Triangle => Format::Triangle,
+            FormatArg::Disv => Format::Disv,
+            FormatArg::DisvVoronoi => Format::DisvVoronoi,
+            FormatArg::Svg => Format::Svg,
         }
     }
 }
 
-/// Why the program stops without a mesh; decides the exit status.
+/// `--vtu-encoding` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum EncodingArg {
+    /// ASCII up to 100,000 triangles, raw appended binary above.
+    Auto,
+    /// ASCII values.
+    Ascii,
+    /// Appended binary, base64 (well-formed XML).
+    Base64,
+    /// Appended binary, raw bytes (smallest, fastest).
+    Raw,
+}
+
+/// `--svg-color` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ColorArg {
+    /// One colour per domain.
+    Domain,
+    /// Radius ratio classes.
+    Quality,
+}
+
+impl MeshArgs {
+    /// The mesher options, range-checked here so the message names the flag
+    /// and prints the value `%g`-style.
+    fn options(&self) -> Result<Options, Failure> {
+        let bad = |flag: &str, value: String, rule: &str| {
+            Err(Failure::InvalidInput(format!(
+                "invalid option {flag} {value}: {rule}"
+            )))
+        };
+        if !(0..=1000).contains(&self.smooth) {
+            return bad("--smooth", self.smooth.to_string(), "must be an integer in [0, 1000]");
+        }
+        let options = Options {
+            method: match self.method {
+                Method::Direct => InteriorMethod::Direct,
+            },
+            alpha: self.alpha,
+            smoothing_iterations: self.smooth as u32,
+            spacing_factor: self.spacing_factor,
+            ..Options::default()
+        };
+        if let Err(MeshError::InvalidOption { name, value, rule }) = options.validate() {
+            let flag = match name {
+                "spacing_factor" => "--spacing-factor".to_owned(),
+                "smoothing_iterations" => "--smooth".to_owned(),
+                other => format!("--{}", other.replace('_', "-")),
+            };
+            return bad(&flag, ShortFloat(value).to_string(), rule);
+        }
+        Ok(options)
+    }
+
+    fn write_options(&self) -> Result<WriteOptions, Failure> {
+        if !(0..=1).contains(&self.index_base) {
+            return Err(Failure::InvalidInput(format!(
+                "invalid option --index-base {}: must be 0 or 1",
+                self.index_base
+            )));
+        }
+        let options = WriteOptions {
+            vtu_encoding: match self.vtu_encoding {
+                EncodingArg::Auto => VtuEncoding::Auto,
+                EncodingArg::Ascii => VtuEncoding::Ascii,
+                EncodingArg::Base64 => VtuEncoding::Base64,
+                EncodingArg::Raw => VtuEncoding::Raw,
+            },
+            quality: self.quality_arrays,
+            boundary_lines: !self.no_boundary_lines,
+            index_base: self.index_base as u32,
+            top: self.top,
+            botm: self.botm,
+            svg_coloring: match self.svg_color {
+                ColorArg::Domain => SvgColoring::Domain,
+                ColorArg::Quality => SvgColoring::Quality,
+            },
+        };
+        options
+            .validate()
+            .map_err(|e| Failure::InvalidInput(format!("invalid option: {e}")))?;
+        Ok(options)
+    }
+
+    /// Each output with its format: `--format`, else the extension.
+    fn outputs(&self) -> Result<Vec<(PathBuf, Format)>, Failure> {
+        self.output
+            .iter()
+            .map(|path| {
+                let format = match self.format {
+                    Some(f) => Format::from(f),
+                    None => Format::from_path(path).ok_or_else(|| {
+                        Failure::InvalidInput(format!(
+                            "cannot write {}: the output format follows the file extension \
+                             (.vtu, .msh, .node, .disv, .svg) or --format",
+                            path.display()
+                        ))
+                    })?,
+                };
+                let format = match format {
+                    Format::Disv if self.voronoi => Format::DisvVoronoi,
+                    other => other,
+                };
+                Ok((path.clone(), format))
+            })
+            .collect()
+    }
+}
+
+/// Why the program stops; decides the exit status.
 enum Failure {
     /// The input breaks a rule: exit status 2.
     InvalidInput(String),
-    /// A file could not be read or written: exit status 1.
+    /// A file could not be read or written, or anything else: exit status 1.
     Io(String),
+    /// A signal stopped a write: exit status 128 + the signal number.
+    Signal(String, u8),
 }
 
 impl Failure {
@@ -103,12 +324,91 @@ impl Failure {
         match self {
             Failure::InvalidInput(_) => ExitCode::from(2),
             Failure::Io(_) => ExitCode::from(1),
+            Failure::Signal(_, code) => ExitCode::from(*code),
         }
     }
 
     fn message(&self) -> &str {
         match self {
-            Failure::InvalidInput(message) | Failure::Io(message) => message,
+            Failure::InvalidInput(message) | Failure::Io(message) | Failure::Signal(message, _) => {
+                message
+            }
+        }
+    }
+}
+
+/// What SIGINT and SIGTERM do: exit at once (130 / 143) while no file is
+/// being written, else raise `cancel` so the writer stops and removes its
+/// temporary file, and remember which signal came.
+struct Signals {
+    /// True while no temporary file exists.
+    idle: Arc<AtomicBool>,
+    /// Raised by either signal.
+    cancel: Arc<AtomicBool>,
+    /// The number of the last signal received (0: none).
+    which: Arc<AtomicUsize>,
+}
+
+impl Signals {
+    fn install() -> Signals {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        let signals = Signals {
+            idle: Arc::new(AtomicBool::new(true)),
+            cancel: Arc::new(AtomicBool::new(false)),
+            which: Arc::new(AtomicUsize::new(0)),
+        };
+        for signal in [SIGINT, SIGTERM] {
+            // Registration only fails for forbidden signals, which these are not;
+            // without handlers the default action (terminate) still leaves no
+            // partial file under the final name.
+            let _ = signal_hook::flag::register_usize(signal, Arc::clone(&signals.which), signal as usize);
+            let _ = signal_hook::flag::register(signal, Arc::clone(&signals.cancel));
+            let _ = signal_hook::flag::register_conditional_shutdown(
+                signal,
+                128 + signal,
+                Arc::clone(&signals.idle),
+            );
+        }
+        signals
+    }
+}
+
+/// A spinner on stderr for work that takes more than about a second; never
+/// shown when stderr is not a terminal or with --quiet.
+struct Progress {
+    bar: Option<ProgressBar>,
+}
+
+impl Progress {
+    fn start(enabled: bool, message: String) -> Progress {
+        if !enabled || !std::io::stderr().is_terminal() {
+            return Progress { bar: None };
+        }
+        let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
+        if let Ok(style) = ProgressStyle::with_template("{spinner} {msg} ({elapsed})") {
+            bar.set_style(style);
+        }
+        bar.set_message(message);
+        let shown = bar.clone();
+        std::thread::spawn(move || {
+            std::thread::sleep(Duration::from_secs(1));
+            if !shown.is_finished() {
+                shown.set_draw_target(ProgressDrawTarget::stderr());
+                shown.enable_steady_tick(Duration::from_millis(120));
+            }
+        });
+        Progress { bar: Some(bar) }
+    }
+
+    fn message(&self, message: String) {
+        if let Some(bar) = &self.bar {
+            bar.set_message(message);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
         }
     }
 }
@@ -116,7 +416,9 @@ impl Failure {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Mesh(args) => run_mesh(args),
+        Command::Mesh(args) => run_mesh(args, &Signals::install()),
+        Command::Check(args) => run_check(args),
+        Command::Info(args) => run_info(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -139,48 +441,80 @@ struct Run<'a> {
     seconds_writing: Option<f64>,
 }
 
-fn run_mesh(args: &MeshArgs) -> Result<(), Failure> {
-    let geometry_path = args.geometry.display();
-    let started = Instant::now();
-    let bytes = fs::read(&args.geometry)
-        .map_err(|e| Failure::Io(format!("cannot read {geometry_path}: {e}")))?;
+/// Reads and parses a geometry file: exit 1 when unreadable, 2 when invalid.
+fn read_geometry(path: &Path) -> Result<Geometry, Failure> {
+    let shown = path.display();
+    let bytes = fs::read(path).map_err(|e| Failure::Io(format!("cannot read {shown}: {e}")))?;
     let text = String::from_utf8(bytes).map_err(|e| {
         Failure::InvalidInput(format!(
-            "invalid geometry {geometry_path}: not UTF-8 text (byte {} is invalid)",
+            "invalid geometry {shown}: not UTF-8 text (byte {} is invalid)",
             e.utf8_error().valid_up_to()
         ))
     })?;
-    let geometry = Geometry::from_json_str(&text)
-        .map_err(|e| Failure::InvalidInput(format!("invalid geometry {geometry_path}: {e}")))?;
+    Geometry::from_json_str(&text)
+        .map_err(|e| Failure::InvalidInput(format!("invalid geometry {shown}: {e}")))
+}
+
+fn run_mesh(args: &MeshArgs, signals: &Signals) -> Result<(), Failure> {
+    let geometry_path = args.geometry.display();
+    let options = args.options()?;
+    let write_options = args.write_options()?;
+    let outputs = args.outputs()?;
+    let started = Instant::now();
+    let geometry = read_geometry(&args.geometry)?;
     let seconds_reading = started.elapsed().as_secs_f64();
 
-    // Fail before meshing, not after, when the output cannot be placed.
-    if let Some(output) = &args.output {
-        check_output_format(output)?;
+    // Fail before meshing, not after, when an output cannot be placed.
+    for (output, _) in &outputs {
         check_output_directory(output)?;
     }
 
-    let options = args.options();
+    let progress = Progress::start(!args.quiet, format!("meshing {geometry_path}"));
     let mesh =
-        psmesh::generate(&geometry, &options).map_err(|e| mesh_failure(&geometry_path, e))?;
+        psmesh::generate(&geometry, &options).map_err(|e| mesh_failure(&geometry_path, e));
+    let mesh = match mesh {
+        Ok(mesh) => mesh,
+        Err(failure) => {
+            progress.finish();
+            return Err(failure);
+        }
+    };
     if mesh.report.budget_exhausted {
+        progress.finish();
         eprintln!(
             "psmesh: warning: the node budget ({} nodes) stopped point insertion; the mesh is coarser than the spacing asks",
             options.max_nodes
         );
     }
 
-    let seconds_writing = match &args.output {
-        None => None,
-        Some(output) => {
-            let started = Instant::now();
-            write_vtu_file(&mesh, output).map_err(|e| match e {
-                VtuError::Io(e) => Failure::Io(format!("cannot write {}: {e}", output.display())),
-                other => Failure::Io(format!("cannot write {}: {other}", output.display())),
-            })?;
-            Some(started.elapsed().as_secs_f64())
+    let seconds_writing = if outputs.is_empty() {
+        None
+    } else {
+        let started = Instant::now();
+        for (output, format) in &outputs {
+            progress.message(format!("writing {}", output.display()));
+            signals.idle.store(false, Ordering::SeqCst);
+            let result = write_file_cancellable(
+                &mesh,
+                output,
+                *format,
+                &write_options,
+                Some(&signals.cancel),
+            );
+            signals.idle.store(true, Ordering::SeqCst);
+            if let Err(error) = result {
+                progress.finish();
+                return Err(write_failure(output, *format, error, signals));
+            }
+            // A signal that came after the last check: the file is complete, stop now.
+            if signals.cancel.load(Ordering::SeqCst) {
+                progress.finish();
+                return Err(signal_failure(signals, output));
+            }
         }
+        Some(started.elapsed().as_secs_f64())
     };
+    progress.finish();
 
     // Measured after meshing, so `seconds_meshing` stays the mesher's time alone.
     let started = Instant::now();
@@ -208,18 +542,32 @@ fn run_mesh(args: &MeshArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The format follows the file extension, so that more formats can be added
-/// without a new flag; a name that asks for another format is refused rather
-/// than silently given VTU content.
-fn check_output_format(output: &Path) -> Result<(), Failure> {
-    let extension = output.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if extension.eq_ignore_ascii_case("vtu") {
-        Ok(())
+fn signal_failure(signals: &Signals, output: &Path) -> Failure {
+    let signal = signals.which.load(Ordering::SeqCst);
+    let name = if signal == signal_hook::consts::SIGTERM as usize {
+        "SIGTERM"
     } else {
-        Err(Failure::InvalidInput(format!(
-            "cannot write {}: the output format follows the file extension, and the only one supported is .vtu",
+        "SIGINT"
+    };
+    Failure::Signal(
+        format!(
+            "stopped by {name} while writing {}; its temporary file was removed",
             output.display()
-        )))
+        ),
+        (128 + signal.clamp(1, 127)) as u8,
+    )
+}
+
+fn write_failure(output: &Path, format: Format, error: ExportError, signals: &Signals) -> Failure {
+    match error {
+        ExportError::Cancelled(_) => signal_failure(signals, output),
+        ExportError::Io { .. } | ExportError::Stream(_) => Failure::Io(error.to_string()),
+        // A mesh psmesh made breaks an invariant a writer needs: a bug, not the user's input.
+        ExportError::InconsistentMesh(_) => Failure::Io(format!(
+            "cannot write {} as {format}: {error} (this is a bug in psmesh; please report it)",
+            output.display()
+        )),
+        other => Failure::InvalidInput(format!("cannot write {}: {other}", output.display())),
     }
 }
 
@@ -243,7 +591,9 @@ fn check_output_directory(output: &Path) -> Result<(), Failure> {
 fn mesh_failure(geometry_path: &impl std::fmt::Display, error: MeshError) -> Failure {
     Failure::InvalidInput(match error {
         MeshError::Geometry(e) => format!("invalid geometry {geometry_path}: {e}"),
-        MeshError::InvalidOption { .. } => format!("invalid option: {error}"),
+        MeshError::InvalidOption { name, value, rule } => {
+            format!("invalid option {name} {}: {rule}", ShortFloat(value))
+        }
         MeshError::Internal { .. } => format!(
             "cannot mesh {geometry_path}: {error} (this is a bug in psmesh; please report it with the geometry file)"
         ),
@@ -267,7 +617,9 @@ fn print_human_summary(run: &Run<'_>) {
     );
     println!(
         "  options          method direct, alpha {}, smoothing sweeps {}, spacing factor {}",
-        run.options.alpha, run.options.smoothing_iterations, run.options.spacing_factor
+        ShortFloat(run.options.alpha),
+        run.options.smoothing_iterations,
+        ShortFloat(run.options.spacing_factor)
     );
     println!("  nodes            {}", report.nodes);
     println!("  triangles        {}", report.triangles);
@@ -294,25 +646,7 @@ fn print_human_summary(run: &Run<'_>) {
             report.curved_edges_as_straight
         );
     }
-    let quality = &run.quality;
-    println!(
-        "  quality          angles {:.1} to {:.1} deg (mean smallest {:.1}), radius ratio min {:.3} mean {:.3}",
-        quality.min_angle_deg,
-        quality.max_angle_deg,
-        quality.mean_min_angle_deg,
-        quality.min_radius_ratio,
-        quality.mean_radius_ratio
-    );
-    println!(
-        "  spacing          efficiency {:.3}, edge length / spacing {:.2} to {:.2}",
-        quality.spacing_efficiency, quality.min_length_ratio, quality.max_length_ratio
-    );
-    if quality.degenerate_triangles + quality.inverted_triangles > 0 {
-        println!(
-            "  bad triangles    {} degenerate, {} inverted",
-            quality.degenerate_triangles, quality.inverted_triangles
-        );
-    }
+    print_quality(&run.quality);
     if report.budget_exhausted {
         println!(
             "  node budget      exhausted ({} nodes)",
@@ -331,13 +665,361 @@ fn print_human_summary(run: &Run<'_>) {
     println!("  meshing time     {}", duration(times.total));
     println!("  reading time     {}", duration(run.seconds_reading));
     println!("  quality time     {}", duration(run.seconds_quality));
-    if let (Some(output), Some(seconds)) = (&run.args.output, run.seconds_writing) {
+    if let Some(seconds) = run.seconds_writing {
+        let names: Vec<String> = run
+            .args
+            .output
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect();
+        println!("  written          {} in {}", names.join(", "), duration(seconds));
+    }
+}
+
+fn print_quality(quality: &MeshQuality) {
+    println!(
+        "  quality          angles {:.1} to {:.1} deg (mean smallest {:.1}), radius ratio min {:.3} mean {:.3}",
+        quality.min_angle_deg,
+        quality.max_angle_deg,
+        quality.mean_min_angle_deg,
+        quality.min_radius_ratio,
+        quality.mean_radius_ratio
+    );
+    println!(
+        "  spacing          efficiency {:.3}, edge length / spacing {:.2} to {:.2}",
+        quality.spacing_efficiency, quality.min_length_ratio, quality.max_length_ratio
+    );
+    if quality.degenerate_triangles + quality.inverted_triangles > 0 {
         println!(
-            "  written          {} in {}",
-            output.display(),
-            duration(seconds)
+            "  bad triangles    {} degenerate, {} inverted",
+            quality.degenerate_triangles, quality.inverted_triangles
         );
     }
+}
+
+/// What `psmesh check` found in a geometry.
+#[derive(Serialize)]
+struct CheckSummary {
+    geometry: String,
+    name: String,
+    valid: bool,
+    points: usize,
+    referenced_points: usize,
+    domains: Vec<CheckDomain>,
+    total_area: f64,
+    graph_edges: usize,
+    boundary_edges: usize,
+    shared_edges: usize,
+    embedded_points: usize,
+    embedded_lines: usize,
+    embedded_segments: usize,
+    curved_edges: usize,
+    curved_segments: usize,
+    closed_curves: usize,
+    special_corner_points: Vec<u32>,
+    min_spacing: f64,
+    max_spacing: f64,
+    expected_triangles: u64,
+    bounding_box: [f64; 4],
+}
+
+#[derive(Serialize)]
+struct CheckDomain {
+    id: i32,
+    rings: Vec<usize>,
+    reversed_rings: usize,
+    area: f64,
+    expected_triangles: u64,
+}
+
+fn run_check(args: &CheckArgs) -> Result<(), Failure> {
+    let shown = args.geometry.display();
+    if !(args.spacing_factor.is_finite() && args.spacing_factor > 0.0) {
+        return Err(Failure::InvalidInput(format!(
+            "invalid option --spacing-factor {}: must be finite and > 0",
+            ShortFloat(args.spacing_factor)
+        )));
+    }
+    let geometry = read_geometry(&args.geometry)?;
+    let valid = geometry
+        .validate()
+        .map_err(|e| Failure::InvalidInput(format!("invalid geometry {shown}: {e}")))?;
+
+    // Degree of each point in the edge graph; 3 or more: a special corner point.
+    let mut degree = vec![0usize; valid.points.len()];
+    for e in &valid.edges {
+        degree[e.a as usize] += 1;
+        degree[e.b as usize] += 1;
+    }
+    let special: Vec<u32> = (0..valid.points.len() as u32)
+        .filter(|&p| degree[p as usize] >= 3)
+        .collect();
+    let (curved_segments, closed_curves) = curved_segments(&valid, &degree);
+
+    let point = |i: u32| valid.points[i as usize];
+    let origin = valid.min;
+    let factor = args.spacing_factor;
+    let mut domains = Vec::new();
+    let mut min_spacing = f64::INFINITY;
+    let mut max_spacing: f64 = 0.0;
+    let mut referenced = vec![false; valid.points.len()];
+    for domain in &valid.domains {
+        let mut area = 0.0;
+        // Mean of 1/s^2 along the rings, weighted by edge length (eq. 5-6
+        // interpolate the spacing linearly along edges).
+        let (mut weighted, mut length) = (0.0, 0.0);
+        for ring in &domain.rings {
+            let k = ring.points.len();
+            for j in 0..k {
+                let (a, b) = (point(ring.points[j]), point(ring.points[(j + 1) % k]));
+                referenced[ring.points[j] as usize] = true;
+                let (ax, ay, bx, by) = (a.x - origin[0], a.y - origin[1], b.x - origin[0], b.y - origin[1]);
+                area += 0.5 * (ax * by - bx * ay);
+                let l = (bx - ax).hypot(by - ay);
+                let (sa, sb) = (a.spacing * factor, b.spacing * factor);
+                weighted += l / (sa * sb);
+                length += l;
+                min_spacing = min_spacing.min(a.spacing);
+                max_spacing = max_spacing.max(a.spacing);
+            }
+        }
+        let inverse_square = if length > 0.0 { weighted / length } else { 0.0 };
+        // An equilateral triangle of edge s has area sqrt(3)/4 s^2.
+        let expected = (area * inverse_square / (3f64.sqrt() / 4.0)).round().max(0.0) as u64;
+        domains.push(CheckDomain {
+            id: domain.id,
+            rings: domain.rings.iter().map(|r| r.points.len()).collect(),
+            reversed_rings: domain.rings.iter().filter(|r| r.reversed).count(),
+            area,
+            expected_triangles: expected,
+        });
+    }
+    for &p in &valid.embedded_points {
+        referenced[p as usize] = true;
+    }
+    for e in &valid.edges {
+        referenced[e.a as usize] = true;
+        referenced[e.b as usize] = true;
+        for p in [e.a, e.b] {
+            min_spacing = min_spacing.min(point(p).spacing);
+            max_spacing = max_spacing.max(point(p).spacing);
+        }
+    }
+    let embedded_segments = valid
+        .edges
+        .iter()
+        .filter(|e| matches!(e.kind, EdgeKind::Embedded { .. }))
+        .count();
+    let summary = CheckSummary {
+        geometry: shown.to_string(),
+        name: geometry.name.clone(),
+        valid: true,
+        points: geometry.points.len(),
+        referenced_points: referenced.iter().filter(|&&r| r).count(),
+        total_area: domains.iter().map(|d| d.area).sum(),
+        expected_triangles: domains.iter().map(|d| d.expected_triangles).sum(),
+        domains,
+        graph_edges: valid.edges.len(),
+        boundary_edges: valid
+            .edges
+            .iter()
+            .filter(|e| e.uses.len() == 1)
+            .count(),
+        shared_edges: valid.edges.iter().filter(|e| e.uses.len() == 2).count(),
+        embedded_points: valid.embedded_points.len(),
+        embedded_lines: geometry.embedded.lines.len(),
+        embedded_segments,
+        curved_edges: valid.curved_edges,
+        curved_segments,
+        closed_curves,
+        special_corner_points: special,
+        min_spacing: if min_spacing.is_finite() { min_spacing } else { 0.0 },
+        max_spacing,
+        bounding_box: [valid.min[0], valid.min[1], valid.max[0], valid.max[1]],
+    };
+    if args.json {
+        let text = serde_json::to_string_pretty(&summary)
+            .map_err(|e| Failure::Io(format!("cannot format the JSON summary: {e}")))?;
+        println!("{text}");
+        return Ok(());
+    }
+    let s = &summary;
+    let title = if s.name.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", s.name)
+    };
+    println!("psmesh {}: {}{title} is valid", env!("CARGO_PKG_VERSION"), s.geometry);
+    println!("  points           {} ({} used by rings and embedded features)", s.points, s.referenced_points);
+    println!(
+        "  bounding box     x {} to {}, y {} to {}",
+        ShortFloat(s.bounding_box[0]),
+        ShortFloat(s.bounding_box[2]),
+        ShortFloat(s.bounding_box[1]),
+        ShortFloat(s.bounding_box[3])
+    );
+    println!("  domains          {}", s.domains.len());
+    for d in &s.domains {
+        let rings: Vec<String> = d.rings.iter().map(|n| n.to_string()).collect();
+        println!(
+            "    domain {:<8} {} ring(s) of {} points{}, area {}, about {} triangles",
+            d.id,
+            d.rings.len(),
+            rings.join(" + "),
+            if d.reversed_rings > 0 {
+                format!(" ({} given the other way round)", d.reversed_rings)
+            } else {
+                String::new()
+            },
+            ShortFloat(d.area),
+            d.expected_triangles
+        );
+    }
+    println!(
+        "  edges            {} in the edge graph: {} on the boundary, {} shared by two domains, {} embedded",
+        s.graph_edges, s.boundary_edges, s.shared_edges, s.embedded_segments
+    );
+    println!(
+        "  embedded         {} points, {} lines ({} segments)",
+        s.embedded_points, s.embedded_lines, s.embedded_segments
+    );
+    println!(
+        "  curved           {} edges in {} segments ({} closed curves); meshed as straight chords for now",
+        s.curved_edges, s.curved_segments, s.closed_curves
+    );
+    let corners: Vec<String> = s.special_corner_points.iter().map(|p| p.to_string()).collect();
+    println!(
+        "  corner points    {} where 3 or more edges meet{}{}",
+        corners.len(),
+        if corners.is_empty() { "" } else { ": points " },
+        corners.join(", ")
+    );
+    println!(
+        "  spacing          {} to {}",
+        ShortFloat(s.min_spacing),
+        ShortFloat(s.max_spacing)
+    );
+    println!(
+        "  expected         about {} triangles (area / equilateral triangles of the ring spacing)",
+        s.expected_triangles
+    );
+    Ok(())
+}
+
+/// Curved segments of the edge graph: maximal chains of curved edges that
+/// pass through points of degree 2 only. Returns (segments, closed curves).
+fn curved_segments(valid: &psmesh::ValidGeometry, degree: &[usize]) -> (usize, usize) {
+    let curved: Vec<usize> = (0..valid.edges.len())
+        .filter(|&e| valid.edges[e].curved)
+        .collect();
+    let mut at_point: std::collections::HashMap<u32, Vec<usize>> = Default::default();
+    for &e in &curved {
+        at_point.entry(valid.edges[e].a).or_default().push(e);
+        at_point.entry(valid.edges[e].b).or_default().push(e);
+    }
+    let mut seen = vec![false; valid.edges.len()];
+    let (mut segments, mut closed) = (0, 0);
+    for &first in &curved {
+        if seen[first] {
+            continue;
+        }
+        segments += 1;
+        seen[first] = true;
+        // Walk both ways through points where exactly two curved edges meet
+        // and no other edge does.
+        let mut open = false;
+        for start in [valid.edges[first].a, valid.edges[first].b] {
+            let (mut at, mut edge) = (start, first);
+            loop {
+                let list = &at_point[&at];
+                if degree[at as usize] != 2 || list.len() != 2 {
+                    open = true;
+                    break;
+                }
+                let next = if list[0] == edge { list[1] } else { list[0] };
+                if seen[next] {
+                    break;
+                }
+                seen[next] = true;
+                let e = &valid.edges[next];
+                at = if e.a == at { e.b } else { e.a };
+                edge = next;
+            }
+        }
+        if !open {
+            closed += 1;
+        }
+    }
+    (segments, closed)
+}
+
+/// What `psmesh info` found in a mesh file.
+#[derive(Serialize)]
+struct InfoSummary {
+    file: String,
+    nodes: usize,
+    triangles: usize,
+    boundary_edges: usize,
+    domains: Vec<(i32, usize)>,
+    has_spacing: bool,
+    quality: JsonQuality,
+}
+
+fn run_info(args: &InfoArgs) -> Result<(), Failure> {
+    let read = read_file(&args.mesh).map_err(|e| {
+        if e.is_io() {
+            Failure::Io(e.to_string())
+        } else {
+            Failure::InvalidInput(format!("cannot read {}: {e}", args.mesh.display()))
+        }
+    })?;
+    let mut domains: Vec<(i32, usize)> = Vec::new();
+    for &d in &read.triangle_domain {
+        match domains.iter_mut().find(|(id, _)| *id == d) {
+            Some(entry) => entry.1 += 1,
+            None => domains.push((d, 1)),
+        }
+    }
+    domains.sort_unstable();
+    let has_spacing = read.node_spacing.len() == read.nodes.len() && !read.nodes.is_empty();
+    let boundary_edges = read.boundary_edges.len();
+    let mut mesh = Mesh::from(read);
+    if !has_spacing {
+        // The spacing measures need a spacing per node; without one they read 0.
+        mesh.node_spacing = vec![0.0; mesh.nodes.len()];
+    }
+    let quality = mesh_quality(&mesh);
+    let summary = InfoSummary {
+        file: args.mesh.display().to_string(),
+        nodes: mesh.nodes.len(),
+        triangles: mesh.triangles.len(),
+        boundary_edges,
+        domains,
+        has_spacing,
+        quality: (&quality).into(),
+    };
+    if args.json {
+        let text = serde_json::to_string_pretty(&summary)
+            .map_err(|e| Failure::Io(format!("cannot format the JSON summary: {e}")))?;
+        println!("{text}");
+        return Ok(());
+    }
+    println!("psmesh {}: {}", env!("CARGO_PKG_VERSION"), summary.file);
+    println!("  nodes            {}", summary.nodes);
+    println!("  triangles        {}", summary.triangles);
+    println!("  boundary edges   {}", summary.boundary_edges);
+    let domains: Vec<String> = summary
+        .domains
+        .iter()
+        .map(|(id, n)| format!("{id} ({n} triangles)"))
+        .collect();
+    println!("  domains          {}", domains.join(", "));
+    println!("  area             {}", ShortFloat(quality.total_area));
+    print_quality(&quality);
+    if !has_spacing {
+        println!("  (no spacing in the file: spacing measures are 0)");
+    }
+    Ok(())
 }
 
 /// Seconds as "12.345 ms" below a tenth of a second, "1.234 s" above.
@@ -356,6 +1038,8 @@ struct JsonSummary<'a> {
     geometry: String,
     name: &'a str,
     output: Option<String>,
+    /// Every `-o` file, in order (`output` is the first).
+    outputs: Vec<String>,
     nodes: usize,
     triangles: usize,
     /// Report.times.total: meshing alone, without reading or writing files.
@@ -462,7 +1146,8 @@ impl<'a> JsonSummary<'a> {
             psmesh_version: env!("CARGO_PKG_VERSION"),
             geometry: run.args.geometry.display().to_string(),
             name: &run.name,
-            output: run.args.output.as_ref().map(|p| p.display().to_string()),
+            output: run.args.output.first().map(|p| p.display().to_string()),
+            outputs: run.args.output.iter().map(|p| p.display().to_string()).collect(),
             nodes: report.nodes,
             triangles: report.triangles,
             seconds_meshing: report.times.total,

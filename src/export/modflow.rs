@@ -1,0 +1,402 @@
+//! MODFLOW 6 DISV (discretization by vertices) files, one layer.
+//!
+//! ```text
+//! BEGIN OPTIONS
+//! END OPTIONS
+//! BEGIN DIMENSIONS
+//!   NLAY 1
+//!   NCPL <cells>
+//!   NVERT <vertices>
+//! END DIMENSIONS
+//! BEGIN GRIDDATA
+//!   TOP
+//!     CONSTANT <WriteOptions::top>
+//!   BOTM LAYERED
+//!     CONSTANT <WriteOptions::botm>
+//! END GRIDDATA
+//! BEGIN VERTICES
+//!   iv xv yv                       (1, 2, 3, ... one record per line)
+//! END VERTICES
+//! BEGIN CELL2D
+//!   icell2d xc yc ncvert icvert... (clockwise, one record per line)
+//! END CELL2D
+//! ```
+//!
+//! What MODFLOW 6 requires beyond the block syntax (see the project's notes
+//! on DISV grids): clockwise vertex lists (a counter-clockwise cell is
+//! refused), cells connected only through vertex pairs both list (no
+//! T-junctions), cell centres inside their cells, coordinates at full
+//! precision (shortest round-trip form here).
+//!
+//! Two grids are written:
+//!
+//! - [`super::Format::Disv`]: one cell per triangle; the vertices are the mesh
+//!   nodes, each triangle's corners reversed to clockwise, the centre its
+//!   centroid (always inside; circumcentres of obtuse triangles are not).
+//! - [`super::Format::DisvVoronoi`]: one cell per node, the dual of the
+//!   triangulation ([`voronoi_dual`]): cell centre = the node, connections
+//!   orthogonal to faces where the dual is the Voronoi diagram, the grid
+//!   MODFLOW 6's accuracy favours for node-based models.
+
+use std::collections::HashMap;
+use std::io::Write;
+
+use glam::DVec2;
+
+use super::{ExportError, Float, WriteOptions};
+use crate::mesher::Mesh;
+use crate::predicates::{orient2d, Orientation};
+
+/// A polygonal grid: what the DISV writer writes as VERTICES and CELL2D.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DualGrid {
+    /// Vertex coordinates.
+    pub vertices: Vec<[f64; 2]>,
+    /// Each cell's vertices (0-based indices into `vertices`), clockwise, the
+    /// first vertex not repeated at the end.
+    pub cells: Vec<Vec<u32>>,
+    /// Each cell's centre: the mesh node the cell belongs to.
+    pub centres: Vec<[f64; 2]>,
+    /// True for a cell that is clipped: its node is on the mesh boundary, or
+    /// a triangle around it is obtuse (its circumcentre lies outside it and
+    /// was replaced by the midpoint of its longest edge). Every other cell is
+    /// the node's Voronoi cell and convex.
+    pub clipped: Vec<bool>,
+}
+
+/// The Voronoi dual of `mesh`, clipped to the mesh: one cell per node.
+///
+/// Each triangle is split into three pieces, one per corner, by the
+/// segments from its dual point to the midpoints of its edges; the cell of a
+/// node is the union of its pieces, so the cells tile the mesh exactly and
+/// share every vertex they touch (no T-junctions). The dual point of a
+/// triangle is its circumcentre when that lies inside it (the pieces are
+/// then the Voronoi regions, and a node's cell is its Voronoi cell when all
+/// its triangles are so), otherwise the midpoint of its longest edge. So a
+/// cell never leaves the triangles around its node: it is clipped to the
+/// domain boundary, to holes and to the interfaces between domains (a node on
+/// an interface or an embedded line gets one cell on both sides; a node off
+/// them keeps its cell inside its domain), and it contains its node (inside,
+/// or on the boundary for a boundary node, where the node is a vertex of its
+/// cell, as in FloPy's `VoronoiGrid`).
+///
+/// Fails with [`ExportError::InconsistentMesh`] for a node used by no
+/// triangle or whose triangles do not form one fan (a pinch point).
+pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
+    super::check_mesh(mesh)?;
+    let n = mesh.nodes.len();
+    let p = |v: u32| DVec2::from(mesh.nodes[v as usize]);
+
+    // Directed edge (a, b) of a CCW triangle -> that triangle.
+    let mut edge_triangle: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * mesh.triangles.len());
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for i in 0..3 {
+            if edge_triangle.insert((tri[i], tri[(i + 1) % 3]), t as u32).is_some() {
+                return Err(ExportError::InconsistentMesh(format!(
+                    "edge {}-{} is used twice in the same direction (triangle {t})",
+                    tri[i],
+                    tri[(i + 1) % 3]
+                )));
+            }
+        }
+    }
+
+    let mut grid = DualGrid::default();
+    let mut midpoint: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * mesh.triangles.len() / 2 + n);
+    let mut midpoint_vertex = |grid: &mut DualGrid, a: u32, b: u32| -> u32 {
+        *midpoint.entry((a.min(b), a.max(b))).or_insert_with(|| {
+            let (pa, pb) = (p(a), p(b));
+            // a + (b - a) / 2: exact for the differences, fine at UTM coordinates.
+            let m = pa + 0.5 * (pb - pa);
+            grid.vertices.push(m.to_array());
+            (grid.vertices.len() - 1) as u32
+        })
+    };
+
+    // Dual point of each triangle, and whether it was clamped to an edge midpoint.
+    let mut dual = Vec::with_capacity(mesh.triangles.len());
+    let mut clamped = vec![false; mesh.triangles.len()];
+    for (t, &[a, b, c]) in mesh.triangles.iter().enumerate() {
+        let (pa, pb, pc) = (p(a), p(b), p(c));
+        let (u, w) = (pb - pa, pc - pa);
+        let d = 2.0 * u.perp_dot(w);
+        let centre = pa
+            + DVec2::new(
+                w.y * u.length_squared() - u.y * w.length_squared(),
+                u.x * w.length_squared() - w.x * u.length_squared(),
+            ) / d;
+        // The exact side of each edge decides; on or beyond an edge -> its midpoint.
+        let beyond = [(a, b), (b, c), (c, a)].into_iter().find(|&(x, y)| {
+            !centre.is_finite() || orient2d(p(x), p(y), centre) != Orientation::CounterClockwise
+        });
+        let vertex = match beyond {
+            Some((x, y)) if centre.is_finite() => {
+                clamped[t] = true;
+                midpoint_vertex(&mut grid, x, y)
+            }
+            Some(_) => {
+                // Zero area: psmesh meshes have none; take the longest edge.
+                clamped[t] = true;
+                let edges = [(a, b), (b, c), (c, a)];
+                let (x, y) = edges
+                    .into_iter()
+                    .max_by(|e, f| {
+                        (p(e.0) - p(e.1))
+                            .length_squared()
+                            .total_cmp(&(p(f.0) - p(f.1)).length_squared())
+                    })
+                    .unwrap_or((a, b));
+                midpoint_vertex(&mut grid, x, y)
+            }
+            None => {
+                grid.vertices.push(centre.to_array());
+                (grid.vertices.len() - 1) as u32
+            }
+        };
+        dual.push(vertex);
+    }
+
+    // One triangle of each node's fan, preferring one that starts the fan
+    // (no triangle before it, clockwise): then the node is on the boundary.
+    let mut start: Vec<Option<(u32, usize)>> = vec![None; n];
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for i in 0..3 {
+            let (v, next) = (tri[i], tri[(i + 1) % 3]);
+            let opens = !edge_triangle.contains_key(&(next, v));
+            if opens || start[v as usize].is_none() {
+                start[v as usize] = Some((t as u32, i));
+            }
+        }
+    }
+
+    let mut fan_size = vec![0u32; n];
+    for tri in &mesh.triangles {
+        for &v in tri {
+            fan_size[v as usize] += 1;
+        }
+    }
+    for v in 0..n as u32 {
+        let Some((first, _)) = start[v as usize] else {
+            return Err(ExportError::InconsistentMesh(format!(
+                "node {v} belongs to no triangle, so it has no cell"
+            )));
+        };
+        let tri = |t: u32| mesh.triangles[t as usize];
+        let corner = |t: u32| tri(t).iter().position(|&x| x == v).unwrap_or(0);
+        let first_corner = corner(first);
+        let before = tri(first)[(first_corner + 1) % 3];
+        let on_boundary = !edge_triangle.contains_key(&(before, v));
+        let mut ring: Vec<u32> = Vec::new();
+        let mut is_clipped = on_boundary;
+        if on_boundary {
+            grid.vertices.push(mesh.nodes[v as usize]);
+            ring.push((grid.vertices.len() - 1) as u32);
+        }
+        let mut t = first;
+        let mut visited = 0u32;
+        loop {
+            let i = corner(t);
+            let (next, previous) = (tri(t)[(i + 1) % 3], tri(t)[(i + 2) % 3]);
+            ring.push(midpoint_vertex(&mut grid, v, next));
+            ring.push(dual[t as usize]);
+            is_clipped |= clamped[t as usize];
+            visited += 1;
+            match edge_triangle.get(&(v, previous)) {
+                Some(&u) if u == first => break,
+                Some(&u) if visited < fan_size[v as usize] => t = u,
+                Some(_) => break,
+                None => {
+                    ring.push(midpoint_vertex(&mut grid, v, previous));
+                    break;
+                }
+            }
+        }
+        if visited != fan_size[v as usize] {
+            return Err(ExportError::InconsistentMesh(format!(
+                "node {v} is a pinch point: its {} triangles form more than one fan",
+                fan_size[v as usize]
+            )));
+        }
+        // Counter-clockwise so far: drop repeats (a clamped dual point equals a
+        // midpoint), then reverse to MODFLOW's clockwise order.
+        ring.dedup();
+        if ring.len() > 1 && ring.first() == ring.last() {
+            ring.pop();
+        }
+        ring.reverse();
+        grid.cells.push(ring);
+        grid.centres.push(mesh.nodes[v as usize]);
+        grid.clipped.push(is_clipped);
+    }
+    Ok(grid)
+}
+
+fn write_header<W: Write>(
+    w: &mut W,
+    what: &str,
+    cells: usize,
+    vertices: usize,
+    options: &WriteOptions,
+) -> std::io::Result<()> {
+    writeln!(w, "# MODFLOW 6 DISV written by psmesh {}: {what}", env!("CARGO_PKG_VERSION"))?;
+    writeln!(w, "BEGIN OPTIONS\nEND OPTIONS\n")?;
+    writeln!(
+        w,
+        "BEGIN DIMENSIONS\n  NLAY 1\n  NCPL {cells}\n  NVERT {vertices}\nEND DIMENSIONS\n"
+    )?;
+    writeln!(
+        w,
+        "BEGIN GRIDDATA\n  TOP\n    CONSTANT {}\n  BOTM LAYERED\n    CONSTANT {}\nEND GRIDDATA\n",
+        Float(options.top),
+        Float(options.botm)
+    )
+}
+
+/// Writes the one-cell-per-triangle grid.
+pub(crate) fn write_triangle_cells<W: Write>(
+    mesh: &Mesh,
+    w: &mut W,
+    options: &WriteOptions,
+) -> Result<(), ExportError> {
+    write_header(
+        w,
+        "one cell per triangle, centre = centroid",
+        mesh.triangles.len(),
+        mesh.nodes.len(),
+        options,
+    )?;
+    writeln!(w, "BEGIN VERTICES")?;
+    for (i, &[x, y]) in mesh.nodes.iter().enumerate() {
+        writeln!(w, "  {} {} {}", i + 1, Float(x), Float(y))?;
+    }
+    writeln!(w, "END VERTICES\n\nBEGIN CELL2D")?;
+    for (t, &[a, b, c]) in mesh.triangles.iter().enumerate() {
+        let [pa, pb, pc] = [a, b, c].map(|v| mesh.nodes[v as usize]);
+        let x = pa[0] + ((pb[0] - pa[0]) + (pc[0] - pa[0])) / 3.0;
+        let y = pa[1] + ((pb[1] - pa[1]) + (pc[1] - pa[1])) / 3.0;
+        // CCW a, b, c -> clockwise a, c, b.
+        writeln!(
+            w,
+            "  {} {} {} 3 {} {} {}",
+            t + 1,
+            Float(x),
+            Float(y),
+            a + 1,
+            c + 1,
+            b + 1
+        )?;
+    }
+    writeln!(w, "END CELL2D")?;
+    Ok(())
+}
+
+/// Writes the Voronoi-dual grid, one cell per node.
+pub(crate) fn write_voronoi_cells<W: Write>(
+    mesh: &Mesh,
+    w: &mut W,
+    options: &WriteOptions,
+) -> Result<(), ExportError> {
+    let grid = voronoi_dual(mesh)?;
+    write_disv_grid(&grid, w, options)
+}
+
+/// Writes any [`DualGrid`] as a DISV file.
+pub fn write_disv<W: Write>(
+    grid: &DualGrid,
+    out: W,
+    options: &WriteOptions,
+) -> Result<(), ExportError> {
+    options.validate()?;
+    let mut w = std::io::BufWriter::with_capacity(1 << 16, out);
+    write_disv_grid(grid, &mut w, options)?;
+    w.flush()?;
+    Ok(())
+}
+
+fn write_disv_grid<W: Write>(
+    grid: &DualGrid,
+    w: &mut W,
+    options: &WriteOptions,
+) -> Result<(), ExportError> {
+    write_header(
+        w,
+        "one cell per node (Voronoi dual), centre = node",
+        grid.cells.len(),
+        grid.vertices.len(),
+        options,
+    )?;
+    writeln!(w, "BEGIN VERTICES")?;
+    for (i, &[x, y]) in grid.vertices.iter().enumerate() {
+        writeln!(w, "  {} {} {}", i + 1, Float(x), Float(y))?;
+    }
+    writeln!(w, "END VERTICES\n\nBEGIN CELL2D")?;
+    for (c, (cell, &[x, y])) in grid.cells.iter().zip(&grid.centres).enumerate() {
+        write!(w, "  {} {} {} {}", c + 1, Float(x), Float(y), cell.len())?;
+        for &v in cell {
+            write!(w, " {}", v + 1)?;
+        }
+        writeln!(w)?;
+    }
+    writeln!(w, "END CELL2D")?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn signed_area(grid: &DualGrid, cell: &[u32]) -> f64 {
+        let o = DVec2::from(grid.vertices[cell[0] as usize]);
+        let mut twice = 0.0;
+        for k in 1..cell.len().saturating_sub(1) {
+            let a = DVec2::from(grid.vertices[cell[k] as usize]) - o;
+            let b = DVec2::from(grid.vertices[cell[k + 1] as usize]) - o;
+            twice += a.perp_dot(b);
+        }
+        0.5 * twice
+    }
+
+    /// A 3 x 3 grid of nodes on the unit square, split into right triangles:
+    /// every circumcentre is a hypotenuse midpoint.
+    #[test]
+    fn dual_of_a_square_grid_tiles_it() {
+        let mut mesh = Mesh::default();
+        for j in 0..3 {
+            for i in 0..3 {
+                mesh.nodes.push([0.5 * i as f64, 0.5 * j as f64]);
+                mesh.node_spacing.push(0.5);
+            }
+        }
+        for j in 0..2u32 {
+            for i in 0..2u32 {
+                let v = 3 * j + i;
+                mesh.triangles.push([v, v + 1, v + 4]);
+                mesh.triangles.push([v, v + 4, v + 3]);
+            }
+        }
+        mesh.triangle_domain = vec![1; mesh.triangles.len()];
+        let grid = voronoi_dual(&mesh).unwrap();
+        assert_eq!(grid.cells.len(), 9);
+        let total: f64 = grid.cells.iter().map(|c| -signed_area(&grid, c)).sum();
+        assert!((total - 1.0).abs() < 1e-14, "{total}");
+        for cell in &grid.cells {
+            assert!(signed_area(&grid, cell) < 0.0, "clockwise: {cell:?}");
+        }
+        // The centre node's cell is the square [0.25, 0.75]^2.
+        assert!((-signed_area(&grid, &grid.cells[4]) - 0.25).abs() < 1e-15);
+        assert!(grid.clipped[0], "a corner node is on the boundary");
+    }
+
+    #[test]
+    fn orphan_node_is_an_error() {
+        let mesh = Mesh {
+            nodes: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [5.0, 5.0]],
+            node_spacing: vec![1.0; 4],
+            triangles: vec![[0, 1, 2]],
+            triangle_domain: vec![1],
+            ..Mesh::default()
+        };
+        let error = voronoi_dual(&mesh).unwrap_err();
+        assert!(error.to_string().contains("node 3"), "{error}");
+    }
+}
