@@ -110,7 +110,12 @@ struct MeshArgs {
     no_boundary_lines: bool,
 
     /// First index in Triangle files, 0 or 1.
-    #[arg(long, value_name = "B", default_value_t = 1, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "B",
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
     index_base: i64,
 
     /// Top elevation of the DISV layer.
@@ -138,7 +143,12 @@ struct CheckArgs {
     geometry: PathBuf,
 
     /// Multiply every input spacing by F for the expected triangle count.
-    #[arg(long, value_name = "F", default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
     spacing_factor: f64,
 
     /// Print one JSON object on stdout instead of the human summary.
@@ -232,7 +242,11 @@ impl MeshArgs {
             )))
         };
         if !(0..=1000).contains(&self.smooth) {
-            return bad("--smooth", self.smooth.to_string(), "must be an integer in [0, 1000]");
+            return bad(
+                "--smooth",
+                self.smooth.to_string(),
+                "must be an integer in [0, 1000]",
+            );
         }
         let options = Options {
             method: match self.method {
@@ -361,7 +375,11 @@ impl Signals {
             // Registration only fails for forbidden signals, which these are not;
             // without handlers the default action (terminate) still leaves no
             // partial file under the final name.
-            let _ = signal_hook::flag::register_usize(signal, Arc::clone(&signals.which), signal as usize);
+            let _ = signal_hook::flag::register_usize(
+                signal,
+                Arc::clone(&signals.which),
+                signal as usize,
+            );
             let _ = signal_hook::flag::register(signal, Arc::clone(&signals.cancel));
             let _ = signal_hook::flag::register_conditional_shutdown(
                 signal,
@@ -470,8 +488,7 @@ fn run_mesh(args: &MeshArgs, signals: &Signals) -> Result<(), Failure> {
     }
 
     let progress = Progress::start(!args.quiet, format!("meshing {geometry_path}"));
-    let mesh =
-        psmesh::generate(&geometry, &options).map_err(|e| mesh_failure(&geometry_path, e));
+    let mesh = psmesh::generate(&geometry, &options).map_err(|e| mesh_failure(&geometry_path, e));
     let mesh = match mesh {
         Ok(mesh) => mesh,
         Err(failure) => {
@@ -672,7 +689,11 @@ fn print_human_summary(run: &Run<'_>) {
             .iter()
             .map(|p| p.display().to_string())
             .collect();
-        println!("  written          {} in {}", names.join(", "), duration(seconds));
+        println!(
+            "  written          {} in {}",
+            names.join(", "),
+            duration(seconds)
+        );
     }
 }
 
@@ -773,7 +794,12 @@ fn run_check(args: &CheckArgs) -> Result<(), Failure> {
             for j in 0..k {
                 let (a, b) = (point(ring.points[j]), point(ring.points[(j + 1) % k]));
                 referenced[ring.points[j] as usize] = true;
-                let (ax, ay, bx, by) = (a.x - origin[0], a.y - origin[1], b.x - origin[0], b.y - origin[1]);
+                let (ax, ay, bx, by) = (
+                    a.x - origin[0],
+                    a.y - origin[1],
+                    b.x - origin[0],
+                    b.y - origin[1],
+                );
                 area += 0.5 * (ax * by - bx * ay);
                 let l = (bx - ax).hypot(by - ay);
                 let (sa, sb) = (a.spacing * factor, b.spacing * factor);
@@ -785,7 +811,9 @@ fn run_check(args: &CheckArgs) -> Result<(), Failure> {
         }
         let inverse_square = if length > 0.0 { weighted / length } else { 0.0 };
         // An equilateral triangle of edge s has area sqrt(3)/4 s^2.
-        let expected = (area * inverse_square / (3f64.sqrt() / 4.0)).round().max(0.0) as u64;
+        let expected = (area * inverse_square / (3f64.sqrt() / 4.0))
+            .round()
+            .max(0.0) as u64;
         domains.push(CheckDomain {
             id: domain.id,
             rings: domain.rings.iter().map(|r| r.points.len()).collect(),
@@ -820,11 +848,7 @@ fn run_check(args: &CheckArgs) -> Result<(), Failure> {
         expected_triangles: domains.iter().map(|d| d.expected_triangles).sum(),
         domains,
         graph_edges: valid.edges.len(),
-        boundary_edges: valid
-            .edges
-            .iter()
-            .filter(|e| e.uses.len() == 1)
-            .count(),
+        boundary_edges: valid.edges.iter().filter(|e| e.uses.len() == 1).count(),
         shared_edges: valid.edges.iter().filter(|e| e.uses.len() == 2).count(),
         embedded_points: valid.embedded_points.len(),
         embedded_lines: geometry.embedded.lines.len(),
@@ -833,7 +857,11 @@ fn run_check(args: &CheckArgs) -> Result<(), Failure> {
         curved_segments,
         closed_curves,
         special_corner_points: special,
-        min_spacing: if min_spacing.is_finite() { min_spacing } else { 0.0 },
+        min_spacing: if min_spacing.is_finite() {
+            min_spacing
+        } else {
+            0.0
+        },
         max_spacing,
         bounding_box: [valid.min[0], valid.min[1], valid.max[0], valid.max[1]],
     };
@@ -849,8 +877,15 @@ fn run_check(args: &CheckArgs) -> Result<(), Failure> {
     } else {
         format!(" ({})", s.name)
     };
-    println!("psmesh {}: {}{title} is valid", env!("CARGO_PKG_VERSION"), s.geometry);
-    println!("  points           {} ({} used by rings and embedded features)", s.points, s.referenced_points);
+    println!(
+        "psmesh {}: {}{title} is valid",
+        env!("CARGO_PKG_VERSION"),
+        s.geometry
+    );
+    println!(
+        "  points           {} ({} used by rings and embedded features)",
+        s.points, s.referenced_points
+    );
     println!(
         "  bounding box     x {} to {}, y {} to {}",
         ShortFloat(s.bounding_box[0]),
@@ -887,7 +922,11 @@ fn run_check(args: &CheckArgs) -> Result<(), Failure> {
         "  curved           {} edges in {} segments ({} closed curves); meshed as straight chords for now",
         s.curved_edges, s.curved_segments, s.closed_curves
     );
-    let corners: Vec<String> = s.special_corner_points.iter().map(|p| p.to_string()).collect();
+    let corners: Vec<String> = s
+        .special_corner_points
+        .iter()
+        .map(|p| p.to_string())
+        .collect();
     println!(
         "  corner points    {} where 3 or more edges meet{}{}",
         corners.len(),
@@ -1147,7 +1186,12 @@ impl<'a> JsonSummary<'a> {
             geometry: run.args.geometry.display().to_string(),
             name: &run.name,
             output: run.args.output.first().map(|p| p.display().to_string()),
-            outputs: run.args.output.iter().map(|p| p.display().to_string()).collect(),
+            outputs: run
+                .args
+                .output
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect(),
             nodes: report.nodes,
             triangles: report.triangles,
             seconds_meshing: report.times.total,

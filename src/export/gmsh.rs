@@ -25,7 +25,9 @@ use std::collections::HashMap;
 use std::io::{self, Write};
 use std::path::Path;
 
-use super::{parse_ring_name, ring_name, ring_tags, ExportError, Float, ReadBoundaryEdge, ReadMesh};
+use super::{
+    parse_ring_name, ring_name, ring_tags, ExportError, Float, ReadBoundaryEdge, ReadMesh,
+};
 use crate::mesher::Mesh;
 
 /// The MSH file version written.
@@ -58,7 +60,12 @@ fn domains_of(mesh: &Mesh) -> Vec<i32> {
 
 /// Bounding box of the nodes of a set of elements.
 fn bounds(mesh: &Mesh, nodes: impl Iterator<Item = u32>) -> [f64; 4] {
-    let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
     for v in nodes {
         let [x, y] = mesh.nodes[v as usize];
         b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
@@ -96,7 +103,8 @@ pub(crate) fn write_checked<W: Write>(
     writeln!(w, "$EndPhysicalNames")?;
 
     // Triangles per domain entity (surface tag = position + 1), lines per ring curve.
-    let surface_of: HashMap<i32, usize> = domains.iter().enumerate().map(|(i, &d)| (d, i)).collect();
+    let surface_of: HashMap<i32, usize> =
+        domains.iter().enumerate().map(|(i, &d)| (d, i)).collect();
     let mut triangles_of = vec![Vec::new(); domains.len()];
     for (t, d) in mesh.triangle_domain.iter().enumerate() {
         triangles_of[surface_of[d]].push(t);
@@ -186,7 +194,14 @@ pub(crate) fn write_checked<W: Write>(
             for (t, &[p, q, r]) in mesh.triangles.iter().enumerate() {
                 let domain = mesh.triangle_domain[t];
                 let entity = surface_of[&domain] + 1;
-                writeln!(w, "{} 2 2 {domain} {entity} {} {} {}", t + 1, p + 1, q + 1, r + 1)?;
+                writeln!(
+                    w,
+                    "{} 2 2 {domain} {entity} {} {} {}",
+                    t + 1,
+                    p + 1,
+                    q + 1,
+                    r + 1
+                )?;
             }
             for (e, edge) in mesh.boundary_edges.iter().enumerate() {
                 let tag = edge_tags[e];
@@ -234,7 +249,12 @@ fn sections(text: &str) -> Result<HashMap<&str, Vec<&str>>, ExportError> {
                 Some((open, lines)) if open == name => {
                     out.insert(open, lines);
                 }
-                _ => return Err(malformed(format!("line {}: unexpected $End{name}", number + 1))),
+                _ => {
+                    return Err(malformed(format!(
+                        "line {}: unexpected $End{name}",
+                        number + 1
+                    )))
+                }
             }
         } else if let Some(name) = line.strip_prefix('$') {
             if let Some((open, _)) = &current {
@@ -283,7 +303,10 @@ impl<'a> Tokens<'a> {
     fn count(&mut self, what: &str, limit: usize) -> Result<usize, ExportError> {
         let value: usize = self.next(what)?;
         if value > limit {
-            return Err(malformed(format!("${}: {what} {value} is too large", self.section)));
+            return Err(malformed(format!(
+                "${}: {what} {value} is too large",
+                self.section
+            )));
         }
         Ok(value)
     }
@@ -439,10 +462,11 @@ pub fn read_msh<R: io::Read>(mut input: R) -> Result<ReadMesh, ExportError> {
         return Err(malformed("a node tag is used twice"));
     }
     let node = |tag: u64| {
-        index_of
-            .get(&tag)
-            .copied()
-            .ok_or_else(|| malformed(format!("an element refers to node {tag}, which is not defined")))
+        index_of.get(&tag).copied().ok_or_else(|| {
+            malformed(format!(
+                "an element refers to node {tag}, which is not defined"
+            ))
+        })
     };
 
     // Elements: (element tag, type, physical tag, node tags).
@@ -578,9 +602,24 @@ mod tests {
             triangles: vec![[0, 1, 2], [0, 2, 3]],
             triangle_domain: vec![2, 5],
             boundary_edges: vec![
-                BoundaryEdge { nodes: [0, 1], domain: 2, ring: 0, edge: 0 },
-                BoundaryEdge { nodes: [2, 0], domain: 2, ring: 0, edge: 1 },
-                BoundaryEdge { nodes: [0, 2], domain: 5, ring: 0, edge: 2 },
+                BoundaryEdge {
+                    nodes: [0, 1],
+                    domain: 2,
+                    ring: 0,
+                    edge: 0,
+                },
+                BoundaryEdge {
+                    nodes: [2, 0],
+                    domain: 2,
+                    ring: 0,
+                    edge: 1,
+                },
+                BoundaryEdge {
+                    nodes: [0, 2],
+                    domain: 5,
+                    ring: 0,
+                    edge: 2,
+                },
             ],
             ..Mesh::default()
         }
@@ -599,7 +638,11 @@ mod tests {
             assert_eq!(back.node_spacing, mesh.node_spacing, "{version:?}");
             assert_eq!(back.triangles, mesh.triangles, "{version:?}");
             assert_eq!(back.triangle_domain, mesh.triangle_domain, "{version:?}");
-            let edges: Vec<_> = back.boundary_edges.iter().map(|e| (e.nodes, e.domain, e.ring)).collect();
+            let edges: Vec<_> = back
+                .boundary_edges
+                .iter()
+                .map(|e| (e.nodes, e.domain, e.ring))
+                .collect();
             assert_eq!(edges, vec![([0, 1], 2, 0), ([2, 0], 2, 0), ([0, 2], 5, 0)]);
         }
     }
@@ -611,7 +654,10 @@ mod tests {
         let text = String::from_utf8(bytes).unwrap();
         let cut = text.find("$EndElements").unwrap();
         for length in (0..cut).step_by(7) {
-            assert!(read_msh(text[..length].as_bytes()).is_err(), "prefix {length}");
+            assert!(
+                read_msh(&text.as_bytes()[..length]).is_err(),
+                "prefix {length}"
+            );
         }
     }
 }

@@ -328,12 +328,10 @@ pub fn write_to<W: Write>(
         Format::Disv => modflow::write_triangle_cells(mesh, &mut w, options)?,
         Format::DisvVoronoi => modflow::write_voronoi_cells(mesh, &mut w, options)?,
         Format::Svg => svg::write_checked(mesh, &mut w, options.svg_coloring)?,
-        Format::Triangle => {
-            return Err(ExportError::InvalidOption(
-                "the Triangle format is four files: use write_file or triangle::write_triangle_files"
-                    .to_owned(),
-            ))
-        }
+        Format::Triangle => return Err(ExportError::InvalidOption(
+            "the Triangle format is four files: use write_file or triangle::write_triangle_files"
+                .to_owned(),
+        )),
     }
     w.flush()?;
     Ok(())
@@ -564,7 +562,12 @@ impl fmt::Display for ShortFloat {
                 mantissa
             };
             let power: i32 = power.parse().unwrap_or(0);
-            write!(f, "{mantissa}e{}{:02}", if power < 0 { '-' } else { '+' }, power.abs())
+            write!(
+                f,
+                "{mantissa}e{}{:02}",
+                if power < 0 { '-' } else { '+' },
+                power.abs()
+            )
         }
     }
 }
@@ -635,7 +638,10 @@ mod tests {
     fn formats_follow_the_extension() {
         assert_eq!(Format::from_path(Path::new("a/b.VTU")), Some(Format::Vtu));
         assert_eq!(Format::from_path(Path::new("b.msh")), Some(Format::Msh41));
-        assert_eq!(Format::from_path(Path::new("b.node")), Some(Format::Triangle));
+        assert_eq!(
+            Format::from_path(Path::new("b.node")),
+            Some(Format::Triangle)
+        );
         assert_eq!(Format::from_path(Path::new("b.disv")), Some(Format::Disv));
         assert_eq!(Format::from_path(Path::new("b.svg")), Some(Format::Svg));
         assert_eq!(Format::from_path(Path::new("b.txt")), None);

@@ -57,10 +57,11 @@ pub struct DualGrid {
     pub cells: Vec<Vec<u32>>,
     /// Each cell's centre: the mesh node the cell belongs to.
     pub centres: Vec<[f64; 2]>,
-    /// True for a cell that is clipped: its node is on the mesh boundary, or
-    /// a triangle around it is obtuse (its circumcentre lies outside it and
-    /// was replaced by the midpoint of its longest edge). Every other cell is
-    /// the node's Voronoi cell and convex.
+    /// True for a cell that is clipped: its node is on the mesh boundary, on
+    /// an interface or an embedded line (a constrained edge need not be
+    /// Delaunay), or a triangle around it is obtuse (its circumcentre lies
+    /// outside it and was replaced by the midpoint of its longest edge).
+    /// Every other cell is the node's Voronoi cell, and convex.
     pub clipped: Vec<bool>,
 }
 
@@ -88,10 +89,14 @@ pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
     let p = |v: u32| DVec2::from(mesh.nodes[v as usize]);
 
     // Directed edge (a, b) of a CCW triangle -> that triangle.
-    let mut edge_triangle: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * mesh.triangles.len());
+    let mut edge_triangle: HashMap<(u32, u32), u32> =
+        HashMap::with_capacity(3 * mesh.triangles.len());
     for (t, tri) in mesh.triangles.iter().enumerate() {
         for i in 0..3 {
-            if edge_triangle.insert((tri[i], tri[(i + 1) % 3]), t as u32).is_some() {
+            if edge_triangle
+                .insert((tri[i], tri[(i + 1) % 3]), t as u32)
+                .is_some()
+            {
                 return Err(ExportError::InconsistentMesh(format!(
                     "edge {}-{} is used twice in the same direction (triangle {t})",
                     tri[i],
@@ -102,7 +107,8 @@ pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
     }
 
     let mut grid = DualGrid::default();
-    let mut midpoint: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * mesh.triangles.len() / 2 + n);
+    let mut midpoint: HashMap<(u32, u32), u32> =
+        HashMap::with_capacity(3 * mesh.triangles.len() / 2 + n);
     let mut midpoint_vertex = |grid: &mut DualGrid, a: u32, b: u32| -> u32 {
         *midpoint.entry((a.min(b), a.max(b))).or_insert_with(|| {
             let (pa, pb) = (p(a), p(b));
@@ -169,6 +175,12 @@ pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
         }
     }
 
+    let mut constrained = vec![false; n];
+    for e in &mesh.boundary_edges {
+        for v in e.nodes {
+            constrained[v as usize] = true;
+        }
+    }
     let mut fan_size = vec![0u32; n];
     for tri in &mesh.triangles {
         for &v in tri {
@@ -187,7 +199,7 @@ pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
         let before = tri(first)[(first_corner + 1) % 3];
         let on_boundary = !edge_triangle.contains_key(&(before, v));
         let mut ring: Vec<u32> = Vec::new();
-        let mut is_clipped = on_boundary;
+        let mut is_clipped = on_boundary || constrained[v as usize];
         if on_boundary {
             grid.vertices.push(mesh.nodes[v as usize]);
             ring.push((grid.vertices.len() - 1) as u32);
@@ -238,7 +250,11 @@ fn write_header<W: Write>(
     vertices: usize,
     options: &WriteOptions,
 ) -> std::io::Result<()> {
-    writeln!(w, "# MODFLOW 6 DISV written by psmesh {}: {what}", env!("CARGO_PKG_VERSION"))?;
+    writeln!(
+        w,
+        "# MODFLOW 6 DISV written by psmesh {}: {what}",
+        env!("CARGO_PKG_VERSION")
+    )?;
     writeln!(w, "BEGIN OPTIONS\nEND OPTIONS\n")?;
     writeln!(
         w,

@@ -98,7 +98,12 @@ pub(crate) fn write_checked<W: Write>(
     w: &mut W,
     coloring: SvgColoring,
 ) -> Result<(), ExportError> {
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut y0, mut x1, mut y1) = (
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    );
     for &[x, y] in &mesh.nodes {
         x0 = x0.min(x);
         y0 = y0.min(y);
@@ -187,11 +192,18 @@ pub(crate) fn write_checked<W: Write>(
                 format!("domain {}: {} triangles", domain_ids[c], triangles.len()),
             ),
             SvgColoring::Quality => {
-                let low = if c == 0 { 0.0 } else { QUALITY_CLASSES[c - 1].0 };
+                let low = if c == 0 {
+                    0.0
+                } else {
+                    QUALITY_CLASSES[c - 1].0
+                };
                 let high = QUALITY_CLASSES[c].0.min(1.0);
                 (
                     QUALITY_CLASSES[c].1,
-                    format!("radius ratio {low} to {high}: {} triangles", triangles.len()),
+                    format!(
+                        "radius ratio {low} to {high}: {} triangles",
+                        triangles.len()
+                    ),
                 )
             }
         };
@@ -230,9 +242,18 @@ pub(crate) fn write_checked<W: Write>(
         let both = directed.contains(&(a, b)) && directed.contains(&(b, a));
         let target = if both { &mut interfaces } else { &mut boundary };
         let (p, q) = (grid[a as usize], grid[b as usize]);
-        let _ = write!(target, "M{} {}l{}", p[0], p[1], pairs(&[q[0] - p[0], q[1] - p[1]]));
+        let _ = write!(
+            target,
+            "M{} {}l{}",
+            p[0],
+            p[1],
+            pairs(&[q[0] - p[0], q[1] - p[1]])
+        );
     }
-    for (id, path, width) in [("interfaces", &interfaces, "1"), ("boundary", &boundary, "1.6")] {
+    for (id, path, width) in [
+        ("interfaces", &interfaces, "1"),
+        ("boundary", &boundary, "1.6"),
+    ] {
         writeln!(
             w,
             "<path id=\"{id}\" fill=\"none\" stroke=\"#000\" stroke-width=\"{width}\" stroke-linecap=\"round\" vector-effect=\"non-scaling-stroke\" d=\"{path}\"/>"

@@ -120,7 +120,11 @@ fn node_markers(mesh: &Mesh, tags: &[u32]) -> Vec<u32> {
 pub fn write_node(mesh: &Mesh, w: &mut dyn Write, base: u32) -> Result<(), ExportError> {
     let (_, tags) = ring_tags(mesh);
     let markers = node_markers(mesh, &tags);
-    writeln!(w, "# psmesh {}: x y spacing boundary-marker", env!("CARGO_PKG_VERSION"))?;
+    writeln!(
+        w,
+        "# psmesh {}: x y spacing boundary-marker",
+        env!("CARGO_PKG_VERSION")
+    )?;
     writeln!(w, "{} 2 1 1", mesh.nodes.len())?;
     for (i, (&[x, y], &s)) in mesh.nodes.iter().zip(&mesh.node_spacing).enumerate() {
         writeln!(
@@ -138,7 +142,11 @@ pub fn write_node(mesh: &Mesh, w: &mut dyn Write, base: u32) -> Result<(), Expor
 
 /// Writes `NAME.ele`.
 pub fn write_ele(mesh: &Mesh, w: &mut dyn Write, base: u32) -> Result<(), ExportError> {
-    writeln!(w, "# psmesh {}: counter-clockwise corners, domain id", env!("CARGO_PKG_VERSION"))?;
+    writeln!(
+        w,
+        "# psmesh {}: counter-clockwise corners, domain id",
+        env!("CARGO_PKG_VERSION")
+    )?;
     writeln!(w, "{} 3 1", mesh.triangles.len())?;
     let b = u64::from(base);
     for (t, (&[p, q, r], &d)) in mesh.triangles.iter().zip(&mesh.triangle_domain).enumerate() {
@@ -152,9 +160,22 @@ pub fn write_ele(mesh: &Mesh, w: &mut dyn Write, base: u32) -> Result<(), Export
 pub fn write_neigh(mesh: &Mesh, w: &mut dyn Write, base: u32) -> Result<(), ExportError> {
     writeln!(w, "{} 3", mesh.triangles.len())?;
     let b = i64::from(base);
-    let index = |n: u32| if n == NO_NEIGHBOR { -1 } else { i64::from(n) + b };
+    let index = |n: u32| {
+        if n == NO_NEIGHBOR {
+            -1
+        } else {
+            i64::from(n) + b
+        }
+    };
     for (t, n) in mesh.neighbors.iter().enumerate() {
-        writeln!(w, "{} {} {} {}", t as i64 + b, index(n[0]), index(n[1]), index(n[2]))?;
+        writeln!(
+            w,
+            "{} {} {} {}",
+            t as i64 + b,
+            index(n[0]),
+            index(n[1]),
+            index(n[2])
+        )?;
     }
     Ok(())
 }
@@ -162,7 +183,11 @@ pub fn write_neigh(mesh: &Mesh, w: &mut dyn Write, base: u32) -> Result<(), Expo
 /// Writes `NAME.poly`.
 pub fn write_poly(mesh: &Mesh, w: &mut dyn Write, base: u32) -> Result<(), ExportError> {
     let (rings, tags) = ring_tags(mesh);
-    writeln!(w, "# psmesh {}: boundary segments of the mesh in NAME.node", env!("CARGO_PKG_VERSION"))?;
+    writeln!(
+        w,
+        "# psmesh {}: boundary segments of the mesh in NAME.node",
+        env!("CARGO_PKG_VERSION")
+    )?;
     for (i, &(domain, ring)) in rings.iter().enumerate() {
         writeln!(w, "# ring {}: domain {domain} ring {ring}", i + 1)?;
     }
@@ -178,7 +203,14 @@ pub fn write_poly(mesh: &Mesh, w: &mut dyn Write, base: u32) -> Result<(), Expor
     let b = u64::from(base);
     for (s, &e) in segments.iter().enumerate() {
         let [p, q] = mesh.boundary_edges[e].nodes;
-        writeln!(w, "{} {} {} {}", s as u64 + b, u64::from(p) + b, u64::from(q) + b, tags[e])?;
+        writeln!(
+            w,
+            "{} {} {} {}",
+            s as u64 + b,
+            u64::from(p) + b,
+            u64::from(q) + b,
+            tags[e]
+        )?;
     }
     let holes = hole_points(mesh);
     writeln!(w, "{}", holes.len())?;
@@ -247,10 +279,7 @@ fn hole_points(mesh: &Mesh) -> Vec<[f64; 2]> {
             let [pa, pb] = [mesh.nodes[a as usize], mesh.nodes[b as usize]];
             let (dx, dy) = (pb[0] - pa[0], pb[1] - pa[1]);
             // Right of a->b is (dy, -dx).
-            Some([
-                pa[0] + 0.5 * dx + 1e-3 * dy,
-                pa[1] + 0.5 * dy - 1e-3 * dx,
-            ])
+            Some([pa[0] + 0.5 * dx + 1e-3 * dy, pa[1] + 0.5 * dy - 1e-3 * dx])
         })
         .collect()
 }
@@ -272,7 +301,12 @@ fn records(text: &str) -> Vec<Vec<&str>> {
         .collect()
 }
 
-fn number<T: std::str::FromStr>(file: &str, words: &[&str], k: usize, what: &str) -> Result<T, ExportError> {
+fn number<T: std::str::FromStr>(
+    file: &str,
+    words: &[&str],
+    k: usize,
+    what: &str,
+) -> Result<T, ExportError> {
     let word = words
         .get(k)
         .ok_or_else(|| malformed(file, format!("record {words:?} has no {what}")))?;
@@ -305,13 +339,18 @@ pub fn read_triangle_files(path: &Path) -> Result<ReadMesh, ExportError> {
 /// triangle attribute the domain.
 pub fn read_triangle(node: &str, ele: &str, poly: Option<&str>) -> Result<ReadMesh, ExportError> {
     let node_records = records(node);
-    let header = node_records.first().ok_or_else(|| malformed(".node", "empty file"))?;
+    let header = node_records
+        .first()
+        .ok_or_else(|| malformed(".node", "empty file"))?;
     let count: usize = number(".node", header, 0, "the number of vertices")?;
     let attributes: usize = number(".node", header, 2, "the number of attributes")?;
     if node_records.len() != count + 1 {
         return Err(malformed(
             ".node",
-            format!("{} vertex records, {count} declared", node_records.len() - 1),
+            format!(
+                "{} vertex records, {count} declared",
+                node_records.len() - 1
+            ),
         ));
     }
     let base: i64 = match node_records.get(1) {
@@ -319,7 +358,10 @@ pub fn read_triangle(node: &str, ele: &str, poly: Option<&str>) -> Result<ReadMe
         None => 1,
     };
     if base != 0 && base != 1 {
-        return Err(malformed(".node", format!("first vertex number {base}, 0 or 1 expected")));
+        return Err(malformed(
+            ".node",
+            format!("first vertex number {base}, 0 or 1 expected"),
+        ));
     }
     let mut mesh = ReadMesh::default();
     for (i, words) in node_records[1..].iter().enumerate() {
@@ -332,7 +374,8 @@ pub fn read_triangle(node: &str, ele: &str, poly: Option<&str>) -> Result<ReadMe
             number(".node", words, 2, "y")?,
         ]);
         if attributes > 0 {
-            mesh.node_spacing.push(number(".node", words, 3, "the spacing")?);
+            mesh.node_spacing
+                .push(number(".node", words, 3, "the spacing")?);
         }
     }
     let vertex = |file: &str, words: &[&str], k: usize| -> Result<u32, ExportError> {
@@ -344,11 +387,16 @@ pub fn read_triangle(node: &str, ele: &str, poly: Option<&str>) -> Result<ReadMe
         Ok(index as u32)
     };
     let ele_records = records(ele);
-    let header = ele_records.first().ok_or_else(|| malformed(".ele", "empty file"))?;
+    let header = ele_records
+        .first()
+        .ok_or_else(|| malformed(".ele", "empty file"))?;
     let triangles: usize = number(".ele", header, 0, "the number of triangles")?;
     let corners: usize = number(".ele", header, 1, "the nodes per triangle")?;
     if corners != 3 || ele_records.len() != triangles + 1 {
-        return Err(malformed(".ele", "3 corners per triangle and one record each expected"));
+        return Err(malformed(
+            ".ele",
+            "3 corners per triangle and one record each expected",
+        ));
     }
     for words in &ele_records[1..] {
         mesh.triangles.push([
@@ -356,7 +404,8 @@ pub fn read_triangle(node: &str, ele: &str, poly: Option<&str>) -> Result<ReadMe
             vertex(".ele", words, 2)?,
             vertex(".ele", words, 3)?,
         ]);
-        mesh.triangle_domain.push(number(".ele", words, 4, "the domain")?);
+        mesh.triangle_domain
+            .push(number(".ele", words, 4, "the domain")?);
     }
     if let Some(poly) = poly {
         let mut names: HashMap<u32, (i32, u32)> = HashMap::new();
@@ -416,7 +465,11 @@ mod tests {
             assert_eq!(back.nodes, mesh.nodes);
             assert_eq!(back.triangles, mesh.triangles);
             assert_eq!(back.triangle_domain, mesh.triangle_domain);
-            assert!(text(&node).lines().nth(2).unwrap().starts_with(&base.to_string()));
+            assert!(text(&node)
+                .lines()
+                .nth(2)
+                .unwrap()
+                .starts_with(&base.to_string()));
         }
     }
 

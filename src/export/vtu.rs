@@ -525,12 +525,15 @@ enum Values {
 }
 
 struct Reader<'a> {
-    /// Appended data after the `_` marker: (encoding is raw, bytes).
-    appended: Option<(bool, &'a [u8])>,
+    appended: Appended<'a>,
 }
 
 impl Reader<'_> {
-    fn values(&self, array: roxmltree::Node<'_, '_>, expected: usize) -> Result<Values, ExportError> {
+    fn values(
+        &self,
+        array: roxmltree::Node<'_, '_>,
+        expected: usize,
+    ) -> Result<Values, ExportError> {
         let name = array.attribute("Name").unwrap_or("(unnamed)");
         let type_name = array
             .attribute("type")
@@ -574,16 +577,16 @@ impl Reader<'_> {
                 Ok(values)
             }
             "appended" => {
-                let (raw, data) = self
-                    .appended
-                    .ok_or_else(|| malformed(format!("{name} is appended but there is no <AppendedData>")))?;
+                let (raw, data) = self.appended.ok_or_else(|| {
+                    malformed(format!("{name} is appended but there is no <AppendedData>"))
+                })?;
                 let offset: usize = array
                     .attribute("offset")
                     .and_then(|o| o.trim().parse().ok())
                     .ok_or_else(|| malformed(format!("{name} has no valid offset")))?;
-                let rest = data
-                    .get(offset..)
-                    .ok_or_else(|| malformed(format!("{name}: offset {offset} is past the data")))?;
+                let rest = data.get(offset..).ok_or_else(|| {
+                    malformed(format!("{name}: offset {offset} is past the data"))
+                })?;
                 let size = match kind {
                     Kind::Float(s) | Kind::Int(s) | Kind::UInt(s) => s,
                 };
@@ -675,12 +678,15 @@ fn as_ints(values: Values, name: &str) -> Result<Vec<i128>, ExportError> {
     }
 }
 
+/// Appended data after the `_` marker: (the encoding is raw, the bytes).
+type Appended<'a> = Option<(bool, &'a [u8])>;
+
 /// Splits raw or base64 appended data off the XML: (XML text, appended data).
-fn split_appended(bytes: &[u8]) -> Result<(String, Option<(bool, &[u8])>), ExportError> {
+fn split_appended(bytes: &[u8]) -> Result<(String, Appended<'_>), ExportError> {
     let marker = b"<AppendedData";
     let Some(start) = bytes.windows(marker.len()).position(|w| w == marker) else {
-        let text = std::str::from_utf8(bytes)
-            .map_err(|e| malformed(format!("not UTF-8 text: {e}")))?;
+        let text =
+            std::str::from_utf8(bytes).map_err(|e| malformed(format!("not UTF-8 text: {e}")))?;
         return Ok((text.to_owned(), None));
     };
     let tag_end = bytes[start..]
@@ -730,7 +736,10 @@ fn split_appended(bytes: &[u8]) -> Result<(String, Option<(bool, &[u8])>), Expor
 }
 
 /// The first child element of `node` called `name`.
-fn child<'a, 'input>(node: roxmltree::Node<'a, 'input>, name: &str) -> Option<roxmltree::Node<'a, 'input>> {
+fn child<'a, 'input>(
+    node: roxmltree::Node<'a, 'input>,
+    name: &str,
+) -> Option<roxmltree::Node<'a, 'input>> {
     node.children()
         .find(|c| c.is_element() && c.tag_name().name() == name)
 }
@@ -807,7 +816,9 @@ pub fn read_vtu<R: io::Read>(mut input: R) -> Result<ReadMesh, ExportError> {
             .map_err(|_| malformed(format!("{name}=\"{text}\" is not a count")))?;
         // A count the file cannot hold: refuse before allocating.
         if value > bytes.len() as u64 {
-            return Err(malformed(format!("{name}={value} is too large for the file")));
+            return Err(malformed(format!(
+                "{name}={value} is too large for the file"
+            )));
         }
         Ok(value as usize)
     };
@@ -840,8 +851,14 @@ pub fn read_vtu<R: io::Read>(mut input: R) -> Result<ReadMesh, ExportError> {
         nodes.push([p[0], p[1]]);
     }
 
-    let types = as_ints(reader.values(required("Cells", "types")?, cell_count)?, "types")?;
-    let offsets = as_ints(reader.values(required("Cells", "offsets")?, cell_count)?, "offsets")?;
+    let types = as_ints(
+        reader.values(required("Cells", "types")?, cell_count)?,
+        "types",
+    )?;
+    let offsets = as_ints(
+        reader.values(required("Cells", "offsets")?, cell_count)?,
+        "offsets",
+    )?;
     let mut previous = 0i128;
     for (cell, (&kind, &offset)) in types.iter().zip(&offsets).enumerate() {
         let corners = match kind {
@@ -899,7 +916,10 @@ pub fn read_vtu<R: io::Read>(mut input: R) -> Result<ReadMesh, ExportError> {
         let domain = to_i32("domain", cell, domains[cell])?;
         if kind == i128::from(VTK_TRIANGLE) {
             let mut triangle = [0u32; 3];
-            for (slot, &v) in triangle.iter_mut().zip(&connectivity[position..position + 3]) {
+            for (slot, &v) in triangle
+                .iter_mut()
+                .zip(&connectivity[position..position + 3])
+            {
                 *slot = node_index(cell, v)?;
             }
             position += 3;
@@ -983,7 +1003,11 @@ mod tests {
             let back = read_vtu(&written(&mesh, encoding)[..]).expect("read back");
             assert_eq!(back.triangles, mesh.triangles, "{encoding:?}");
             assert_eq!(back.triangle_domain, mesh.triangle_domain, "{encoding:?}");
-            let bits = |v: &[[f64; 2]]| v.iter().flat_map(|p| p.map(f64::to_bits)).collect::<Vec<_>>();
+            let bits = |v: &[[f64; 2]]| {
+                v.iter()
+                    .flat_map(|p| p.map(f64::to_bits))
+                    .collect::<Vec<_>>()
+            };
             assert_eq!(bits(&back.nodes), bits(&mesh.nodes), "{encoding:?}");
             let sbits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(sbits(&back.node_spacing), sbits(&mesh.node_spacing));
@@ -1023,7 +1047,10 @@ mod tests {
         mesh.triangles[1][2] = 4;
         let mut bytes = Vec::new();
         let error = write_vtu(&mesh, &mut bytes).unwrap_err();
-        assert!(error.to_string().contains("triangle 1 refers to node 4"), "{error}");
+        assert!(
+            error.to_string().contains("triangle 1 refers to node 4"),
+            "{error}"
+        );
         assert!(bytes.is_empty(), "nothing is written for a bad mesh");
         let mut mesh = two_triangles();
         mesh.nodes[2][1] = f64::NAN;
@@ -1054,9 +1081,21 @@ mod tests {
     #[test]
     fn malformed_files_name_the_problem() {
         let cases: &[(&str, &str, &str)] = &[
-            ("NumberOfPoints=\"4\"", "NumberOfPoints=\"5\"", "Points has 12 values, the piece declares 15"),
-            ("NumberOfPoints=\"4\"", "NumberOfPoints=\"-1\"", "not a count"),
-            ("NumberOfCells=\"4\"", "NumberOfCells=\"18446744073709551615\"", "too large"),
+            (
+                "NumberOfPoints=\"4\"",
+                "NumberOfPoints=\"5\"",
+                "Points has 12 values, the piece declares 15",
+            ),
+            (
+                "NumberOfPoints=\"4\"",
+                "NumberOfPoints=\"-1\"",
+                "not a count",
+            ),
+            (
+                "NumberOfCells=\"4\"",
+                "NumberOfCells=\"18446744073709551615\"",
+                "too large",
+            ),
             ("\n0 2 3\n", "\n0 2 4\n", "cell 1 refers to node 4"),
             ("\n0.05\n", "\n0.05x\n", "spacing value 0 is \"0.05x\""),
             ("\n6\n", "\n7\n", "offsets value 1 is 7"),
@@ -1065,8 +1104,14 @@ mod tests {
         ];
         for &(from, to, expected) in cases {
             let error = read_edited(from, to);
-            assert!(matches!(error, ExportError::Malformed { .. }), "{from} -> {to}: {error}");
-            assert!(error.to_string().contains(expected), "{from} -> {to}: {error}");
+            assert!(
+                matches!(error, ExportError::Malformed { .. }),
+                "{from} -> {to}: {error}"
+            );
+            assert!(
+                error.to_string().contains(expected),
+                "{from} -> {to}: {error}"
+            );
         }
     }
 
@@ -1074,24 +1119,48 @@ mod tests {
     fn domain_falls_back_to_material_ids_and_one_is_required() {
         let text = String::from_utf8(written(&two_triangles(), VtuEncoding::Ascii)).unwrap();
         let renamed = text.replacen("Name=\"domain\"", "Name=\"region\"", 1);
-        assert_eq!(read_vtu(renamed.as_bytes()).unwrap().triangle_domain, vec![1, -7]);
+        assert_eq!(
+            read_vtu(renamed.as_bytes()).unwrap().triangle_domain,
+            vec![1, -7]
+        );
         let neither = renamed.replacen("Name=\"MaterialIDs\"", "Name=\"zone\"", 1);
         let error = read_vtu(neither.as_bytes()).unwrap_err();
-        assert!(error.to_string().contains("domain (or MaterialIDs)"), "{error}");
+        assert!(
+            error.to_string().contains("domain (or MaterialIDs)"),
+            "{error}"
+        );
     }
 
     #[test]
     fn unsupported_content_is_reported() {
         let cases: &[(&str, &str, &str)] = &[
             ("\n5 5 3 3\n", "\n5 9 3 3\n", "cell 1 has VTK type 9"),
-            (" 0\n1e-300 0.1 0\n", " 0\n1e-300 0.1 2\n", "point 1 has z = 2"),
-            ("Name=\"connectivity\" format=\"ascii\"", "Name=\"connectivity\" format=\"binary\"", "format=\"binary\""),
-            ("UnstructuredGrid\" version", "PolyData\" version", "only UnstructuredGrid"),
+            (
+                " 0\n1e-300 0.1 0\n",
+                " 0\n1e-300 0.1 2\n",
+                "point 1 has z = 2",
+            ),
+            (
+                "Name=\"connectivity\" format=\"ascii\"",
+                "Name=\"connectivity\" format=\"binary\"",
+                "format=\"binary\"",
+            ),
+            (
+                "UnstructuredGrid\" version",
+                "PolyData\" version",
+                "only UnstructuredGrid",
+            ),
         ];
         for &(from, to, expected) in cases {
             let error = read_edited(from, to);
-            assert!(matches!(error, ExportError::Unsupported { .. }), "{from} -> {to}: {error}");
-            assert!(error.to_string().contains(expected), "{from} -> {to}: {error}");
+            assert!(
+                matches!(error, ExportError::Unsupported { .. }),
+                "{from} -> {to}: {error}"
+            );
+            assert!(
+                error.to_string().contains(expected),
+                "{from} -> {to}: {error}"
+            );
         }
     }
 
@@ -1115,6 +1184,9 @@ mod tests {
         // A directory that does not exist is an I/O error naming the path.
         let missing = dir.path().join("missing/x.vtu");
         let error = write_vtu_file(&two_triangles(), &missing).unwrap_err();
-        assert!(error.is_io() && error.to_string().contains("missing/x.vtu"), "{error}");
+        assert!(
+            error.is_io() && error.to_string().contains("missing/x.vtu"),
+            "{error}"
+        );
     }
 }
