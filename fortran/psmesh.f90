@@ -39,6 +39,13 @@ module psmesh
   integer(c_int32_t), parameter, public :: PSM_NO_NEIGHBOR = -1_c_int32_t
   !> The direct interior-point method (paper III.F.1), the default.
   integer, parameter, public :: PSM_METHOD_DIRECT = 0
+  !> psm_mesh_write formats (PSM_FORMAT_* in psmesh.h; the numbers never change).
+  integer, parameter, public :: PSM_FORMAT_BY_EXTENSION = 0, PSM_FORMAT_VTU = 1, &
+       PSM_FORMAT_MSH41 = 2, PSM_FORMAT_MSH22 = 3, PSM_FORMAT_TRIANGLE = 4, &
+       PSM_FORMAT_DISV = 5, PSM_FORMAT_DISV_VORONOI = 6, PSM_FORMAT_SVG = 7
+  !> VTU encodings for psm_mesh_write's vtu_encoding (PSM_VTU_* in psmesh.h).
+  integer, parameter, public :: PSM_VTU_AUTO = 0, PSM_VTU_ASCII = 1, PSM_VTU_BASE64 = 2, &
+       PSM_VTU_RAW = 3
 
   !> A geometry being built (points with spacing, domains, rings).
   type, public :: psm_geometry_t
@@ -94,6 +101,7 @@ module psmesh
   public :: psm_mesh_nodes, psm_mesh_spacing, psm_mesh_triangles, psm_mesh_domains
   public :: psm_mesh_neighbors, psm_mesh_boundary_edges, psm_mesh_report
   public :: psm_last_error, psm_status_text, psm_library_version, psm_library_abi_version
+  public :: psm_mesh_write
 
   interface
      function c_strlen(text) bind(C, name="strlen") result(length)
@@ -742,5 +750,90 @@ contains
     integer, intent(out) :: ierr
     ierr = int(c_psm_mesh_report(mesh%ptr, report))
   end subroutine psm_mesh_report
+
+  !> Writes the mesh to the file path in format (PSM_FORMAT_*;
+  !> PSM_FORMAT_BY_EXTENSION takes it from the name: .vtu, .msh, .node, .disv,
+  !> .svg). Optional: top and botm, the elevations of the DISV layer (both or
+  !> neither; defaults 1 and 0), vtu_encoding (PSM_VTU_*), quality (add the
+  !> quality cell arrays to a VTU), index_base (0 or 1, of Triangle files).
+  !> The file appears complete or not at all. An unwritable path gives
+  !> ierr = PSM_IO and psm_last_error() names the path and the reason.
+  subroutine psm_mesh_write(mesh, path, format, ierr, top, botm, vtu_encoding, quality, index_base)
+    type(psm_mesh_t), intent(in) :: mesh
+    character(len=*), intent(in) :: path
+    integer, intent(in) :: format
+    integer, intent(out) :: ierr
+    real(c_double), intent(in), optional :: top, botm
+    integer, intent(in), optional :: vtu_encoding, index_base
+    logical, intent(in), optional :: quality
+    interface
+       function c_psm_mesh_write(mesh, path, format, options) &
+            bind(C, name="psm_mesh_write") result(status)
+         import :: c_ptr, c_int, c_int32_t, c_char
+         type(c_ptr), value :: mesh
+         character(kind=c_char), intent(in) :: path(*)
+         integer(c_int32_t), value :: format
+         type(c_ptr), value :: options
+         integer(c_int) :: status
+       end function c_psm_mesh_write
+       function c_psm_write_options_new(options) bind(C, name="psm_write_options_new") result(status)
+         import :: c_ptr, c_int
+         type(c_ptr), intent(out) :: options
+         integer(c_int) :: status
+       end function c_psm_write_options_new
+       subroutine c_psm_write_options_free(options) bind(C, name="psm_write_options_free")
+         import :: c_ptr
+         type(c_ptr), value :: options
+       end subroutine c_psm_write_options_free
+       function c_psm_write_options_set_layer(options, top, botm) &
+            bind(C, name="psm_write_options_set_layer") result(status)
+         import :: c_ptr, c_int, c_double
+         type(c_ptr), value :: options
+         real(c_double), value :: top, botm
+         integer(c_int) :: status
+       end function c_psm_write_options_set_layer
+       function c_psm_write_options_set_int(options, value) &
+            bind(C, name="psm_write_options_set_vtu_encoding") result(status)
+         import :: c_ptr, c_int, c_int32_t
+         type(c_ptr), value :: options
+         integer(c_int32_t), value :: value
+         integer(c_int) :: status
+       end function c_psm_write_options_set_int
+       function c_psm_write_options_set_vtu_quality(options, value) &
+            bind(C, name="psm_write_options_set_vtu_quality") result(status)
+         import :: c_ptr, c_int, c_int32_t
+         type(c_ptr), value :: options
+         integer(c_int32_t), value :: value
+         integer(c_int) :: status
+       end function c_psm_write_options_set_vtu_quality
+       function c_psm_write_options_set_index_base(options, value) &
+            bind(C, name="psm_write_options_set_index_base") result(status)
+         import :: c_ptr, c_int, c_int32_t
+         type(c_ptr), value :: options
+         integer(c_int32_t), value :: value
+         integer(c_int) :: status
+       end function c_psm_write_options_set_index_base
+    end interface
+    type(c_ptr) :: options
+    options = c_null_ptr
+    if (present(top) .neqv. present(botm)) then
+       ierr = PSM_INVALID_ARGUMENT
+       return
+    end if
+    ierr = PSM_OK
+    if (present(top) .or. present(vtu_encoding) .or. present(quality) .or. present(index_base)) then
+       ierr = int(c_psm_write_options_new(options))
+       if (ierr == PSM_OK .and. present(top)) ierr = int(c_psm_write_options_set_layer(options, top, botm))
+       if (ierr == PSM_OK .and. present(vtu_encoding)) &
+            ierr = int(c_psm_write_options_set_int(options, int(vtu_encoding, c_int32_t)))
+       if (ierr == PSM_OK .and. present(quality)) &
+            ierr = int(c_psm_write_options_set_vtu_quality(options, merge(1_c_int32_t, 0_c_int32_t, quality)))
+       if (ierr == PSM_OK .and. present(index_base)) &
+            ierr = int(c_psm_write_options_set_index_base(options, int(index_base, c_int32_t)))
+    end if
+    if (ierr == PSM_OK) ierr = int(c_psm_mesh_write(mesh%ptr, trim(path) // c_null_char, &
+         int(format, c_int32_t), options))
+    call c_psm_write_options_free(options)
+  end subroutine psm_mesh_write
 
 end module psmesh

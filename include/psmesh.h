@@ -25,6 +25,50 @@
 // (paper III.F.1, eq. 10-11), the default.
 #define PSM_METHOD_DIRECT 0
 
+// `psm_mesh_write` format: from the file name's extension (`.vtu`, `.msh`
+// = MSH 4.1, `.node` = Triangle, `.disv` = one cell per triangle, `.svg`).
+#define PSM_FORMAT_BY_EXTENSION 0
+
+// VTK XML unstructured grid (`.vtu`).
+#define PSM_FORMAT_VTU 1
+
+// Gmsh MSH 4.1, ASCII.
+#define PSM_FORMAT_MSH41 2
+
+// Gmsh MSH 2.2, ASCII.
+#define PSM_FORMAT_MSH22 3
+
+// Triangle's `.node`, `.ele`, `.neigh` and `.poly` files, named after the path.
+#define PSM_FORMAT_TRIANGLE 4
+
+// MODFLOW 6 DISV, one cell per triangle.
+#define PSM_FORMAT_DISV 5
+
+// MODFLOW 6 DISV, one cell per node (the Voronoi dual of the mesh).
+#define PSM_FORMAT_DISV_VORONOI 6
+
+// SVG picture.
+#define PSM_FORMAT_SVG 7
+
+// `psm_write_options_set_vtu_encoding`: ASCII up to 100,000 triangles, raw
+// appended binary above (the default).
+#define PSM_VTU_AUTO 0
+
+// VTU data as ASCII text.
+#define PSM_VTU_ASCII 1
+
+// VTU data appended as base64 (the file stays well-formed XML).
+#define PSM_VTU_BASE64 2
+
+// VTU data appended as raw little-endian bytes.
+#define PSM_VTU_RAW 3
+
+// `psm_write_options_set_svg_coloring`: one colour per domain (the default).
+#define PSM_SVG_COLOR_DOMAIN 0
+
+// `psm_write_options_set_svg_coloring`: colour by radius-ratio class.
+#define PSM_SVG_COLOR_QUALITY 1
+
 // The result of every fallible psmesh C function.
 //
 // The numbers are part of the ABI: they are never reused or renumbered, and
@@ -66,6 +110,12 @@ typedef struct psm_mesh psm_mesh;
 // `psm_options_new`, changed by the `psm_options_set_*` functions, freed
 // with `psm_options_free`.
 typedef struct psm_options psm_options;
+
+// Opaque handle to the choices of the file writers. Created with every
+// default by `psm_write_options_new`, changed by the
+// `psm_write_options_set_*` functions, freed with `psm_write_options_free`.
+// `psm_mesh_write` also takes NULL for all defaults.
+typedef struct psm_write_options psm_write_options;
 
 // The figures of one meshing run: counts per stage and stage times.
 // Plain data (C struct, Fortran `bind(C)` derived type), filled by
@@ -461,6 +511,93 @@ enum psm_status psm_options_set_max_nodes(struct psm_options *options, int64_t m
 // # Safety
 // `options` must be a live handle not used by another thread during the call.
 enum psm_status psm_options_set_index_base(struct psm_options *options, int32_t index_base);
+
+// Creates write options with the defaults: VTU encoding `PSM_VTU_AUTO`, no
+// quality arrays, boundary lines in the VTU, Triangle index base 1, DISV
+// top 1.0 and bottom 0.0, SVG coloured by domain. On success writes a new
+// handle to `*out_options` (free it with `psm_write_options_free`).
+//
+// # Safety
+// `out_options` must be NULL or point to writable storage for one pointer.
+enum psm_status psm_write_options_new(struct psm_write_options **out_options);
+
+// Frees write options. `psm_write_options_free(NULL)` does nothing.
+//
+// # Safety
+// `options` must be NULL or a handle from psmesh not freed before.
+void psm_write_options_free(struct psm_write_options *options);
+
+// Sets the VTU encoding: `PSM_VTU_AUTO`, `PSM_VTU_ASCII`, `PSM_VTU_BASE64`
+// or `PSM_VTU_RAW`; another value gives `PSM_INVALID_ARGUMENT`.
+//
+// # Safety
+// `options` must be a live handle.
+enum psm_status psm_write_options_set_vtu_encoding(struct psm_write_options *options,
+                                                   int32_t encoding);
+
+// Adds (`on` = 1) or leaves out (0, the default) the per-triangle quality
+// cell arrays of the VTU (`min_angle`, `max_angle`, `radius_ratio`, `area`).
+//
+// # Safety
+// `options` must be a live handle.
+enum psm_status psm_write_options_set_vtu_quality(struct psm_write_options *options, int32_t on);
+
+// Writes the boundary edges as line cells in the VTU (`on` = 1, the
+// default) or leaves them out (0: an OpenGeoSys bulk mesh).
+//
+// # Safety
+// `options` must be a live handle.
+enum psm_status psm_write_options_set_vtu_boundary_lines(struct psm_write_options *options,
+                                                         int32_t on);
+
+// Sets the first index of the Triangle files, 0 or 1 (the default, as
+// Triangle itself writes); another value gives `PSM_INVALID_ARGUMENT`.
+//
+// # Safety
+// `options` must be a live handle.
+enum psm_status psm_write_options_set_index_base(struct psm_write_options *options, int32_t base);
+
+// Sets the top and bottom elevation of the single DISV layer (finite,
+// `botm` < `top`; defaults 1.0 and 0.0), else `PSM_INVALID_ARGUMENT`.
+//
+// # Safety
+// `options` must be a live handle.
+enum psm_status psm_write_options_set_layer(struct psm_write_options *options,
+                                            double top,
+                                            double botm);
+
+// Sets what the SVG colours show: `PSM_SVG_COLOR_DOMAIN` (the default) or
+// `PSM_SVG_COLOR_QUALITY`; another value gives `PSM_INVALID_ARGUMENT`.
+//
+// # Safety
+// `options` must be a live handle.
+enum psm_status psm_write_options_set_svg_coloring(struct psm_write_options *options,
+                                                   int32_t coloring);
+
+// Writes `mesh` to the file `path` (a NUL-terminated file name) in `format`
+// (`PSM_FORMAT_*`; `PSM_FORMAT_BY_EXTENSION` takes it from the name) with
+// `options` (NULL: the defaults of `psm_write_options_new`). The mesh and
+// options are only read; nothing is allocated for the caller.
+//
+// The data go to a temporary file in the target's directory that is renamed
+// onto `path` once complete, so a failed call never leaves a partial file
+// (`PSM_FORMAT_TRIANGLE` writes `NAME.node`, `.ele`, `.neigh`, `.poly`).
+// File indices in the output follow each format (1-based for Gmsh and
+// MODFLOW, the options' base for Triangle, 0-based for VTU), whatever the
+// mesh's index base.
+//
+// An unwritable path (missing directory, no permission, full disk) gives
+// `PSM_IO`, with the path and the operating system's reason in
+// `psm_last_error_message`; an unknown format or extension
+// `PSM_INVALID_ARGUMENT`.
+//
+// # Safety
+// `mesh` must be a live handle, `path` a NUL-terminated string, `options`
+// NULL or a live handle; none may be changed by another thread during the call.
+enum psm_status psm_mesh_write(const struct psm_mesh *mesh,
+                               const char *path,
+                               int32_t format,
+                               const struct psm_write_options *options);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -234,8 +234,22 @@ fn driver_args(driver: &str) -> Vec<String> {
         "errors" => vec![scratch_dir(&format!("errors-{}", std::process::id()))
             .display()
             .to_string()],
+        "write" => vec![
+            format!("{MANIFEST_DIR}/../shared/geometries/nested_three.json"),
+            scratch_dir(&format!("write-{}-{}", std::process::id(), unique()))
+                .display()
+                .to_string(),
+        ],
         _ => Vec::new(),
     }
+}
+
+/// A number distinct for every call in this process: the write driver's
+/// runs (static, shared, valgrind) each get their own scratch directory.
+fn unique() -> usize {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
 fn run_c_driver(driver: &str, linkage: Linkage) {
@@ -276,6 +290,9 @@ fn run_c_driver_under_valgrind(driver: &str) {
             "--leak-check=full",
             "--errors-for-leak-kinds=definite,indirect,possible",
         ])
+        .arg(format!(
+            "--suppressions={MANIFEST_DIR}/c_tests/valgrind.supp"
+        ))
         .arg(&executable)
         .args(driver_args(driver));
     let output = run_checked(command, &format!("valgrind c_tests/{driver} (shared)"));
@@ -326,13 +343,41 @@ fn build_fortran_program(program: &Path, name: &str, linkage: Linkage) -> PathBu
 }
 
 fn run_fortran_driver(linkage: Linkage) {
-    let program = PathBuf::from(format!("{MANIFEST_DIR}/fortran/tests/groundwater.f90"));
-    let out = build_fortran_program(&program, "groundwater", linkage);
-    let output = run_checked(
-        Command::new(&out),
-        &format!("fortran/tests/groundwater ({linkage:?})"),
-    );
+    run_fortran_program("groundwater", &[], linkage);
+}
+
+/// Builds fortran/tests/<name>.f90 against psmesh, runs it with `args` and
+/// checks it reports success.
+fn run_fortran_program(name: &str, args: &[String], linkage: Linkage) {
+    let program = PathBuf::from(format!("{MANIFEST_DIR}/fortran/tests/{name}.f90"));
+    let out = build_fortran_program(&program, name, linkage);
+    let mut command = Command::new(&out);
+    command.args(args);
+    let output = run_checked(command, &format!("fortran/tests/{name} ({linkage:?})"));
     assert!(output.contains("all checks passed"), "{output}");
+}
+
+fn fortran_write_args() -> Vec<String> {
+    vec![
+        format!("{MANIFEST_DIR}/../shared/geometries/nested_three.json"),
+        scratch_dir(&format!(
+            "fortran-write-{}-{}",
+            std::process::id(),
+            unique()
+        ))
+        .display()
+        .to_string(),
+    ]
+}
+
+#[test]
+fn fortran_write_static() {
+    run_fortran_program("write", &fortran_write_args(), Linkage::Static);
+}
+
+#[test]
+fn fortran_write_shared() {
+    run_fortran_program("write", &fortran_write_args(), Linkage::Shared);
 }
 
 /// The first fenced block of `language` in README.md, written to a
@@ -412,6 +457,21 @@ fn c_threads_static() {
 #[test]
 fn c_threads_shared() {
     run_c_driver("threads", Linkage::Shared);
+}
+
+#[test]
+fn c_write_static() {
+    run_c_driver("write", Linkage::Static);
+}
+
+#[test]
+fn c_write_shared() {
+    run_c_driver("write", Linkage::Shared);
+}
+
+#[test]
+fn valgrind_c_write_shared() {
+    run_c_driver_under_valgrind("write");
 }
 
 #[test]

@@ -28,12 +28,14 @@ pub mod geometry;
 pub mod info;
 pub mod mesh;
 pub mod options;
+pub mod write;
 
 pub use boundary::psm_status;
 pub use geometry::psm_geometry;
 pub use info::{psm_abi_version, psm_last_error_message, psm_status_message, psm_version};
 pub use mesh::{psm_mesh, psm_report, PSM_NO_NEIGHBOR};
 pub use options::psm_options;
+pub use write::psm_write_options;
 
 // The panic boundary relies on unwinding: with `panic = "abort"` a panic in the
 // core would take the host program down, which the C contract forbids.
