@@ -1,5 +1,6 @@
 //! The `psmesh` command-line program, run as a separate process: exit status,
-//! messages, the `--json` summary and the `.vtu` file it writes.
+//! messages, the `--json` summary, the files it writes (every format, several
+//! at once), `check`, `info`, option ranges, and signals while writing.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -215,13 +216,17 @@ fn missing_output_directory_is_exit_1_before_meshing() {
 }
 
 #[test]
-fn output_name_without_vtu_extension_is_exit_2_before_meshing() {
+fn output_name_with_an_unknown_extension_is_exit_2_before_meshing() {
     let dir = TempDir::new("extension");
-    let output_path = dir.file("square.msh");
+    let output_path = dir.file("square.obj");
     let run = psmesh(&["mesh", SQUARE, "-o", path_str(&output_path)]);
     let stderr = text(&run.stderr);
     assert_eq!(run.status.code(), Some(2), "stderr: {stderr}");
-    assert!(stderr.contains(".vtu"), "stderr: {stderr}");
+    assert!(
+        stderr.contains(".vtu") && stderr.contains(".msh"),
+        "stderr: {stderr}"
+    );
+    assert!(stderr.contains("square.obj"), "stderr: {stderr}");
     assert!(dir.entries().is_empty());
 }
 
@@ -382,4 +387,353 @@ fn smooth_and_alpha_flags_reach_the_mesher() {
         count(&paper, "triangles"),
         count(&default, "triangles")
     );
+}
+
+/// The shared cases, every `*.json` of the shared folder.
+fn shared_cases() -> Vec<PathBuf> {
+    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/geometries"));
+    let mut cases: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("shared geometries")
+        .map(|e| e.expect("dir entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    cases.sort();
+    assert!(cases.len() >= 8, "{cases:?}");
+    cases
+}
+
+#[test]
+fn write_into_a_missing_folder_is_exit_1_naming_the_path_and_leaves_no_file() {
+    let dir = TempDir::new("missing-folder");
+    let good = dir.file("square.msh");
+    let bad = dir.file("absent/square.vtu");
+    let run = psmesh(&["mesh", SQUARE, "-o", path_str(&good), "-o", path_str(&bad)]);
+    let stderr = text(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "stderr: {stderr}");
+    assert!(
+        stderr.contains(path_str(&bad)),
+        "stderr names the path: {stderr}"
+    );
+    assert!(run.stdout.is_empty());
+    assert!(dir.entries().is_empty(), "files: {:?}", dir.entries());
+}
+
+#[test]
+fn write_that_the_os_refuses_is_exit_1_with_the_reason() {
+    let dir = TempDir::new("read-only");
+    // A directory where the file should be: the rename onto it fails.
+    std::fs::create_dir(dir.file("taken.vtu")).unwrap();
+    let run = psmesh(&["mesh", SQUARE, "-o", path_str(&dir.file("taken.vtu"))]);
+    let stderr = text(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "stderr: {stderr}");
+    assert!(
+        stderr.contains("taken.vtu") && stderr.contains("cannot write"),
+        "{stderr}"
+    );
+    assert_eq!(
+        dir.entries(),
+        vec!["taken.vtu".to_owned()],
+        "no temporary file left"
+    );
+}
+
+#[test]
+fn several_outputs_in_every_format_and_info_reads_them_back() {
+    let dir = TempDir::new("formats");
+    let names = ["m.vtu", "m.msh", "m.node", "m.disv", "m.svg"];
+    let mut args = vec!["mesh".to_owned(), SQUARE.to_owned(), "--json".to_owned()];
+    for name in names {
+        args.extend(["-o".to_owned(), path_str(&dir.file(name)).to_owned()]);
+    }
+    let argv: Vec<&str> = args.iter().map(String::as_str).collect();
+    let run = psmesh(&argv);
+    assert!(run.status.success(), "stderr: {}", text(&run.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(
+        summary["outputs"].as_array().map(Vec::len),
+        Some(names.len())
+    );
+    assert_eq!(
+        dir.entries(),
+        ["m.disv", "m.ele", "m.msh", "m.neigh", "m.node", "m.poly", "m.svg", "m.vtu"]
+    );
+    assert!(std::fs::read_to_string(dir.file("m.disv"))
+        .unwrap()
+        .contains("BEGIN CELL2D"));
+    assert!(std::fs::read_to_string(dir.file("m.svg"))
+        .unwrap()
+        .starts_with("<svg"));
+    for name in ["m.vtu", "m.msh", "m.node"] {
+        let info = psmesh(&["info", path_str(&dir.file(name)), "--json"]);
+        assert!(info.status.success(), "{name}: {}", text(&info.stderr));
+        let info: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+        assert_eq!(info["nodes"], summary["nodes"], "{name}");
+        assert_eq!(info["triangles"], summary["triangles"], "{name}");
+        assert_eq!(
+            info["domains"],
+            serde_json::json!([[1, summary["triangles"]]]),
+            "{name}"
+        );
+        let area = info["quality"]["total_area"].as_f64().unwrap();
+        assert!((area - 1.0).abs() < 1e-12, "{name}: area {area}");
+        assert_eq!(
+            info["quality"]["min_angle_deg"], summary["quality"]["min_angle_deg"],
+            "{name}: the same triangles give the same quality"
+        );
+        let human = psmesh(&["info", path_str(&dir.file(name))]);
+        assert!(text(&human.stdout).contains("triangles"), "{name}");
+    }
+}
+
+#[test]
+fn info_on_a_missing_or_malformed_file() {
+    let dir = TempDir::new("info-bad");
+    let run = psmesh(&["info", path_str(&dir.file("none.vtu"))]);
+    assert_eq!(run.status.code(), Some(1), "{}", text(&run.stderr));
+    assert!(text(&run.stderr).contains("none.vtu"));
+    let bad = dir.write(
+        "bad.msh",
+        "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 2",
+    );
+    let run = psmesh(&["info", path_str(&bad)]);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run.stderr));
+    assert!(
+        text(&run.stderr).contains("bad.msh"),
+        "{}",
+        text(&run.stderr)
+    );
+}
+
+#[test]
+fn format_flag_overrides_the_extension() {
+    let dir = TempDir::new("format-flag");
+    let path = dir.file("mesh.txt");
+    let run = psmesh(&["mesh", SQUARE, "-o", path_str(&path), "--format", "msh22"]);
+    assert!(run.status.success(), "stderr: {}", text(&run.stderr));
+    assert!(std::fs::read_to_string(&path)
+        .unwrap()
+        .starts_with("$MeshFormat\n2.2 0 8\n"));
+    let voronoi = dir.file("dual.disv");
+    let run = psmesh(&[
+        "mesh",
+        SQUARE,
+        "-o",
+        path_str(&voronoi),
+        "--voronoi",
+        "--json",
+    ]);
+    assert!(run.status.success());
+    let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let text = std::fs::read_to_string(&voronoi).unwrap();
+    assert!(
+        text.contains(&format!("NCPL {}\n", summary["nodes"])),
+        "one cell per node"
+    );
+}
+
+#[test]
+fn check_prints_what_each_shared_case_holds() {
+    for case in shared_cases() {
+        let run = psmesh(&["check", path_str(&case), "--json"]);
+        assert!(
+            run.status.success(),
+            "{}: {}",
+            case.display(),
+            text(&run.stderr)
+        );
+        let found: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        let geometry: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&case).unwrap()).unwrap();
+        let domains = geometry["domains"].as_array().unwrap();
+        assert_eq!(
+            found["domains"].as_array().unwrap().len(),
+            domains.len(),
+            "{case:?}"
+        );
+        for (d, domain) in domains.iter().enumerate() {
+            assert_eq!(found["domains"][d]["id"], domain["id"]);
+            assert_eq!(
+                found["domains"][d]["rings"].as_array().unwrap().len(),
+                domain["rings"].as_array().unwrap().len()
+            );
+        }
+        let embedded_points = geometry["embedded"]["points"]
+            .as_array()
+            .map_or(0, Vec::len);
+        assert_eq!(
+            found["embedded_points"].as_u64(),
+            Some(embedded_points as u64)
+        );
+        let human = psmesh(&["check", path_str(&case)]);
+        let stdout = text(&human.stdout);
+        for label in [
+            "is valid",
+            "domains",
+            "shared by two domains",
+            "corner points",
+            "about",
+        ] {
+            assert!(
+                stdout.contains(label),
+                "{case:?}: no {label:?} in\n{stdout}"
+            );
+        }
+    }
+}
+
+#[test]
+fn check_counts_shared_edges_and_estimates_the_triangles() {
+    let nested = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/geometries/nested_three.json"
+    ));
+    let run = psmesh(&["check", path_str(nested), "--json"]);
+    let found: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert!(found["shared_edges"].as_u64().unwrap() > 0, "{found}");
+    let expected = found["expected_triangles"].as_f64().unwrap();
+    let meshed = psmesh(&["mesh", path_str(nested), "--json"]);
+    let summary: serde_json::Value = serde_json::from_slice(&meshed.stdout).unwrap();
+    let actual = summary["triangles"].as_f64().unwrap();
+    let ratio = actual / expected;
+    println!("nested_three: expected about {expected}, meshed {actual}");
+    assert!(
+        (0.5..2.0).contains(&ratio),
+        "estimate {expected}, mesh {actual}"
+    );
+    let area = found["total_area"].as_f64().unwrap();
+    assert!((area - summary["quality"]["total_area"].as_f64().unwrap()).abs() < 1e-9 * area);
+}
+
+#[test]
+fn check_on_an_invalid_geometry_is_exit_2_naming_the_rule() {
+    let dir = TempDir::new("check-invalid");
+    let bowtie = one_ring_geometry(
+        &[
+            [0.0, 0.0, 0.1],
+            [3.0, 0.0, 0.1],
+            [3.0, 2.0, 0.1],
+            [1.0, -1.0, 0.1],
+            [0.0, 2.0, 0.1],
+        ],
+        &[0, 1, 2, 3, 4],
+    );
+    let input = dir.write("bowtie.json", &bowtie);
+    let run = psmesh(&["check", path_str(&input)]);
+    let stderr = text(&run.stderr).to_lowercase();
+    assert_eq!(run.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("ring") && (stderr.contains("cross") || stderr.contains("intersect")),
+        "{stderr}"
+    );
+    assert!(run.stdout.is_empty());
+}
+
+#[test]
+fn negative_and_huge_option_values_are_reported_readably() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["--smooth", "-1"], "--smooth -1"),
+        (&["--spacing-factor", "-1"], "--spacing-factor -1"),
+        (&["--alpha", "1e308"], "--alpha 1e+308"),
+        (&["--spacing-factor", "-1e300"], "--spacing-factor -1e+300"),
+        (&["--smooth", "99999999999"], "--smooth 99999999999"),
+        (&["--index-base", "2"], "--index-base 2"),
+        (&["--top", "0", "--botm", "5"], "bottom"),
+    ];
+    for &(flags, expected) in cases {
+        let mut args = vec!["mesh", SQUARE];
+        args.extend_from_slice(flags);
+        let run = psmesh(&args);
+        let stderr = text(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{flags:?}: {stderr}");
+        assert!(stderr.contains(expected), "{flags:?}: {stderr}");
+        assert!(
+            !stderr.contains("unexpected argument"),
+            "{flags:?}: {stderr}"
+        );
+        assert!(stderr.len() < 200, "{flags:?}: {stderr}");
+    }
+    // A huge factor that is valid prints %g-style in the summary.
+    let run = psmesh(&["mesh", SQUARE, "--spacing-factor", "1e200"]);
+    let stdout = text(&run.stdout);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    assert!(stdout.contains("spacing factor 1e+200"), "{stdout}");
+    assert!(stdout.lines().all(|l| l.len() < 200), "{stdout}");
+}
+
+#[test]
+fn a_successful_run_prints_nothing_on_stderr_without_a_terminal() {
+    let dir = TempDir::new("quiet");
+    let run = psmesh(&["mesh", SQUARE, "-o", path_str(&dir.file("q.vtu"))]);
+    assert!(run.status.success());
+    assert!(run.stderr.is_empty(), "stderr: {}", text(&run.stderr));
+}
+
+/// Meshes a large case, waits until a temporary output file appears, sends
+/// `signal` and checks the exit status and that no temporary file is left.
+fn signal_while_writing(signal: i32, expected_status: i32, name: &str) {
+    let dir = TempDir::new(name);
+    let mut child = Command::new(PSMESH)
+        .args([
+            "mesh",
+            SQUARE,
+            "--spacing-factor",
+            "0.04",
+            "--vtu-encoding",
+            "ascii",
+            "--quality-arrays",
+            "-o",
+            path_str(&dir.file("a.vtu")),
+            "-o",
+            path_str(&dir.file("b.svg")),
+            "-o",
+            path_str(&dir.file("c.msh")),
+            "-o",
+            path_str(&dir.file("d.vtu")),
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run psmesh");
+    let started = std::time::Instant::now();
+    let mut sent = false;
+    while started.elapsed() < std::time::Duration::from_secs(120) {
+        if child.try_wait().expect("wait").is_some() {
+            break;
+        }
+        if dir.entries().iter().any(|n| n.starts_with('.')) {
+            // SAFETY: kill(2) on our own child's pid.
+            unsafe { libc::kill(child.id() as i32, signal) };
+            sent = true;
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let output = child.wait_with_output().expect("wait for psmesh");
+    assert!(sent, "psmesh finished before a temporary file was seen");
+    let stderr = text(&output.stderr);
+    assert_eq!(
+        output.status.code(),
+        Some(expected_status),
+        "stderr: {stderr}"
+    );
+    assert!(
+        stderr.contains("temporary file was removed"),
+        "stderr: {stderr}"
+    );
+    let left: Vec<String> = dir
+        .entries()
+        .into_iter()
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(left.is_empty(), "temporary files left: {left:?}");
+}
+
+#[test]
+fn sigterm_while_writing_removes_the_temporary_file_exit_143() {
+    signal_while_writing(libc::SIGTERM, 143, "sigterm");
+}
+
+#[test]
+fn sigint_while_writing_removes_the_temporary_file_exit_130() {
+    signal_while_writing(libc::SIGINT, 130, "sigint");
 }
