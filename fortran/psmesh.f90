@@ -46,6 +46,8 @@ module psmesh
   !> VTU encodings for psm_mesh_write's vtu_encoding (PSM_VTU_* in psmesh.h).
   integer, parameter, public :: PSM_VTU_AUTO = 0, PSM_VTU_ASCII = 1, PSM_VTU_BASE64 = 2, &
        PSM_VTU_RAW = 3
+  !> SVG colourings for psm_mesh_write's svg_coloring (PSM_SVG_COLOR_* in psmesh.h).
+  integer, parameter, public :: PSM_SVG_COLOR_DOMAIN = 0, PSM_SVG_COLOR_QUALITY = 1
 
   !> A geometry being built (points with spacing, domains, rings).
   type, public :: psm_geometry_t
@@ -755,17 +757,20 @@ contains
   !> PSM_FORMAT_BY_EXTENSION takes it from the name: .vtu, .msh, .node, .disv,
   !> .svg). Optional: top and botm, the elevations of the DISV layer (both or
   !> neither; defaults 1 and 0), vtu_encoding (PSM_VTU_*), quality (add the
-  !> quality cell arrays to a VTU), index_base (0 or 1, of Triangle files).
+  !> quality cell arrays to a VTU), boundary_lines (.false.: no line cells in
+  !> a VTU), index_base (0 or 1, of Triangle files), svg_coloring
+  !> (PSM_SVG_COLOR_*).
   !> The file appears complete or not at all. An unwritable path gives
   !> ierr = PSM_IO and psm_last_error() names the path and the reason.
-  subroutine psm_mesh_write(mesh, path, format, ierr, top, botm, vtu_encoding, quality, index_base)
+  subroutine psm_mesh_write(mesh, path, format, ierr, top, botm, vtu_encoding, quality, &
+       boundary_lines, index_base, svg_coloring)
     type(psm_mesh_t), intent(in) :: mesh
     character(len=*), intent(in) :: path
     integer, intent(in) :: format
     integer, intent(out) :: ierr
     real(c_double), intent(in), optional :: top, botm
-    integer, intent(in), optional :: vtu_encoding, index_base
-    logical, intent(in), optional :: quality
+    integer, intent(in), optional :: vtu_encoding, index_base, svg_coloring
+    logical, intent(in), optional :: quality, boundary_lines
     interface
        function c_psm_mesh_write(mesh, path, format, options) &
             bind(C, name="psm_mesh_write") result(status)
@@ -792,13 +797,13 @@ contains
          real(c_double), value :: top, botm
          integer(c_int) :: status
        end function c_psm_write_options_set_layer
-       function c_psm_write_options_set_int(options, value) &
+       function c_psm_write_options_set_vtu_encoding(options, value) &
             bind(C, name="psm_write_options_set_vtu_encoding") result(status)
          import :: c_ptr, c_int, c_int32_t
          type(c_ptr), value :: options
          integer(c_int32_t), value :: value
          integer(c_int) :: status
-       end function c_psm_write_options_set_int
+       end function c_psm_write_options_set_vtu_encoding
        function c_psm_write_options_set_vtu_quality(options, value) &
             bind(C, name="psm_write_options_set_vtu_quality") result(status)
          import :: c_ptr, c_int, c_int32_t
@@ -813,6 +818,20 @@ contains
          integer(c_int32_t), value :: value
          integer(c_int) :: status
        end function c_psm_write_options_set_index_base
+       function c_psm_write_options_set_vtu_boundary_lines(options, value) &
+            bind(C, name="psm_write_options_set_vtu_boundary_lines") result(status)
+         import :: c_ptr, c_int, c_int32_t
+         type(c_ptr), value :: options
+         integer(c_int32_t), value :: value
+         integer(c_int) :: status
+       end function c_psm_write_options_set_vtu_boundary_lines
+       function c_psm_write_options_set_svg_coloring(options, value) &
+            bind(C, name="psm_write_options_set_svg_coloring") result(status)
+         import :: c_ptr, c_int, c_int32_t
+         type(c_ptr), value :: options
+         integer(c_int32_t), value :: value
+         integer(c_int) :: status
+       end function c_psm_write_options_set_svg_coloring
     end interface
     type(c_ptr) :: options
     options = c_null_ptr
@@ -821,15 +840,21 @@ contains
        return
     end if
     ierr = PSM_OK
-    if (present(top) .or. present(vtu_encoding) .or. present(quality) .or. present(index_base)) then
+    if (present(top) .or. present(vtu_encoding) .or. present(quality) .or. present(index_base) &
+         .or. present(boundary_lines) .or. present(svg_coloring)) then
        ierr = int(c_psm_write_options_new(options))
        if (ierr == PSM_OK .and. present(top)) ierr = int(c_psm_write_options_set_layer(options, top, botm))
        if (ierr == PSM_OK .and. present(vtu_encoding)) &
-            ierr = int(c_psm_write_options_set_int(options, int(vtu_encoding, c_int32_t)))
+            ierr = int(c_psm_write_options_set_vtu_encoding(options, int(vtu_encoding, c_int32_t)))
        if (ierr == PSM_OK .and. present(quality)) &
             ierr = int(c_psm_write_options_set_vtu_quality(options, merge(1_c_int32_t, 0_c_int32_t, quality)))
        if (ierr == PSM_OK .and. present(index_base)) &
             ierr = int(c_psm_write_options_set_index_base(options, int(index_base, c_int32_t)))
+       if (ierr == PSM_OK .and. present(boundary_lines)) &
+            ierr = int(c_psm_write_options_set_vtu_boundary_lines(options, &
+            merge(1_c_int32_t, 0_c_int32_t, boundary_lines)))
+       if (ierr == PSM_OK .and. present(svg_coloring)) &
+            ierr = int(c_psm_write_options_set_svg_coloring(options, int(svg_coloring, c_int32_t)))
     end if
     if (ierr == PSM_OK) ierr = int(c_psm_mesh_write(mesh%ptr, trim(path) // c_null_char, &
          int(format, c_int32_t), options))

@@ -6,7 +6,10 @@
 use std::path::Path;
 
 /// Pointer arguments that may be NULL by contract (each says so in its doc).
-const OPTIONAL_POINTERS: &[(&str, &str)] = &[("psm_geometry_add_ring", "curved")];
+const OPTIONAL_POINTERS: &[(&str, &str)] = &[
+    ("psm_geometry_add_ring", "curved"),
+    ("psm_mesh_write", "options"),
+];
 
 struct ExternFn {
     name: String,

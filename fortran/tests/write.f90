@@ -33,6 +33,8 @@ program write_mesh
   call psm_mesh_write(mesh, trim(dir) // '/f.vtu', PSM_FORMAT_VTU, ierr, &
        vtu_encoding=PSM_VTU_BASE64, quality=.true.)
   call expect(ierr == PSM_OK .and. file_exists('f.vtu'), 'write f.vtu (base64, quality)')
+  call psm_mesh_write(mesh, trim(dir) // '/bulk.vtu', PSM_FORMAT_VTU, ierr, boundary_lines=.false.)
+  call expect(ierr == PSM_OK .and. file_exists('bulk.vtu'), 'write bulk.vtu (no boundary lines)')
   call psm_mesh_write(mesh, trim(dir) // '/f.msh', PSM_FORMAT_MSH22, ierr)
   call expect(ierr == PSM_OK .and. file_exists('f.msh'), 'write f.msh')
   call psm_mesh_write(mesh, trim(dir) // '/f.disv', PSM_FORMAT_DISV, ierr, &
@@ -42,7 +44,7 @@ program write_mesh
   call expect(ierr == PSM_OK .and. file_exists('dual.disv'), 'write dual.disv')
   call psm_mesh_write(mesh, trim(dir) // '/f.node', PSM_FORMAT_TRIANGLE, ierr, index_base=0)
   call expect(ierr == PSM_OK .and. file_exists('f.node') .and. file_exists('f.ele'), 'write f.node')
-  call psm_mesh_write(mesh, trim(dir) // '/f.svg', PSM_FORMAT_SVG, ierr)
+  call psm_mesh_write(mesh, trim(dir) // '/f.svg', PSM_FORMAT_SVG, ierr, svg_coloring=PSM_SVG_COLOR_QUALITY)
   call expect(ierr == PSM_OK .and. file_exists('f.svg'), 'write f.svg')
 
   ! The layer reached the file: "CONSTANT 25" then "CONSTANT -40.5".
@@ -75,6 +77,8 @@ program write_mesh
        top=0.0_c_double, botm=1.0_c_double)
   call expect(ierr == PSM_INVALID_ARGUMENT, 'botm above top is refused')
   call expect(.not. file_exists('g.disv'), 'nothing written for refused options')
+  call psm_mesh_write(mesh, trim(dir) // '/g.svg', PSM_FORMAT_SVG, ierr, svg_coloring=7)
+  call expect(ierr == PSM_INVALID_ARGUMENT, 'SVG colouring 7 is refused')
 
   call psm_mesh_destroy(mesh)
   call psm_options_destroy(options)
