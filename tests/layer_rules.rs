@@ -17,6 +17,11 @@ const CRATES: &[&str] = &[
     "thiserror",
     "libc",
     "clap",
+    "base64",
+    "tempfile",
+    "roxmltree",
+    "indicatif",
+    "signal_hook",
 ];
 
 /// Root re-exports free to every module (sentinels shared by the table and
