@@ -737,3 +737,70 @@ fn sigterm_while_writing_removes_the_temporary_file_exit_143() {
 fn sigint_while_writing_removes_the_temporary_file_exit_130() {
     signal_while_writing(libc::SIGINT, 130, "sigint");
 }
+
+#[test]
+fn boundary_and_curve_flags_reach_the_mesher() {
+    let equidistributed = json_run(&[]);
+    let halving = json_run(&["--boundary", "halving"]);
+    // square.json: side 1, spacing 0.05. Equidistribution gives 20 pieces a
+    // side (19 points), halving 16 (15 points).
+    assert_eq!(count(&equidistributed, "boundary_points"), 4 * 19);
+    assert_eq!(count(&halving, "boundary_points"), 4 * 15);
+    assert_eq!(
+        equidistributed["options"]["boundary_method"],
+        "equidistributed"
+    );
+    assert_eq!(halving["options"]["boundary_method"], "halving");
+    let degree = json_run(&["--spline-degree", "5", "--min-points-per-turn", "40"]);
+    assert_eq!(degree["options"]["spline_degree"], 5);
+    assert_eq!(degree["options"]["min_points_per_turn"], 40.0);
+    for (flag, value) in [
+        ("--spline-degree", "0"),
+        ("--spline-degree", "-3"),
+        ("--min-points-per-turn", "-1"),
+    ] {
+        let run = psmesh(&["mesh", SQUARE, flag, value]);
+        assert_eq!(
+            run.status.code(),
+            Some(2),
+            "{flag} {value}: {}",
+            text(&run.stderr)
+        );
+        assert!(
+            text(&run.stderr).contains(flag),
+            "{flag}: {}",
+            text(&run.stderr)
+        );
+    }
+}
+
+#[test]
+fn every_shared_case_with_curves_meshes_and_reads_back() {
+    let dir = TempDir::new("curves");
+    for case in [
+        "disk",
+        "flange",
+        "curved_two_domains",
+        "nine_domains",
+        "aquifer_utm",
+    ] {
+        let input = format!(
+            "{}/../shared/geometries/{case}.json",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let output = dir.file(&format!("{case}.vtu"));
+        let run = psmesh(&["mesh", &input, "-o", path_str(&output), "--json"]);
+        assert!(run.status.success(), "{case}: {}", text(&run.stderr));
+        let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        assert!(count(&summary, "curved_segments") >= 1, "{case}");
+        let read = psmesh::export::read_vtu_file(&output).unwrap();
+        let mesh = psmesh::generate(
+            &psmesh::Geometry::from_json_file(input.as_ref()).unwrap(),
+            &psmesh::Options::default(),
+        )
+        .unwrap();
+        assert_eq!(read.nodes, mesh.nodes, "{case}");
+        assert_eq!(read.triangles, mesh.triangles, "{case}");
+        assert_eq!(count(&summary, "triangles") as usize, mesh.triangles.len());
+    }
+}

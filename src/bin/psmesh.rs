@@ -35,7 +35,7 @@ use psmesh::export::{
 };
 use psmesh::geometry::EdgeKind;
 use psmesh::quality::{mesh_quality, MeshQuality};
-use psmesh::{Geometry, InteriorMethod, Mesh, MeshError, Options, Report};
+use psmesh::{BoundaryMethod, Geometry, InteriorMethod, Mesh, MeshError, Options, Report};
 use serde::Serialize;
 
 /// Spacing-controlled Delaunay triangular mesh generator (Sun, Yeh, Lin & Zhao 2013).
@@ -88,6 +88,19 @@ struct MeshArgs {
     /// Multiply every input spacing by F (> 0), as Gmsh's -clscale does.
     #[arg(long, value_name = "F", default_value_t = Options::default().spacing_factor, allow_negative_numbers = true)]
     spacing_factor: f64,
+
+    /// How boundary points are placed along each edge.
+    #[arg(long, value_enum, default_value_t = BoundaryArg::Equidistributed)]
+    boundary: BoundaryArg,
+
+    /// Degree of the interpolating B-splines of curved segments, in [1, 7].
+    #[arg(long, value_name = "K", default_value_t = i64::from(Options::default().spline_degree), allow_negative_numbers = true)]
+    spline_degree: i64,
+
+    /// Curvature refinement: at least N boundary points per full turn of a
+    /// curve (the spacing capped at 2 pi R / N); 0 turns it off.
+    #[arg(long, value_name = "N", default_value_t = Options::default().min_points_per_turn, allow_negative_numbers = true)]
+    min_points_per_turn: f64,
 
     /// Print one JSON object on stdout instead of the human summary.
     #[arg(long)]
@@ -175,6 +188,15 @@ enum Method {
     Direct,
 }
 
+/// Boundary point methods selectable on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum BoundaryArg {
+    /// Equidistributed in the spacing metric: pieces that match the spacing.
+    Equidistributed,
+    /// The paper's recursive midpoint insertion (eq. (5) and eq. (6)).
+    Halving,
+}
+
 /// `--format` values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum FormatArg {
@@ -255,6 +277,13 @@ impl MeshArgs {
             alpha: self.alpha,
             smoothing_iterations: self.smooth as u32,
             spacing_factor: self.spacing_factor,
+            boundary_method: match self.boundary {
+                BoundaryArg::Equidistributed => BoundaryMethod::Equidistributed,
+                BoundaryArg::Halving => BoundaryMethod::Halving,
+            },
+            // Out of u32's range becomes 0, which validation refuses with the range.
+            spline_degree: u32::try_from(self.spline_degree).unwrap_or(0),
+            min_points_per_turn: self.min_points_per_turn,
             ..Options::default()
         };
         if let Err(MeshError::InvalidOption { name, value, rule }) = options.validate() {
