@@ -27,9 +27,10 @@
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
-// The layers, from the bottom up (ARCHITECTURE.md has the rule of each;
+// The layers (ARCHITECTURE.md lists them from the bottom up with the rule of each;
 // tests/layer_rules.rs checks every import against it).
 mod boundary;
+mod domains;
 pub mod error;
 pub mod export;
 #[allow(unsafe_code)]

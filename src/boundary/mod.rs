@@ -89,22 +89,6 @@ pub struct Boundary {
     pub boundary_points: usize,
 }
 
-impl Boundary {
-    /// Applies a vertex renumbering (`new_of_old[v]` is the new id of `v`).
-    pub fn renumber(&mut self, new_of_old: &[u32]) {
-        for v in self.vertex_of_input.iter_mut() {
-            if *v != NO_VERTEX {
-                *v = new_of_old[*v as usize];
-            }
-        }
-        for chain in &mut self.chains {
-            for v in chain.vertices.iter_mut() {
-                *v = new_of_old[*v as usize];
-            }
-        }
-    }
-}
-
 /// Appends to `out` the points eq. (5) and eq. (6) places strictly between `a` and `b`,
 /// in order from `a` to `b`, each with its spacing.
 ///

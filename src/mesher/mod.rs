@@ -11,6 +11,7 @@ pub use options::{BoundaryMethod, InteriorMethod, Options};
 use std::time::Instant;
 
 use crate::boundary::{insert_boundary_points, BoundarySettings};
+use crate::domains;
 use crate::error::MeshError;
 use crate::geometry::{Geometry, ValidGeometry};
 use crate::interior::insert_direct;
@@ -92,44 +93,67 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     report.pseudo_points_left = recovery.pseudo_points_left;
     report.times.recovery = lap(&mut clock);
 
-    // III.F.1-3: interior points, with the tables reserved once for the
+    // III.G: from here on every domain has a table of its own, refined,
+    // smoothed and flipped independently on the worker threads.
+    let ids = options.domain_ids(valid)?;
+    let budgets = output::interior_budgets(&tri, valid, max_nodes);
+    let chain_domains = domains::embedded_chain_domains(&tri, &boundary, valid);
+    let mut tables = domains::split(&tri, &ids);
+
+    // III.F.1-3: interior points, with each table reserved once for its
     // expected node count.
-    let room = max_nodes.saturating_sub(tri.vertex_count());
-    tri.reserve(output::expected_interior_nodes(&tri).min(room));
-    match options.method {
-        InteriorMethod::Direct => {
-            let counts = insert_direct(&mut tri, options.alpha, max_nodes)?;
-            report.interior_points = counts.inserted;
-            report.interior_rejected_near_boundary = counts.rejected_near_boundary;
-            report.interior_rejected_too_close = counts.rejected_too_close;
-            report.budget_exhausted = counts.budget_exhausted;
-        }
+    let counts = domains::for_each(options.threads, &mut tables, |d| {
+        let budget = d.tri.vertex_count() + budgets.get(&d.id).copied().unwrap_or(0);
+        d.tri
+            .reserve(output::expected_interior_nodes(&d.tri).min(budget - d.tri.vertex_count()));
+        let counts = match options.method {
+            InteriorMethod::Direct => insert_direct(&mut d.tri, options.alpha, budget)?,
+        };
+        let new_of_old = d.tri.reorder_spatially();
+        d.renumber(&new_of_old);
+        Ok(counts)
+    })?;
+    for c in &counts {
+        report.interior_points += c.inserted;
+        report.interior_rejected_near_boundary += c.rejected_near_boundary;
+        report.interior_rejected_too_close += c.rejected_too_close;
+        report.budget_exhausted |= c.budget_exhausted;
     }
-    let new_of_old = tri.reorder_spatially();
-    boundary.renumber(&new_of_old);
     report.times.interior = lap(&mut clock);
 
     // III.F.4: smoothing and flips.
-    let smoothed = smooth(&mut tri, options.smoothing_iterations, options.relaxation)?;
-    report.smoothing_moves = smoothed.moves;
-    report.smoothing_refused = smoothed.refused;
-    report.flips += smoothed.flips;
+    let smoothed = domains::for_each(options.threads, &mut tables, |d| {
+        smooth(&mut d.tri, options.smoothing_iterations, options.relaxation)
+    })?;
+    for s in &smoothed {
+        report.smoothing_moves += s.moves;
+        report.smoothing_refused += s.refused;
+        report.flips += s.flips;
+    }
     report.times.smoothing = lap(&mut clock);
 
     // Into the user's frame (see `output::to_user_frame`), flips once more
     // there, and the flat arrays.
-    output::to_user_frame(&mut tri, &boundary, valid, &frame)?;
-    report.flips += tri.legalize("output")?;
-    if cfg!(any(test, debug_assertions)) {
-        // Every invariant of ARCHITECTURE.md, checked in the unit tests and
-        // debug builds (a full pass over the table, too slow for release).
-        tri.verify_mesh().map_err(|detail| MeshError::Internal {
-            stage: "output",
-            detail,
-        })?;
-    }
-    tri.release_scratch();
-    let mut mesh = output::build_output(tri, &boundary, valid)?;
+    let boundary_vertices = tri.vertex_count();
+    let flips = domains::for_each(options.threads, &mut tables, |d| {
+        let local = d.local_of_global(boundary_vertices);
+        output::to_user_frame(&mut d.tri, &local, &boundary, valid, &frame)?;
+        let flips = d.tri.legalize("output")?;
+        if cfg!(any(test, debug_assertions)) {
+            // Every invariant of ARCHITECTURE.md, checked in the unit tests
+            // and debug builds (a full pass over the table, too slow for
+            // release).
+            d.tri.verify_mesh().map_err(|detail| MeshError::Internal {
+                stage: "output",
+                detail,
+            })?;
+        }
+        d.tri.release_scratch();
+        Ok(flips)
+    })?;
+    report.flips += flips.iter().sum::<usize>();
+    drop(tri);
+    let mut mesh = domains::join(tables, boundary_vertices, &boundary, valid, &chain_domains)?;
     report.nodes = mesh.nodes.len();
     report.triangles = mesh.triangles.len();
     report.times.output = lap(&mut clock);

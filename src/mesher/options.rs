@@ -3,6 +3,7 @@
 
 pub use crate::boundary::BoundaryMethod;
 use crate::error::MeshError;
+use crate::geometry::ValidGeometry;
 
 /// How interior points are generated (paper III.F).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -61,6 +62,16 @@ pub struct Options {
     /// radius of curvature, so a full turn gets at least N boundary points.
     /// 0 turns it off; otherwise in [1, 10000]. Default: 0.
     pub min_points_per_turn: f64,
+    /// Worker threads for the per-domain stages (interior points, smoothing,
+    /// the last flips): 0 uses one per core. The mesh is bitwise the same
+    /// for any number. In [0, 1024]. Default: 0.
+    pub threads: usize,
+    /// The domains to mesh, by id; empty meshes all of them (the default).
+    /// The boundary is always discretised for the whole model, so a run over
+    /// some domains gives exactly the nodes along every shared edge, and
+    /// exactly the triangles of those domains, that the whole-model run
+    /// gives: MPI ranks can mesh their own domains without communicating.
+    pub domains: Vec<i32>,
 }
 
 impl Default for Options {
@@ -75,6 +86,8 @@ impl Default for Options {
             boundary_method: BoundaryMethod::Equidistributed,
             spline_degree: 3,
             min_points_per_turn: 0.0,
+            threads: 0,
+            domains: Vec::new(),
         }
     }
 }
@@ -121,10 +134,37 @@ impl Options {
                 "must be in [1, 7]",
             );
         }
+        if self.threads > 1024 {
+            return bad("threads", self.threads as f64, "must be in [0, 1024]");
+        }
         let n = self.min_points_per_turn;
         if !(n == 0.0 || (1.0..=10_000.0).contains(&n)) {
             return bad("min_points_per_turn", n, "must be 0 (off) or in [1, 10000]");
         }
         Ok(())
+    }
+}
+
+impl Options {
+    /// The ids of the domains to mesh, in the geometry's order: all of them,
+    /// or those [`Options::domains`] names (each must exist, once).
+    pub fn domain_ids(&self, valid: &ValidGeometry) -> Result<Vec<i32>, MeshError> {
+        let all: Vec<i32> = valid.domains.iter().map(|d| d.id).collect();
+        if self.domains.is_empty() {
+            return Ok(all);
+        }
+        for (k, id) in self.domains.iter().enumerate() {
+            if !all.contains(id) || self.domains[..k].contains(id) {
+                return Err(MeshError::InvalidOption {
+                    name: "domains",
+                    value: f64::from(*id),
+                    rule: "must name existing domains, each once",
+                });
+            }
+        }
+        Ok(all
+            .into_iter()
+            .filter(|id| self.domains.contains(id))
+            .collect())
     }
 }

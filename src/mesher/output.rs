@@ -1,15 +1,15 @@
-//! From the triangle table to the user's [`Mesh`]: the expected node count
-//! the tables are reserved for, the change back to the user's frame, and the
-//! flat output arrays.
+//! Around the per-domain stages: the expected node counts (each domain's
+//! table is reserved for its own, and the interior budget is shared out by
+//! them) and the change back to the user's frame.
 
 use glam::DVec2;
 
 use crate::boundary::Boundary;
 use crate::error::MeshError;
-use crate::geometry::{EdgeKind, ValidGeometry};
-use crate::mesh::{BoundaryEdge, Mesh};
+use crate::geometry::ValidGeometry;
 use crate::predicates::{orient2d, LocalFrame, Orientation};
-use crate::triangulation::{TableParts, Triangulation, NO_VERTEX};
+use crate::triangulation::{Triangulation, NO_VERTEX};
+use std::collections::BTreeMap;
 
 /// Area of an equilateral triangle of side 1: sqrt(3) / 4.
 const EQUILATERAL_AREA: f64 = 0.433;
@@ -20,6 +20,40 @@ const EQUILATERAL_AREA: f64 = 0.433;
 /// grading, so the tables rarely grow past the reservation.
 const NODES_PER_TRIANGLE: f64 = 0.55;
 
+/// The interior node budget of every domain: the nodes the budget leaves
+/// after the boundary stage, shared out in proportion to each domain's
+/// [`expected_interior_nodes`], so that a domain's budget depends only on the
+/// whole model and not on which domains a run meshes.
+pub(super) fn interior_budgets(
+    tri: &Triangulation,
+    valid: &ValidGeometry,
+    max_vertices: usize,
+) -> BTreeMap<i32, usize> {
+    let mut expected: BTreeMap<i32, f64> = valid.domains.iter().map(|d| (d.id, 0.0)).collect();
+    for t in tri.live_triangles() {
+        if let Some(e) = expected.get_mut(&tri.domain(t)) {
+            *e += triangle_expected_nodes(tri, t);
+        }
+    }
+    let total: f64 = expected.values().sum();
+    let room = max_vertices.saturating_sub(tri.vertex_count()) as f64;
+    expected
+        .into_iter()
+        .map(|(id, e)| {
+            let share = if total > 0.0 { room * (e / total) } else { 0.0 };
+            (id, share.floor() as usize)
+        })
+        .collect()
+}
+
+/// The interior nodes expected in triangle `t` (see [`expected_interior_nodes`]).
+fn triangle_expected_nodes(tri: &Triangulation, t: u32) -> f64 {
+    let [a, b, c] = tri.corners(t);
+    let v = tri.triangle(t).v;
+    let s = (tri.spacing(v[0]) + tri.spacing(v[1]) + tri.spacing(v[2])) / 3.0;
+    (0.5 * (b - a).perp_dot(c - a) / (EQUILATERAL_AREA * s * s) * NODES_PER_TRIANGLE).max(0.0)
+}
+
 /// The number of interior nodes the direct method is expected to add: each
 /// triangle of the recovered table, of area A and mean corner spacing s, is
 /// to be filled with triangles of about the equilateral area
@@ -28,20 +62,16 @@ const NODES_PER_TRIANGLE: f64 = 0.55;
 pub(super) fn expected_interior_nodes(tri: &Triangulation) -> usize {
     let nodes: f64 = tri
         .live_triangles()
-        .map(|t| {
-            let [a, b, c] = tri.corners(t);
-            let v = tri.triangle(t).v;
-            let s = (tri.spacing(v[0]) + tri.spacing(v[1]) + tri.spacing(v[2])) / 3.0;
-            0.5 * (b - a).perp_dot(c - a) / (EQUILATERAL_AREA * s * s) * NODES_PER_TRIANGLE
-        })
+        .map(|t| triangle_expected_nodes(tri, t))
         .sum();
-    nodes.max(0.0) as usize
+    nodes as usize
 }
 
 /// Moves every vertex of `tri` into the user's frame (see `generate_valid`)
 /// and checks that every triangle is still counter-clockwise there.
 pub(super) fn to_user_frame(
     tri: &mut Triangulation,
+    local_of_global: &[u32],
     boundary: &Boundary,
     valid: &ValidGeometry,
     frame: &LocalFrame,
@@ -50,9 +80,13 @@ pub(super) fn to_user_frame(
         tri.set_position(v, DVec2::from(frame.to_user(tri.point(v))));
     }
     for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
-        if v != NO_VERTEX {
+        let local = local_of_global
+            .get(v as usize)
+            .copied()
+            .unwrap_or(NO_VERTEX);
+        if v != NO_VERTEX && local != NO_VERTEX {
             let p = valid.points[i];
-            tri.set_position(v, DVec2::new(p.x, p.y));
+            tri.set_position(local, DVec2::new(p.x, p.y));
         }
     }
     for t in tri.live_triangles() {
@@ -67,93 +101,4 @@ pub(super) fn to_user_frame(
         }
     }
     Ok(())
-}
-
-/// Builds the flat output arrays: nodes renumbered densely in vertex order
-/// (rectangle corners and removed vertices left out), triangles as in the
-/// table; `tri` is already in the user's frame.
-pub(super) fn build_output(
-    tri: Triangulation,
-    boundary: &Boundary,
-    valid: &ValidGeometry,
-) -> Result<Mesh, MeshError> {
-    // The table is consumed array by array, so the output and the table are
-    // never both whole in memory.
-    let TableParts {
-        points,
-        spacing,
-        triangles,
-        domain,
-    } = tri.into_parts();
-    let mut node_of_vertex = vec![NO_VERTEX; points.len()];
-    for t in &triangles {
-        for &v in &t.v {
-            node_of_vertex[v as usize] = 0;
-        }
-    }
-    let used = node_of_vertex.iter().filter(|&&n| n == 0).count();
-    let mut mesh = Mesh {
-        nodes: Vec::with_capacity(used),
-        node_spacing: Vec::with_capacity(used),
-        ..Mesh::default()
-    };
-    for (v, slot) in node_of_vertex.iter_mut().enumerate() {
-        if *slot == 0 {
-            *slot = mesh.nodes.len() as u32;
-            mesh.nodes.push(points[v].to_array());
-            mesh.node_spacing.push(spacing[v]);
-        }
-    }
-    drop(points);
-    drop(spacing);
-    if let Some(t) = (0..triangles.len()).find(|&t| !triangles[t].is_alive() || domain[t] == 0) {
-        return Err(MeshError::Internal {
-            stage: "output",
-            detail: format!("triangle slot {t} is dead or has no domain"),
-        });
-    }
-    mesh.triangles = triangles
-        .iter()
-        .map(|tr| tr.v.map(|v| node_of_vertex[v as usize]))
-        .collect();
-    mesh.neighbors = triangles.iter().map(|tr| tr.n).collect();
-    drop(triangles);
-    mesh.triangle_domain = domain;
-    mesh.triangle_domain.shrink_to_fit();
-    let node = |v: u32| node_of_vertex[v as usize];
-    let mut embedded = Vec::new();
-    for chain in &boundary.chains {
-        let edge = &valid.edges[chain.edge as usize];
-        for u in &edge.uses {
-            let mut push = |a: u32, b: u32| {
-                mesh.boundary_edges.push(BoundaryEdge {
-                    nodes: [node(a), node(b)],
-                    domain: u.domain,
-                    ring: u.ring,
-                    edge: u.edge,
-                })
-            };
-            if u.forward {
-                chain.vertices.windows(2).for_each(|w| push(w[0], w[1]));
-            } else {
-                chain
-                    .vertices
-                    .windows(2)
-                    .rev()
-                    .for_each(|w| push(w[1], w[0]));
-            }
-        }
-        if let EdgeKind::Embedded { line, segment } = edge.kind {
-            for w in chain.vertices.windows(2) {
-                embedded.push(BoundaryEdge {
-                    nodes: [node(w[0]), node(w[1])],
-                    domain: 0,
-                    ring: line,
-                    edge: segment,
-                });
-            }
-        }
-    }
-    mesh.boundary_edges.extend(embedded);
-    Ok(mesh)
 }

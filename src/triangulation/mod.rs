@@ -19,6 +19,7 @@
 //! Every edge may carry flags ([`CONSTRAINED`], [`TRANSPARENT`]) stored per
 //! triangle side; both triangles of an edge hold the same flags.
 
+mod extract;
 mod insert;
 mod locate;
 mod ops;

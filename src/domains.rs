@@ -1,0 +1,349 @@
+//! Several sub-domains, meshed independently and joined (paper III.G).
+//!
+//! Once the boundary stage has discretised the whole model's boundary and
+//! recovered it (the boundary points and any pseudo-points that shared edges
+//! need are decided on the whole boundary, which is cheap), each domain's
+//! triangles are taken into a table of their own ([`split`]). Interior
+//! points, smoothing and the last flips then run on every domain's table
+//! independently, in parallel on scoped threads ([`for_each`]), and
+//! [`join`] puts the tables back together on their shared nodes.
+//!
+//! Every domain's table depends only on the boundary stage and the domain,
+//! so the result is bitwise the same for any number of threads, and a run
+//! over a subset of the domains meshes those domains exactly as the
+//! whole-model run does, with the same nodes along every shared edge: an
+//! MPI rank can mesh its own domains without talking to the others.
+
+use std::collections::HashMap;
+
+use std::sync::Mutex;
+
+use crate::boundary::Boundary;
+use crate::error::MeshError;
+use crate::geometry::{EdgeKind, ValidGeometry};
+use crate::mesh::{BoundaryEdge, Mesh};
+use crate::triangulation::{TableParts, Triangulation, NO_NEIGHBOR, NO_VERTEX};
+
+/// One domain's own table.
+#[derive(Debug)]
+pub struct DomainTable {
+    /// Domain id.
+    pub id: i32,
+    /// The domain's triangles and vertices.
+    pub tri: Triangulation,
+    /// For each vertex of `tri`: its vertex id in the boundary stage's
+    /// table, or [`NO_VERTEX`] for a vertex the domain added itself.
+    pub global: Vec<u32>,
+}
+
+impl DomainTable {
+    /// Extends `global` to vertices added since, and applies a renumbering
+    /// of the table's vertices (`new_of_old`, from `reorder_spatially`).
+    pub fn renumber(&mut self, new_of_old: &[u32]) {
+        self.global.resize(self.tri.vertex_count(), NO_VERTEX);
+        let old = std::mem::take(&mut self.global);
+        self.global = vec![NO_VERTEX; old.len()];
+        for (v, &g) in old.iter().enumerate() {
+            self.global[new_of_old[v] as usize] = g;
+        }
+    }
+
+    /// The table's vertex for each vertex of the boundary stage's table
+    /// (`NO_VERTEX` where the domain does not use it); `vertices` is the
+    /// boundary stage's vertex count.
+    pub fn local_of_global(&self, vertices: usize) -> Vec<u32> {
+        let mut local = vec![NO_VERTEX; vertices];
+        for (v, &g) in self.global.iter().enumerate() {
+            if g != NO_VERTEX && (g as usize) < vertices {
+                local[g as usize] = v as u32;
+            }
+        }
+        local
+    }
+}
+
+/// The tables of the domains `ids`, in that order.
+pub fn split(tri: &Triangulation, ids: &[i32]) -> Vec<DomainTable> {
+    ids.iter()
+        .map(|&id| {
+            let (table, global) = tri.extract_domain(id);
+            DomainTable {
+                id,
+                tri: table,
+                global,
+            }
+        })
+        .collect()
+}
+
+/// The number of worker threads `threads` asks for (0: one per core).
+pub fn worker_count(threads: usize) -> usize {
+    if threads > 0 {
+        threads
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    }
+}
+
+/// Runs `work` on every domain's table, on up to `threads` threads (the
+/// calling one included; each takes the next domain not yet taken), and
+/// returns the results in domain order; the first error in domain order
+/// wins. The threads are scoped: every one has ended when this returns, so
+/// a host program is never left with threads of psmesh's, and a panic in a
+/// worker reaches the caller (and the C boundary) as a panic of the call.
+pub fn for_each<T: Send>(
+    threads: usize,
+    domains: &mut [DomainTable],
+    work: impl Fn(&mut DomainTable) -> Result<T, MeshError> + Sync,
+) -> Result<Vec<T>, MeshError> {
+    let workers = worker_count(threads).min(domains.len());
+    if workers <= 1 {
+        return domains.iter_mut().map(work).collect();
+    }
+    let count = domains.len();
+    let queue = Mutex::new(domains.iter_mut().enumerate());
+    let results: Mutex<Vec<Option<Result<T, MeshError>>>> =
+        Mutex::new((0..count).map(|_| None).collect());
+    let run = || loop {
+        // A poisoned lock means another worker panicked; the scope passes
+        // that panic on, so this one just stops.
+        let Some((k, domain)) = queue.lock().ok().and_then(|mut q| q.next()) else {
+            break;
+        };
+        let result = work(domain);
+        if let Ok(mut slots) = results.lock() {
+            slots[k] = Some(result);
+        }
+    };
+    std::thread::scope(|scope| {
+        for k in 1..workers {
+            // A thread that cannot be started leaves its share to the others.
+            let _ = std::thread::Builder::new()
+                .name(format!("psmesh-{k}"))
+                .spawn_scoped(scope, run);
+        }
+        run();
+    });
+    let slots = results.into_inner().unwrap_or_default();
+    slots
+        .into_iter()
+        .map(|slot| {
+            slot.unwrap_or_else(|| {
+                Err(MeshError::Internal {
+                    stage: "domains",
+                    detail: "a domain was left unmeshed by its worker thread".into(),
+                })
+            })
+        })
+        .collect()
+}
+
+/// The domain of every embedded chain (the domain of a triangle along its
+/// first piece), so that a subset run keeps the embedded lines of its own
+/// domains. `None` for a chain that is not an embedded line.
+pub fn embedded_chain_domains(
+    tri: &Triangulation,
+    boundary: &Boundary,
+    valid: &ValidGeometry,
+) -> Vec<Option<i32>> {
+    boundary
+        .chains
+        .iter()
+        .map(|chain| {
+            if !matches!(
+                valid.edges[chain.edge as usize].kind,
+                EdgeKind::Embedded { .. }
+            ) {
+                return None;
+            }
+            let (a, b) = (chain.vertices[0], chain.vertices[1]);
+            tri.find_edge(a, b).map(|(t, _)| tri.domain(t))
+        })
+        .collect()
+}
+
+/// Joins the domains' finished tables (in the user's frame) into the mesh.
+///
+/// Nodes: first the boundary stage's vertices that some domain uses, in
+/// the order of their ids there (so the nodes along every shared edge come
+/// in the same order in any run), then each domain's own vertices, domain
+/// by domain, in its table's order. Triangles domain by domain; neighbour
+/// links across the domains' shared edges are restored.
+pub fn join(
+    domains: Vec<DomainTable>,
+    boundary_vertices: usize,
+    boundary: &Boundary,
+    valid: &ValidGeometry,
+    chain_domains: &[Option<i32>],
+) -> Result<Mesh, MeshError> {
+    // Node ids of the boundary stage's vertices.
+    let mut node_of_global = vec![NO_VERTEX; boundary_vertices];
+    for domain in &domains {
+        for &g in &domain.global {
+            if g != NO_VERTEX && (g as usize) < boundary_vertices {
+                node_of_global[g as usize] = 0;
+            }
+        }
+    }
+    // Rectangle corners are in every table but in no triangle.
+    for slot in node_of_global
+        .iter_mut()
+        .take(crate::triangulation::RECTANGLE_VERTICES as usize)
+    {
+        *slot = NO_VERTEX;
+    }
+    let mut shared_nodes = 0u32;
+    for slot in node_of_global.iter_mut() {
+        if *slot == 0 {
+            *slot = shared_nodes;
+            shared_nodes += 1;
+        }
+    }
+    let own_nodes: usize = domains
+        .iter()
+        .map(|d| d.global.iter().filter(|&&g| g == NO_VERTEX).count())
+        .sum();
+    let total_nodes = shared_nodes as usize + own_nodes;
+    let total_triangles: usize = domains.iter().map(|d| d.tri.triangle_slots()).sum();
+    let mut mesh = Mesh {
+        nodes: vec![[0.0; 2]; total_nodes],
+        node_spacing: vec![0.0; total_nodes],
+        triangles: Vec::with_capacity(total_triangles),
+        triangle_domain: Vec::with_capacity(total_triangles),
+        neighbors: Vec::with_capacity(total_triangles),
+        ..Mesh::default()
+    };
+    let mut next_node = shared_nodes;
+    let mut selected = Vec::with_capacity(domains.len());
+    for domain in domains {
+        selected.push(domain.id);
+        let offset = mesh.triangles.len() as u32;
+        let global = domain.global;
+        let TableParts {
+            points,
+            spacing,
+            triangles,
+            domain: tags,
+        } = domain.tri.into_parts();
+        let mut node_of_local = vec![NO_VERTEX; points.len()];
+        for (v, &g) in global.iter().enumerate() {
+            if g == NO_VERTEX {
+                node_of_local[v] = next_node;
+                next_node += 1;
+            } else if (g as usize) < boundary_vertices {
+                node_of_local[v] = node_of_global[g as usize];
+            }
+        }
+        for (v, &n) in node_of_local.iter().enumerate() {
+            if n != NO_VERTEX {
+                mesh.nodes[n as usize] = points[v].to_array();
+                mesh.node_spacing[n as usize] = spacing[v];
+            }
+        }
+        for (t, tr) in triangles.iter().enumerate() {
+            let corners = tr.v.map(|v| node_of_local[v as usize]);
+            if !tr.is_alive() || tags[t] == 0 || corners.contains(&NO_VERTEX) {
+                return Err(MeshError::Internal {
+                    stage: "output",
+                    detail: format!(
+                        "domain {}: triangle slot {t} is dead, untagged or has an unknown node",
+                        tags.get(t).copied().unwrap_or(0)
+                    ),
+                });
+            }
+            mesh.triangles.push(corners);
+            mesh.triangle_domain.push(tags[t]);
+            mesh.neighbors.push(tr.n.map(|n| {
+                if n == NO_NEIGHBOR {
+                    NO_NEIGHBOR
+                } else {
+                    n + offset
+                }
+            }));
+        }
+    }
+    link_across_domains(&mut mesh);
+    boundary_edges(
+        &mut mesh,
+        &node_of_global,
+        boundary,
+        valid,
+        &selected,
+        chain_domains,
+    );
+    Ok(mesh)
+}
+
+/// Restores the neighbour links across the edges two domains share: a side
+/// without a neighbour whose reverse is another triangle's side without a
+/// neighbour.
+fn link_across_domains(mesh: &mut Mesh) {
+    let mut open: HashMap<(u32, u32), (u32, usize)> = HashMap::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for i in 0..3 {
+            if mesh.neighbors[t][i] == NO_NEIGHBOR {
+                open.insert((tri[(i + 1) % 3], tri[(i + 2) % 3]), (t as u32, i));
+            }
+        }
+    }
+    for t in 0..mesh.triangles.len() {
+        for i in 0..3 {
+            if mesh.neighbors[t][i] != NO_NEIGHBOR {
+                continue;
+            }
+            let tri = mesh.triangles[t];
+            if let Some(&(other, _)) = open.get(&(tri[(i + 2) % 3], tri[(i + 1) % 3])) {
+                mesh.neighbors[t][i] = other;
+            }
+        }
+    }
+}
+
+/// The boundary edges of the domains meshed: one per ring use of a selected
+/// domain, then the embedded line segments inside the selected domains.
+fn boundary_edges(
+    mesh: &mut Mesh,
+    node_of_global: &[u32],
+    boundary: &Boundary,
+    valid: &ValidGeometry,
+    selected: &[i32],
+    chain_domains: &[Option<i32>],
+) {
+    let node = |v: u32| node_of_global[v as usize];
+    let mut embedded = Vec::new();
+    for (c, chain) in boundary.chains.iter().enumerate() {
+        let edge = &valid.edges[chain.edge as usize];
+        for u in edge.uses.iter().filter(|u| selected.contains(&u.domain)) {
+            let mut push = |a: u32, b: u32| {
+                mesh.boundary_edges.push(BoundaryEdge {
+                    nodes: [node(a), node(b)],
+                    domain: u.domain,
+                    ring: u.ring,
+                    edge: u.edge,
+                })
+            };
+            if u.forward {
+                chain.vertices.windows(2).for_each(|w| push(w[0], w[1]));
+            } else {
+                chain
+                    .vertices
+                    .windows(2)
+                    .rev()
+                    .for_each(|w| push(w[1], w[0]));
+            }
+        }
+        if let EdgeKind::Embedded { line, segment } = edge.kind {
+            if chain_domains[c].is_some_and(|d| selected.contains(&d)) {
+                for w in chain.vertices.windows(2) {
+                    embedded.push(BoundaryEdge {
+                        nodes: [node(w[0]), node(w[1])],
+                        domain: 0,
+                        ring: line,
+                        edge: segment,
+                    });
+                }
+            }
+        }
+    }
+    mesh.boundary_edges.extend(embedded);
+}
