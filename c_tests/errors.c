@@ -235,12 +235,13 @@ static void option_getters(void) {
     psm_options_free(options);
 }
 
-/* The budget fails generation when the boundary alone needs more nodes, and
- * stops interior insertion (with a valid mesh) when only the interior does. */
+/* The budget fails generation when the expected node count exceeds it, and
+ * stops interior insertion (with a valid mesh) when the count does. */
 static void node_budget(void) {
     psm_geometry *geometry = unit_square(0.01);
     psm_options *options = NULL;
     psm_mesh *mesh = NULL;
+    psm_status status;
     psm_report report;
     size_t nodes = 0;
     int32_t base = -1;
@@ -250,14 +251,27 @@ static void node_budget(void) {
     CHECK_STATUS(psm_generate(geometry, options, &mesh), PSM_LIMIT_REACHED);
     CHECK_MESSAGE_HAS("max_nodes");
     CHECK(mesh == NULL);
+    /* The expected node count (about 11,800) is above 2000: refused at once. */
     CHECK_STATUS(psm_options_set_max_nodes(options, 2000), PSM_OK);
-    CHECK_STATUS(psm_options_set_index_base(options, 1), PSM_OK);
+    CHECK_STATUS(psm_generate(geometry, options, &mesh), PSM_LIMIT_REACHED);
+    CHECK_MESSAGE_HAS("max_nodes = 2000");
+    CHECK(mesh == NULL);
+    /* A budget above the prediction but below the count stops insertion. */
+    CHECK_STATUS(psm_options_set_max_nodes(options, 50000000), PSM_OK);
     CHECK_STATUS(psm_generate(geometry, options, &mesh), PSM_OK);
+    CHECK_STATUS(psm_mesh_node_count(mesh, &nodes), PSM_OK);
+    psm_mesh_free(mesh);
+    mesh = NULL;
+    CHECK_STATUS(psm_options_set_max_nodes(options, (int64_t)nodes - 1), PSM_OK);
+    CHECK_STATUS(psm_options_set_index_base(options, 1), PSM_OK);
+    status = psm_generate(geometry, options, &mesh);
+    CHECK(status == PSM_OK || status == PSM_LIMIT_REACHED);
     if (mesh != NULL) {
+        size_t full = nodes;
         CHECK_STATUS(psm_mesh_report(mesh, &report), PSM_OK);
         CHECK(report.budget_exhausted == 1);
         CHECK_STATUS(psm_mesh_node_count(mesh, &nodes), PSM_OK);
-        CHECK(nodes <= 2000);
+        CHECK(nodes <= full - 1);
         CHECK_STATUS(psm_mesh_index_base(mesh, &base), PSM_OK);
         CHECK(base == 1);
         CHECK_STATUS(psm_mesh_index_base(mesh, NULL), PSM_NULL_ARGUMENT);

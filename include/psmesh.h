@@ -471,9 +471,9 @@ enum psm_status psm_set_last_error_message(const char *message);
  * in psmesh `PSM_INTERNAL`. `*out_mesh` is untouched on any failure.
  *
  * The node budget (`psm_options_set_max_nodes`) can fail the call: when the
- * boundary alone (input points, boundary points, pseudo-points of edge
- * recovery) needs more nodes than the budget, the result is
- * `PSM_LIMIT_REACHED` and no mesh. When it runs out during interior-point
+ * expected node count (predicted from the spacing before any large
+ * allocation) or the boundary alone needs more nodes than the budget, the
+ * result is `PSM_LIMIT_REACHED` and no mesh. When it runs out during interior-point
  * insertion, that stage stops, the (valid, coarser) mesh is made and its
  * report has `budget_exhausted` = 1. The mesh's queries use the index base
  * of `options` (`psm_mesh_index_base` reads it back).
@@ -699,9 +699,10 @@ enum psm_status psm_options_set_spacing_factor(struct psm_options *options, doub
  * Sets the node budget, the upper bound on mesh nodes, in [3, 1073741823]
  * (2^30 - 1); default 50,000,000. Out of range: `PSM_INVALID_ARGUMENT`.
  *
- * The budget does not always end in a mesh: when the boundary alone (input
- * points, boundary points and the pseudo-points of edge recovery) needs more
- * nodes, `psm_generate` FAILS with `PSM_LIMIT_REACHED` and makes no mesh.
+ * The budget does not always end in a mesh: when the expected node count
+ * (predicted from the spacing before any large allocation) or the boundary
+ * alone needs more nodes, `psm_generate` FAILS at once with
+ * `PSM_LIMIT_REACHED` and makes no mesh.
  * When the budget runs out while interior points are inserted, that stage
  * stops, the mesh is made and valid (coarser than asked inside), and its
  * report has `budget_exhausted` = 1.

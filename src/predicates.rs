@@ -1,10 +1,13 @@
 //! Exact geometric predicates (the `robust` crate's adaptive-precision
 //! orient2d and incircle) returning enums, and the local coordinate frame.
 //!
-//! All meshing runs in a local frame: coordinates minus the centre of the
-//! input's bounding box. UTM-sized coordinates (x ~ 5e5, y ~ 4e6) keep their
+//! All meshing runs in a local frame ([`LocalFrame`]): coordinates minus the
+//! centre of the input's bounding box, divided by the box's size and rounded
+//! to a fine grid. UTM-sized coordinates (x ~ 5e5, y ~ 4e6) keep their
 //! full precision in the differences the predicates and the spacing
-//! arithmetic take.
+//! arithmetic take, and a geometry of size 1e-250 or 1e250 is meshed as the
+//! same geometry of size 1 (the predicates' products never overflow or
+//! underflow).
 
 use glam::DVec2;
 
@@ -69,31 +72,128 @@ pub fn incircle(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> CircleSide {
     }
 }
 
-/// Translation between the user's frame and the local meshing frame.
+/// `2^exponent` for `exponent` in [-1022, 1023] (a normal double), built
+/// from its bits so that it is exact.
+#[inline]
+pub fn power_of_two(exponent: i32) -> f64 {
+    let e = exponent.clamp(-1022, 1023);
+    f64::from_bits(((e + 1023) as u64) << 52)
+}
+
+/// The exponent `e` with `2^e <= x < 2^(e+1)` for a positive finite `x`
+/// (subnormal `x` give -1023, below every normal double).
+#[inline]
+pub fn binary_exponent(x: f64) -> i32 {
+    ((x.abs().to_bits() >> 52) & 0x7ff) as i32 - 1023
+}
+
+/// The power of two `s` that brings a half-extent `half` into [0.25, 0.5):
+/// the geometry then fits in [-0.5, 0.5]^2 after centring, with room for the
+/// bounding rectangle (III.B) within the unit box [-1, 1]^2.
+#[inline]
+pub fn unit_scale(half: f64) -> f64 {
+    if !(half.is_finite() && half > 0.0) {
+        return 1.0;
+    }
+    power_of_two(-binary_exponent(half) - 2)
+}
+
+/// Local coordinates are rounded to multiples of `2^-GRID_BITS` (the local
+/// box is [-0.5, 0.5]^2; see [`LocalFrame`]).
+pub const GRID_BITS: i32 = 48;
+
+/// The change between the user's frame and the local meshing frame:
+/// `local = round((user - origin) / length)`, rounded to the grid of
+/// [`GRID_BITS`].
+///
+/// The origin is the centre of the bounding box, so UTM-sized coordinates
+/// keep their precision in the differences; dividing by `length` (the larger
+/// side of the box) brings the box onto [-0.5, 0.5]^2 whatever its size
+/// (1e-250 or 1e250), so that the exact predicates never overflow or
+/// underflow and every length the mesher computes is of order one.
+///
+/// The rounding to a grid of 2^-48 of the box makes the local coordinates
+/// independent of the scale the user chose: the same geometry given in
+/// metres or in kilometres (or at 10^k for any k) has input coordinates that
+/// differ from an exact scaled copy in their last bits, and those last bits
+/// would break the exact ties (cocircular points, centroids on a symmetry
+/// line) of a symmetric layout differently at every scale. On the grid they
+/// are the same numbers, so the mesh is the same. Features smaller than
+/// 2^-48 of the box (about 3.6e-15) are below the frame's resolution; the
+/// mesher refuses geometries that have them (input points that meet or a
+/// ring that flattens in the local frame).
+///
+/// The output is made in the user's frame times [`LocalFrame::user_scale`],
+/// a power of two: multiplying by it is exact, so the last Delaunay flips and
+/// the orientation check there are those of the user's coordinates, safe
+/// from overflow and underflow.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LocalFrame {
     /// The origin of the local frame, in user coordinates.
     pub origin: DVec2,
+    /// The user length of one local unit: the larger side of the box.
+    pub length: f64,
+    /// Local lengths per user length: `1 / length` (rounded).
+    pub scale: f64,
+    /// A power of two that brings the box's user coordinates to order one.
+    pub user_scale: f64,
+}
+
+/// `x` rounded to a multiple of 2^-[`GRID_BITS`] (exact operations only).
+#[inline]
+fn to_grid(x: f64) -> f64 {
+    (x * power_of_two(GRID_BITS)).round() * power_of_two(-GRID_BITS)
 }
 
 impl LocalFrame {
-    /// The frame centred on the bounding box [min, max].
+    /// The frame centred on the bounding box [min, max], with the box's
+    /// larger side as unit length.
     pub fn centred(min: [f64; 2], max: [f64; 2]) -> Self {
+        // Halves first: min + max may overflow near f64::MAX.
+        let origin = DVec2::new(0.5 * min[0] + 0.5 * max[0], 0.5 * min[1] + 0.5 * max[1]);
+        let half = (0.5 * max[0] - 0.5 * min[0]).max(0.5 * max[1] - 0.5 * min[1]);
+        let length = if half.is_finite() && half > 0.0 && 2.0 * half <= f64::MAX {
+            2.0 * half
+        } else {
+            1.0
+        };
+        let largest = min.iter().chain(&max).fold(0.0f64, |m, &c| m.max(c.abs()));
         Self {
-            origin: DVec2::new(0.5 * (min[0] + max[0]), 0.5 * (min[1] + max[1])),
+            origin,
+            length,
+            scale: 1.0 / length,
+            user_scale: unit_scale(largest.max(half)),
         }
     }
 
     /// User coordinates to local ones.
     #[inline]
     pub fn to_local(&self, x: f64, y: f64) -> DVec2 {
-        DVec2::new(x - self.origin.x, y - self.origin.y)
+        DVec2::new(
+            to_grid((x - self.origin.x) / self.length),
+            to_grid((y - self.origin.y) / self.length),
+        )
     }
 
     /// Local coordinates back to user ones.
     #[inline]
     pub fn to_user(&self, p: DVec2) -> [f64; 2] {
-        [p.x + self.origin.x, p.y + self.origin.y]
+        [
+            p.x * self.length + self.origin.x,
+            p.y * self.length + self.origin.y,
+        ]
+    }
+
+    /// A user length (a point spacing) in local units.
+    #[inline]
+    pub fn length_to_local(&self, length: f64) -> f64 {
+        length / self.length
+    }
+
+    /// A local length back in user units.
+    #[inline]
+    pub fn length_to_user(&self, length: f64) -> f64 {
+        length * self.length
     }
 }
 
@@ -131,5 +231,21 @@ mod tests {
         let f = LocalFrame::centred([5e5, 4.2e6], [5.12e5, 4.208e6]);
         let p = f.to_local(503_000.25, 4_202_000.5);
         assert_eq!(f.to_user(p), [503_000.25, 4_202_000.5]);
+    }
+
+    #[test]
+    fn local_frame_fits_the_unit_box_at_any_scale() {
+        for k in [-250, -80, 0, 80, 250] {
+            let size = 10f64.powi(k);
+            let f = LocalFrame::centred([0.0, 0.0], [8.0 * size, 3.0 * size]);
+            assert_eq!(f.user_scale.to_bits() & ((1u64 << 52) - 1), 0, "{k}");
+            let corner = f.to_local(8.0 * size, 3.0 * size);
+            assert_eq!(corner, DVec2::new(0.5, 0.1875), "{k}");
+            let back = f.length_to_user(f.length_to_local(0.05 * size));
+            assert!((back - 0.05 * size).abs() <= 1e-15 * back, "{k}");
+        }
+        assert_eq!(power_of_two(-3), 0.125);
+        assert_eq!(binary_exponent(0.75), -1);
+        assert_eq!(unit_scale(1.0), 0.25);
     }
 }

@@ -242,6 +242,9 @@ pub fn insert_boundary_points(
     }
 
     // Insert, edge by edge.
+    // Vertices are made here in chain order and inserted all at once below,
+    // in the table's spatial order (see `Triangulation::insert_all_for_stage`).
+    let first_new = tri.vertex_count() as u32;
     let mut vertex_of_input = vec![NO_VERTEX; valid.points.len()];
     let mut chains = Vec::with_capacity(valid.edges.len());
     let mut boundary_points = 0usize;
@@ -256,7 +259,6 @@ pub fn insert_boundary_points(
             input_spacing[index as usize],
             VertexKind::Input,
         );
-        tri.insert_for_stage(v, STAGE)?;
         *slot = v;
         Ok(v)
     };
@@ -267,7 +269,6 @@ pub fn insert_boundary_points(
         vertices.push(va);
         for &(p, s, _) in &plan.points {
             let v = tri.push_vertex(p, s, VertexKind::Boundary);
-            tri.insert_for_stage(v, STAGE)?;
             vertices.push(v);
         }
         vertices.push(vb);
@@ -293,6 +294,7 @@ pub fn insert_boundary_points(
     for &p in &valid.embedded_points {
         add_input(tri, p)?;
     }
+    tri.insert_all_for_stage(first_new..tri.vertex_count() as u32, STAGE)?;
     Ok(Boundary {
         vertex_of_input,
         chains,

@@ -126,9 +126,9 @@ impl From<&Report> for psm_report {
 /// in psmesh `PSM_INTERNAL`. `*out_mesh` is untouched on any failure.
 ///
 /// The node budget (`psm_options_set_max_nodes`) can fail the call: when the
-/// boundary alone (input points, boundary points, pseudo-points of edge
-/// recovery) needs more nodes than the budget, the result is
-/// `PSM_LIMIT_REACHED` and no mesh. When it runs out during interior-point
+/// expected node count (predicted from the spacing before any large
+/// allocation) or the boundary alone needs more nodes than the budget, the
+/// result is `PSM_LIMIT_REACHED` and no mesh. When it runs out during interior-point
 /// insertion, that stage stops, the (valid, coarser) mesh is made and its
 /// report has `budget_exhausted` = 1. The mesh's queries use the index base
 /// of `options` (`psm_mesh_index_base` reads it back).

@@ -187,9 +187,10 @@ pub unsafe extern "C" fn psm_options_set_spacing_factor(
 /// Sets the node budget, the upper bound on mesh nodes, in [3, 1073741823]
 /// (2^30 - 1); default 50,000,000. Out of range: `PSM_INVALID_ARGUMENT`.
 ///
-/// The budget does not always end in a mesh: when the boundary alone (input
-/// points, boundary points and the pseudo-points of edge recovery) needs more
-/// nodes, `psm_generate` FAILS with `PSM_LIMIT_REACHED` and makes no mesh.
+/// The budget does not always end in a mesh: when the expected node count
+/// (predicted from the spacing before any large allocation) or the boundary
+/// alone needs more nodes, `psm_generate` FAILS at once with
+/// `PSM_LIMIT_REACHED` and makes no mesh.
 /// When the budget runs out while interior points are inserted, that stage
 /// stops, the mesh is made and valid (coarser than asked inside), and its
 /// report has `budget_exhausted` = 1.

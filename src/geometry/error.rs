@@ -397,6 +397,19 @@ pub enum GeometryError {
         /// What happens, e.g. "crosses domain 2, ring 1, edge 3".
         breaks: String,
     },
+    /// The geometry is valid in its own coordinates, but some of its
+    /// features are smaller than the resolution of the frame the mesh is
+    /// made in (2^-48 of the bounding box, see
+    /// [`crate::predicates::LocalFrame`]): points meet, or a ring flattens or
+    /// touches, once the coordinates are rounded there.
+    #[error("points {points:?} are too close together (or a domain is too thin) for the coordinates' resolution: relative to the bounding box, {detail}; features below 2^-48 (about 3.6e-15) of the bounding box cannot be meshed")]
+    BelowResolution {
+        /// The input points involved (ends of the edges that meet, or the
+        /// points that coincide).
+        points: Vec<u32>,
+        /// What happens at the frame's resolution (the broken rule).
+        detail: String,
+    },
     /// A file could not be read.
     #[error("cannot read {path}: {message}")]
     Io {

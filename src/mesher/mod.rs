@@ -15,7 +15,6 @@ use crate::error::MeshError;
 use crate::geometry::{Geometry, ValidGeometry};
 use crate::interior::insert_direct;
 use crate::mesh::Mesh;
-use crate::predicates::LocalFrame;
 use crate::recovery::{recover_lost_edges, remove_exterior, remove_pseudo_points, RecoveryCounts};
 use crate::report::Report;
 use crate::smooth::smooth;
@@ -58,7 +57,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     let mut clock = Instant::now();
 
     // III.B: the bounding rectangle, in the local frame.
-    let frame = LocalFrame::centred(valid.min, valid.max);
+    let frame = output::frame_of(valid);
     let lo = frame.to_local(valid.min[0], valid.min[1]);
     let hi = frame.to_local(valid.max[0], valid.max[1]);
     let mut tri = Triangulation::with_bounds(lo, hi);
@@ -66,9 +65,18 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         .max_nodes
         .saturating_add(RECTANGLE_VERTICES as usize);
 
+    // The node budget, before any large allocation (`output::expected_*`).
+    output::check_node_budget(
+        output::expected_boundary_nodes(valid, &frame, options.spacing_factor),
+        options.max_nodes,
+        "boundary points",
+    )?;
+
     // III.C-D: boundary points.
     let settings = BoundarySettings {
-        spacing_factor: options.spacing_factor,
+        // Spacings in local units: the frame's scale is a power of two, so
+        // the product is exact.
+        spacing_factor: options.spacing_factor * frame.scale,
         spline_degree: options.spline_degree as usize,
         min_points_per_turn: options.min_points_per_turn,
         max_vertices: max_nodes,
@@ -93,8 +101,14 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
 
     // III.F.1-3: interior points, with the tables reserved once for the
     // expected node count.
+    let expected = output::expected_nodes(&tri);
+    output::check_node_budget(expected, options.max_nodes, "interior points")?;
     let room = max_nodes.saturating_sub(tri.vertex_count());
-    tri.reserve(output::expected_interior_nodes(&tri).min(room));
+    tri.reserve(
+        (expected as usize)
+            .saturating_sub(tri.vertex_count())
+            .min(room),
+    );
     match options.method {
         InteriorMethod::Direct => {
             let counts = insert_direct(&mut tri, options.alpha, max_nodes)?;

@@ -39,11 +39,17 @@ pub struct Options {
     pub relaxation: f64,
     /// Multiplies every input spacing (as Gmsh's -clscale), > 0. Default: 1.0.
     pub spacing_factor: f64,
-    /// Upper bound on the number of mesh nodes, in [3, 1073741823]. When the
-    /// boundary alone (input points, boundary points, pseudo-points) needs
-    /// more, meshing fails with [`MeshError::LimitReached`]; when interior
-    /// insertion reaches it, insertion stops, the mesh is returned and
-    /// [`crate::Report::budget_exhausted`] is set. Default: 50,000,000.
+    /// Upper bound on the number of mesh nodes, in [3, 1073741823]. The
+    /// expected node count (the integral of 1/h along the boundary, then of
+    /// 1/h^2 over the domains times 2 / sqrt(3), the node density of an
+    /// equilateral mesh; within a few per cent of the real count) is
+    /// computed before any large allocation: when it exceeds the budget,
+    /// meshing fails at once with [`MeshError::LimitReached`], the
+    /// prediction in its message. When interior insertion reaches the
+    /// budget all the same, insertion stops, the mesh is returned and
+    /// [`crate::Report::budget_exhausted`] is set. Default: 50,000,000
+    /// (a mesh of that size peaks at about 12 GB of memory, measured on
+    /// 5 million nodes: see `tests/robust_budget.rs`).
     pub max_nodes: usize,
     /// Degree of the interpolating B-splines of curved segments (eq. (3),
     /// eq. (4)), in [1, 7]: 3 (cubic) by default. A segment with fewer data

@@ -1,6 +1,7 @@
 //! From the triangle table to the user's [`Mesh`]: the expected node count
-//! the tables are reserved for, the change back to the user's frame, and the
-//! flat output arrays.
+//! (checked against the budget before any large allocation, and the size
+//! the tables are reserved for), the change back to the user's frame, and
+//! the flat output arrays.
 
 use glam::DVec2;
 
@@ -9,37 +10,134 @@ use crate::error::MeshError;
 use crate::geometry::{EdgeKind, ValidGeometry};
 use crate::mesh::{BoundaryEdge, Mesh};
 use crate::predicates::{orient2d, LocalFrame, Orientation};
-use crate::triangulation::{TableParts, Triangulation, NO_VERTEX};
+use crate::triangulation::{TableParts, Triangulation, NO_VERTEX, RECTANGLE_VERTICES};
 
-/// Area of an equilateral triangle of side 1: sqrt(3) / 4.
-const EQUILATERAL_AREA: f64 = 0.433;
+/// Nodes per unit of the integral of 1/h^2 over a domain: an equilateral
+/// mesh of edge h has 2 / (sqrt(3) h^2) nodes per unit area (each node
+/// carries two triangles of area sqrt(3) h^2 / 4). psmesh's direct method
+/// with the default alpha comes within a few per cent of it (on the unit
+/// square with spacing 0.01: 11,5xx nodes predicted, see the tests).
+pub const NODES_PER_INVERSE_SQUARE_SPACING: f64 = 1.154_700_538_379_251_5;
 
-/// Nodes per triangle of a large planar mesh, with a margin: Euler's formula
-/// gives T = 2N - 2 - B for N nodes, T triangles and B boundary nodes, so
-/// N is about T / 2; the extra 0.05 covers the boundary and the spacing
-/// grading, so the tables rarely grow past the reservation.
-const NODES_PER_TRIANGLE: f64 = 0.55;
+/// The integral of 1/h^2 over a triangle of area `area` on which h is linear
+/// between the corner values `h`: by the Hermite-Genocchi formula it is
+/// 2 `area` times the second divided difference of -ln at the corner
+/// values (finite and only logarithmic when a corner value goes to 0, as
+/// for a spacing graded to a point). Infinite when a spacing is not positive.
+pub fn inverse_square_integral(area: f64, h: [f64; 3]) -> f64 {
+    let mut h = h;
+    if !h.iter().all(|&x| x > 0.0) {
+        return f64::INFINITY;
+    }
+    h.sort_by(f64::total_cmp);
+    let [a, b, c] = h;
+    // First divided difference of -ln: -ln(y / x) / (y - x), computed with
+    // ln_1p so that close values do not cancel.
+    let first = |x: f64, y: f64| {
+        let d = y - x;
+        if d <= 0.0 {
+            -1.0 / x
+        } else {
+            -(d / x).ln_1p() / d
+        }
+    };
+    let second = if c - a <= 1e-6 * a {
+        // Nearly constant: -ln'' = 1 / h^2, halved by the divided difference.
+        0.5 / (a * c)
+    } else {
+        (first(b, c) - first(a, b)) / (c - a)
+    };
+    (2.0 * area.abs() * second).max(0.0)
+}
 
-/// The number of interior nodes the direct method is expected to add: each
-/// triangle of the recovered table, of area A and mean corner spacing s, is
-/// to be filled with triangles of about the equilateral area
-/// [`EQUILATERAL_AREA`] s^2, at [`NODES_PER_TRIANGLE`] nodes each. Used only
-/// to reserve the tables once, never as a limit.
-pub(super) fn expected_interior_nodes(tri: &Triangulation) -> usize {
-    let nodes: f64 = tri
+/// The expected number of nodes on the boundary, before any point is placed:
+/// for every edge of the global edge graph the integral of 1/h along its
+/// chord, h linear between its ends' spacings (local units, `spacing_factor`
+/// applied). Eq. (5) halves an edge until its pieces are between h and 2h
+/// long, so this is an upper estimate of the boundary points; curved edges
+/// count their chord.
+pub(super) fn expected_boundary_nodes(
+    valid: &ValidGeometry,
+    frame: &LocalFrame,
+    spacing_factor: f64,
+) -> f64 {
+    let local = |i: u32| {
+        let p = valid.points[i as usize];
+        (
+            frame.to_local(p.x, p.y),
+            frame.length_to_local(p.spacing * spacing_factor),
+        )
+    };
+    let along: f64 = valid
+        .edges
+        .iter()
+        .map(|edge| {
+            let ((a, ha), (b, hb)) = (local(edge.a), local(edge.b));
+            let length = a.distance(b);
+            if !(ha > 0.0 && hb > 0.0) {
+                return f64::INFINITY;
+            }
+            let (lo, hi) = (ha.min(hb), ha.max(hb));
+            if hi - lo <= 1e-9 * lo {
+                length / lo
+            } else {
+                length * (hi / lo).ln() / (hi - lo)
+            }
+        })
+        .sum();
+    along + valid.points.len() as f64
+}
+
+/// The expected number of nodes of the finished mesh, from the recovered
+/// table: its vertices, plus for every triangle of a domain the integral of
+/// 1/h^2 over it (h linear between its corners' spacings, which is how eq.
+/// (11) spreads the spacing inside) times
+/// [`NODES_PER_INVERSE_SQUARE_SPACING`].
+pub(super) fn expected_nodes(tri: &Triangulation) -> f64 {
+    let interior: f64 = tri
         .live_triangles()
+        .filter(|&t| tri.domain(t) != 0)
         .map(|t| {
             let [a, b, c] = tri.corners(t);
             let v = tri.triangle(t).v;
-            let s = (tri.spacing(v[0]) + tri.spacing(v[1]) + tri.spacing(v[2])) / 3.0;
-            0.5 * (b - a).perp_dot(c - a) / (EQUILATERAL_AREA * s * s) * NODES_PER_TRIANGLE
+            let area = 0.5 * (b - a).perp_dot(c - a);
+            inverse_square_integral(area, v.map(|v| tri.spacing(v)))
         })
         .sum();
-    nodes.max(0.0) as usize
+    let present = tri.vertex_count() - RECTANGLE_VERTICES as usize;
+    present as f64 + NODES_PER_INVERSE_SQUARE_SPACING * interior
+}
+
+/// Refuses the run at once, with the prediction in the message, when
+/// `predicted` nodes exceed the budget `max_nodes`.
+pub(super) fn check_node_budget(
+    predicted: f64,
+    max_nodes: usize,
+    stage: &'static str,
+) -> Result<(), MeshError> {
+    if predicted.is_nan() || predicted > max_nodes as f64 {
+        return Err(MeshError::LimitReached {
+            stage,
+            detail: format!(
+                "the spacing asks for about {predicted:.3e} nodes (predicted from the integral of 1/h^2 over the domains and of 1/h along the boundary), more than max_nodes = {max_nodes}; raise max_nodes or the spacing"
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// The frame the mesh is made in: a function of the validated bounding box
+/// alone, so every stage and the output agree on it.
+pub(super) fn frame_of(valid: &ValidGeometry) -> LocalFrame {
+    LocalFrame::centred(valid.min, valid.max)
 }
 
 /// Moves every vertex of `tri` into the user's frame (see `generate_valid`)
-/// and checks that every triangle is still counter-clockwise there.
+/// times the frame's power-of-two `user_scale` (untranslated: exact, and
+/// free of overflow and underflow in the predicates at any scale of the
+/// input), scales every spacing back to user units, and checks that every
+/// triangle is still counter-clockwise there. [`build_output`] divides by
+/// `user_scale`, exactly, so the flips made in between are the user frame's.
 pub(super) fn to_user_frame(
     tri: &mut Triangulation,
     boundary: &Boundary,
@@ -47,14 +145,16 @@ pub(super) fn to_user_frame(
     frame: &LocalFrame,
 ) -> Result<(), MeshError> {
     for v in 0..tri.vertex_count() as u32 {
-        tri.set_position(v, DVec2::from(frame.to_user(tri.point(v))));
+        let [x, y] = frame.to_user(tri.point(v));
+        tri.set_position(v, DVec2::new(x, y) * frame.user_scale);
     }
     for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
         if v != NO_VERTEX {
             let p = valid.points[i];
-            tri.set_position(v, DVec2::new(p.x, p.y));
+            tri.set_position(v, DVec2::new(p.x, p.y) * frame.user_scale);
         }
     }
+    tri.scale_spacing(frame.length);
     for t in tri.live_triangles() {
         let [a, b, c] = tri.corners(t);
         if orient2d(a, b, c) != Orientation::CounterClockwise {
@@ -71,7 +171,9 @@ pub(super) fn to_user_frame(
 
 /// Builds the flat output arrays: nodes renumbered densely in vertex order
 /// (rectangle corners and removed vertices left out), triangles as in the
-/// table; `tri` is already in the user's frame.
+/// table; `tri` is already in the user's frame times the frame's
+/// `user_scale` (see [`to_user_frame`]). Input points get their exact input
+/// coordinates.
 pub(super) fn build_output(
     tri: Triangulation,
     boundary: &Boundary,
@@ -79,6 +181,7 @@ pub(super) fn build_output(
 ) -> Result<Mesh, MeshError> {
     // The table is consumed array by array, so the output and the table are
     // never both whole in memory.
+    let frame = frame_of(valid);
     let TableParts {
         points,
         spacing,
@@ -100,8 +203,14 @@ pub(super) fn build_output(
     for (v, slot) in node_of_vertex.iter_mut().enumerate() {
         if *slot == 0 {
             *slot = mesh.nodes.len() as u32;
-            mesh.nodes.push(points[v].to_array());
+            mesh.nodes.push((points[v] / frame.user_scale).to_array());
             mesh.node_spacing.push(spacing[v]);
+        }
+    }
+    for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
+        if v != NO_VERTEX && node_of_vertex[v as usize] != NO_VERTEX {
+            let p = valid.points[i];
+            mesh.nodes[node_of_vertex[v as usize] as usize] = [p.x, p.y];
         }
     }
     drop(points);

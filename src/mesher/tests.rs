@@ -204,7 +204,7 @@ mod budget {
     }
 
     #[test]
-    fn interior_budget_is_reported_not_an_error() {
+    fn interior_budget_refuses_at_once_or_stops_insertion() {
         let s = 0.01;
         let g = valid_from_rings(&[vec![
             [0.0, 0.0, s],
@@ -212,24 +212,51 @@ mod budget {
             [1.0, 1.0, s],
             [0.0, 1.0, s],
         ]]);
-        let mesh = generate_valid(
+        let full = generate_valid(&g, &Options::default()).unwrap();
+        let n = full.nodes.len();
+        // Predicted far above the budget: refused before the interior stage.
+        let err = generate_valid(
             &g,
             &Options {
                 max_nodes: 2_000,
                 ..Options::default()
             },
         )
-        .unwrap();
-        assert!(mesh.report.budget_exhausted);
-        assert!(mesh.nodes.len() <= 2_000);
-        let area: f64 = mesh
-            .triangles
-            .iter()
-            .map(|t| {
-                let [a, b, c] = t.map(|v| glam::DVec2::from(mesh.nodes[v as usize]));
-                0.5 * (b - a).perp_dot(c - a)
-            })
-            .sum();
-        assert!((area - 1.0).abs() < 1e-9);
+        .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                MeshError::LimitReached {
+                    stage: "interior points",
+                    ..
+                }
+            ) && err.to_string().contains("max_nodes = 2000"),
+            "{err}"
+        );
+        // A budget just below the count: refused (prediction above it) or
+        // insertion stops there (prediction below it); never more nodes.
+        match generate_valid(
+            &g,
+            &Options {
+                max_nodes: n - 1,
+                ..Options::default()
+            },
+        ) {
+            Ok(mesh) => {
+                assert!(mesh.report.budget_exhausted);
+                assert!(mesh.nodes.len() < n);
+                let area: f64 = mesh
+                    .triangles
+                    .iter()
+                    .map(|t| {
+                        let [a, b, c] = t.map(|v| glam::DVec2::from(mesh.nodes[v as usize]));
+                        0.5 * (b - a).perp_dot(c - a)
+                    })
+                    .sum();
+                assert!((area - 1.0).abs() < 1e-9);
+            }
+            Err(MeshError::LimitReached { stage, .. }) => assert_eq!(stage, "interior points"),
+            Err(other) => panic!("{other}"),
+        }
     }
 }

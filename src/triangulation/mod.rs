@@ -19,6 +19,7 @@
 //! Every edge may carry flags ([`CONSTRAINED`], [`TRANSPARENT`]) stored per
 //! triangle side; both triangles of an edge hold the same flags.
 
+mod batch;
 mod insert;
 mod locate;
 mod ops;
@@ -272,6 +273,12 @@ impl Triangulation {
     #[inline]
     pub fn set_position(&mut self, v: u32, p: DVec2) {
         self.points[v as usize] = p;
+    }
+
+    /// Multiplies every point spacing by `factor` (the change of frame: a
+    /// power of two, so exact).
+    pub fn scale_spacing(&mut self, factor: f64) {
+        self.spacing.iter_mut().for_each(|s| *s *= factor);
     }
 
     /// Point spacing of vertex `v`.

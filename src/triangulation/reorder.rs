@@ -27,13 +27,13 @@ fn hilbert_index(mut x: u32, mut y: u32) -> u64 {
 }
 
 /// Maps points of the box [lo, hi] to Hilbert indices.
-struct HilbertGrid {
+pub(super) struct HilbertGrid {
     lo: DVec2,
     scale: DVec2,
 }
 
 impl HilbertGrid {
-    fn new(lo: DVec2, hi: DVec2) -> Self {
+    pub(super) fn new(lo: DVec2, hi: DVec2) -> Self {
         let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
         Self {
             lo,
@@ -41,7 +41,7 @@ impl HilbertGrid {
         }
     }
 
-    fn index(&self, p: DVec2) -> u64 {
+    pub(super) fn index(&self, p: DVec2) -> u64 {
         let q = ((p - self.lo) * self.scale).clamp(DVec2::ZERO, DVec2::splat(65535.0));
         hilbert_index(q.x as u32, q.y as u32)
     }

@@ -3,19 +3,32 @@
 
 use super::{CcwRing, Segment, Side, Source};
 use crate::geometry::Geometry;
-use crate::predicates::{orient2d, Orientation};
+use crate::predicates::{orient2d, LocalFrame, Orientation};
 use glam::DVec2;
 use std::cmp::Ordering;
 
+/// Exact geometric questions about the input points, asked of the points
+/// times a power of two ([`Checker::scale`]): multiplying by a power of two
+/// is exact, so every answer is the one for the input coordinates, and the
+/// predicates' products stay far from overflow (input at 1e250) and
+/// underflow (input at 1e-250).
 pub(super) struct Checker<'a> {
     pub(super) geometry: &'a Geometry,
+    /// A power of two that brings the largest used coordinate into [0.25, 0.5).
+    pub(super) scale: f64,
+    /// When set, the questions are asked of the points in this frame
+    /// instead (the mesher's, rounded to its grid): the resolution check.
+    pub(super) frame: Option<LocalFrame>,
 }
 
 impl Checker<'_> {
     #[inline]
     pub(super) fn at(&self, index: u32) -> DVec2 {
         let p = &self.geometry.points[index as usize];
-        DVec2::new(p.x, p.y)
+        match &self.frame {
+            None => DVec2::new(p.x * self.scale, p.y * self.scale),
+            Some(frame) => frame.to_local(p.x, p.y),
+        }
     }
 
     #[inline]

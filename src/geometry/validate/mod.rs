@@ -21,7 +21,10 @@
 //!
 //! Every geometric decision is taken by exact predicates on input
 //! coordinates (no epsilon, no computed intersection points), so the result
-//! does not depend on rounding and is the same on every run.
+//! does not depend on rounding and is the same on every run. The predicates
+//! see the coordinates times a power of two that brings them to order one
+//! (`exact::Checker`): exact, and safe from overflow and underflow at any
+//! scale of the input.
 
 //!
 //! The rules live in their own files by concern: `exact` (the exact
@@ -37,7 +40,7 @@ mod rules;
 pub(in crate::geometry) use rules::check_embedded_line_shape;
 
 use super::{Geometry, GeometryError, ValidGeometry};
-use crate::predicates::Orientation;
+use crate::predicates::{unit_scale, LocalFrame, Orientation};
 use crossings::check_crossings;
 use edge_graph::build_edge_graph;
 use exact::{bounding_box, ring_is_ccw, Checker};
@@ -126,7 +129,17 @@ pub(crate) fn validate(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
     }
     check_coincident(g, &used)?;
 
-    let checker = Checker { geometry: g };
+    let largest = g
+        .points
+        .iter()
+        .zip(&used)
+        .filter(|(_, &u)| u)
+        .fold(0.0f64, |m, (p, _)| m.max(p.x.abs()).max(p.y.abs()));
+    let checker = Checker {
+        geometry: g,
+        scale: unit_scale(largest),
+        frame: None,
+    };
     let mut rings = Vec::new();
     let mut ring_start = Vec::with_capacity(g.domains.len());
     for (domain_index, domain) in g.domains.iter().enumerate() {
@@ -206,6 +219,13 @@ pub(crate) fn validate(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
         min = [min[0].min(p.x), min[1].min(p.y)];
         max = [max[0].max(p.x), max[1].max(p.y)];
     }
+    check_resolution(
+        g,
+        &used,
+        &rings,
+        checker.scale,
+        LocalFrame::centred(min, max),
+    )?;
     let curved_edges = g
         .domains
         .iter()
@@ -223,4 +243,147 @@ pub(crate) fn validate(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
         min,
         max,
     })
+}
+
+/// The resolution check: the geometry, valid in its own coordinates, must
+/// stay valid in the frame the mesher works in (`frame`, whose coordinates
+/// are rounded to a grid of 2^-48 of the bounding box): no two used points
+/// at one place, no flat ring, no crossing or touching, every ring turning
+/// the same way. A rule that breaks only there is reported as
+/// [`GeometryError::BelowResolution`], naming the points involved.
+fn check_resolution(
+    g: &Geometry,
+    used: &[bool],
+    rings: &[RingInfo],
+    exact_scale: f64,
+    frame: LocalFrame,
+) -> Result<(), GeometryError> {
+    let checker = Checker {
+        geometry: g,
+        scale: 1.0,
+        frame: Some(frame),
+    };
+    let below =
+        |points: Vec<u32>, detail: String| GeometryError::BelowResolution { points, detail };
+    let mut order: Vec<u32> = (0..g.points.len() as u32)
+        .filter(|&i| used[i as usize])
+        .collect();
+    let key = |i: u32| {
+        let p = checker.at(i);
+        (p.x + 0.0, p.y + 0.0)
+    };
+    order.sort_by(|&a, &b| {
+        let (ka, kb) = (key(a), key(b));
+        ka.0.total_cmp(&kb.0)
+            .then(ka.1.total_cmp(&kb.1))
+            .then(a.cmp(&b))
+    });
+    for pair in order.windows(2) {
+        if key(pair[0]) == key(pair[1]) {
+            let (a, b) = (pair[0].min(pair[1]), pair[0].max(pair[1]));
+            return Err(below(vec![a, b], format!("points {a} and {b} coincide")));
+        }
+    }
+    for info in rings {
+        let (p0, p1) = (info.points[0], info.points[1]);
+        if info.points[2..]
+            .iter()
+            .all(|&p| checker.orient(p0, p1, p) == Orientation::Collinear)
+        {
+            return Err(below(
+                info.points.to_vec(),
+                format!(
+                    "domain {}, ring {} has no area (all its points lie on one line)",
+                    info.domain, info.ring
+                ),
+            ));
+        }
+    }
+    if let Err(error) = check_crossings(&checker, rings, &g.embedded.lines) {
+        let points = crossing_points(&error, rings, &g.embedded.lines);
+        return Err(below(points, error.to_string()));
+    }
+    for info in rings {
+        let exact = Checker {
+            geometry: g,
+            scale: exact_scale,
+            frame: None,
+        };
+        if ring_is_ccw(&checker, info.points) != ring_is_ccw(&exact, info.points) {
+            return Err(below(
+                info.points.to_vec(),
+                format!(
+                    "domain {}, ring {} turns the other way",
+                    info.domain, info.ring
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The end points of the edges a crossing error names.
+fn crossing_points(error: &GeometryError, rings: &[RingInfo], lines: &[Vec<u32>]) -> Vec<u32> {
+    let ring_edge = |domain: i32, ring: usize, edge: usize| -> Vec<u32> {
+        rings
+            .iter()
+            .find(|info| info.domain == domain && info.ring == ring)
+            .map(|info| {
+                let n = info.points.len();
+                vec![info.points[edge % n], info.points[(edge + 1) % n]]
+            })
+            .unwrap_or_default()
+    };
+    let line_segment = |line: usize, segment: usize| -> Vec<u32> {
+        lines
+            .get(line)
+            .and_then(|l| l.get(segment..segment + 2))
+            .map(<[u32]>::to_vec)
+            .unwrap_or_default()
+    };
+    let mut points = match *error {
+        GeometryError::RingSelfIntersection {
+            domain,
+            ring,
+            first_edge,
+            second_edge,
+        } => [
+            ring_edge(domain, ring, first_edge),
+            ring_edge(domain, ring, second_edge),
+        ]
+        .concat(),
+        GeometryError::RingsIntersect {
+            domain_a,
+            ring_a,
+            edge_a,
+            domain_b,
+            ring_b,
+            edge_b,
+        } => [
+            ring_edge(domain_a, ring_a, edge_a),
+            ring_edge(domain_b, ring_b, edge_b),
+        ]
+        .concat(),
+        GeometryError::EmbeddedLineCrossesRing {
+            line,
+            segment,
+            domain,
+            ring,
+            edge,
+        } => [line_segment(line, segment), ring_edge(domain, ring, edge)].concat(),
+        GeometryError::EmbeddedLinesCross {
+            line_a,
+            segment_a,
+            line_b,
+            segment_b,
+        } => [
+            line_segment(line_a, segment_a),
+            line_segment(line_b, segment_b),
+        ]
+        .concat(),
+        _ => Vec::new(),
+    };
+    points.sort_unstable();
+    points.dedup();
+    points
 }

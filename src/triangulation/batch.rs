@@ -1,0 +1,61 @@
+//! Inserting many vertices at once in a biased randomised insertion order
+//! (BRIO): rounds of doubling size drawn pseudo-randomly, each round sorted
+//! along a Hilbert curve.
+//!
+//! Inserting the points of a boundary in their order along it is the worst
+//! order for Bowyer-Watson: the points of a long chain are nearly collinear,
+//! every new one sees a fan of long thin triangles whose circumcircles all
+//! hold it, and the cavities (and the time) grow with the number of points
+//! already inserted, so the stage is quadratic. In random order the expected
+//! cavity has a constant size; the Hilbert order within a round keeps each
+//! point location walk short. The order depends only on the vertex ids and
+//! positions, so the result is the same on every run.
+
+use super::Triangulation;
+use crate::error::MeshError;
+use glam::DVec2;
+
+/// A deterministic hash of a vertex id (splitmix64's finaliser).
+fn mix(v: u32) -> u64 {
+    let mut z = (v as u64).wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl Triangulation {
+    /// Inserts the vertices `vertices` (already pushed with
+    /// [`Triangulation::push_vertex`]) in BRIO order; errors as
+    /// [`Triangulation::insert_for_stage`].
+    pub fn insert_all_for_stage(
+        &mut self,
+        vertices: std::ops::Range<u32>,
+        stage: &'static str,
+    ) -> Result<(), MeshError> {
+        let count = vertices.len();
+        if count == 0 {
+            return Ok(());
+        }
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for v in vertices.clone() {
+            lo = lo.min(self.point(v));
+            hi = hi.max(self.point(v));
+        }
+        let grid = super::reorder::HilbertGrid::new(lo, hi);
+        // Round of a vertex: the number of trailing zero bits of its hash,
+        // capped, read backwards, so that round 0 (inserted first) holds
+        // about 1/2^k of the points and the last round about half of them.
+        let rounds = (usize::BITS - count.leading_zeros()).max(1);
+        let mut keyed: Vec<(u32, u64, u32)> = vertices
+            .map(|v| {
+                let round = (mix(v).trailing_zeros()).min(rounds - 1);
+                (rounds - 1 - round, grid.index(self.point(v)), v)
+            })
+            .collect();
+        keyed.sort_unstable();
+        for &(_, _, v) in &keyed {
+            self.insert_for_stage(v, stage)?;
+        }
+        Ok(())
+    }
+}
