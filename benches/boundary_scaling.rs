@@ -71,7 +71,10 @@ fn main() {
         let result = psmesh::generate_valid(&valid, &options);
         let boundary = started.elapsed().as_secs_f64();
         let nodes = match result {
-            Err(MeshError::LimitReached { stage, .. }) if stage == "interior points" => n,
+            Err(MeshError::LimitReached {
+                stage: "interior points",
+                ..
+            }) => n,
             Ok(mesh) => mesh.nodes.len(),
             Err(e) => panic!("{n} points: {e}"),
         };
