@@ -48,8 +48,9 @@ pub struct Options {
     /// prediction in its message. When interior insertion reaches the
     /// budget all the same, insertion stops, the mesh is returned and
     /// [`crate::Report::budget_exhausted`] is set. Default: 50,000,000
-    /// (a mesh of that size peaks at about 12 GB of memory, measured on
-    /// 5 million nodes: see `tests/robust_budget.rs`).
+    /// nodes, a mesh that peaks at about 7 GB of memory (141 bytes per
+    /// node: `psmesh mesh square.json --spacing-factor 0.01` makes 4.84
+    /// million nodes at a peak RSS of 684 MB), well within a 24 GB machine.
     pub max_nodes: usize,
     /// Degree of the interpolating B-splines of curved segments (eq. (3),
     /// eq. (4)), in [1, 7]: 3 (cubic) by default. A segment with fewer data
