@@ -169,9 +169,14 @@ pub fn embedded_chain_domains(
 /// in the same order in any run), then each domain's own vertices, domain
 /// by domain, in its table's order. Triangles domain by domain; neighbour
 /// links across the domains' shared edges are restored.
+///
+/// The tables hold the user's coordinates times `user_scale` (a power of
+/// two, see `predicates::LocalFrame`); the nodes get them divided back, and
+/// input points their exact input coordinates.
 pub fn join(
     domains: Vec<DomainTable>,
     boundary_vertices: usize,
+    user_scale: f64,
     boundary: &Boundary,
     valid: &ValidGeometry,
     chain_domains: &[Option<i32>],
@@ -236,7 +241,7 @@ pub fn join(
         }
         for (v, &n) in node_of_local.iter().enumerate() {
             if n != NO_VERTEX {
-                mesh.nodes[n as usize] = points[v].to_array();
+                mesh.nodes[n as usize] = (points[v] / user_scale).to_array();
                 mesh.node_spacing[n as usize] = spacing[v];
             }
         }
@@ -260,6 +265,13 @@ pub fn join(
                     n + offset
                 }
             }));
+        }
+    }
+    for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
+        let node = node_of_global.get(v as usize).copied().unwrap_or(NO_VERTEX);
+        if v != NO_VERTEX && node != NO_VERTEX {
+            let p = valid.points[i];
+            mesh.nodes[node as usize] = [p.x, p.y];
         }
     }
     link_across_domains(&mut mesh);

@@ -16,7 +16,6 @@ use crate::error::MeshError;
 use crate::geometry::{Geometry, ValidGeometry};
 use crate::interior::insert_direct;
 use crate::mesh::Mesh;
-use crate::predicates::LocalFrame;
 use crate::recovery::{recover_lost_edges, remove_exterior, remove_pseudo_points, RecoveryCounts};
 use crate::report::Report;
 use crate::smooth::smooth;
@@ -59,7 +58,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     let mut clock = Instant::now();
 
     // III.B: the bounding rectangle, in the local frame.
-    let frame = LocalFrame::centred(valid.min, valid.max);
+    let frame = output::frame_of(valid);
     let lo = frame.to_local(valid.min[0], valid.min[1]);
     let hi = frame.to_local(valid.max[0], valid.max[1]);
     let mut tri = Triangulation::with_bounds(lo, hi);
@@ -67,10 +66,19 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         .max_nodes
         .saturating_add(RECTANGLE_VERTICES as usize);
 
+    // The node budget, before any large allocation (`output::expected_*`).
+    output::check_node_budget(
+        output::expected_boundary_nodes(valid, &frame, options.spacing_factor),
+        options.max_nodes,
+        "boundary points",
+    )?;
+
     // III.C-D: boundary points.
     let settings = BoundarySettings {
         method: options.boundary_method,
-        spacing_factor: options.spacing_factor,
+        // Spacings in local units: the frame's scale is a power of two, so
+        // the product is exact.
+        spacing_factor: options.spacing_factor * frame.scale,
         spline_degree: options.spline_degree as usize,
         min_points_per_turn: options.min_points_per_turn,
         max_vertices: max_nodes,
@@ -95,6 +103,12 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
 
     // III.G: from here on every domain has a table of its own, refined,
     // smoothed and flipped independently on the worker threads.
+    // The node budget, before any large allocation (`output::expected_*`).
+    output::check_node_budget(
+        output::expected_nodes(&tri),
+        options.max_nodes,
+        "interior points",
+    )?;
     let ids = options.domain_ids(valid)?;
     let budgets = output::interior_budgets(&tri, valid, max_nodes);
     let chain_domains = domains::embedded_chain_domains(&tri, &boundary, valid);
@@ -104,8 +118,12 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     // expected node count.
     let counts = domains::for_each(options.threads, &mut tables, |d| {
         let budget = d.tri.vertex_count() + budgets.get(&d.id).copied().unwrap_or(0);
-        d.tri
-            .reserve(output::expected_interior_nodes(&d.tri).min(budget - d.tri.vertex_count()));
+        let expected = output::expected_nodes(&d.tri) as usize;
+        d.tri.reserve(
+            expected
+                .saturating_sub(d.tri.vertex_count())
+                .min(budget - d.tri.vertex_count()),
+        );
         let counts = match options.method {
             InteriorMethod::Direct => insert_direct(&mut d.tri, options.alpha, budget)?,
         };
@@ -153,7 +171,14 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     })?;
     report.flips += flips.iter().sum::<usize>();
     drop(tri);
-    let mut mesh = domains::join(tables, boundary_vertices, &boundary, valid, &chain_domains)?;
+    let mut mesh = domains::join(
+        tables,
+        boundary_vertices,
+        frame.user_scale,
+        &boundary,
+        valid,
+        &chain_domains,
+    )?;
     report.nodes = mesh.nodes.len();
     report.triangles = mesh.triangles.len();
     report.times.output = lap(&mut clock);

@@ -41,11 +41,18 @@ pub struct Options {
     pub relaxation: f64,
     /// Multiplies every input spacing (as Gmsh's -clscale), > 0. Default: 1.0.
     pub spacing_factor: f64,
-    /// Upper bound on the number of mesh nodes, in [3, 1073741823]. When the
-    /// boundary alone (input points, boundary points, pseudo-points) needs
-    /// more, meshing fails with [`MeshError::LimitReached`]; when interior
-    /// insertion reaches it, insertion stops, the mesh is returned and
-    /// [`crate::Report::budget_exhausted`] is set. Default: 50,000,000.
+    /// Upper bound on the number of mesh nodes, in [3, 1073741823]. The
+    /// expected node count (the integral of 1/h along the boundary, then of
+    /// 1/h^2 over the domains times 2 / sqrt(3), the node density of an
+    /// equilateral mesh; within a few per cent of the real count) is
+    /// computed before any large allocation: when it exceeds the budget,
+    /// meshing fails at once with [`MeshError::LimitReached`], the
+    /// prediction in its message. When interior insertion reaches the
+    /// budget all the same, insertion stops, the mesh is returned and
+    /// [`crate::Report::budget_exhausted`] is set. Default: 50,000,000
+    /// nodes, a mesh that peaks at about 7 GB of memory (141 bytes per
+    /// node: `psmesh mesh square.json --spacing-factor 0.01` makes 4.84
+    /// million nodes at a peak RSS of 684 MB), well within a 24 GB machine.
     pub max_nodes: usize,
     /// How boundary points are placed along each edge. Default:
     /// [`BoundaryMethod::Equidistributed`] (pieces that match the spacing);
