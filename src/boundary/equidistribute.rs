@@ -48,11 +48,16 @@ pub(super) fn equidistribute(
             Some(
                 (1..pieces)
                     .map(|k| {
-                        let t = total * k as f64 / pieces as f64;
+                        // Positions from the piece count and the ratio of
+                        // the end spacings alone, so that a geometry and the
+                        // same geometry scaled (whose spacings round a little
+                        // differently) get the same points.
+                        let fraction = k as f64 / pieces as f64;
                         let s = if flat {
-                            t * h0
+                            length * fraction
                         } else {
-                            h0 * ((t * dh / length).exp() - 1.0) * length / dh
+                            let ratio = h1 / h0;
+                            length * (ratio.powf(fraction) - 1.0) / (ratio - 1.0)
                         };
                         let s = s.clamp(0.0, length);
                         (s, linear(s))
