@@ -45,8 +45,12 @@ module psmesh
   integer, parameter, public :: PSM_PARSE = 9
   !> Written by psm_mesh_neighbors across a mesh-boundary edge, for either base.
   integer(c_int32_t), parameter, public :: PSM_NO_NEIGHBOR = -1_c_int32_t
-  !> The direct interior-point method (paper III.F.1), the default.
+  !> The direct interior-point method (paper III.F.1, eq. (10)-(11)).
   integer, parameter, public :: PSM_METHOD_DIRECT = 0
+  !> The pre-test interior-point method (paper III.F.2, eq. (12)-(13)).
+  integer, parameter, public :: PSM_METHOD_PRETEST = 1
+  !> psmesh's quality method (frontal-Delaunay placement), the default.
+  integer, parameter, public :: PSM_METHOD_QUALITY = 2
 
   !> A geometry being built (points with spacing, domains, rings).
   type, public :: psm_geometry_t
@@ -702,7 +706,7 @@ contains
     options%ptr = c_null_ptr
   end subroutine psm_options_destroy
 
-  !> Interior-point method: PSM_METHOD_DIRECT (the default and only one).
+  !> Interior-point method: PSM_METHOD_DIRECT, PSM_METHOD_PRETEST or PSM_METHOD_QUALITY (the default).
   subroutine psm_set_method(options, method, ierr)
     type(psm_options_t), intent(in) :: options
     integer, intent(in) :: method
@@ -772,7 +776,7 @@ contains
     ierr = int(c_psm_options_set_index_base(options%ptr, int(base, c_int32_t)))
   end subroutine psm_set_index_base
 
-  !> The interior-point method (PSM_METHOD_DIRECT).
+  !> The interior-point method (PSM_METHOD_DIRECT, PSM_METHOD_PRETEST or PSM_METHOD_QUALITY).
   subroutine psm_get_method(options, method, ierr)
     type(psm_options_t), intent(in) :: options
     integer, intent(out) :: method

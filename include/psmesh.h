@@ -29,9 +29,21 @@
 
 /**
  * `psm_options_set_method` value for the direct interior-point method
- * (paper III.F.1, eq. 10-11), the default.
+ * (paper III.F.1, eq. 10-11).
  */
 #define PSM_METHOD_DIRECT 0
+
+/**
+ * `psm_options_set_method` value for the pre-test interior-point method
+ * (paper III.F.2, eq. 12-13).
+ */
+#define PSM_METHOD_PRETEST 1
+
+/**
+ * `psm_options_set_method` value for psmesh's quality method
+ * (frontal-Delaunay placement, worst-element smoothing, clean-up), the default.
+ */
+#define PSM_METHOD_QUALITY 2
 
 /**
  * The result of every fallible psmesh C function.
@@ -582,7 +594,7 @@ enum psm_status psm_mesh_boundary_edges(const struct psm_mesh *mesh,
 enum psm_status psm_mesh_report(const struct psm_mesh *mesh, struct psm_report *out_report);
 
 /**
- * Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
+ * Creates options with the documented defaults: method `PSM_METHOD_QUALITY`,
  * alpha 1.3, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
  * max nodes 50,000,000, index base 0. Every setter has a matching
  * `psm_options_get_*` that reads the value back.
@@ -605,8 +617,9 @@ enum psm_status psm_options_new(struct psm_options **out_options);
 void psm_options_free(struct psm_options *options);
 
 /**
- * Sets the interior-point method: `PSM_METHOD_DIRECT` (0, the default) is
- * the only one so far; any other value gives `PSM_INVALID_ARGUMENT`.
+ * Sets the interior-point method: `PSM_METHOD_DIRECT` (0),
+ * `PSM_METHOD_PRETEST` (1) or `PSM_METHOD_QUALITY` (2, the default); any
+ * other value gives `PSM_INVALID_ARGUMENT`.
  *
  * # Safety
  * `options` must be a live handle not used by another thread during the call.
@@ -682,7 +695,8 @@ enum psm_status psm_options_set_max_nodes(struct psm_options *options, int64_t m
 enum psm_status psm_options_set_index_base(struct psm_options *options, int32_t index_base);
 
 /**
- * Writes the interior-point method (`PSM_METHOD_DIRECT`) to `*out_method`.
+ * Writes the interior-point method (`PSM_METHOD_DIRECT`, `PSM_METHOD_PRETEST`
+ * or `PSM_METHOD_QUALITY`) to `*out_method`.
  *
  * # Safety
  * `options` must be a live handle; `out_method` must point to one `int32_t`.

@@ -1,5 +1,7 @@
-//! Interior points by the direct method (III.F.1, eq. (10) and eq. (11)) with psmesh's
-//! reading of the termination rule (III.F.3).
+//! Interior points: the direct method (III.F.1, eq. (10) and eq. (11)) here,
+//! the pre-test method (III.F.2, eq. (12) and eq. (13)) in [`pretest`], and
+//! psmesh's frontal quality method in [`frontal`]; with psmesh's reading of the
+//! termination rule (III.F.3) for the paper's two.
 //!
 //! Each triangle proposes its centroid Pm. Its practical spacing is
 //! ps'(Pm) = alpha * sum(|Pm Pi| A_i) / sum(A_i) (eq. (10)), A_i the area of the
@@ -24,6 +26,14 @@ use crate::predicates::{orient2d, Orientation};
 use crate::triangulation::{Triangulation, VertexKind, CONSTRAINED};
 use glam::DVec2;
 use std::collections::VecDeque;
+
+pub mod cleanup;
+pub mod frontal;
+pub mod pretest;
+
+pub use cleanup::clean_up;
+pub use frontal::insert_frontal;
+pub use pretest::insert_pretest;
 
 /// A centroid closer than this times its spacing to a constrained edge of
 /// its triangle is not inserted (psmesh's termination rule, III.F.3).

@@ -224,6 +224,270 @@ pub fn min_angle_histogram(mesh: &Mesh, bins: usize) -> Vec<usize> {
     counts
 }
 
+/// Edges with l/s in this band count as well sized in
+/// [`QualitySummary::edges_within_band`].
+pub const LENGTH_BAND: (f64, f64) = (0.7, 1.4);
+
+/// The angle bar of the quality summary, degrees.
+pub const ANGLE_BAR_DEG: f64 = 30.0;
+
+/// A boundary corner whose angle inside its domain is below this many
+/// degrees is sharp: a triangle touching it cannot reach [`ANGLE_BAR_DEG`],
+/// so the summary counts those triangles apart.
+pub const SHARP_CORNER_DEG: f64 = 60.0;
+
+/// Number of 5-degree bins of [`QualitySummary::min_angle_histogram`].
+pub const HISTOGRAM_BINS: usize = 12;
+
+/// Everything measured on one element.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct ElementQuality {
+    /// Smallest angle, degrees.
+    pub min_angle_deg: f64,
+    /// Largest angle, degrees.
+    pub max_angle_deg: f64,
+    /// Normalised radius ratio 2 r / R, 1 for an equilateral triangle.
+    pub radius_ratio: f64,
+    /// The Jacobian of eq. (7) and eq. (8): det [[xi - xk, yi - yk], [xj - xi, yj - yi]],
+    /// the same at the three corners (twice the signed area); > 0 for a
+    /// counter-clockwise triangle.
+    pub jacobian: f64,
+}
+
+/// Quality of every triangle, in triangle order.
+pub fn element_qualities(mesh: &Mesh) -> Vec<ElementQuality> {
+    (0..mesh.triangles.len())
+        .map(|t| {
+            let q = element_quality(mesh, t).unwrap_or(TriangleQuality::DEGENERATE);
+            ElementQuality {
+                min_angle_deg: q.min_angle_deg,
+                max_angle_deg: q.max_angle_deg,
+                radius_ratio: q.radius_ratio,
+                jacobian: 2.0 * q.area,
+            }
+        })
+        .collect()
+}
+
+/// l/s of every unique edge (the order of [`unique_edges`]); 0 for an edge
+/// without a usable length or spacing.
+pub fn edge_length_ratios(mesh: &Mesh) -> Vec<f64> {
+    unique_edges(mesh)
+        .into_iter()
+        .map(|[a, b]| edge_length_ratio(mesh, a, b).unwrap_or(0.0))
+        .collect()
+}
+
+/// Per node: true when the node is a sharp corner, a node of the boundary
+/// edges where the triangles of one domain meet at a total angle below
+/// [`SHARP_CORNER_DEG`].
+pub fn sharp_corners(mesh: &Mesh) -> Vec<bool> {
+    let n = mesh.nodes.len();
+    let mut on_boundary = vec![false; n];
+    for e in &mesh.boundary_edges {
+        for &v in &e.nodes {
+            if let Some(b) = on_boundary.get_mut(v as usize) {
+                *b = true;
+            }
+        }
+    }
+    // (node, domain, angle), summed per (node, domain).
+    let mut angles: Vec<(u32, i32, f64)> = Vec::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let domain = mesh.triangle_domain.get(t).copied().unwrap_or(0);
+        let Some(p) = tri
+            .iter()
+            .map(|&v| mesh.nodes.get(v as usize).map(|&q| DVec2::from(q)))
+            .collect::<Option<Vec<DVec2>>>()
+        else {
+            continue;
+        };
+        for k in 0..3 {
+            if !on_boundary.get(tri[k] as usize).copied().unwrap_or(false) {
+                continue;
+            }
+            let (u, w) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+            angles.push((
+                tri[k],
+                domain,
+                u.perp_dot(w).abs().atan2(u.dot(w)).to_degrees(),
+            ));
+        }
+    }
+    angles.sort_unstable_by_key(|x| (x.0, x.1));
+    let mut sharp = vec![false; n];
+    let mut k = 0;
+    while k < angles.len() {
+        let (v, d, mut sum) = angles[k];
+        k += 1;
+        while k < angles.len() && angles[k].0 == v && angles[k].1 == d {
+            sum += angles[k].2;
+            k += 1;
+        }
+        if sum < SHARP_CORNER_DEG {
+            sharp[v as usize] = true;
+        }
+    }
+    sharp
+}
+
+/// The quality summary of a mesh or of one domain.
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct QualitySummary {
+    /// Domain id, or 0 for the whole mesh.
+    pub domain: i32,
+    /// The figures of [`mesh_quality`] over these triangles.
+    pub mesh: MeshQuality,
+    /// Percentiles 1, 5, 50 of the triangles' smallest angles, degrees
+    /// (nearest rank).
+    pub min_angle_percentiles_deg: [f64; 3],
+    /// Percentiles 1, 5, 50 of the radius ratios 2r/R.
+    pub radius_ratio_percentiles: [f64; 3],
+    /// Triangles per 5-degree bin of smallest angle: bin k holds [5k, 5k + 5),
+    /// 60 in the last bin.
+    pub min_angle_histogram: [usize; HISTOGRAM_BINS],
+    /// Share of the edges with l/s in [`LENGTH_BAND`].
+    pub edges_within_band: f64,
+    /// Triangles with a smallest angle below [`ANGLE_BAR_DEG`].
+    pub triangles_below_bar: usize,
+    /// Triangles touching a sharp corner ([`sharp_corners`]).
+    pub triangles_at_sharp_corners: usize,
+    /// Triangles below the bar that touch no sharp corner.
+    pub triangles_below_bar_away_from_sharp_corners: usize,
+    /// Smallest angle over the triangles that touch no sharp corner, degrees.
+    pub min_angle_away_from_sharp_corners_deg: f64,
+}
+
+/// The nearest-rank percentile `p` (0-100) of sorted `values` (0 when empty).
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return 0.0;
+    }
+    let rank = ((p / 100.0) * sorted.len() as f64).ceil() as usize;
+    sorted[rank.clamp(1, sorted.len()) - 1]
+}
+
+/// The triangles of domain `domain` (all when 0) as a mesh of their own,
+/// with the nodes, spacings and boundary edges of the whole.
+fn domain_part(mesh: &Mesh, domain: i32) -> Mesh {
+    let keep: Vec<usize> = (0..mesh.triangles.len())
+        .filter(|&t| domain == 0 || mesh.triangle_domain.get(t) == Some(&domain))
+        .collect();
+    Mesh {
+        nodes: mesh.nodes.clone(),
+        node_spacing: mesh.node_spacing.clone(),
+        triangles: keep.iter().map(|&t| mesh.triangles[t]).collect(),
+        triangle_domain: keep
+            .iter()
+            .map(|&t| mesh.triangle_domain.get(t).copied().unwrap_or(0))
+            .collect(),
+        neighbors: Vec::new(),
+        boundary_edges: mesh.boundary_edges.clone(),
+        report: Default::default(),
+    }
+}
+
+/// The quality summary of domain `domain` of `mesh` (the whole mesh when 0).
+pub fn quality_summary(mesh: &Mesh, domain: i32) -> QualitySummary {
+    let part;
+    let mesh = if domain == 0 {
+        mesh
+    } else {
+        part = domain_part(mesh, domain);
+        &part
+    };
+    let sharp = sharp_corners(mesh);
+    let elements = element_qualities(mesh);
+    let mut summary = QualitySummary {
+        domain,
+        mesh: mesh_quality(mesh),
+        min_angle_away_from_sharp_corners_deg: if elements.is_empty() { 0.0 } else { 60.0 },
+        ..QualitySummary::default()
+    };
+    for (tri, e) in mesh.triangles.iter().zip(&elements) {
+        let k = (e.min_angle_deg / 5.0).floor();
+        let k = if k.is_finite() && k > 0.0 {
+            (k as usize).min(HISTOGRAM_BINS - 1)
+        } else {
+            0
+        };
+        summary.min_angle_histogram[k] += 1;
+        let at_sharp = tri
+            .iter()
+            .any(|&v| sharp.get(v as usize).copied().unwrap_or(false));
+        let below = e.min_angle_deg < ANGLE_BAR_DEG;
+        summary.triangles_below_bar += usize::from(below);
+        if at_sharp {
+            summary.triangles_at_sharp_corners += 1;
+        } else {
+            summary.triangles_below_bar_away_from_sharp_corners += usize::from(below);
+            summary.min_angle_away_from_sharp_corners_deg = summary
+                .min_angle_away_from_sharp_corners_deg
+                .min(e.min_angle_deg);
+        }
+    }
+    let mut angles: Vec<f64> = elements.iter().map(|e| e.min_angle_deg).collect();
+    angles.sort_unstable_by(f64::total_cmp);
+    let mut ratios: Vec<f64> = elements.iter().map(|e| e.radius_ratio).collect();
+    ratios.sort_unstable_by(f64::total_cmp);
+    for (k, p) in [1.0, 5.0, 50.0].into_iter().enumerate() {
+        summary.min_angle_percentiles_deg[k] = percentile(&angles, p);
+        summary.radius_ratio_percentiles[k] = percentile(&ratios, p);
+    }
+    let lengths = edge_length_ratios(mesh);
+    if !lengths.is_empty() {
+        let within = lengths
+            .iter()
+            .filter(|&&r| (LENGTH_BAND.0..=LENGTH_BAND.1).contains(&r))
+            .count();
+        summary.edges_within_band = within as f64 / lengths.len() as f64;
+    }
+    summary
+}
+
+/// The summary of the whole mesh (domain 0) followed by one per domain id,
+/// in increasing id order.
+pub fn quality_summaries(mesh: &Mesh) -> Vec<QualitySummary> {
+    let mut ids: Vec<i32> = mesh.triangle_domain.clone();
+    ids.sort_unstable();
+    ids.dedup();
+    let mut out = vec![quality_summary(mesh, 0)];
+    out.extend(
+        ids.into_iter()
+            .filter(|&d| d != 0)
+            .map(|d| quality_summary(mesh, d)),
+    );
+    out
+}
+
+impl fmt::Display for QualitySummary {
+    /// Two lines for people: the [`MeshQuality`] line, then percentiles,
+    /// the bar counts and the 5-degree histogram.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "{}", self.mesh)?;
+        write!(
+            f,
+            "min angle p1/p5/p50 {:.2}/{:.2}/{:.2} deg, radius ratio p1/p5/p50 {:.3}/{:.3}/{:.3}, \
+             edges in [0.7, 1.4] s {:.1} %, below 30 deg {} ({} away from sharp corners, \
+             {} triangles at sharp corners; min angle away {:.2} deg), 5-deg histogram {:?}",
+            self.min_angle_percentiles_deg[0],
+            self.min_angle_percentiles_deg[1],
+            self.min_angle_percentiles_deg[2],
+            self.radius_ratio_percentiles[0],
+            self.radius_ratio_percentiles[1],
+            self.radius_ratio_percentiles[2],
+            100.0 * self.edges_within_band,
+            self.triangles_below_bar,
+            self.triangles_below_bar_away_from_sharp_corners,
+            self.triangles_at_sharp_corners,
+            self.min_angle_away_from_sharp_corners_deg,
+            self.min_angle_histogram,
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

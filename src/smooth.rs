@@ -10,7 +10,8 @@
 
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
-use crate::triangulation::{Triangulation, RECTANGLE_VERTICES};
+use crate::shape::triangle_quality;
+use crate::triangulation::{Fan, Triangulation, RECTANGLE_VERTICES};
 use glam::DVec2;
 
 /// A smoothing move may not bring two nodes closer than this times the
@@ -131,6 +132,114 @@ pub fn smooth(
     }
     // The sweep buffers go before the flips' own work list is built.
     drop((sum, degree, moved, target));
+    counts.flips += tri.legalize("smoothing")?;
+    Ok(counts)
+}
+/// A node's move in [`smooth_worst`] is kept only when the smallest angle of
+/// its star grows by at least this many degrees, or stays and the summed
+/// radius ratio of the star grows by at least [`MIN_RATIO_GAIN`]: no move
+/// makes the worst triangle of a star worse. The margins keep rounding noise
+/// (the same input translated far from the origin) from deciding a move.
+const MIN_GAIN_DEG: f64 = 1e-3;
+
+/// See [`MIN_GAIN_DEG`].
+const MIN_RATIO_GAIN: f64 = 1e-6;
+
+/// The smallest angle (degrees) and the sum of the radius ratios of the
+/// triangles (v, ring[k], ring[k+1]) with `v` at `p`, or `None` when one of
+/// them is not strictly counter-clockwise (exact orient2d).
+fn star_shape(tri: &Triangulation, p: DVec2, ring: &[u32]) -> Option<(f64, f64)> {
+    let mut worst = f64::INFINITY;
+    let mut ratio_sum = 0.0;
+    for k in 0..ring.len() {
+        let a = tri.point(ring[k]);
+        let b = tri.point(ring[(k + 1) % ring.len()]);
+        if orient2d(p, a, b) != Orientation::CounterClockwise {
+            return None;
+        }
+        let q = triangle_quality(p.to_array(), a.to_array(), b.to_array());
+        worst = worst.min(q.min_angle_deg);
+        ratio_sum += q.radius_ratio;
+    }
+    Some((worst, ratio_sum))
+}
+
+/// Worst-element smoothing for the quality method: `iterations` Gauss-Seidel
+/// sweeps over the free nodes in index order (deterministic). Each node is
+/// tried at the mean of its neighbours (the Laplacian position), then half
+/// way there; a trial is kept only when every triangle of the node's star
+/// stays strictly counter-clockwise (exact orient2d) and the star's smallest
+/// angle does not shrink, growing either it or the star's mean radius ratio,
+/// and no neighbour comes closer than [`MIN_DISTANCE_FACTOR`] x the smaller
+/// spacing. So no move inverts or flattens a triangle, and no move makes the
+/// worst triangle of a star worse. Delaunay flips follow.
+pub fn smooth_worst(tri: &mut Triangulation, iterations: u32) -> Result<SmoothCounts, MeshError> {
+    let mut counts = SmoothCounts::default();
+    if iterations == 0 {
+        return Ok(counts);
+    }
+    let n = tri.vertex_count() as u32;
+    let mut ring: Vec<u32> = Vec::with_capacity(16);
+    let mut fan = Fan::default();
+    for _ in 0..iterations {
+        let mut moved_this_sweep = 0usize;
+        for v in RECTANGLE_VERTICES..n {
+            if tri.kind(v).is_fixed() {
+                continue;
+            }
+            tri.fan_into(v, &mut fan);
+            if !fan.closed || fan.triangles.len() < 3 {
+                continue;
+            }
+            ring.clear();
+            for &t in &fan.triangles {
+                let tr = tri.triangle(t);
+                let Some(k) = tr.index_of(v) else { break };
+                ring.push(tr.v[(k + 1) % 3]);
+            }
+            if ring.len() != fan.triangles.len() {
+                continue;
+            }
+            let p0 = tri.point(v);
+            let Some((worst0, sum0)) = star_shape(tri, p0, &ring) else {
+                continue;
+            };
+            let mean = ring.iter().map(|&u| tri.point(u)).sum::<DVec2>() / ring.len() as f64;
+            let mut best = None;
+            for step in [1.0, 0.5] {
+                let p = p0 + step * (mean - p0);
+                if p == p0 || !p.is_finite() {
+                    continue;
+                }
+                let short = ring.iter().any(|&u| {
+                    let limit = MIN_DISTANCE_FACTOR * tri.spacing(v).min(tri.spacing(u));
+                    p.distance_squared(tri.point(u)) < limit * limit
+                });
+                if short {
+                    continue;
+                }
+                if let Some((worst, sum)) = star_shape(tri, p, &ring) {
+                    if worst > worst0 + MIN_GAIN_DEG
+                        || (worst >= worst0 && sum > sum0 + MIN_RATIO_GAIN)
+                    {
+                        best = Some(p);
+                        break;
+                    }
+                }
+            }
+            match best {
+                Some(p) => {
+                    tri.set_position(v, p);
+                    moved_this_sweep += 1;
+                }
+                None => counts.refused += 1,
+            }
+        }
+        counts.moves += moved_this_sweep;
+        if moved_this_sweep == 0 {
+            break;
+        }
+    }
     counts.flips += tri.legalize("smoothing")?;
     Ok(counts)
 }

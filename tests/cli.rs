@@ -373,13 +373,15 @@ fn smooth_and_alpha_flags_reach_the_mesher() {
         Some(0)
     );
 
-    // A smaller alpha shrinks ps' in eq. (10), so fewer centroids are accepted.
-    let paper = json_run(&["--alpha", "0.5"]);
+    // A smaller alpha shrinks ps' in eq. (10), so fewer centroids are
+    // accepted by the direct method (the only one alpha drives).
+    let direct = json_run(&["--method", "direct"]);
+    let paper = json_run(&["--method", "direct", "--alpha", "0.5"]);
     assert_eq!(paper["options"]["alpha"].as_f64(), Some(0.5));
     assert!(
-        count(&paper, "triangles") < count(&default, "triangles"),
+        count(&paper, "triangles") < count(&direct, "triangles"),
         "alpha 0.5: {} triangles, default: {}",
         count(&paper, "triangles"),
-        count(&default, "triangles")
+        count(&direct, "triangles")
     );
 }

@@ -19,7 +19,7 @@ use std::time::Instant;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use psmesh::export::{write_vtu_file, VtuError};
-use psmesh::quality::{mesh_quality, MeshQuality};
+use psmesh::quality::{quality_summaries, MeshQuality, QualitySummary};
 use psmesh::{Geometry, InteriorMethod, Mesh, MeshError, Options, Report};
 use serde::Serialize;
 
@@ -49,7 +49,7 @@ struct MeshArgs {
     output: Option<PathBuf>,
 
     /// Interior point method (paper III.F).
-    #[arg(long, value_enum, default_value_t = Method::Direct)]
+    #[arg(long, value_enum, default_value_t = Method::Quality)]
     method: Method,
 
     /// Adjust parameter alpha of eq. (10), in [0.5, 2.0]; values in [0.5, 1.0] reproduce the paper.
@@ -74,6 +74,10 @@ struct MeshArgs {
 enum Method {
     /// The direct method (III.F.1, eq. 10-11).
     Direct,
+    /// The pre-test method (III.F.2, eq. 12-13).
+    Pretest,
+    /// Frontal-Delaunay placement, worst-element smoothing and clean-up (the default).
+    Quality,
 }
 
 impl MeshArgs {
@@ -81,6 +85,8 @@ impl MeshArgs {
         Options {
             method: match self.method {
                 Method::Direct => InteriorMethod::Direct,
+                Method::Pretest => InteriorMethod::PreTest,
+                Method::Quality => InteriorMethod::Quality,
             },
             alpha: self.alpha,
             smoothing_iterations: self.smooth,
@@ -134,6 +140,8 @@ struct Run<'a> {
     name: String,
     mesh: Mesh,
     quality: MeshQuality,
+    /// The whole mesh first, then one per domain.
+    summaries: Vec<QualitySummary>,
     seconds_quality: f64,
     seconds_reading: f64,
     seconds_writing: Option<f64>,
@@ -184,7 +192,8 @@ fn run_mesh(args: &MeshArgs) -> Result<(), Failure> {
 
     // Measured after meshing, so `seconds_meshing` stays the mesher's time alone.
     let started = Instant::now();
-    let quality = mesh_quality(&mesh);
+    let summaries = quality_summaries(&mesh);
+    let quality = summaries[0].mesh.clone();
     let seconds_quality = started.elapsed().as_secs_f64();
 
     let run = Run {
@@ -193,6 +202,7 @@ fn run_mesh(args: &MeshArgs) -> Result<(), Failure> {
         name: geometry.name.clone(),
         mesh,
         quality,
+        summaries,
         seconds_quality,
         seconds_reading,
         seconds_writing,
@@ -266,8 +276,11 @@ fn print_human_summary(run: &Run<'_>) {
         run.args.geometry.display()
     );
     println!(
-        "  options          method direct, alpha {}, smoothing sweeps {}, spacing factor {}",
-        run.options.alpha, run.options.smoothing_iterations, run.options.spacing_factor
+        "  options          method {}, alpha {}, smoothing sweeps {}, spacing factor {}",
+        run.options.method.name(),
+        run.options.alpha,
+        run.options.smoothing_iterations,
+        run.options.spacing_factor
     );
     println!("  nodes            {}", report.nodes);
     println!("  triangles        {}", report.triangles);
@@ -307,6 +320,32 @@ fn print_human_summary(run: &Run<'_>) {
         "  spacing          efficiency {:.3}, edge length / spacing {:.2} to {:.2}",
         quality.spacing_efficiency, quality.min_length_ratio, quality.max_length_ratio
     );
+    for summary in &run.summaries {
+        let whom = match summary.domain {
+            0 => "whole mesh".to_owned(),
+            d => format!("domain {d}"),
+        };
+        println!(
+            "  {whom:<16} min angle {:.2} deg ({:.2} away from sharp corners), p1/p5 {:.1}/{:.1}, \
+             radius ratio mean {:.3}, tau {:.3}, edges in [0.7, 1.4] s {:.1} %, \
+             {} below 30 deg ({} away from sharp corners)",
+            summary.mesh.min_angle_deg,
+            summary.min_angle_away_from_sharp_corners_deg,
+            summary.min_angle_percentiles_deg[0],
+            summary.min_angle_percentiles_deg[1],
+            summary.mesh.mean_radius_ratio,
+            summary.mesh.spacing_efficiency,
+            100.0 * summary.edges_within_band,
+            summary.triangles_below_bar,
+            summary.triangles_below_bar_away_from_sharp_corners,
+        );
+        if summary.domain == 0 {
+            println!(
+                "  min angle bins   {:?} (5 degrees each)",
+                summary.min_angle_histogram
+            );
+        }
+    }
     if quality.degenerate_triangles + quality.inverted_triangles > 0 {
         println!(
             "  bad triangles    {} degenerate, {} inverted",
@@ -367,6 +406,8 @@ struct JsonSummary<'a> {
     seconds_writing: Option<f64>,
     options: &'a Options,
     quality: &'a MeshQuality,
+    /// The whole mesh (domain 0) first, then one per domain.
+    quality_summaries: &'a [QualitySummary],
 }
 
 impl<'a> JsonSummary<'a> {
@@ -383,6 +424,7 @@ impl<'a> JsonSummary<'a> {
             seconds_writing: run.seconds_writing,
             options: &run.options,
             quality: &run.quality,
+            quality_summaries: &run.summaries,
         }
     }
 }

@@ -16,10 +16,18 @@ pub struct psm_options {
 }
 
 /// `psm_options_set_method` value for the direct interior-point method
-/// (paper III.F.1, eq. 10-11), the default.
+/// (paper III.F.1, eq. 10-11).
 pub const PSM_METHOD_DIRECT: i32 = 0;
 
-/// Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
+/// `psm_options_set_method` value for the pre-test interior-point method
+/// (paper III.F.2, eq. 12-13).
+pub const PSM_METHOD_PRETEST: i32 = 1;
+
+/// `psm_options_set_method` value for psmesh's quality method
+/// (frontal-Delaunay placement, worst-element smoothing, clean-up), the default.
+pub const PSM_METHOD_QUALITY: i32 = 2;
+
+/// Creates options with the documented defaults: method `PSM_METHOD_QUALITY`,
 /// alpha 1.3, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
 /// max nodes 50,000,000, index base 0. Every setter has a matching
 /// `psm_options_get_*` that reads the value back.
@@ -84,8 +92,9 @@ fn out_of_range(name: &str, value: f64, rule: &str) -> Failure {
     )
 }
 
-/// Sets the interior-point method: `PSM_METHOD_DIRECT` (0, the default) is
-/// the only one so far; any other value gives `PSM_INVALID_ARGUMENT`.
+/// Sets the interior-point method: `PSM_METHOD_DIRECT` (0),
+/// `PSM_METHOD_PRETEST` (1) or `PSM_METHOD_QUALITY` (2, the default); any
+/// other value gives `PSM_INVALID_ARGUMENT`.
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.
@@ -97,13 +106,13 @@ pub unsafe extern "C" fn psm_options_set_method(
     ffi_boundary!("psm_options_set_method", [options], {
         let method = match method {
             PSM_METHOD_DIRECT => InteriorMethod::Direct,
-            _ => {
-                return Err(out_of_range(
-                    "method",
-                    f64::from(method),
-                    "must be PSM_METHOD_DIRECT (0)",
-                ))
-            }
+            PSM_METHOD_PRETEST => InteriorMethod::PreTest,
+            PSM_METHOD_QUALITY => InteriorMethod::Quality,
+            _ => return Err(out_of_range(
+                "method",
+                f64::from(method),
+                "must be PSM_METHOD_DIRECT (0), PSM_METHOD_PRETEST (1) or PSM_METHOD_QUALITY (2)",
+            )),
         };
         // SAFETY: checked non-NULL by the boundary.
         unsafe { update(options, |o| o.method = method) }
@@ -256,7 +265,8 @@ unsafe fn read<T>(
     Ok(())
 }
 
-/// Writes the interior-point method (`PSM_METHOD_DIRECT`) to `*out_method`.
+/// Writes the interior-point method (`PSM_METHOD_DIRECT`, `PSM_METHOD_PRETEST`
+/// or `PSM_METHOD_QUALITY`) to `*out_method`.
 ///
 /// # Safety
 /// `options` must be a live handle; `out_method` must point to one `int32_t`.
@@ -270,6 +280,8 @@ pub unsafe extern "C" fn psm_options_get_method(
         unsafe {
             read(options, out_method, |o| match o.inner.method {
                 InteriorMethod::Direct => PSM_METHOD_DIRECT,
+                InteriorMethod::PreTest => PSM_METHOD_PRETEST,
+                InteriorMethod::Quality => PSM_METHOD_QUALITY,
             })
         }
     })

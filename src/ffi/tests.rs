@@ -117,7 +117,7 @@ fn options_start_at_the_documented_defaults_and_setters_check_ranges() {
         );
         assert_eq!(psm_options_set_max_nodes(handle, 1000), psm_status::PSM_OK);
         assert_eq!(
-            psm_options_set_method(handle, 1),
+            psm_options_set_method(handle, 3),
             psm_status::PSM_INVALID_ARGUMENT
         );
         assert_eq!(
@@ -137,7 +137,7 @@ fn options_start_at_the_documented_defaults_and_setters_check_ranges() {
             smoothing_iterations: 0,
             spacing_factor: 0.5,
             max_nodes: 1000,
-            ..crate::Options::default()
+            method: crate::InteriorMethod::Direct,
         };
         assert_eq!(
             (*handle).inner,
@@ -249,7 +249,7 @@ fn every_getter_reads_back_its_setter() {
         );
         psm_options_free(handle);
     }
-    assert_eq!(method, PSM_METHOD_DIRECT);
+    assert_eq!(method, PSM_METHOD_QUALITY);
     assert_eq!(alpha, 1.75);
     assert_eq!(iterations, 1000);
     assert_eq!(relaxation, 0.3);

@@ -13,12 +13,12 @@ use std::time::Instant;
 use crate::boundary::insert_boundary_points;
 use crate::error::MeshError;
 use crate::geometry::{Geometry, ValidGeometry};
-use crate::interior::insert_direct;
+use crate::interior::{clean_up, insert_direct, insert_frontal, insert_pretest};
 use crate::mesh::Mesh;
 use crate::predicates::LocalFrame;
 use crate::recovery::{recover_lost_edges, remove_exterior, remove_pseudo_points, RecoveryCounts};
 use crate::report::Report;
-use crate::smooth::smooth;
+use crate::smooth::{smooth, smooth_worst};
 use crate::triangulation::{Triangulation, VertexKind, RECTANGLE_VERTICES};
 
 /// Meshes `geometry` with `options`: validation, boundary points (III.C-D),
@@ -39,6 +39,9 @@ pub fn generate_valid(valid: &ValidGeometry, options: &Options) -> Result<Mesh, 
     options.validate()?;
     run_stages(valid, options)
 }
+
+/// The smallest angle, degrees, the quality method's clean-up aims at.
+const QUALITY_ANGLE_BAR_DEG: f64 = 30.0;
 
 /// Time since the last lap, in seconds; restarts the clock.
 fn lap(clock: &mut Instant) -> f64 {
@@ -90,24 +93,37 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     // expected node count.
     let room = max_nodes.saturating_sub(tri.vertex_count());
     tri.reserve(output::expected_interior_nodes(&tri).min(room));
-    match options.method {
-        InteriorMethod::Direct => {
-            let counts = insert_direct(&mut tri, options.alpha, max_nodes)?;
-            report.interior_points = counts.inserted;
-            report.interior_rejected_near_boundary = counts.rejected_near_boundary;
-            report.interior_rejected_too_close = counts.rejected_too_close;
-            report.budget_exhausted = counts.budget_exhausted;
-        }
-    }
+    let counts = match options.method {
+        InteriorMethod::Direct => insert_direct(&mut tri, options.alpha, max_nodes)?,
+        InteriorMethod::PreTest => insert_pretest(&mut tri, max_nodes)?,
+        InteriorMethod::Quality => insert_frontal(&mut tri, max_nodes)?,
+    };
+    report.interior_points = counts.inserted;
+    report.interior_rejected_near_boundary = counts.rejected_near_boundary;
+    report.interior_rejected_too_close = counts.rejected_too_close;
+    report.budget_exhausted = counts.budget_exhausted;
     let new_of_old = tri.reorder_spatially();
     boundary.renumber(&new_of_old);
     report.times.interior = lap(&mut clock);
 
-    // III.F.4: smoothing and flips.
-    let smoothed = smooth(&mut tri, options.smoothing_iterations, options.relaxation)?;
-    report.smoothing_moves = smoothed.moves;
-    report.smoothing_refused = smoothed.refused;
-    report.flips += smoothed.flips;
+    // III.F.4: smoothing and flips; the quality method's smoothing never
+    // worsens a star's worst triangle, and its clean-up follows.
+    if options.method == InteriorMethod::Quality {
+        let smoothed = smooth_worst(&mut tri, options.smoothing_iterations)?;
+        let max_new = tri.vertex_count() / 4 + 64;
+        let cleaned = clean_up(&mut tri, QUALITY_ANGLE_BAR_DEG, max_new, max_nodes)?;
+        let polished = smooth_worst(&mut tri, options.smoothing_iterations)?;
+        report.interior_points += cleaned.inserted;
+        report.budget_exhausted |= cleaned.budget_exhausted && tri.vertex_count() >= max_nodes;
+        report.smoothing_moves = smoothed.moves + polished.moves;
+        report.smoothing_refused = smoothed.refused + polished.refused;
+        report.flips += smoothed.flips + polished.flips;
+    } else {
+        let smoothed = smooth(&mut tri, options.smoothing_iterations, options.relaxation)?;
+        report.smoothing_moves = smoothed.moves;
+        report.smoothing_refused = smoothed.refused;
+        report.flips += smoothed.flips;
+    }
     report.times.smoothing = lap(&mut clock);
 
     // Into the user's frame (see `output::to_user_frame`), flips once more

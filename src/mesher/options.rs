@@ -10,15 +10,40 @@ use crate::error::MeshError;
 pub enum InteriorMethod {
     /// The direct method (III.F.1, eq. (10) and eq. (11)): the centroid of a triangle is
     /// accepted when its practical spacing exceeds the smallest corner spacing.
-    #[default]
+    /// Smoothing is the paper's Laplacian step (eq. (14)).
     Direct,
+    /// The pre-test method (III.F.2, eq. (12) and eq. (13)): the centroid is
+    /// tested against the cavity it would open; more points than the direct
+    /// method and a smoother density transition. Smoothing as for `Direct`.
+    #[cfg_attr(feature = "serde", serde(rename = "pretest"))]
+    PreTest,
+    /// psmesh's quality method: frontal-Delaunay point placement (new points
+    /// on the bisector of a front edge at the height of the equilateral
+    /// triangle of the local spacing), smoothing that improves the worst
+    /// triangle of every node's star, then circumcentre insertion into the
+    /// triangles still below 30 degrees.
+    #[default]
+    Quality,
+}
+
+impl InteriorMethod {
+    /// The method's name on the command line and in JSON: `direct`,
+    /// `pretest` or `quality`.
+    pub fn name(self) -> &'static str {
+        match self {
+            InteriorMethod::Direct => "direct",
+            InteriorMethod::PreTest => "pretest",
+            InteriorMethod::Quality => "quality",
+        }
+    }
 }
 
 /// Every knob of the mesher, each with a documented default.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Options {
-    /// Interior point method. Default: [`InteriorMethod::Direct`].
+    /// Interior point method. Default: [`InteriorMethod::Quality`]; the
+    /// paper's pipeline is [`InteriorMethod::Direct`] or [`InteriorMethod::PreTest`].
     pub method: InteriorMethod,
     /// The adjust parameter alpha of eq. (10), in [0.5, 2.0]. Default: 1.3.
     ///
@@ -47,7 +72,7 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Self {
-            method: InteriorMethod::Direct,
+            method: InteriorMethod::Quality,
             alpha: 1.3,
             smoothing_iterations: 4,
             relaxation: 0.8,

@@ -220,6 +220,18 @@ impl Triangulation {
         self.scratch.boundary.iter().map(|e| e.a)
     }
 
+    /// True when the cavity last prepared splits a constrained edge (its point
+    /// lies on one): a stage that adds only interior points declines it.
+    pub(crate) fn cavity_splits_constrained(&self) -> bool {
+        !self.scratch.split_ends.is_empty()
+    }
+
+    /// The boundary edges (a, b) of the cavity last prepared, with their
+    /// flags: each becomes the triangle (p, a, b) on commit.
+    pub(crate) fn cavity_edges(&self) -> impl Iterator<Item = (u32, u32, u8)> + '_ {
+        self.scratch.boundary.iter().map(|e| (e.a, e.b, e.flags))
+    }
+
     /// Re-triangulates the cavity last prepared around vertex `v`, which must
     /// be at the point the cavity was prepared for.
     pub(crate) fn commit_cavity(&mut self, v: u32) {

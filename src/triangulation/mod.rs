@@ -29,6 +29,7 @@ mod verify;
 #[cfg(test)]
 use insert::InsertError;
 pub use locate::Location;
+pub use ops::Fan;
 pub use remove::NewTriangle;
 
 use glam::DVec2;

@@ -1,0 +1,151 @@
+#!/usr/bin/env python3
+"""psmesh beside Triangle and spade on the unit disk (disk.json) at about
+100k, 1M and 4M triangles; writes BENCHMARKS.md.
+
+    python3 benches/disk_vs_triangle.py            # 3 repeats, medians
+    PSMESH_BENCH_REPEATS=5 python3 benches/disk_vs_triangle.py
+
+psmesh: `target/release/psmesh mesh disk.json --spacing-factor F --json`,
+default options (the quality method); time = `seconds_meshing` (meshing
+alone), peak memory = the whole process's maximum resident set (getrusage of
+the child). Triangle: the `triangle` package from PyPI (Shewchuk's Triangle
+1.6 compiled as a Python extension), installed here into a virtualenv under
+target/, called as `triangle.triangulate({'vertices', 'segments'}, 'pq30a<A>')`
+with the same boundary (the circle cut into the same number of equal chords
+psmesh's boundary has) and A = sqrt(3)/4 s^2; time = the call alone, in a
+child process of its own, peak memory that child's maximum resident set
+minus the interpreter's and numpy's baseline. spade: `cargo bench --bench
+spade_disk`, a bulk load of psmesh's nodes. The machine has 2 cores and is
+shared, so every figure is the median of the repeats.
+"""
+import json, math, os, resource, statistics, subprocess, sys, venv
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DISK = os.path.join(ROOT, "..", "shared", "geometries", "disk.json")
+VENV = os.path.join(ROOT, "target", "bench-venv")
+REPEATS = int(os.environ.get("PSMESH_BENCH_REPEATS", "3"))
+SIZES = [("100k", 0.427), ("1M", 0.135), ("4M", 0.0675)]
+SPACING = 0.02  # disk.json's uniform spacing
+
+TRIANGLE_CHILD = r'''
+import json, math, resource, sys, time
+import numpy as np, triangle
+s, n = float(sys.argv[1]), int(sys.argv[2])
+base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+t = 2 * np.pi * np.arange(n) / n
+v = np.stack([np.cos(t), np.sin(t)], axis=1)
+seg = np.stack([np.arange(n), (np.arange(n) + 1) % n], axis=1)
+area = math.sqrt(3) / 4 * s * s
+started = time.perf_counter()
+out = triangle.triangulate({"vertices": v, "segments": seg}, "pq30a%.17g" % area)
+seconds = time.perf_counter() - started
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+p, tri = out["vertices"], out["triangles"]
+a, b, c = p[tri[:, 0]], p[tri[:, 1]], p[tri[:, 2]]
+la, lb, lc = np.linalg.norm(b - c, axis=1), np.linalg.norm(c - a, axis=1), np.linalg.norm(a - b, axis=1)
+twice = np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
+def ang(x, y, z):
+    return np.degrees(np.arccos(np.clip((y * y + z * z - x * x) / (2 * y * z), -1, 1)))
+mins = np.minimum(np.minimum(ang(la, lb, lc), ang(lb, lc, la)), ang(lc, la, lb))
+ratio = 4 * twice * twice / ((la + lb + lc) * la * lb * lc)
+e = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
+e = np.unique(e, axis=0)
+l = np.linalg.norm(p[e[:, 0]] - p[e[:, 1]], axis=1) / s
+tau = float(np.exp(np.mean(-np.abs(np.log(l)))))
+band = float(np.mean((l >= 0.7) & (l <= 1.4)))
+print(json.dumps({"seconds": seconds, "triangles": int(len(tri)), "peak_kb": peak, "base_kb": base,
+                  "min_angle": float(mins.min()), "mean_ratio": float(ratio.mean()),
+                  "tau": tau, "band": band, "below30": int((mins < 30).sum())}))
+'''
+
+
+def venv_python():
+    py = os.path.join(VENV, "bin", "python")
+    if not os.path.exists(py):
+        venv.create(VENV, with_pip=True)
+    try:
+        subprocess.run([py, "-c", "import triangle, numpy"], check=True, capture_output=True)
+    except subprocess.CalledProcessError:
+        subprocess.run([py, "-m", "pip", "install", "-q", "triangle", "numpy"], check=True)
+    return py
+
+
+def child_peak_kb(cmd, env=None):
+    """Runs cmd, returns (stdout, peak RSS of the child in kB)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env).stdout
+    after = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    # ru_maxrss of children is the largest child so far: run big sizes last.
+    return out, max(after, before)
+
+
+def psmesh_run(factor):
+    exe = os.path.join(ROOT, "target", "release", "psmesh")
+    cmd = ["/usr/bin/time", "-f", "%M", exe, "mesh", DISK, "--spacing-factor", str(factor), "--json"]
+    proc = subprocess.run(cmd, check=True, capture_output=True, text=True)
+    peak_kb = int(proc.stderr.strip().splitlines()[-1])
+    return json.loads(proc.stdout), peak_kb
+
+
+def main():
+    subprocess.run(["cargo", "build", "--release", "--bin", "psmesh"], cwd=ROOT, check=True)
+    py = venv_python()
+    rows = []
+    for label, factor in SIZES:
+        s = SPACING * factor
+        runs = [psmesh_run(factor) for _ in range(REPEATS)]
+        summary, _ = runs[0]
+        q = summary["quality_summaries"][0]
+        boundary_chords = summary["input_points"] + summary["boundary_points"]
+        tri_runs = []
+        for _ in range(REPEATS):
+            out = subprocess.run([py, "-c", TRIANGLE_CHILD, repr(s), str(boundary_chords)],
+                                 check=True, capture_output=True, text=True).stdout
+            tri_runs.append(json.loads(out))
+        env = dict(os.environ, PSMESH_SPACING_FACTOR=str(factor))
+        spade = json.loads(subprocess.run(
+            ["cargo", "bench", "-q", "--bench", "spade_disk"], cwd=ROOT, env=env,
+            check=True, capture_output=True, text=True).stdout.strip().splitlines()[-1])
+        t_ps = statistics.median(r[0]["seconds_meshing"] for r in runs)
+        mem_ps = statistics.median(r[1] for r in runs) * 1024 / summary["triangles"]
+        t_tr = statistics.median(r["seconds"] for r in tri_runs)
+        tr = tri_runs[0]
+        mem_tr = statistics.median((r["peak_kb"] - r["base_kb"]) for r in tri_runs) * 1024 / tr["triangles"]
+        rows.append(dict(label=label, factor=factor, s=s, ps=summary, q=q, t_ps=t_ps, mem_ps=mem_ps,
+                         tr=tr, t_tr=t_tr, mem_tr=mem_tr, spade=spade))
+        print(label, "psmesh", t_ps, "triangle", t_tr, file=sys.stderr)
+    write(rows)
+
+
+def write(rows):
+    lines = ["# Benchmarks", "",
+             "Generated by `python3 benches/disk_vs_triangle.py` (see its docstring for how each",
+             "mesher is built and called). Unit disk (`disk.json`, uniform spacing 0.02) scaled by the",
+             f"spacing factor; medians of {REPEATS} runs on a shared 2-core machine.", "",
+             "| size | factor | mesher | triangles | time s | triangles/s | bytes/triangle | min angle | mean 2r/R | tau | edges in [0.7,1.4] s | below 30 deg |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        m, q = r["ps"]["quality"], r["q"]
+        n = r["ps"]["triangles"]
+        lines.append(f"| {r['label']} | {r['factor']} | psmesh (quality) | {n} | {r['t_ps']:.3f} | {n / r['t_ps']:.0f} | "
+                     f"{r['mem_ps']:.0f} (whole process) | {m['min_angle_deg']:.2f} | {m['mean_radius_ratio']:.4f} | "
+                     f"{m['spacing_efficiency']:.4f} | {100 * q['edges_within_band']:.1f} % | {q['triangles_below_bar']} |")
+        t = r["tr"]
+        lines.append(f"| {r['label']} | {r['factor']} | Triangle -pq30a | {t['triangles']} | {r['t_tr']:.3f} | "
+                     f"{t['triangles'] / r['t_tr']:.0f} | {r['mem_tr']:.0f} (above interpreter) | {t['min_angle']:.2f} | "
+                     f"{t['mean_ratio']:.4f} | {t['tau']:.4f} | {100 * t['band']:.1f} % | {t['below30']} |")
+        sp = r["spade"]
+        lines.append(f"| {r['label']} | {r['factor']} | spade bulk load of psmesh's nodes | {sp['spade_triangles']} | "
+                     f"{sp['spade_seconds_min']:.3f} (best of 3) | {sp['spade_triangles'] / sp['spade_seconds_min']:.0f} | - | - | - | - | - | - |")
+    by = {r["label"]: r for r in rows}
+    if "1M" in by and "4M" in by:
+        lines += ["", f"t(4M)/t(1M): psmesh {by['4M']['t_ps'] / by['1M']['t_ps']:.2f}, "
+                      f"Triangle {by['4M']['t_tr'] / by['1M']['t_tr']:.2f}.",
+                  f"psmesh / Triangle time at 1M: {by['1M']['t_ps'] / by['1M']['t_tr']:.2f}."]
+    lines.append("")
+    with open(os.path.join(ROOT, "BENCHMARKS.md"), "w") as f:
+        f.write("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,311 @@
+//! psmesh's quality method: frontal-Delaunay point placement (after Rebay,
+//! as in Gmsh's "Frontal-Delaunay"), followed in the mesher by
+//! worst-element smoothing and a clean-up of the triangles below the angle bar.
+//!
+//! Every triangle is measured by its circumradius R against the circumradius
+//! h / sqrt(3) of the equilateral triangle of side h, h the mean spacing of
+//! its corners. A triangle is *accepted* when that ratio is below
+//! [`ACCEPT_RATIO`]. An unaccepted triangle is *active* when one of its edges
+//! is a front edge: constrained (a boundary or an embedded segment) or shared
+//! with an accepted triangle. The largest active triangle is taken first; its
+//! new point goes on the perpendicular bisector of its front edge, inwards,
+//! at the height that makes the new triangle on that edge equilateral in the
+//! local spacing, but never beyond the circumcircle of the active triangle:
+//!
+//! ```text
+//!                 C (circumcentre of the active triangle)
+//!                 |
+//!                 x  new point, at height d = rho + sqrt(rho^2 - p^2)
+//!                 |  with rho = clamp(h / sqrt 3, p, (p^2 + q^2) / 2q)
+//!        a -------M------- b    front edge, half length p, |MC| = q
+//!        ///// accepted or boundary /////
+//! ```
+//!
+//! The point is inserted by Bowyer-Watson only when its cavity is
+//! star-shaped (so it lies inside the domain, across no constrained edge),
+//! does not split a constrained edge, and keeps every new edge at least
+//! [`TOO_CLOSE_FACTOR`] x the spacing long; otherwise the triangle is
+//! accepted as it is. The triangles the insertion creates are measured and
+//! queued. Every pop removes a triangle or accepts one, and a node budget
+//! bounds the loop. The order is a max-heap keyed by (ratio, triangle id),
+//! so the result is deterministic.
+
+use super::InteriorCounts;
+use crate::error::MeshError;
+use crate::predicates::{orient2d, Orientation};
+use crate::shape::min_angle_deg;
+use crate::triangulation::{Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR};
+use glam::DVec2;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// A triangle whose circumradius is below this times h / sqrt(3) (the
+/// circumradius of the equilateral triangle of side h) is accepted.
+pub const ACCEPT_RATIO: f64 = 1.2;
+
+/// A new point closer than this times its spacing to a node it would connect
+/// to is declined.
+pub const TOO_CLOSE_FACTOR: f64 = 0.55;
+
+/// A new point closer than this times its spacing to a constrained edge it
+/// would connect to is declined (the front edge itself puts its point at
+/// 0.87 x the spacing).
+pub const NEAR_BOUNDARY_FACTOR: f64 = 0.4;
+
+/// Counts of the frontal stage.
+pub type FrontalCounts = InteriorCounts;
+
+/// Circumcentre of (a, b, c) relative to `a`, or `None` for a flat triangle.
+pub(crate) fn circumcenter(a: DVec2, b: DVec2, c: DVec2) -> Option<DVec2> {
+    let (ab, ac) = (b - a, c - a);
+    let d = 2.0 * ab.perp_dot(ac);
+    if d == 0.0 || !d.is_finite() {
+        return None;
+    }
+    let (lb, lc) = (ab.length_squared(), ac.length_squared());
+    let offset = DVec2::new(ac.y * lb - ab.y * lc, ab.x * lc - ac.x * lb) / d;
+    offset.is_finite().then_some(a + offset)
+}
+
+/// Spacing at `p` interpolated linearly in the triangle with corners
+/// `corners` and corner spacings `s`, with the barycentric weights clamped to
+/// [0, 1] so that a point outside gets a spacing between the corners'.
+pub(crate) fn interpolate_spacing(corners: [DVec2; 3], s: [f64; 3], p: DVec2) -> f64 {
+    let [a, b, c] = corners;
+    let total = (b - a).perp_dot(c - a);
+    if total == 0.0 || !total.is_finite() {
+        return (s[0] + s[1] + s[2]) / 3.0;
+    }
+    let w = [
+        ((b - p).perp_dot(c - p) / total).max(0.0),
+        ((c - p).perp_dot(a - p) / total).max(0.0),
+        ((a - p).perp_dot(b - p) / total).max(0.0),
+    ];
+    let sum = w[0] + w[1] + w[2];
+    if sum <= 0.0 {
+        return (s[0] + s[1] + s[2]) / 3.0;
+    }
+    (w[0] * s[0] + w[1] * s[1] + w[2] * s[2]) / sum
+}
+
+/// True when one of the triangles (p, a, b) that committing the cavity last
+/// prepared would make has an angle below `limit_deg`.
+pub(crate) fn creates_sliver(tri: &Triangulation, p: DVec2, limit_deg: f64) -> bool {
+    tri.cavity_edges()
+        .any(|(a, b, _)| min_angle_deg(p, tri.point(a), tri.point(b)) < limit_deg)
+}
+
+/// A new point is declined when a triangle it would make has a height below
+/// this times its spacing: such a nearly flat triangle could tip over when
+/// the mesh moves to the user's frame. (A height test, not an angle test:
+/// the long thin triangles of the first cavities are fine.)
+pub const MIN_HEIGHT_FACTOR: f64 = 0.01;
+
+/// True when one of the triangles (p, a, b) that committing the cavity last
+/// prepared would make has a height below `min_height`.
+pub(crate) fn creates_flat(tri: &Triangulation, p: DVec2, min_height: f64) -> bool {
+    tri.cavity_edges().any(|(a, b, _)| {
+        let (pa, pb) = (tri.point(a), tri.point(b));
+        let twice_area = (pa - p).perp_dot(pb - p).abs();
+        let longest = pa.distance(pb).max(pa.distance(p)).max(pb.distance(p));
+        twice_area < min_height * longest
+    })
+}
+
+/// Per-slot state of the front.
+struct Front {
+    accepted: Vec<bool>,
+    generation: Vec<u32>,
+    heap: BinaryHeap<(u64, Reverse<u32>, u32)>,
+}
+
+impl Front {
+    fn grow(&mut self, slots: usize) {
+        if self.accepted.len() < slots {
+            self.accepted.resize(slots, false);
+            self.generation.resize(slots, 0);
+        }
+    }
+
+    /// True when side `i` of `t` is a front edge.
+    fn is_front_edge(&self, tri: &Triangulation, t: u32, i: usize) -> bool {
+        let nb = tri.triangle(t).n[i];
+        tri.edge_flags(t, i) & CONSTRAINED != 0 || nb == NO_NEIGHBOR || self.accepted[nb as usize]
+    }
+
+    fn push_if_active(&mut self, tri: &Triangulation, t: u32) {
+        if self.accepted[t as usize] || !(0..3).any(|i| self.is_front_edge(tri, t, i)) {
+            return;
+        }
+        // Quantised to 2^-16, so that rounding noise (the same geometry
+        // translated far from the origin) does not reorder near-equal
+        // triangles; ties go to the lower id.
+        let key = (size_ratio(tri, t).min(1e12) * 65536.0) as u64;
+        self.heap
+            .push((key, Reverse(t), self.generation[t as usize]));
+    }
+}
+
+/// R / (h / sqrt 3) of triangle `t` (infinite for a flat one).
+fn size_ratio(tri: &Triangulation, t: u32) -> f64 {
+    let [a, b, c] = tri.corners(t);
+    let v = tri.triangle(t).v;
+    let h = (tri.spacing(v[0]) + tri.spacing(v[1]) + tri.spacing(v[2])) / 3.0;
+    match circumcenter(a, b, c) {
+        Some(center) => center.distance(a) * 3f64.sqrt() / h,
+        None => f64::INFINITY,
+    }
+}
+
+/// Inserts interior points by frontal-Delaunay placement until every
+/// triangle is accepted or the vertex count reaches `max_nodes`.
+pub fn insert_frontal(
+    tri: &mut Triangulation,
+    max_nodes: usize,
+) -> Result<FrontalCounts, MeshError> {
+    let mut counts = FrontalCounts::default();
+    let slots = tri.triangle_slots();
+    let mut front = Front {
+        accepted: vec![false; slots],
+        generation: vec![0; slots],
+        heap: BinaryHeap::new(),
+    };
+    let live: Vec<u32> = tri.live_triangles().collect();
+    for &t in &live {
+        front.accepted[t as usize] = tri.domain(t) == 0 || size_ratio(tri, t) < ACCEPT_RATIO;
+    }
+    for &t in &live {
+        front.push_if_active(tri, t);
+    }
+    drop(live);
+    let pop_bound = 16usize
+        .saturating_mul(max_nodes)
+        .saturating_add(4 * front.heap.len());
+    let mut pops = 0usize;
+    let sqrt3 = 3f64.sqrt();
+    while let Some((_, Reverse(t), generation)) = front.heap.pop() {
+        pops += 1;
+        if pops > pop_bound {
+            counts.budget_exhausted = true;
+            break;
+        }
+        let tr = tri.triangle(t);
+        if !tr.is_alive()
+            || front.generation[t as usize] != generation
+            || front.accepted[t as usize]
+        {
+            continue;
+        }
+        // The front edge: a side towards an accepted triangle first (the
+        // front proper), then a constrained side; the lowest index wins.
+        let side = (0..3)
+            .find(|&i| {
+                let nb = tr.n[i];
+                nb != NO_NEIGHBOR
+                    && front.accepted[nb as usize]
+                    && tri.edge_flags(t, i) & CONSTRAINED == 0
+            })
+            .or_else(|| (0..3).find(|&i| front.is_front_edge(tri, t, i)));
+        let Some(i) = side else { continue };
+        let corners = tri.corners(t);
+        let spacings = tr.v.map(|v| tri.spacing(v));
+        let (a, b) = (corners[(i + 1) % 3], corners[(i + 2) % 3]);
+        let Some(center) = circumcenter(corners[0], corners[1], corners[2]) else {
+            front.accepted[t as usize] = true;
+            continue;
+        };
+        let radius = center.distance(a);
+        let mid = 0.5 * (a + b);
+        let edge = b - a;
+        let half = 0.5 * edge.length();
+        let inward = DVec2::new(-edge.y, edge.x) / edge.length();
+        let q = (center - mid).dot(inward); // signed: negative past the edge
+        let h_edge = 0.5 * (spacings[(i + 1) % 3] + spacings[(i + 2) % 3]);
+        let mut rho = (h_edge / sqrt3).max(half);
+        if q > 0.0 {
+            rho = rho.min((half * half + q * q) / (2.0 * q));
+        }
+        let ideal = rho + (rho * rho - half * half).max(0.0).sqrt();
+        // Stay inside the circumcircle, so the point is in t's cavity.
+        let height = ideal.min(0.95 * (q + radius));
+        let p = mid + height * inward;
+        let spacing = interpolate_spacing(corners, spacings, p);
+        let placed = height > 0.0
+            && p.is_finite()
+            && orient2d(a, b, p) == Orientation::CounterClockwise
+            && tri.vertex_count() < max_nodes
+            && tri.prepare_cavity(p, t)
+            && !tri.cavity_splits_constrained()
+            && !tri.cavity_vertices().any(|u| {
+                let limit = TOO_CLOSE_FACTOR * spacing.min(tri.spacing(u));
+                p.distance_squared(tri.point(u)) < limit * limit
+            })
+            && !creates_flat(tri, p, MIN_HEIGHT_FACTOR * spacing)
+            && !tri.cavity_edges().any(|(a, b, flags)| {
+                flags & CONSTRAINED != 0 && {
+                    let (pa, pb) = (tri.point(a), tri.point(b));
+                    (pb - pa).perp_dot(p - pa).abs()
+                        < NEAR_BOUNDARY_FACTOR * spacing * pa.distance(pb)
+                }
+            });
+        if !placed {
+            if tri.vertex_count() >= max_nodes {
+                counts.budget_exhausted = true;
+                break;
+            }
+            counts.rejected_too_close += 1;
+            front.accepted[t as usize] = true;
+            for k in 0..3 {
+                let nb = tr.n[k];
+                if nb != NO_NEIGHBOR && tri.domain(nb) != 0 {
+                    front.push_if_active(tri, nb);
+                }
+            }
+            continue;
+        }
+        let v = tri.push_vertex(p, spacing, VertexKind::Interior);
+        tri.commit_cavity(v);
+        counts.inserted += 1;
+        front.grow(tri.triangle_slots());
+        let created: Vec<u32> = tri.new_triangles().to_vec();
+        for &n in &created {
+            front.generation[n as usize] = front.generation[n as usize].wrapping_add(1);
+            front.accepted[n as usize] = size_ratio(tri, n) < ACCEPT_RATIO;
+        }
+        for &n in &created {
+            front.push_if_active(tri, n);
+            if front.accepted[n as usize] {
+                let nt = tri.triangle(n);
+                for k in 0..3 {
+                    let nb = nt.n[k];
+                    if nb != NO_NEIGHBOR && tri.domain(nb) != 0 {
+                        front.push_if_active(tri, nb);
+                    }
+                }
+            }
+        }
+    }
+    Ok(counts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn circumcenter_of_right_triangle_is_hypotenuse_midpoint() {
+        let c = circumcenter(DVec2::ZERO, DVec2::new(2.0, 0.0), DVec2::new(0.0, 2.0)).unwrap();
+        assert!((c - DVec2::new(1.0, 1.0)).length() < 1e-15);
+        assert!(circumcenter(DVec2::ZERO, DVec2::X, DVec2::new(2.0, 0.0)).is_none());
+    }
+
+    #[test]
+    fn interpolated_spacing_stays_between_corner_values() {
+        let c = [DVec2::ZERO, DVec2::X, DVec2::Y];
+        let s = [1.0, 2.0, 3.0];
+        let inside = interpolate_spacing(c, s, DVec2::new(0.25, 0.25));
+        assert!((inside - 1.75).abs() < 1e-12);
+        let outside = interpolate_spacing(c, s, DVec2::new(5.0, 5.0));
+        assert!((2.0..=3.0).contains(&outside));
+    }
+}

@@ -1,0 +1,150 @@
+//! Interior points by the pre-test method (III.F.2, eq. (12) and eq. (13)).
+//!
+//! Each triangle proposes its centroid Pm, as in the direct method, but the
+//! test is made on the cavity Pm would open: the triangles whose circumcircles
+//! contain Pm are found (without changing the table) and their boundary
+//! points P'1..P'n are the points Pm would connect to. The practical spacing
+//! is ps'(Pm) = (1/n) sum |Pm P'i| (eq. (12)); Pm is accepted when it exceeds
+//! ps(min), the smallest spacing of the P'i, and then gets the mean spacing
+//! ps(Pm) = (1/n) sum ps(P'i) (eq. (13)).
+//!
+//! The cavity sees the neighbourhood a new point will live in, not only the
+//! three corners of one triangle, so the density changes more smoothly than
+//! with the direct method, at the price of more points and more work (the
+//! paper's comparison, Fig. 7). psmesh's reading of the termination rule
+//! (III.F.3) is the same as for the direct method (see [`super`]).
+
+use super::{InteriorCounts, NEAR_BOUNDARY_FACTOR, TOO_CLOSE_FACTOR};
+use crate::error::MeshError;
+use crate::predicates::{orient2d, Orientation};
+use crate::triangulation::{Triangulation, VertexKind, CONSTRAINED};
+use std::collections::VecDeque;
+
+/// The practical spacing ps'(Pm) of eq. (12), the assigned spacing ps(Pm) of
+/// eq. (13) and ps(min) of the points `neighbours` that a new point at `m`
+/// would connect to; `None` when there are none.
+pub fn cavity_spacings(
+    m: glam::DVec2,
+    neighbours: impl Iterator<Item = (glam::DVec2, f64)>,
+) -> Option<(f64, f64, f64)> {
+    let (mut n, mut distance, mut spacing, mut smallest) = (0usize, 0.0, 0.0, f64::INFINITY);
+    for (p, s) in neighbours {
+        n += 1;
+        distance += m.distance(p);
+        spacing += s;
+        smallest = smallest.min(s);
+    }
+    (n > 0).then(|| (distance / n as f64, spacing / n as f64, smallest))
+}
+
+/// Inserts interior points by the pre-test method until no triangle accepts
+/// its centroid or the vertex count reaches `max_nodes`.
+pub fn insert_pretest(
+    tri: &mut Triangulation,
+    max_nodes: usize,
+) -> Result<InteriorCounts, MeshError> {
+    let mut counts = InteriorCounts::default();
+    let mut queue: VecDeque<u32> = tri.live_triangles().collect();
+    let pop_bound = 64usize.saturating_mul(max_nodes.max(queue.len()));
+    let mut pops = 0usize;
+    while let Some(t) = queue.pop_back() {
+        pops += 1;
+        if pops > pop_bound {
+            counts.budget_exhausted = true;
+            break;
+        }
+        let tr = tri.triangle(t);
+        if !tr.is_alive() || tri.domain(t) == 0 {
+            continue;
+        }
+        let p = tri.corners(t);
+        let m = (p[0] + p[1] + p[2]) / 3.0;
+        let inside = (0..3)
+            .all(|i| orient2d(p[(i + 1) % 3], p[(i + 2) % 3], m) == Orientation::CounterClockwise);
+        if !inside {
+            continue;
+        }
+        // Step (2): suppose Pm is inserted; its cavity gives the points P'i.
+        let star = tri.prepare_cavity(m, t);
+        let spacings = if star {
+            cavity_spacings(
+                m,
+                tri.cavity_vertices()
+                    .map(|u| (tri.point(u), tri.spacing(u))),
+            )
+        } else {
+            cavity_spacings(m, tr.v.iter().map(|&u| (tri.point(u), tri.spacing(u))))
+        };
+        let Some((practical, spacing, smallest)) = spacings else {
+            continue;
+        };
+        if practical <= smallest {
+            continue; // eq. (12) against ps(min): rejected
+        }
+        let near_boundary = (0..3).any(|i| {
+            if tri.edge_flags(t, i) & CONSTRAINED == 0 {
+                return false;
+            }
+            let (a, b) = (p[(i + 1) % 3], p[(i + 2) % 3]);
+            let len = a.distance(b);
+            len > 0.0 && (b - a).perp_dot(m - a).abs() / len < NEAR_BOUNDARY_FACTOR * spacing
+        });
+        if near_boundary {
+            counts.rejected_near_boundary += 1;
+            continue;
+        }
+        if tri.vertex_count() >= max_nodes {
+            counts.budget_exhausted = true;
+            break;
+        }
+        let near = |u: u32| {
+            let limit = TOO_CLOSE_FACTOR * spacing.min(tri.spacing(u));
+            m.distance_squared(tri.point(u)) < limit * limit
+        };
+        let too_close = if star {
+            tri.cavity_vertices().any(near)
+        } else {
+            tr.v.iter().any(|&u| near(u))
+        };
+        if too_close {
+            counts.rejected_too_close += 1;
+            continue;
+        }
+        let v = tri.push_vertex(m, spacing, VertexKind::Interior);
+        if star {
+            tri.commit_cavity(v);
+        } else {
+            tri.insert_by_flips(v, t)
+                .map_err(|error| MeshError::LimitReached {
+                    stage: "interior points",
+                    detail: format!("inserting interior point {v}: {error:?}"),
+                })?;
+        }
+        counts.inserted += 1;
+        queue.extend(tri.new_triangles().iter().copied());
+    }
+    Ok(counts)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec2;
+
+    #[test]
+    fn cavity_spacings_of_a_square_cavity() {
+        let m = DVec2::ZERO;
+        let pts = [
+            (1.0, 0.0, 1.0),
+            (0.0, 1.0, 2.0),
+            (-1.0, 0.0, 3.0),
+            (0.0, -1.0, 2.0),
+        ];
+        let (practical, spacing, smallest) =
+            cavity_spacings(m, pts.iter().map(|&(x, y, s)| (DVec2::new(x, y), s))).unwrap();
+        assert!((practical - 1.0).abs() < 1e-15);
+        assert!((spacing - 2.0).abs() < 1e-15);
+        assert_eq!(smallest, 1.0);
+        assert!(cavity_spacings(m, std::iter::empty()).is_none());
+    }
+}
