@@ -37,7 +37,7 @@ v = np.stack([np.cos(t), np.sin(t)], axis=1)
 seg = np.stack([np.arange(n), (np.arange(n) + 1) % n], axis=1)
 area = math.sqrt(3) / 4 * s * s
 started = time.perf_counter()
-out = triangle.triangulate({"vertices": v, "segments": seg}, "pq30a%.17g" % area)
+out = triangle.triangulate({"vertices": v, "segments": seg}, "pq30a%.15f" % area)
 seconds = time.perf_counter() - started
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 p, tri = out["vertices"], out["triangles"]
