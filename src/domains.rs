@@ -48,6 +48,12 @@ impl DomainTable {
         }
     }
 
+    /// Extends `global` to vertices added since (their own, not the
+    /// boundary stage's).
+    pub fn renumber_appended(&mut self) {
+        self.global.resize(self.tri.vertex_count(), NO_VERTEX);
+    }
+
     /// The table's vertex for each vertex of the boundary stage's table
     /// (`NO_VERTEX` where the domain does not use it); `vertices` is the
     /// boundary stage's vertex count.

@@ -127,6 +127,32 @@ fn translation_options(geometry: &Geometry) -> psmesh::Options {
     }
 }
 
+/// The quality method places points on a near-equilateral lattice, full of
+/// nearly cocircular quadruples whose exact incircle sign follows the
+/// rounding of the local frame (about 1e-10 here), so a translated input may
+/// take a different diagonal and then different points. Its translated mesh
+/// must still be valid and of the same size within 1 %.
+#[test]
+fn translated_input_with_the_quality_method_gives_a_valid_mesh_of_the_same_size() {
+    let options = psmesh::Options {
+        method: psmesh::InteriorMethod::Quality,
+        ..psmesh::Options::default()
+    };
+    for geometry in cases() {
+        let here = psmesh::generate(&geometry, &options).unwrap();
+        let far = psmesh::generate(&translated(&geometry), &options).unwrap();
+        let (a, b) = (here.triangles.len() as f64, far.triangles.len() as f64);
+        assert!(
+            (a - b).abs() <= 0.01 * a,
+            "{}: {a} vs {b} triangles",
+            geometry.name
+        );
+        if let Err(text) = verify_mesh(&far, &translated(&geometry)) {
+            panic!("{text}");
+        }
+    }
+}
+
 #[test]
 fn translated_input_gives_same_connectivity_and_translated_nodes() {
     for geometry in cases() {

@@ -34,7 +34,7 @@ use psmesh::export::{
     WriteOptions,
 };
 use psmesh::geometry::EdgeKind;
-use psmesh::quality::{mesh_quality, MeshQuality};
+use psmesh::quality::{mesh_quality, quality_summaries, MeshQuality, QualitySummary};
 use psmesh::{BoundaryMethod, Geometry, InteriorMethod, Mesh, MeshError, Options, Report};
 use serde::Serialize;
 
@@ -186,6 +186,10 @@ struct InfoArgs {
 enum Method {
     /// The direct method (III.F.1, eq. (10) and eq. (11)).
     Direct,
+    /// The pre-test method (III.F.2, eq. (12) and eq. (13)).
+    Pretest,
+    /// Frontal-Delaunay placement, worst-element smoothing and clean-up.
+    Quality,
 }
 
 /// Boundary point methods selectable on the command line.
@@ -273,6 +277,8 @@ impl MeshArgs {
         let options = Options {
             method: match self.method {
                 Method::Direct => InteriorMethod::Direct,
+                Method::Pretest => InteriorMethod::PreTest,
+                Method::Quality => InteriorMethod::Quality,
             },
             alpha: self.alpha,
             smoothing_iterations: self.smooth as u32,
@@ -483,6 +489,8 @@ struct Run<'a> {
     name: String,
     mesh: Mesh,
     quality: MeshQuality,
+    /// The whole mesh first, then one per domain.
+    summaries: Vec<QualitySummary>,
     seconds_quality: f64,
     seconds_reading: f64,
     seconds_writing: Option<f64>,
@@ -564,7 +572,8 @@ fn run_mesh(args: &MeshArgs, signals: &Signals) -> Result<(), Failure> {
 
     // Measured after meshing, so `seconds_meshing` stays the mesher's time alone.
     let started = Instant::now();
-    let quality = mesh_quality(&mesh);
+    let summaries = quality_summaries(&mesh);
+    let quality = summaries[0].mesh.clone();
     let seconds_quality = started.elapsed().as_secs_f64();
 
     let run = Run {
@@ -573,6 +582,7 @@ fn run_mesh(args: &MeshArgs, signals: &Signals) -> Result<(), Failure> {
         name: geometry.name.clone(),
         mesh,
         quality,
+        summaries,
         seconds_quality,
         seconds_reading,
         seconds_writing,
@@ -662,7 +672,9 @@ fn print_human_summary(run: &Run<'_>) {
         run.args.geometry.display()
     );
     println!(
-        "  options          method direct, alpha {}, smoothing sweeps {}, spacing factor {}",
+        "  options          method {}, boundary {:?}, alpha {}, smoothing sweeps {}, spacing factor {}",
+        run.options.method.name(),
+        run.options.boundary_method,
         ShortFloat(run.options.alpha),
         run.options.smoothing_iterations,
         ShortFloat(run.options.spacing_factor)
@@ -693,6 +705,32 @@ fn print_human_summary(run: &Run<'_>) {
         );
     }
     print_quality(&run.quality);
+    for summary in &run.summaries {
+        let whom = match summary.domain {
+            0 => "whole mesh".to_owned(),
+            d => format!("domain {d}"),
+        };
+        println!(
+            "  {whom:<16} min angle {:.2} deg ({:.2} away from sharp corners), p1/p5 {:.1}/{:.1}, \
+             radius ratio mean {:.3}, tau {:.3}, edges in [0.7, 1.4] s {:.1} %, \
+             {} below 30 deg ({} away from sharp corners)",
+            summary.mesh.min_angle_deg,
+            summary.min_angle_away_from_sharp_corners_deg,
+            summary.min_angle_percentiles_deg[0],
+            summary.min_angle_percentiles_deg[1],
+            summary.mesh.mean_radius_ratio,
+            summary.mesh.spacing_efficiency,
+            100.0 * summary.edges_within_band,
+            summary.triangles_below_bar,
+            summary.triangles_below_bar_away_from_sharp_corners,
+        );
+        if summary.domain == 0 {
+            println!(
+                "  min angle bins   {:?} (5 degrees each)",
+                summary.min_angle_histogram
+            );
+        }
+    }
     if report.budget_exhausted {
         println!(
             "  node budget      exhausted ({} nodes)",
@@ -1070,6 +1108,8 @@ struct JsonSummary<'a> {
     seconds_writing: Option<f64>,
     options: &'a Options,
     quality: &'a MeshQuality,
+    /// The whole mesh (domain 0) first, then one per domain.
+    quality_summaries: &'a [QualitySummary],
 }
 
 impl<'a> JsonSummary<'a> {
@@ -1092,6 +1132,7 @@ impl<'a> JsonSummary<'a> {
             seconds_writing: run.seconds_writing,
             options: &run.options,
             quality: &run.quality,
+            quality_summaries: &run.summaries,
         }
     }
 }

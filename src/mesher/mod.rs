@@ -8,17 +8,18 @@ mod output;
 
 pub use options::{BoundaryMethod, InteriorMethod, Options};
 
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 use crate::boundary::{insert_boundary_points, BoundarySettings};
 use crate::domains;
 use crate::error::MeshError;
 use crate::geometry::{Geometry, ValidGeometry};
-use crate::interior::insert_direct;
+use crate::interior::{clean_up, insert_direct, insert_frontal, insert_pretest};
 use crate::mesh::Mesh;
 use crate::recovery::{recover_lost_edges, remove_exterior, remove_pseudo_points, RecoveryCounts};
 use crate::report::Report;
-use crate::smooth::smooth;
+use crate::smooth::{smooth, smooth_worst};
 use crate::triangulation::{Triangulation, VertexKind, RECTANGLE_VERTICES};
 
 /// Meshes `geometry` with `options`: validation, boundary points (III.C-D),
@@ -39,6 +40,9 @@ pub fn generate_valid(valid: &ValidGeometry, options: &Options) -> Result<Mesh, 
     options.validate()?;
     run_stages(valid, options)
 }
+
+/// The smallest angle, degrees, the quality method's clean-up aims at.
+const QUALITY_ANGLE_BAR_DEG: f64 = 30.0;
 
 /// Time since the last lap, in seconds; restarts the clock.
 fn lap(clock: &mut Instant) -> f64 {
@@ -126,12 +130,14 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         );
         let counts = match options.method {
             InteriorMethod::Direct => insert_direct(&mut d.tri, options.alpha, budget)?,
+            InteriorMethod::PreTest => insert_pretest(&mut d.tri, budget)?,
+            InteriorMethod::Quality => insert_frontal(&mut d.tri, budget)?,
         };
         let new_of_old = d.tri.reorder_spatially();
         d.renumber(&new_of_old);
-        Ok(counts)
+        Ok((counts, budget))
     })?;
-    for c in &counts {
+    for (c, _) in &counts {
         report.interior_points += c.inserted;
         report.interior_rejected_near_boundary += c.rejected_near_boundary;
         report.interior_rejected_too_close += c.rejected_too_close;
@@ -139,14 +145,38 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     }
     report.times.interior = lap(&mut clock);
 
-    // III.F.4: smoothing and flips.
+    // III.F.4: smoothing and flips; the quality method's smoothing never
+    // worsens a star's worst triangle, and its clean-up follows.
+    let budget_of: BTreeMap<i32, usize> = tables
+        .iter()
+        .zip(&counts)
+        .map(|(d, (_, budget))| (d.id, *budget))
+        .collect();
     let smoothed = domains::for_each(options.threads, &mut tables, |d| {
-        smooth(&mut d.tri, options.smoothing_iterations, options.relaxation)
+        if options.method != InteriorMethod::Quality {
+            let s = smooth(&mut d.tri, options.smoothing_iterations, options.relaxation)?;
+            return Ok((s.moves, s.refused, s.flips, 0, false));
+        }
+        let budget = budget_of.get(&d.id).copied().unwrap_or(0);
+        let first = smooth_worst(&mut d.tri, options.smoothing_iterations)?;
+        let max_new = d.tri.vertex_count() / 4 + 64;
+        let cleaned = clean_up(&mut d.tri, QUALITY_ANGLE_BAR_DEG, max_new, budget)?;
+        let polished = smooth_worst(&mut d.tri, options.smoothing_iterations)?;
+        d.renumber_appended();
+        Ok((
+            first.moves + polished.moves,
+            first.refused + polished.refused,
+            first.flips + polished.flips,
+            cleaned.inserted,
+            cleaned.budget_exhausted && d.tri.vertex_count() >= budget,
+        ))
     })?;
-    for s in &smoothed {
-        report.smoothing_moves += s.moves;
-        report.smoothing_refused += s.refused;
-        report.flips += s.flips;
+    for &(moves, refused, flips, inserted, exhausted) in &smoothed {
+        report.smoothing_moves += moves;
+        report.smoothing_refused += refused;
+        report.flips += flips;
+        report.interior_points += inserted;
+        report.budget_exhausted |= exhausted;
     }
     report.times.smoothing = lap(&mut clock);
 
