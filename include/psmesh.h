@@ -29,19 +29,19 @@
 
 /**
  * `psm_options_set_method` value for the direct interior-point method
- * (paper III.F.1, eq. (10) and eq. (11)).
+ * (paper III.F.1, eq. (10) and eq. (11)), the default.
  */
 #define PSM_METHOD_DIRECT 0
 
 /**
  * `psm_options_set_method` value for the pre-test interior-point method
- * (paper III.F.2, eq. 12-13).
+ * (paper III.F.2, eq. (12) and eq. (13)).
  */
 #define PSM_METHOD_PRETEST 1
 
 /**
  * `psm_options_set_method` value for psmesh's quality method
- * (frontal-Delaunay placement, worst-element smoothing, clean-up), the default.
+ * (frontal-Delaunay placement, worst-element smoothing, clean-up).
  */
 #define PSM_METHOD_QUALITY 2
 
@@ -716,7 +716,7 @@ enum psm_status psm_mesh_boundary_edges(const struct psm_mesh *mesh,
 enum psm_status psm_mesh_report(const struct psm_mesh *mesh, struct psm_report *out_report);
 
 /**
- * Creates options with the documented defaults: method `PSM_METHOD_QUALITY`,
+ * Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
  * alpha 1.3, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
  * max nodes 50,000,000, index base 0. Every setter has a matching
  * `psm_options_get_*` that reads the value back.
@@ -740,7 +740,7 @@ void psm_options_free(struct psm_options *options);
 
 /**
  * Sets the interior-point method: `PSM_METHOD_DIRECT` (0),
- * `PSM_METHOD_PRETEST` (1) or `PSM_METHOD_QUALITY` (2, the default); any
+ * `PSM_METHOD_PRETEST` (1) or `PSM_METHOD_QUALITY` (2); default `PSM_METHOD_DIRECT`; any
  * other value gives `PSM_INVALID_ARGUMENT`.
  *
  * # Safety

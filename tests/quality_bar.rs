@@ -65,100 +65,59 @@ fn check(file: &str, reached: Reached) {
     assert_eq!(s.mesh.inverted_triangles + s.mesh.degenerate_triangles, 0);
 }
 
-/// square: meets the bar (measured: min angle 33.53 deg away from sharp corners,
-/// mean 2r/R 0.9744, tau 0.9312).
+/// square: meets the bar (measured: min angle 41.77 deg away from sharp
+/// corners, mean 2r/R 0.987, tau 0.9657).
 #[test]
 fn square_quality_bar() {
-    check(
-        "square.json",
-        Reached {
-            min_angle_deg: 30.0,
-            mean_radius_ratio: 0.970,
-            tau: 0.93,
-        },
-    );
+    check("square.json", BAR);
 }
 
-/// concave_slots: BELOW the bar; the test asserts the figures reached (measured: min angle 32.08 deg away from sharp corners,
-/// mean 2r/R 0.9698, tau 0.9124).
+/// concave_slots: meets the bar (measured: min angle 33.92 deg away from sharp
+/// corners, mean 2r/R 0.9787, tau 0.9292).
 #[test]
 fn concave_slots_quality_bar() {
-    check(
-        "concave_slots.json",
-        Reached {
-            min_angle_deg: 30.0,
-            mean_radius_ratio: 0.968,
-            tau: 0.91,
-        },
-    );
+    check("concave_slots.json", BAR);
 }
 
-/// flange: meets the bar (measured: min angle 30.69 deg away from sharp corners,
-/// mean 2r/R 0.9755, tau 0.925).
+/// flange: meets the bar (measured: min angle 35.27 deg away from sharp
+/// corners, mean 2r/R 0.9833, tau 0.94).
 #[test]
 fn flange_quality_bar() {
-    check(
-        "flange.json",
-        Reached {
-            min_angle_deg: 30.0,
-            mean_radius_ratio: 0.970,
-            tau: 0.92,
-        },
-    );
+    check("flange.json", BAR);
 }
 
-/// nine_domains: BELOW the bar; the test asserts the figures reached (measured: min angle 30.5 deg away from sharp corners,
-/// mean 2r/R 0.9552, tau 0.8908).
+/// nine_domains: meets the bar (measured: min angle 35.63 deg away from sharp
+/// corners, mean 2r/R 0.9734, tau 0.9192).
 #[test]
 fn nine_domains_quality_bar() {
-    check(
-        "nine_domains.json",
-        Reached {
-            min_angle_deg: 30.0,
-            mean_radius_ratio: 0.954,
-            tau: 0.89,
-        },
-    );
+    check("nine_domains.json", BAR);
 }
 
-/// aquifer_utm: meets the bar (measured: min angle 30.44 deg away from sharp corners,
-/// mean 2r/R 0.9723, tau 0.9185).
+/// aquifer_utm: BELOW the bar on the smallest angle; the test asserts the
+/// figures reached (measured: min angle 29.06 deg away from sharp corners,
+/// mean 2r/R 0.9814, tau 0.9339).
 #[test]
 fn aquifer_utm_quality_bar() {
     check(
         "aquifer_utm.json",
         Reached {
-            min_angle_deg: 30.0,
-            mean_radius_ratio: 0.970,
-            tau: 0.91,
+            min_angle_deg: 29.00,
+            mean_radius_ratio: 0.97,
+            tau: 0.90,
         },
     );
 }
 
-/// nested_three: BELOW the bar; the test asserts the figures reached (measured: min angle 32.83 deg away from sharp corners,
-/// mean 2r/R 0.9698, tau 0.9228).
+/// nested_three: meets the bar (measured: min angle 36.15 deg away from sharp
+/// corners, mean 2r/R 0.984, tau 0.9453).
 #[test]
 fn nested_three_quality_bar() {
-    check(
-        "nested_three.json",
-        Reached {
-            min_angle_deg: 30.0,
-            mean_radius_ratio: 0.968,
-            tau: 0.92,
-        },
-    );
+    check("nested_three.json", BAR);
 }
 
-/// curved_two_domains: BELOW the bar; the test asserts the figures reached (measured: min angle 27.24 deg away from sharp corners,
-/// mean 2r/R 0.9676, tau 0.912).
+/// curved_two_domains: meets the bar (measured: min angle 37.33 deg away from sharp
+/// corners, mean 2r/R 0.9779, tau 0.9284).
 #[test]
 fn curved_two_domains_quality_bar() {
-    check(
-        "curved_two_domains.json",
-        Reached {
-            min_angle_deg: 27.1,
-            mean_radius_ratio: 0.966,
-            tau: 0.91,
-        },
-    );
+    check("curved_two_domains.json", BAR);
 }

@@ -138,6 +138,7 @@ fn options_start_at_the_documented_defaults_and_setters_check_ranges() {
             spacing_factor: 0.5,
             max_nodes: 1000,
             method: crate::InteriorMethod::Direct,
+            ..crate::Options::default()
         };
         assert_eq!(
             (*handle).inner,
