@@ -50,7 +50,7 @@ mod triangulation;
 pub use boundary::bspline;
 pub use error::MeshError;
 pub use geometry::{Geometry, GeometryError, GeometryErrorKind, ValidGeometry};
-pub use mesh::{BoundaryEdge, Mesh};
+pub use mesh::{BoundaryEdge, DomainMesh, Mesh};
 pub use mesher::{generate, generate_valid, BoundaryMethod, InteriorMethod, Options};
 pub use report::{Report, StageTimes};
 pub use triangulation::{NO_NEIGHBOR, NO_VERTEX};

@@ -37,3 +37,65 @@ pub struct Mesh {
     /// What each stage did and how long it took.
     pub report: Report,
 }
+
+/// One domain's own mesh, with its own node numbering (see
+/// [`Mesh::domain_mesh`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DomainMesh {
+    /// Domain id.
+    pub domain: i32,
+    /// Node coordinates, local numbering.
+    pub nodes: Vec<[f64; 2]>,
+    /// Point spacing of each local node.
+    pub node_spacing: Vec<f64>,
+    /// Triangles of the domain (local node indices, counter-clockwise), in
+    /// the whole mesh's order.
+    pub triangles: Vec<[u32; 3]>,
+    /// `global_node[l]`: the whole mesh's node for local node `l`, ascending.
+    pub global_node: Vec<u32>,
+    /// `global_triangle[k]`: the whole mesh's triangle for local triangle `k`.
+    pub global_triangle: Vec<u32>,
+}
+
+impl Mesh {
+    /// The mesh of domain `domain` alone, for codes that store domains
+    /// separately: its triangles with the nodes they use renumbered from 0
+    /// in the order of the whole mesh's numbering, and the maps back to the
+    /// whole mesh. `None` when no triangle has that domain id.
+    pub fn domain_mesh(&self, domain: i32) -> Option<DomainMesh> {
+        let mut local = vec![u32::MAX; self.nodes.len()];
+        let mut global_triangle = Vec::new();
+        for (t, &d) in self.triangle_domain.iter().enumerate() {
+            if d == domain {
+                global_triangle.push(t as u32);
+                for &n in &self.triangles[t] {
+                    local[n as usize] = 0;
+                }
+            }
+        }
+        if global_triangle.is_empty() {
+            return None;
+        }
+        let mut global_node = Vec::new();
+        for (n, slot) in local.iter_mut().enumerate() {
+            if *slot == 0 {
+                *slot = global_node.len() as u32;
+                global_node.push(n as u32);
+            }
+        }
+        Some(DomainMesh {
+            domain,
+            nodes: global_node.iter().map(|&n| self.nodes[n as usize]).collect(),
+            node_spacing: global_node
+                .iter()
+                .map(|&n| self.node_spacing[n as usize])
+                .collect(),
+            triangles: global_triangle
+                .iter()
+                .map(|&t| self.triangles[t as usize].map(|n| local[n as usize]))
+                .collect(),
+            global_node,
+            global_triangle,
+        })
+    }
+}
