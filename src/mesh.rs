@@ -85,7 +85,10 @@ impl Mesh {
         }
         Some(DomainMesh {
             domain,
-            nodes: global_node.iter().map(|&n| self.nodes[n as usize]).collect(),
+            nodes: global_node
+                .iter()
+                .map(|&n| self.nodes[n as usize])
+                .collect(),
             node_spacing: global_node
                 .iter()
                 .map(|&n| self.node_spacing[n as usize])

@@ -806,3 +806,43 @@ fn every_shared_case_with_curves_meshes_and_reads_back() {
         assert_eq!(count(&summary, "triangles") as usize, mesh.triangles.len());
     }
 }
+
+#[test]
+fn threads_and_domains_flags_reach_the_mesher() {
+    let nine = format!(
+        "{}/../shared/geometries/nine_domains.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["mesh", nine.as_str(), "--json"];
+        args.extend_from_slice(extra);
+        let out = psmesh(&args);
+        assert!(out.status.success(), "{extra:?}: {}", text(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let whole = run(&["--threads", "1"]);
+    let parallel = run(&["--threads", "2"]);
+    assert_eq!(whole["triangles"], parallel["triangles"]);
+    assert_eq!(parallel["options"]["threads"], 2);
+    let subset = run(&["--domains", "1,5"]);
+    assert!(count(&subset, "triangles") < count(&whole, "triangles"));
+    assert_eq!(subset["options"]["domains"], serde_json::json!([1, 5]));
+    for (flag, value) in [
+        ("--threads", "-1"),
+        ("--threads", "5000"),
+        ("--domains", "42"),
+    ] {
+        let out = psmesh(&["mesh", nine.as_str(), flag, value]);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{flag} {value}: {}",
+            text(&out.stderr)
+        );
+        assert!(
+            text(&out.stderr).contains(flag.trim_start_matches('-')),
+            "{}",
+            text(&out.stderr)
+        );
+    }
+}

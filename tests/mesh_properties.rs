@@ -203,20 +203,14 @@ fn pseudo_points_on_a_shared_edge_are_recovered_and_removed() {
     }
 }
 
-/// Every shared case meshes and meets every invariant. Curved edges are
-/// meshed straight in this version, so the polygon of the data points is the
-/// domain whose area is checked.
+/// Every shared case meshes and meets every invariant (with curves, the
+/// area checked is the one inside the discretised boundary).
 #[test]
 fn every_shared_case_meets_every_invariant() {
-    let mut names: Vec<String> = std::fs::read_dir(shared_case_path(""))
-        .expect("shared geometries")
-        .filter_map(|entry| {
-            let name = entry.ok()?.file_name().into_string().ok()?;
-            name.strip_suffix(".json").map(str::to_owned)
-        })
+    let names: Vec<String> = shared_case_names()
+        .into_iter()
+        .map(|n| n.trim_end_matches(".json").to_owned())
         .collect();
-    names.sort();
-    assert!(names.len() >= 8, "shared cases: {names:?}");
     for name in &names {
         let geometry = shared_case(&format!("{name}.json"));
         let mesh = mesh_and_verify(&geometry);

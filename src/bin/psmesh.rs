@@ -89,6 +89,26 @@ struct MeshArgs {
     #[arg(long, value_name = "F", default_value_t = Options::default().spacing_factor, allow_negative_numbers = true)]
     spacing_factor: f64,
 
+    /// Worker threads for the per-domain stages (0: one per core); the mesh
+    /// is bitwise the same for any number.
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 0,
+        allow_negative_numbers = true
+    )]
+    threads: i64,
+
+    /// Mesh only these domains (comma-separated ids); the boundary is still
+    /// the whole model's, so shared edges get the whole-model run's nodes.
+    #[arg(
+        long,
+        value_name = "IDS",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    domains: Vec<i32>,
+
     /// How boundary points are placed along each edge.
     #[arg(long, value_enum, default_value_t = BoundaryArg::Equidistributed)]
     boundary: BoundaryArg,
@@ -267,6 +287,13 @@ impl MeshArgs {
                 "invalid option {flag} {value}: {rule}"
             )))
         };
+        if !(0..=1024).contains(&self.threads) {
+            return bad(
+                "--threads",
+                self.threads.to_string(),
+                "must be an integer in [0, 1024] (0: one per core)",
+            );
+        }
         if !(0..=1000).contains(&self.smooth) {
             return bad(
                 "--smooth",
@@ -290,6 +317,9 @@ impl MeshArgs {
             // Out of u32's range becomes 0, which validation refuses with the range.
             spline_degree: u32::try_from(self.spline_degree).unwrap_or(0),
             min_points_per_turn: self.min_points_per_turn,
+            // Out of usize's range becomes a value validation refuses.
+            threads: usize::try_from(self.threads).unwrap_or(usize::MAX),
+            domains: self.domains.clone(),
             ..Options::default()
         };
         if let Err(MeshError::InvalidOption { name, value, rule }) = options.validate() {

@@ -25,6 +25,20 @@ pub fn data_case_path(file: &str) -> PathBuf {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data")).join(file)
 }
 
+/// The file names of every shared geometry case (`"square.json"`, ...), sorted.
+pub fn shared_case_names() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(shared_case_path(""))
+        .expect("shared geometries")
+        .filter_map(|entry| {
+            let name = entry.ok()?.file_name().into_string().ok()?;
+            name.ends_with(".json").then_some(name)
+        })
+        .collect();
+    names.sort();
+    assert!(names.len() >= 8, "shared cases: {names:?}");
+    names
+}
+
 /// Reads a shared geometry case (e.g. `"square.json"`), panicking with the path on error.
 pub fn shared_case(file: &str) -> Geometry {
     read_case(&shared_case_path(file))
