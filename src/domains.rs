@@ -92,11 +92,13 @@ pub fn worker_count(threads: usize) -> usize {
 }
 
 /// Runs `work` on every domain's table, on up to `threads` threads (the
-/// calling one included; each takes the next domain not yet taken), and
-/// returns the results in domain order; the first error in domain order
-/// wins. The threads are scoped: every one has ended when this returns, so
-/// a host program is never left with threads of psmesh's, and a panic in a
-/// worker reaches the caller (and the C boundary) as a panic of the call.
+/// calling one included), and returns the results in domain order; the
+/// first error in domain order wins. Each thread takes the next domain not
+/// yet taken, largest first (by vertex count, then domain order), so that a
+/// large domain does not start last. The threads are scoped: every one has
+/// ended when this returns, so a host program is never left with threads
+/// of psmesh's, and a panic in a worker reaches the caller (and the C
+/// boundary) as a panic of the call.
 pub fn for_each<T: Send>(
     threads: usize,
     domains: &mut [DomainTable],
@@ -107,7 +109,9 @@ pub fn for_each<T: Send>(
         return domains.iter_mut().map(work).collect();
     }
     let count = domains.len();
-    let queue = Mutex::new(domains.iter_mut().enumerate());
+    let mut order: Vec<(usize, &mut DomainTable)> = domains.iter_mut().enumerate().collect();
+    order.sort_by_key(|(k, d)| (std::cmp::Reverse(d.tri.vertex_count()), *k));
+    let queue = Mutex::new(order.into_iter());
     let results: Mutex<Vec<Option<Result<T, MeshError>>>> =
         Mutex::new((0..count).map(|_| None).collect());
     let run = || loop {
