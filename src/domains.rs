@@ -220,27 +220,24 @@ pub fn join(
         .sum();
     let total_nodes = shared_nodes as usize + own_nodes;
     let total_triangles: usize = domains.iter().map(|d| d.tri.triangle_slots()).sum();
+    // Every table is taken apart at once (its links, flags and scratch go),
+    // then the nodes are copied and each table's points freed, then the
+    // triangles, so the tables and the output are never both whole.
+    let mut selected = Vec::with_capacity(domains.len());
+    let mut parts = Vec::with_capacity(domains.len());
+    for domain in domains {
+        selected.push(domain.id);
+        parts.push((domain.global, domain.tri.into_parts()));
+    }
     let mut mesh = Mesh {
         nodes: vec![[0.0; 2]; total_nodes],
         node_spacing: vec![0.0; total_nodes],
-        triangles: Vec::with_capacity(total_triangles),
-        triangle_domain: Vec::with_capacity(total_triangles),
-        neighbors: Vec::with_capacity(total_triangles),
         ..Mesh::default()
     };
     let mut next_node = shared_nodes;
-    let mut selected = Vec::with_capacity(domains.len());
-    for domain in domains {
-        selected.push(domain.id);
-        let offset = mesh.triangles.len() as u32;
-        let global = domain.global;
-        let TableParts {
-            points,
-            spacing,
-            triangles,
-            domain: tags,
-        } = domain.tri.into_parts();
-        let mut node_of_local = vec![NO_VERTEX; points.len()];
+    let mut node_maps = Vec::with_capacity(parts.len());
+    for (global, part) in &mut parts {
+        let mut node_of_local = vec![NO_VERTEX; part.points.len()];
         for (v, &g) in global.iter().enumerate() {
             if g == NO_VERTEX {
                 node_of_local[v] = next_node;
@@ -251,10 +248,25 @@ pub fn join(
         }
         for (v, &n) in node_of_local.iter().enumerate() {
             if n != NO_VERTEX {
-                mesh.nodes[n as usize] = (points[v] / user_scale).to_array();
-                mesh.node_spacing[n as usize] = spacing[v];
+                mesh.nodes[n as usize] = (part.points[v] / user_scale).to_array();
+                mesh.node_spacing[n as usize] = part.spacing[v];
             }
         }
+        part.points = Vec::new();
+        part.spacing = Vec::new();
+        *global = Vec::new();
+        node_maps.push(node_of_local);
+    }
+    mesh.triangles.reserve_exact(total_triangles);
+    mesh.triangle_domain.reserve_exact(total_triangles);
+    mesh.neighbors.reserve_exact(total_triangles);
+    for ((_, part), node_of_local) in parts.into_iter().zip(node_maps) {
+        let offset = mesh.triangles.len() as u32;
+        let TableParts {
+            triangles,
+            domain: tags,
+            ..
+        } = part;
         for (t, tr) in triangles.iter().enumerate() {
             let corners = tr.v.map(|v| node_of_local[v as usize]);
             if !tr.is_alive() || tags[t] == 0 || corners.contains(&NO_VERTEX) {
@@ -267,7 +279,6 @@ pub fn join(
                 });
             }
             mesh.triangles.push(corners);
-            mesh.triangle_domain.push(tags[t]);
             mesh.neighbors.push(tr.n.map(|n| {
                 if n == NO_NEIGHBOR {
                     NO_NEIGHBOR
@@ -276,6 +287,8 @@ pub fn join(
                 }
             }));
         }
+        drop(triangles);
+        mesh.triangle_domain.extend_from_slice(&tags);
     }
     for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
         let node = node_of_global.get(v as usize).copied().unwrap_or(NO_VERTEX);
