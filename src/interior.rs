@@ -109,15 +109,7 @@ pub fn insert_direct(
         if !inside {
             continue;
         }
-        let near_boundary = (0..3).any(|i| {
-            if tri.edge_flags(t, i) & CONSTRAINED == 0 {
-                return false;
-            }
-            let (a, b) = (p[(i + 1) % 3], p[(i + 2) % 3]);
-            let len = a.distance(b);
-            len > 0.0 && (b - a).perp_dot(m - a).abs() / len < NEAR_BOUNDARY_FACTOR * spacing
-        });
-        if near_boundary {
+        if near_constrained_edge(tri, t, p, m, spacing) {
             counts.rejected_near_boundary += 1;
             continue;
         }
@@ -126,33 +118,74 @@ pub fn insert_direct(
             break;
         }
         let star = tri.prepare_cavity(m, t);
-        let near = |u: u32| {
-            let limit = TOO_CLOSE_FACTOR * spacing.min(tri.spacing(u));
-            m.distance_squared(tri.point(u)) < limit * limit
-        };
-        let too_close = if star {
-            tri.cavity_vertices().any(near)
-        } else {
-            tr.v.iter().any(|&u| near(u))
-        };
-        if too_close {
-            counts.rejected_too_close += 1;
-            continue;
-        }
-        let v = tri.push_vertex(m, spacing, VertexKind::Interior);
-        if star {
-            tri.commit_cavity(v);
-        } else {
-            tri.insert_by_flips(v, t)
-                .map_err(|error| MeshError::LimitReached {
-                    stage: "interior points",
-                    detail: format!("inserting interior point {v}: {error:?}"),
-                })?;
-        }
-        counts.inserted += 1;
-        queue.extend(tri.new_triangles().iter().copied());
+        insert_candidate(tri, t, m, spacing, star, &mut counts, &mut queue)?;
     }
     Ok(counts)
+}
+
+
+/// The first half of the termination rule (III.F.3 as psmesh reads it): a
+/// candidate `m` of triangle `t` (corners `p`) with spacing `spacing` lies
+/// closer than [`NEAR_BOUNDARY_FACTOR`] x its spacing to a constrained
+/// side of `t`.
+pub(crate) fn near_constrained_edge(
+    tri: &Triangulation,
+    t: u32,
+    p: [DVec2; 3],
+    m: DVec2,
+    spacing: f64,
+) -> bool {
+    (0..3).any(|i| {
+        if tri.edge_flags(t, i) & CONSTRAINED == 0 {
+            return false;
+        }
+        let (a, b) = (p[(i + 1) % 3], p[(i + 2) % 3]);
+        let len = a.distance(b);
+        len > 0.0 && (b - a).perp_dot(m - a).abs() / len < NEAR_BOUNDARY_FACTOR * spacing
+    })
+}
+
+/// The second half of the termination rule and the insertion, shared by
+/// the direct and the pre-test method: the candidate `m` of triangle `t`,
+/// whose cavity was just prepared (`star`: it is star-shaped), is refused
+/// when a node it would connect to is closer than [`TOO_CLOSE_FACTOR`] x the
+/// smaller spacing; otherwise it is inserted with spacing `spacing` and the
+/// new triangles are queued.
+pub(crate) fn insert_candidate(
+    tri: &mut Triangulation,
+    t: u32,
+    m: DVec2,
+    spacing: f64,
+    star: bool,
+    counts: &mut InteriorCounts,
+    queue: &mut VecDeque<u32>,
+) -> Result<(), MeshError> {
+    let near = |u: u32| {
+        let limit = TOO_CLOSE_FACTOR * spacing.min(tri.spacing(u));
+        m.distance_squared(tri.point(u)) < limit * limit
+    };
+    let too_close = if star {
+        tri.cavity_vertices().any(near)
+    } else {
+        tri.triangle(t).v.iter().any(|&u| near(u))
+    };
+    if too_close {
+        counts.rejected_too_close += 1;
+        return Ok(());
+    }
+    let v = tri.push_vertex(m, spacing, VertexKind::Interior);
+    if star {
+        tri.commit_cavity(v);
+    } else {
+        tri.insert_by_flips(v, t)
+            .map_err(|error| MeshError::LimitReached {
+                stage: "interior points",
+                detail: format!("inserting interior point {v}: {error:?}"),
+            })?;
+    }
+    counts.inserted += 1;
+    queue.extend(tri.new_triangles().iter().copied());
+    Ok(())
 }
 
 #[cfg(test)]

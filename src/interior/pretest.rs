@@ -14,10 +14,10 @@
 //! paper's comparison, Fig. 7). psmesh's reading of the termination rule
 //! (III.F.3) is the same as for the direct method (see [`super`]).
 
-use super::{InteriorCounts, NEAR_BOUNDARY_FACTOR, TOO_CLOSE_FACTOR};
+use super::{insert_candidate, near_constrained_edge, InteriorCounts};
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
-use crate::triangulation::{Triangulation, VertexKind, CONSTRAINED};
+use crate::triangulation::Triangulation;
 use std::collections::VecDeque;
 
 /// The practical spacing ps'(Pm) of eq. (12), the assigned spacing ps(Pm) of
@@ -81,15 +81,7 @@ pub fn insert_pretest(
         if practical <= smallest {
             continue; // eq. (12) against ps(min): rejected
         }
-        let near_boundary = (0..3).any(|i| {
-            if tri.edge_flags(t, i) & CONSTRAINED == 0 {
-                return false;
-            }
-            let (a, b) = (p[(i + 1) % 3], p[(i + 2) % 3]);
-            let len = a.distance(b);
-            len > 0.0 && (b - a).perp_dot(m - a).abs() / len < NEAR_BOUNDARY_FACTOR * spacing
-        });
-        if near_boundary {
+        if near_constrained_edge(tri, t, p, m, spacing) {
             counts.rejected_near_boundary += 1;
             continue;
         }
@@ -97,31 +89,7 @@ pub fn insert_pretest(
             counts.budget_exhausted = true;
             break;
         }
-        let near = |u: u32| {
-            let limit = TOO_CLOSE_FACTOR * spacing.min(tri.spacing(u));
-            m.distance_squared(tri.point(u)) < limit * limit
-        };
-        let too_close = if star {
-            tri.cavity_vertices().any(near)
-        } else {
-            tr.v.iter().any(|&u| near(u))
-        };
-        if too_close {
-            counts.rejected_too_close += 1;
-            continue;
-        }
-        let v = tri.push_vertex(m, spacing, VertexKind::Interior);
-        if star {
-            tri.commit_cavity(v);
-        } else {
-            tri.insert_by_flips(v, t)
-                .map_err(|error| MeshError::LimitReached {
-                    stage: "interior points",
-                    detail: format!("inserting interior point {v}: {error:?}"),
-                })?;
-        }
-        counts.inserted += 1;
-        queue.extend(tri.new_triangles().iter().copied());
+        insert_candidate(tri, t, m, spacing, star, &mut counts, &mut queue)?;
     }
     Ok(counts)
 }
