@@ -123,7 +123,6 @@ pub fn insert_direct(
     Ok(counts)
 }
 
-
 /// The first half of the termination rule (III.F.3 as psmesh reads it): a
 /// candidate `m` of triangle `t` (corners `p`) with spacing `spacing` lies
 /// closer than [`NEAR_BOUNDARY_FACTOR`] x its spacing to a constrained

@@ -7,7 +7,9 @@ use glam::DVec2;
 
 use super::bspline::BSpline;
 use crate::error::MeshError;
-use crate::geometry::{CurvedSegment, EdgeKind, Geometry, GeometryError, ValidGeometry};
+use crate::geometry::{
+    CrossingPlace, CurvedSegment, EdgeKind, Geometry, GeometryError, ValidGeometry,
+};
 use crate::predicates::LocalFrame;
 
 /// The interpolating B-spline of every curved segment, in the local frame,
@@ -257,44 +259,13 @@ pub(super) fn check_discretised(
     };
     let line_edge = |line: usize, segment: usize| line_edges.get(line)?.get(segment).copied();
     use GeometryError as E;
-    let (mine, other): (Option<u32>, Option<u32>) = match &error {
-        E::RingSelfIntersection {
-            domain,
-            ring,
-            first_edge,
-            second_edge,
-        } => (
-            ring_edge(*domain, *ring, *first_edge),
-            ring_edge(*domain, *ring, *second_edge),
-        ),
-        E::RingsIntersect {
-            domain_a,
-            ring_a,
-            edge_a,
-            domain_b,
-            ring_b,
-            edge_b,
-        } => (
-            ring_edge(*domain_a, *ring_a, *edge_a),
-            ring_edge(*domain_b, *ring_b, *edge_b),
-        ),
-        E::EmbeddedLineCrossesRing {
-            line,
-            segment,
-            domain,
-            ring,
-            edge,
-        } => (ring_edge(*domain, *ring, *edge), line_edge(*line, *segment)),
-        E::EmbeddedLinesCross {
-            line_a,
-            segment_a,
-            line_b,
-            segment_b,
-        } => (
-            line_edge(*line_a, *segment_a),
-            line_edge(*line_b, *segment_b),
-        ),
-        E::CoincidentPoints { first, second, .. } => {
+    let edge_of = |place: CrossingPlace| match place {
+        CrossingPlace::RingEdge { domain, ring, edge } => ring_edge(domain, ring, edge),
+        CrossingPlace::LineSegment { line, segment } => line_edge(line, segment),
+    };
+    let (mine, other): (Option<u32>, Option<u32>) = match (&error, error.crossing_places()) {
+        (_, Some([a, b])) => (edge_of(a), edge_of(b)),
+        (E::CoincidentPoints { first, second, .. }, None) => {
             (graph_edge_of_point(*first), graph_edge_of_point(*second))
         }
         _ => (None, None),

@@ -442,7 +442,99 @@ pub enum GeometryError {
     },
 }
 
+/// An edge a crossing error names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CrossingPlace {
+    /// Edge `edge` (position as given) of ring `ring` of domain `domain`.
+    RingEdge {
+        /// Domain id.
+        domain: i32,
+        /// Ring position within the domain.
+        ring: usize,
+        /// Edge position within the ring.
+        edge: usize,
+    },
+    /// Segment `segment` of embedded line `line`.
+    LineSegment {
+        /// Embedded line.
+        line: usize,
+        /// Segment within the line.
+        segment: usize,
+    },
+}
+
 impl GeometryError {
+    /// The two edges a crossing error (two ring edges, a ring edge and an
+    /// embedded segment, or two embedded segments) names; `None` for any
+    /// other error.
+    pub fn crossing_places(&self) -> Option<[CrossingPlace; 2]> {
+        use CrossingPlace::{LineSegment, RingEdge};
+        match *self {
+            GeometryError::RingSelfIntersection {
+                domain,
+                ring,
+                first_edge,
+                second_edge,
+            } => Some([
+                RingEdge {
+                    domain,
+                    ring,
+                    edge: first_edge,
+                },
+                RingEdge {
+                    domain,
+                    ring,
+                    edge: second_edge,
+                },
+            ]),
+            GeometryError::RingsIntersect {
+                domain_a,
+                ring_a,
+                edge_a,
+                domain_b,
+                ring_b,
+                edge_b,
+            } => Some([
+                RingEdge {
+                    domain: domain_a,
+                    ring: ring_a,
+                    edge: edge_a,
+                },
+                RingEdge {
+                    domain: domain_b,
+                    ring: ring_b,
+                    edge: edge_b,
+                },
+            ]),
+            GeometryError::EmbeddedLineCrossesRing {
+                line,
+                segment,
+                domain,
+                ring,
+                edge,
+            } => Some([
+                RingEdge { domain, ring, edge },
+                LineSegment { line, segment },
+            ]),
+            GeometryError::EmbeddedLinesCross {
+                line_a,
+                segment_a,
+                line_b,
+                segment_b,
+            } => Some([
+                LineSegment {
+                    line: line_a,
+                    segment: segment_a,
+                },
+                LineSegment {
+                    line: line_b,
+                    segment: segment_b,
+                },
+            ]),
+            _ => None,
+        }
+    }
+
     /// The broad class of this error.
     pub fn kind(&self) -> GeometryErrorKind {
         use GeometryError as E;

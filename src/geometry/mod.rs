@@ -18,7 +18,7 @@ mod validate;
 #[cfg(test)]
 mod tests;
 
-pub use error::{GeometryError, GeometryErrorKind};
+pub use error::{CrossingPlace, GeometryError, GeometryErrorKind};
 pub use segments::{CurvedSegment, Segmentation};
 
 use std::path::Path;

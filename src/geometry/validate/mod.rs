@@ -39,7 +39,7 @@ mod rules;
 
 pub(in crate::geometry) use rules::check_embedded_line_shape;
 
-use super::{Geometry, GeometryError, ValidGeometry};
+use super::{CrossingPlace, Geometry, GeometryError, ValidGeometry};
 use crate::predicates::{unit_scale, LocalFrame, Orientation};
 use crossings::check_crossings;
 use edge_graph::build_edge_graph;
@@ -341,48 +341,15 @@ fn crossing_points(error: &GeometryError, rings: &[RingInfo], lines: &[Vec<u32>]
             .map(<[u32]>::to_vec)
             .unwrap_or_default()
     };
-    let mut points = match *error {
-        GeometryError::RingSelfIntersection {
-            domain,
-            ring,
-            first_edge,
-            second_edge,
-        } => [
-            ring_edge(domain, ring, first_edge),
-            ring_edge(domain, ring, second_edge),
-        ]
-        .concat(),
-        GeometryError::RingsIntersect {
-            domain_a,
-            ring_a,
-            edge_a,
-            domain_b,
-            ring_b,
-            edge_b,
-        } => [
-            ring_edge(domain_a, ring_a, edge_a),
-            ring_edge(domain_b, ring_b, edge_b),
-        ]
-        .concat(),
-        GeometryError::EmbeddedLineCrossesRing {
-            line,
-            segment,
-            domain,
-            ring,
-            edge,
-        } => [line_segment(line, segment), ring_edge(domain, ring, edge)].concat(),
-        GeometryError::EmbeddedLinesCross {
-            line_a,
-            segment_a,
-            line_b,
-            segment_b,
-        } => [
-            line_segment(line_a, segment_a),
-            line_segment(line_b, segment_b),
-        ]
-        .concat(),
-        _ => Vec::new(),
-    };
+    let mut points: Vec<u32> = error
+        .crossing_places()
+        .into_iter()
+        .flatten()
+        .flat_map(|place| match place {
+            CrossingPlace::RingEdge { domain, ring, edge } => ring_edge(domain, ring, edge),
+            CrossingPlace::LineSegment { line, segment } => line_segment(line, segment),
+        })
+        .collect();
     points.sort_unstable();
     points.dedup();
     points
