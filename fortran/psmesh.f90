@@ -118,6 +118,7 @@ module psmesh
   public :: psm_generate, psm_mesh_destroy
   public :: psm_mesh_nodes, psm_mesh_spacing, psm_mesh_triangles, psm_mesh_domains
   public :: psm_mesh_neighbors, psm_mesh_boundary_edges, psm_mesh_report, psm_mesh_index_base
+  public :: psm_set_threads, psm_get_threads, psm_set_domains, psm_get_domains, psm_mesh_domain
   public :: psm_last_error, psm_status_text, psm_library_version, psm_library_abi_version
   public :: psm_mesh_write
 
@@ -503,6 +504,95 @@ module psmesh
        type(psm_report_t), intent(out) :: report
        integer(c_int) :: status
      end function c_psm_mesh_report
+     function c_psm_options_set_threads(options, value) &
+          bind(C, name="psm_options_set_threads") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_threads
+
+     function c_psm_options_get_threads(options, value) &
+          bind(C, name="psm_options_get_threads") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_threads
+
+     function c_psm_options_set_domains(options, ids, count) &
+          bind(C, name="psm_options_set_domains") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_size_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(in) :: ids(*)
+       integer(c_size_t), value :: count
+       integer(c_int) :: status
+     end function c_psm_options_set_domains
+
+     function c_psm_options_domain_count(options, count) &
+          bind(C, name="psm_options_domain_count") result(status)
+       import :: c_ptr, c_int, c_size_t
+       type(c_ptr), value :: options
+       integer(c_size_t), intent(out) :: count
+       integer(c_int) :: status
+     end function c_psm_options_domain_count
+
+     function c_psm_options_get_domains(options, ids, capacity) &
+          bind(C, name="psm_options_get_domains") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_size_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(inout) :: ids(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_options_get_domains
+
+     function c_psm_mesh_domain_node_count(mesh, domain, count) &
+          bind(C, name="psm_mesh_domain_node_count") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_size_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), value :: domain
+       integer(c_size_t), intent(out) :: count
+       integer(c_int) :: status
+     end function c_psm_mesh_domain_node_count
+
+     function c_psm_mesh_domain_triangle_count(mesh, domain, count) &
+          bind(C, name="psm_mesh_domain_triangle_count") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_size_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), value :: domain
+       integer(c_size_t), intent(out) :: count
+       integer(c_int) :: status
+     end function c_psm_mesh_domain_triangle_count
+
+     function c_psm_mesh_domain_node_xy(mesh, domain, values, capacity) &
+          bind(C, name="psm_mesh_domain_node_xy") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_size_t, c_double
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), value :: domain
+       real(c_double), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_domain_node_xy
+
+     function c_psm_mesh_domain_triangles(mesh, domain, values, capacity) &
+          bind(C, name="psm_mesh_domain_triangles") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_size_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), value :: domain
+       integer(c_int32_t), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_domain_triangles
+
+     function c_psm_mesh_domain_node_map(mesh, domain, values, capacity) &
+          bind(C, name="psm_mesh_domain_node_map") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_size_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), value :: domain
+       integer(c_int32_t), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_domain_node_map
   end interface
 
 contains
@@ -1075,6 +1165,84 @@ contains
     integer, intent(out) :: ierr
     ierr = int(c_psm_mesh_report(mesh%ptr, report))
   end subroutine psm_mesh_report
+
+  ! ---------------------------------------------------------------- domains
+
+  !> Worker threads for the per-domain stages, in [0, 1024]; 0 (the default)
+  !> uses one per core. The mesh is bitwise the same for every count. Out of
+  !> range: PSM_INVALID_ARGUMENT.
+  subroutine psm_set_threads(options, threads, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(in) :: threads
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_threads(options%ptr, int(threads, c_int32_t)))
+  end subroutine psm_set_threads
+
+  !> The number of worker threads (0: one per core).
+  subroutine psm_get_threads(options, threads, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(out) :: threads
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    threads = -1
+    ierr = int(c_psm_options_get_threads(options%ptr, value))
+    if (ierr == PSM_OK) threads = int(value)
+  end subroutine psm_get_threads
+
+  !> The domains to mesh, by id (the ids of psm_add_domain); an empty ids
+  !> meshes every domain (the default). psm_generate checks the ids: one that
+  !> names no domain, or one given twice, gives PSM_INVALID_ARGUMENT naming
+  !> `domains`. A subset run has exactly the triangles of its domains, and
+  !> the nodes along their rings, that the whole-model run has, so MPI ranks
+  !> can each mesh their own domains without communicating.
+  subroutine psm_set_domains(options, ids, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(in) :: ids(:)
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: copy(max(1, size(ids)))
+    copy = 0
+    copy(1:size(ids)) = int(ids, c_int32_t)
+    ierr = int(c_psm_options_set_domains(options%ptr, copy, int(size(ids), c_size_t)))
+  end subroutine psm_set_domains
+
+  !> The domain ids set by psm_set_domains, in the order given (size 0: every domain).
+  subroutine psm_get_domains(options, ids, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, allocatable, intent(out) :: ids(:)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    integer(c_int32_t), allocatable :: values(:)
+    ierr = int(c_psm_options_domain_count(options%ptr, count))
+    if (ierr /= PSM_OK) return
+    allocate (values(max(1_c_size_t, count)))
+    ierr = int(c_psm_options_get_domains(options%ptr, values, count))
+    if (ierr == PSM_OK) ids = int(values(1:count))
+  end subroutine psm_get_domains
+
+  !> The own mesh of one domain: xy(1:2, l) its local node l, triangles(1:3, t)
+  !> its triangles in local node indices, node_map(l) the whole mesh's node of
+  !> local node l (indices in the mesh's index base, 1 unless changed; local
+  !> nodes in the whole mesh's order, triangles too). A domain with no
+  !> triangles in the mesh gives ierr = PSM_INVALID_INDEX and no arrays.
+  subroutine psm_mesh_domain(mesh, domain, xy, triangles, node_map, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer, intent(in) :: domain
+    real(c_double), allocatable, intent(out) :: xy(:, :)
+    integer(c_int32_t), allocatable, intent(out) :: triangles(:, :)
+    integer(c_int32_t), allocatable, intent(out) :: node_map(:)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: nodes, count
+    integer(c_int32_t) :: id
+    id = int(domain, c_int32_t)
+    ierr = int(c_psm_mesh_domain_node_count(mesh%ptr, id, nodes))
+    if (ierr == PSM_OK) ierr = int(c_psm_mesh_domain_triangle_count(mesh%ptr, id, count))
+    if (ierr /= PSM_OK) return
+    allocate (xy(2, nodes), triangles(3, count), node_map(nodes))
+    ierr = int(c_psm_mesh_domain_node_xy(mesh%ptr, id, xy, 2 * nodes))
+    if (ierr == PSM_OK) ierr = int(c_psm_mesh_domain_triangles(mesh%ptr, id, triangles, 3 * count))
+    if (ierr == PSM_OK) ierr = int(c_psm_mesh_domain_node_map(mesh%ptr, id, node_map, nodes))
+    if (ierr /= PSM_OK) deallocate (xy, triangles, node_map)
+  end subroutine psm_mesh_domain
 
   !> Writes the mesh to the file path in format (PSM_FORMAT_*;
   !> PSM_FORMAT_BY_EXTENSION takes it from the name: .vtu, .msh, .node, .disv,

@@ -347,6 +347,142 @@ enum psm_status psm_options_get_min_points_per_turn(const struct psm_options *op
                                                     double *out_points_per_turn);
 
 /**
+ * Sets the number of worker threads for the per-domain stages (interior
+ * points, smoothing), in [0, 1024]; 0 (the default) uses one per core. The
+ * mesh is bitwise the same for every thread count. Out of range (negative
+ * or above 1024): `PSM_INVALID_ARGUMENT`, and the options are unchanged.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
+enum psm_status psm_options_set_threads(struct psm_options *options, int32_t threads);
+
+/**
+ * Writes the number of worker threads (0: one per core) to `*out_threads`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_threads` must point to one `int32_t`.
+ */
+enum psm_status psm_options_get_threads(const struct psm_options *options, int32_t *out_threads);
+
+/**
+ * Sets the domains to mesh: the `count` domain ids in `ids` (the ids given
+ * to `psm_geometry_add_domain`, never shifted by the index base). `count` 0
+ * meshes every domain (the default); `ids` may be NULL only then, otherwise
+ * a NULL `ids` gives `PSM_NULL_ARGUMENT`. The list is copied: `ids` stays
+ * the caller's and is only read during the call.
+ *
+ * The ids are checked against the geometry by `psm_generate`: an id that
+ * names no domain, or one named twice, makes it fail with
+ * `PSM_INVALID_ARGUMENT` naming `domains`. The mesh of a subset has exactly
+ * the triangles of those domains, and the nodes along their rings, that the
+ * whole-model run has.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the
+ * call; `ids` must be NULL (with `count` 0) or point to `count` `int32_t`.
+ */
+enum psm_status psm_options_set_domains(struct psm_options *options,
+                                        const int32_t *ids,
+                                        size_t count);
+
+/**
+ * Writes the number of domain ids set by `psm_options_set_domains` to
+ * `*out_count` (0: every domain is meshed).
+ *
+ * # Safety
+ * `options` must be a live handle; `out_count` must point to one `size_t`.
+ */
+enum psm_status psm_options_domain_count(const struct psm_options *options, size_t *out_count);
+
+/**
+ * Copies the domain ids set by `psm_options_set_domains`, in the order they
+ * were given, into `out_ids`, which holds `capacity` `int32_t` (>=
+ * `psm_options_domain_count`, else `PSM_BUFFER_TOO_SMALL` and nothing is
+ * written). The caller owns `out_ids`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_ids` must point to `capacity` `int32_t`.
+ */
+enum psm_status psm_options_get_domains(const struct psm_options *options,
+                                        int32_t *out_ids,
+                                        size_t capacity);
+
+/**
+ * Writes the number of nodes of domain `domain`'s own mesh (the nodes its
+ * triangles use, shared nodes included) to `*out_count`. A domain id with
+ * no triangles in the mesh (not in the geometry, or not meshed in a subset
+ * run) gives `PSM_INVALID_INDEX`. Each `psm_mesh_domain_*` call takes time
+ * linear in the size of the whole mesh.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_count` must point to one `size_t`.
+ */
+enum psm_status psm_mesh_domain_node_count(const struct psm_mesh *mesh,
+                                           int32_t domain,
+                                           size_t *out_count);
+
+/**
+ * Writes the number of triangles of domain `domain` to `*out_count`. An
+ * unknown domain gives `PSM_INVALID_INDEX`.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_count` must point to one `size_t`.
+ */
+enum psm_status psm_mesh_domain_triangle_count(const struct psm_mesh *mesh,
+                                               int32_t domain,
+                                               size_t *out_count);
+
+/**
+ * Copies the coordinates of domain `domain`'s nodes, interleaved (x0, y0,
+ * x1, y1, ...) in its local numbering (the whole mesh's node order with the
+ * other domains' nodes left out), into `out_xy`, which holds `capacity`
+ * doubles (>= 2 * `psm_mesh_domain_node_count`, else `PSM_BUFFER_TOO_SMALL`
+ * and nothing is written). An unknown domain gives `PSM_INVALID_INDEX`. The
+ * caller owns `out_xy`.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_xy` must point to `capacity` doubles.
+ */
+enum psm_status psm_mesh_domain_node_xy(const struct psm_mesh *mesh,
+                                        int32_t domain,
+                                        double *out_xy,
+                                        size_t capacity);
+
+/**
+ * Copies the triangles of domain `domain`, 3 local node indices per
+ * triangle (positions in `psm_mesh_domain_node_xy`'s array with the mesh's
+ * index base added), counter-clockwise, in the whole mesh's triangle order,
+ * into `out_triangles`, which holds `capacity` `int32_t` (>= 3 *
+ * `psm_mesh_domain_triangle_count`, else `PSM_BUFFER_TOO_SMALL` and nothing
+ * is written). An unknown domain gives `PSM_INVALID_INDEX`. The caller owns
+ * `out_triangles`.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_triangles` must point to `capacity` `int32_t`.
+ */
+enum psm_status psm_mesh_domain_triangles(const struct psm_mesh *mesh,
+                                          int32_t domain,
+                                          int32_t *out_triangles,
+                                          size_t capacity);
+
+/**
+ * Copies the node map of domain `domain`: entry l is the whole mesh's node
+ * index of local node l (both in the mesh's index base; ascending), into
+ * `out_map`, which holds `capacity` `int32_t` (>=
+ * `psm_mesh_domain_node_count`, else `PSM_BUFFER_TOO_SMALL` and nothing is
+ * written). An unknown domain gives `PSM_INVALID_INDEX`. The caller owns
+ * `out_map`.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_map` must point to `capacity` `int32_t`.
+ */
+enum psm_status psm_mesh_domain_node_map(const struct psm_mesh *mesh,
+                                         int32_t domain,
+                                         int32_t *out_map,
+                                         size_t capacity);
+
+/**
  * Creates an empty geometry.
  *
  * On success writes a new handle to `*out_geometry`; the caller owns it and

@@ -9,6 +9,7 @@ use std::path::Path;
 const OPTIONAL_POINTERS: &[(&str, &str)] = &[
     ("psm_geometry_add_ring", "curved"),
     ("psm_mesh_write", "options"),
+    ("psm_options_set_domains", "ids"),
 ];
 
 struct ExternFn {

@@ -231,6 +231,7 @@ fn driver_args(driver: &str) -> Vec<String> {
         "concave_slots" => vec![format!(
             "{MANIFEST_DIR}/../shared/geometries/concave_slots.json"
         )],
+        "domains" | "mpi_domains" => vec![nine_domains()],
         "errors" => vec![scratch_dir(&format!("errors-{}", std::process::id()))
             .display()
             .to_string()],
@@ -242,6 +243,11 @@ fn driver_args(driver: &str) -> Vec<String> {
         ],
         _ => Vec::new(),
     }
+}
+
+/// The shared nine-domain case (3 x 3 blocks) of the domain drivers.
+fn nine_domains() -> String {
+    format!("{MANIFEST_DIR}/../shared/geometries/nine_domains.json")
 }
 
 /// A number distinct for every call in this process: the write driver's
@@ -507,6 +513,31 @@ fn c_curved_shared() {
 #[test]
 fn valgrind_c_curved_shared() {
     run_c_driver_under_valgrind("curved");
+}
+
+#[test]
+fn c_domains_static() {
+    run_c_driver("domains", Linkage::Static);
+}
+
+#[test]
+fn c_domains_shared() {
+    run_c_driver("domains", Linkage::Shared);
+}
+
+#[test]
+fn valgrind_c_domains_shared() {
+    run_c_driver_under_valgrind("domains");
+}
+
+#[test]
+fn fortran_domains_static() {
+    run_fortran_program("domains", &[nine_domains()], Linkage::Static);
+}
+
+#[test]
+fn fortran_domains_shared() {
+    run_fortran_program("domains", &[nine_domains()], Linkage::Shared);
 }
 
 #[test]

@@ -253,7 +253,7 @@ pub unsafe extern "C" fn psm_mesh_index_base(
 ///
 /// # Safety
 /// `out` must be non-NULL and point to `capacity` writable elements.
-unsafe fn copy_out<T: Copy>(
+pub(super) unsafe fn copy_out<T: Copy>(
     what: &str,
     needed: usize,
     values: impl Iterator<Item = T>,

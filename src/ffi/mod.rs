@@ -25,6 +25,7 @@
 
 mod boundary;
 pub mod curve_options;
+pub mod domains;
 pub mod geometry;
 pub mod info;
 pub mod mesh;

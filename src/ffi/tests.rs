@@ -547,3 +547,370 @@ fn curve_options_read_back_and_refuse_their_out_of_range_values() {
         psm_options_free(handle);
     }
 }
+
+/// Threads and the domain list: setters, getters and their refusals.
+#[test]
+fn threads_and_domains_read_back_and_refuse_bad_values() {
+    use super::domains::*;
+    let mut handle: *mut psm_options = ptr::null_mut();
+    let mut threads = -1;
+    let mut count = 99usize;
+    // SAFETY: valid out-pointers and arrays; NULL only where refusals are tested.
+    unsafe {
+        assert_eq!(psm_options_new(&mut handle), psm_status::PSM_OK);
+        assert_eq!(
+            psm_options_get_threads(handle, &mut threads),
+            psm_status::PSM_OK
+        );
+        assert_eq!(threads, 0, "default: one thread per core");
+        assert_eq!(psm_options_set_threads(handle, 4), psm_status::PSM_OK);
+        assert_eq!(
+            psm_options_set_threads(handle, -1),
+            psm_status::PSM_INVALID_ARGUMENT
+        );
+        assert!(last_error().contains("threads = -1"), "{}", last_error());
+        assert_eq!(
+            psm_options_set_threads(handle, 1025),
+            psm_status::PSM_INVALID_ARGUMENT
+        );
+        assert!(last_error().contains("threads"), "{}", last_error());
+        assert_eq!(psm_options_set_threads(handle, 1024), psm_status::PSM_OK);
+        assert_eq!(
+            psm_options_get_threads(handle, &mut threads),
+            psm_status::PSM_OK
+        );
+        assert_eq!(threads, 1024, "refused values left the last good one");
+        assert_eq!(
+            psm_options_set_threads(ptr::null_mut(), 1),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        assert_eq!(
+            psm_options_get_threads(handle, ptr::null_mut()),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        assert!(last_error().contains("`out_threads`"), "{}", last_error());
+
+        assert_eq!(
+            psm_options_domain_count(handle, &mut count),
+            psm_status::PSM_OK
+        );
+        assert_eq!(count, 0, "default: every domain");
+        let ids = [5, 2, 9];
+        assert_eq!(
+            psm_options_set_domains(handle, ids.as_ptr(), ids.len()),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_domain_count(handle, &mut count),
+            psm_status::PSM_OK
+        );
+        assert_eq!(count, 3);
+        let mut out = [-7; 3];
+        assert_eq!(
+            psm_options_get_domains(handle, out.as_mut_ptr(), 2),
+            psm_status::PSM_BUFFER_TOO_SMALL
+        );
+        assert_eq!(out, [-7; 3], "nothing written on a short array");
+        assert!(last_error().contains("domains needs 3"), "{}", last_error());
+        assert_eq!(
+            psm_options_get_domains(handle, out.as_mut_ptr(), 3),
+            psm_status::PSM_OK
+        );
+        assert_eq!(out, ids, "the ids in the order given");
+        assert_eq!(
+            psm_options_get_domains(handle, ptr::null_mut(), 3),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        // NULL ids with a count: refused, the list kept.
+        assert_eq!(
+            psm_options_set_domains(handle, ptr::null(), 2),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        assert!(last_error().contains("`ids`"), "{}", last_error());
+        assert_eq!((*handle).inner.domains, ids.to_vec());
+        // NULL ids with count 0: back to every domain.
+        assert_eq!(
+            psm_options_set_domains(handle, ptr::null(), 0),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_domain_count(handle, &mut count),
+            psm_status::PSM_OK
+        );
+        assert_eq!(count, 0);
+        assert_eq!(
+            psm_options_domain_count(ptr::null(), &mut count),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        psm_options_free(handle);
+    }
+}
+
+/// Two unit squares side by side: domain 1 on [0, 1], domain 2 on [1, 2].
+fn two_squares() -> *mut psm_geometry {
+    use super::geometry::{
+        psm_geometry_add_domain, psm_geometry_add_points, psm_geometry_add_ring, psm_geometry_new,
+    };
+    let xy = [0.0, 0.0, 1.0, 0.0, 2.0, 0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 1.0];
+    let spacing = [0.2, 0.1, 0.2, 0.2, 0.1, 0.2];
+    let mut geometry: *mut psm_geometry = ptr::null_mut();
+    let mut first = -1;
+    // SAFETY: valid arrays and out-pointers; the caller frees the geometry.
+    unsafe {
+        assert_eq!(psm_geometry_new(&mut geometry), psm_status::PSM_OK);
+        assert_eq!(
+            psm_geometry_add_points(geometry, xy.as_ptr(), spacing.as_ptr(), 6, &mut first),
+            psm_status::PSM_OK
+        );
+        for (id, ring) in [(1, [0, 1, 4, 5]), (2, [1, 2, 3, 4])] {
+            assert_eq!(psm_geometry_add_domain(geometry, id), psm_status::PSM_OK);
+            assert_eq!(
+                psm_geometry_add_ring(geometry, id, ring.as_ptr(), 4, ptr::null()),
+                psm_status::PSM_OK
+            );
+        }
+    }
+    geometry
+}
+
+/// Meshes `geometry` with index base `base` and the domain list `ids`.
+fn mesh_domains(
+    geometry: *const psm_geometry,
+    base: i32,
+    ids: &[i32],
+) -> Result<*mut psm_mesh, psm_status> {
+    use super::domains::psm_options_set_domains;
+    use super::mesh::psm_generate;
+    let mut options: *mut psm_options = ptr::null_mut();
+    let mut mesh: *mut psm_mesh = ptr::null_mut();
+    // SAFETY: valid out-pointers; the options are freed here, the mesh by the caller.
+    unsafe {
+        assert_eq!(psm_options_new(&mut options), psm_status::PSM_OK);
+        assert_eq!(
+            psm_options_set_index_base(options, base),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_set_domains(options, ids.as_ptr(), ids.len()),
+            psm_status::PSM_OK
+        );
+        let status = psm_generate(geometry, options, &mut mesh);
+        psm_options_free(options);
+        if status == psm_status::PSM_OK {
+            Ok(mesh)
+        } else {
+            Err(status)
+        }
+    }
+}
+
+#[test]
+fn an_unknown_subset_domain_fails_generate_naming_domains() {
+    let geometry = two_squares();
+    assert_eq!(
+        mesh_domains(geometry, 0, &[3]).err(),
+        Some(psm_status::PSM_INVALID_ARGUMENT)
+    );
+    assert!(last_error().contains("psm_generate"), "{}", last_error());
+    assert!(last_error().contains("domains"), "{}", last_error());
+    assert_eq!(
+        mesh_domains(geometry, 0, &[2, 2]).err(),
+        Some(psm_status::PSM_INVALID_ARGUMENT)
+    );
+    assert!(last_error().contains("domains"), "{}", last_error());
+    // SAFETY: made by two_squares, freed once.
+    unsafe { psm_geometry_free(geometry) };
+}
+
+/// Every per-domain query of one mesh: counts, coordinates, triangles and
+/// the node map, all consistent with the whole mesh's arrays.
+#[test]
+fn per_domain_queries_match_the_whole_mesh_through_the_node_map() {
+    use super::domains::*;
+    use super::mesh::{
+        psm_mesh_node_count, psm_mesh_node_xy, psm_mesh_triangle_count, psm_mesh_triangle_domains,
+        psm_mesh_triangles,
+    };
+    let geometry = two_squares();
+    let mesh = mesh_domains(geometry, 1, &[]).expect("two squares mesh");
+    // SAFETY: a live mesh; arrays sized from the counts; NULL only where refusals are tested.
+    unsafe {
+        let (mut nodes, mut triangles) = (0usize, 0usize);
+        assert_eq!(psm_mesh_node_count(mesh, &mut nodes), psm_status::PSM_OK);
+        assert_eq!(
+            psm_mesh_triangle_count(mesh, &mut triangles),
+            psm_status::PSM_OK
+        );
+        let mut xy = vec![0.0; 2 * nodes];
+        let mut corners = vec![0; 3 * triangles];
+        let mut domains = vec![0; triangles];
+        assert_eq!(
+            psm_mesh_node_xy(mesh, xy.as_mut_ptr(), xy.len()),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_mesh_triangles(mesh, corners.as_mut_ptr(), corners.len()),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_mesh_triangle_domains(mesh, domains.as_mut_ptr(), triangles),
+            psm_status::PSM_OK
+        );
+
+        let mut seen_nodes = 0;
+        for domain in [1, 2] {
+            let (mut n, mut t) = (0usize, 0usize);
+            assert_eq!(
+                psm_mesh_domain_node_count(mesh, domain, &mut n),
+                psm_status::PSM_OK
+            );
+            assert_eq!(
+                psm_mesh_domain_triangle_count(mesh, domain, &mut t),
+                psm_status::PSM_OK
+            );
+            assert_eq!(t, domains.iter().filter(|&&d| d == domain).count());
+            assert!(n >= 3 && n < nodes, "domain {domain}: {n} of {nodes} nodes");
+            seen_nodes += n;
+            let mut local_xy = vec![0.0; 2 * n];
+            let mut local = vec![0; 3 * t];
+            let mut map = vec![0; n];
+            assert_eq!(
+                psm_mesh_domain_node_xy(mesh, domain, local_xy.as_mut_ptr(), 2 * n),
+                psm_status::PSM_OK
+            );
+            assert_eq!(
+                psm_mesh_domain_triangles(mesh, domain, local.as_mut_ptr(), 3 * t),
+                psm_status::PSM_OK
+            );
+            assert_eq!(
+                psm_mesh_domain_node_map(mesh, domain, map.as_mut_ptr(), n),
+                psm_status::PSM_OK
+            );
+            assert!(map.windows(2).all(|w| w[0] < w[1]), "map ascending");
+            for (l, &g) in map.iter().enumerate() {
+                // 1-based on both sides.
+                let g = (g - 1) as usize;
+                assert_eq!(local_xy[2 * l].to_bits(), xy[2 * g].to_bits());
+                assert_eq!(local_xy[2 * l + 1].to_bits(), xy[2 * g + 1].to_bits());
+            }
+            let whole: Vec<i32> = (0..triangles)
+                .filter(|&k| domains[k] == domain)
+                .flat_map(|k| corners[3 * k..3 * k + 3].to_vec())
+                .collect();
+            let through_map: Vec<i32> = local.iter().map(|&l| map[(l - 1) as usize]).collect();
+            assert_eq!(
+                through_map, whole,
+                "domain {domain} triangles, in the whole mesh's order"
+            );
+            assert!(
+                local.iter().all(|&l| l >= 1 && l as usize <= n),
+                "1-based local indices"
+            );
+        }
+        assert!(
+            seen_nodes > nodes,
+            "the interface nodes belong to both domains"
+        );
+
+        // Errors: unknown domain, short arrays, NULL; nothing written on any.
+        let mut count = 77usize;
+        assert_eq!(
+            psm_mesh_domain_node_count(mesh, 7, &mut count),
+            psm_status::PSM_INVALID_INDEX
+        );
+        assert!(last_error().contains("domain 7"), "{}", last_error());
+        assert!(
+            last_error().contains("psm_mesh_domain_node_count"),
+            "{}",
+            last_error()
+        );
+        assert_eq!(count, 77);
+        assert_eq!(
+            psm_mesh_domain_triangle_count(mesh, 0, &mut count),
+            psm_status::PSM_INVALID_INDEX
+        );
+        assert!(last_error().contains("domain 0"), "{}", last_error());
+        let mut small = [-5.0; 4];
+        assert_eq!(
+            psm_mesh_domain_node_xy(mesh, 1, small.as_mut_ptr(), 4),
+            psm_status::PSM_BUFFER_TOO_SMALL
+        );
+        assert_eq!(small, [-5.0; 4]);
+        let mut small = [-5; 4];
+        assert_eq!(
+            psm_mesh_domain_triangles(mesh, 1, small.as_mut_ptr(), 4),
+            psm_status::PSM_BUFFER_TOO_SMALL
+        );
+        assert_eq!(
+            psm_mesh_domain_node_map(mesh, 2, small.as_mut_ptr(), 4),
+            psm_status::PSM_BUFFER_TOO_SMALL
+        );
+        assert_eq!(
+            psm_mesh_domain_node_map(mesh, 9, small.as_mut_ptr(), 4),
+            psm_status::PSM_INVALID_INDEX
+        );
+        assert_eq!(small, [-5; 4]);
+        assert_eq!(
+            psm_mesh_domain_node_count(ptr::null(), 1, &mut count),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        assert_eq!(
+            psm_mesh_domain_node_count(mesh, 1, ptr::null_mut()),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        assert_eq!(
+            psm_mesh_domain_triangles(mesh, 1, ptr::null_mut(), 100),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        assert!(last_error().contains("`out_triangles`"), "{}", last_error());
+        psm_mesh_free(mesh);
+    }
+}
+
+/// A subset run: its one domain's mesh is bitwise the whole-model run's,
+/// and the domain it left out is unknown to it.
+#[test]
+fn a_domain_meshed_alone_equals_its_part_of_the_whole_mesh() {
+    use super::domains::*;
+    let geometry = two_squares();
+    let whole = mesh_domains(geometry, 0, &[]).expect("whole");
+    let alone = mesh_domains(geometry, 0, &[2]).expect("domain 2 alone");
+    // SAFETY: live meshes; arrays sized from the counts.
+    unsafe {
+        let copy = |mesh: *mut psm_mesh| {
+            let (mut n, mut t) = (0usize, 0usize);
+            assert_eq!(
+                psm_mesh_domain_node_count(mesh, 2, &mut n),
+                psm_status::PSM_OK
+            );
+            assert_eq!(
+                psm_mesh_domain_triangle_count(mesh, 2, &mut t),
+                psm_status::PSM_OK
+            );
+            let mut xy = vec![0.0f64; 2 * n];
+            let mut corners = vec![0; 3 * t];
+            assert_eq!(
+                psm_mesh_domain_node_xy(mesh, 2, xy.as_mut_ptr(), 2 * n),
+                psm_status::PSM_OK
+            );
+            assert_eq!(
+                psm_mesh_domain_triangles(mesh, 2, corners.as_mut_ptr(), 3 * t),
+                psm_status::PSM_OK
+            );
+            (
+                xy.iter().map(|v| v.to_bits()).collect::<Vec<u64>>(),
+                corners,
+            )
+        };
+        assert_eq!(copy(alone), copy(whole));
+        let mut count = 0usize;
+        assert_eq!(
+            psm_mesh_domain_node_count(alone, 1, &mut count),
+            psm_status::PSM_INVALID_INDEX
+        );
+        assert!(last_error().contains("its domains: 2"), "{}", last_error());
+        psm_mesh_free(whole);
+        psm_mesh_free(alone);
+        psm_geometry_free(geometry);
+    }
+}
