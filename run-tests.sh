@@ -8,8 +8,10 @@
 # the header compiled as C89 (gcc), C++98 (g++) and C99 under clang
 # -Weverything, and the export checks that other programs read psmesh's
 # files (meshio, gmsh, FloPy: Python scripts in tests/python, run from
-# tests/export_python.rs). Nothing is skipped: a missing gcc, g++, clang,
-# gfortran, valgrind or python3 is installed with apt-get when running as
+# tests/export_python.rs), and the MPI driver (c_tests/mpi_domains.c, built
+# with mpicc, run on three ranks). Nothing is skipped: a missing gcc, g++,
+# clang, gfortran, valgrind, python3 or MPI (Open MPI: openmpi-bin
+# libopenmpi-dev) is installed with apt-get when running as
 # root, missing Python packages with pip, otherwise the script stops and
 # says so.
 set -euo pipefail
@@ -25,6 +27,7 @@ have gfortran || missing+=(gfortran)
 have valgrind || missing+=(valgrind)
 { have nm && have readelf; } || missing+=(binutils)
 have python3 || missing+=(python3)
+{ have mpicc && have mpirun; } || missing+=(openmpi-bin libopenmpi-dev)
 { have python3 && python3 -m pip --version >/dev/null 2>&1; } || missing+=(python3-pip)
 if [ "${#missing[@]}" -gt 0 ]; then
     if [ "$(id -u)" -ne 0 ] || ! have apt-get; then
@@ -38,7 +41,7 @@ if [ "${#missing[@]}" -gt 0 ]; then
     apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 echo "== tools: $(cc --version | head -n1); $(g++ --version | head -n1); $(clang --version | head -n1);" \
-     "$(gfortran --version | head -n1); $(valgrind --version)"
+     "$(gfortran --version | head -n1); $(valgrind --version); $(mpirun --version 2>&1 | head -n1)"
 
 # Python packages of the export checks: meshio (VTU, MSH), gmsh (MSH),
 # flopy (MODFLOW 6 DISV). The gmsh wheel needs a few X and OpenGL libraries.
@@ -86,7 +89,7 @@ cargo test --release --no-fail-fast 2>&1 | tee "$log" || status=$?
 
 echo
 echo "== what ran"
-grep -E '^test (c_|fortran_|valgrind_|docs_|shared_library_|every_extern|every_header|committed_header|header_compiles|meshio_|flopy_)' "$log" | sed 's/^test /  /' || true
+grep -E '^test (c_|fortran_|mpi_|valgrind_|docs_|shared_library_|every_extern|every_header|committed_header|header_compiles|meshio_|flopy_)' "$log" | sed 's/^test /  /' || true
 grep -E '^     Running|^   Doc-tests' "$log" | sed 's/^ *//; s/^/  /' || true
 passed=0
 failed=0

@@ -137,7 +137,12 @@ fn c_compiler() -> Command {
     tool.to_command()
 }
 
-fn run_checked(mut command: Command, what: &str) -> String {
+fn run_checked(command: Command, what: &str) -> String {
+    run_checked_within(command, what, RUN_LIMIT)
+}
+
+/// As [`run_checked`], with the run killed and reported after `limit`.
+fn run_checked_within(mut command: Command, what: &str, limit: Duration) -> String {
     // The program and its arguments (not the environment the cc crate sets).
     let printed = std::iter::once(command.get_program())
         .chain(command.get_args())
@@ -154,10 +159,10 @@ fn run_checked(mut command: Command, what: &str) -> String {
     loop {
         match child.try_wait().expect("wait on child") {
             Some(_) => break,
-            None if started.elapsed() > RUN_LIMIT => {
+            None if started.elapsed() > limit => {
                 let _ = child.kill();
                 let _ = child.wait();
-                panic!("{what}: {printed} ran longer than {RUN_LIMIT:?}");
+                panic!("{what}: {printed} ran longer than {limit:?}");
             }
             None => std::thread::sleep(Duration::from_millis(20)),
         }
@@ -548,6 +553,79 @@ fn fortran_groundwater_static() {
 #[test]
 fn fortran_groundwater_shared() {
     run_fortran_driver(Linkage::Shared);
+}
+
+/// The MPI drivers may take this long in all (three ranks on a shared machine
+/// take about a second).
+const MPI_RUN_LIMIT: Duration = Duration::from_secs(120);
+/// What to install when an MPI tool is missing.
+const MPI_PACKAGES: &str = "install an MPI: apt-get install openmpi-bin libopenmpi-dev \
+     (or mpich libmpich-dev); ./run-tests.sh does";
+
+/// An MPI compiler wrapper (`mpicc`, `mpif90`), checked to be there: a
+/// missing one fails the test, never skips it.
+fn mpi_tool(name: &str) -> String {
+    let works = Command::new(name)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(works, "`{name}` is missing: {MPI_PACKAGES}");
+    name.to_owned()
+}
+
+/// `mpirun -np <ranks>` with the options its flavour needs: Open MPI runs
+/// more ranks than cores only with --oversubscribe, and as root only with
+/// --allow-run-as-root; MPICH needs neither.
+fn mpirun(ranks: usize) -> Command {
+    let version = Command::new("mpirun")
+        .arg("--version")
+        .output()
+        .unwrap_or_else(|e| panic!("`mpirun` is missing ({e}): {MPI_PACKAGES}"));
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&version.stdout),
+        String::from_utf8_lossy(&version.stderr)
+    );
+    let mut command = Command::new("mpirun");
+    if text.contains("Open MPI") || text.contains("OpenRTE") {
+        command.args(["--oversubscribe", "--allow-run-as-root"]);
+    }
+    command.args(["-np", &ranks.to_string()]);
+    command
+}
+
+/// c_tests/mpi_domains.c, built with mpicc against libpsmesh.so, run on
+/// three ranks: each meshes its own domains of nine_domains.json, rank 0
+/// checks them bitwise against its whole-model run.
+#[test]
+fn mpi_domains_three_ranks() {
+    let source = format!("{MANIFEST_DIR}/c_tests/mpi_domains.c");
+    let out = scratch_dir("mpi").join("mpi_domains");
+    let mut command = Command::new(mpi_tool("mpicc"));
+    command
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-g"])
+        .arg(format!("-I{MANIFEST_DIR}/include"))
+        .arg(format!("-I{MANIFEST_DIR}/c_tests"))
+        .arg(&source)
+        .arg("-o")
+        .arg(&out)
+        .args(link_args(Linkage::Shared))
+        .arg("-lm");
+    run_checked(command, "compiling c_tests/mpi_domains.c with mpicc");
+    check_linkage(&out, Linkage::Shared);
+    let mut run = mpirun(3);
+    run.arg(&out).args(driver_args("mpi_domains"));
+    let output = run_checked_within(run, "mpirun -np 3 c_tests/mpi_domains", MPI_RUN_LIMIT);
+    assert!(
+        output.contains("mpi_domains: all checks passed"),
+        "{output}"
+    );
+    for rank in 0..3 {
+        assert!(
+            output.contains(&format!("rank {rank} meshed 3 domains")),
+            "{output}"
+        );
+    }
 }
 
 /// `nm -D libpsmesh.so`: every defined function is a `psm_` one, and every
