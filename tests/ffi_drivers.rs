@@ -628,6 +628,38 @@ fn mpi_domains_three_ranks() {
     }
 }
 
+/// fortran/tests/mpi_domains.f90 (mpi_f08), built with mpif90 with
+/// fortran/psmesh.f90 against libpsmesh.so, run on three ranks: each sends
+/// its domains' own meshes (psm_mesh_domain), rank 0 checks them bitwise
+/// against its whole-model run.
+#[test]
+fn mpi_fortran_domains_three_ranks() {
+    let dir = scratch_dir("mpi-fortran");
+    let out = dir.join("mpi_domains");
+    let mut command = Command::new(mpi_tool("mpif90"));
+    command
+        .args(["-std=f2008", "-Wall", "-Werror", "-g"])
+        .arg("-J")
+        .arg(&dir)
+        .arg(format!("{MANIFEST_DIR}/fortran/psmesh.f90"))
+        .arg(format!("{MANIFEST_DIR}/fortran/tests/mpi_domains.f90"))
+        .arg("-o")
+        .arg(&out)
+        .args(link_args(Linkage::Shared));
+    run_checked(
+        command,
+        "compiling fortran/tests/mpi_domains.f90 with mpif90",
+    );
+    check_linkage(&out, Linkage::Shared);
+    let mut run = mpirun(3);
+    run.arg(&out).arg(nine_domains());
+    let output = run_checked_within(run, "mpirun -np 3 fortran/tests/mpi_domains", MPI_RUN_LIMIT);
+    assert!(
+        output.contains("mpi_domains: all checks passed"),
+        "{output}"
+    );
+}
+
 /// `nm -D libpsmesh.so`: every defined function is a `psm_` one, and every
 /// function the header declares is there.
 #[test]
