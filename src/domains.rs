@@ -114,15 +114,14 @@ pub fn for_each<T: Send>(
     let queue = Mutex::new(order.into_iter());
     let results: Mutex<Vec<Option<Result<T, MeshError>>>> =
         Mutex::new((0..count).map(|_| None).collect());
-    let run = || loop {
-        // A poisoned lock means another worker panicked; the scope passes
-        // that panic on, so this one just stops.
-        let Some((k, domain)) = queue.lock().ok().and_then(|mut q| q.next()) else {
-            break;
-        };
-        let result = work(domain);
-        if let Ok(mut slots) = results.lock() {
-            slots[k] = Some(result);
+    // A poisoned lock means another worker panicked; the scope passes that
+    // panic on, so this one just stops.
+    let run = || {
+        while let Some((k, domain)) = queue.lock().ok().and_then(|mut q| q.next()) {
+            let result = work(domain);
+            if let Ok(mut slots) = results.lock() {
+                slots[k] = Some(result);
+            }
         }
     };
     std::thread::scope(|scope| {

@@ -76,9 +76,12 @@ fn one_two_four_and_eight_threads_give_bitwise_identical_meshes() {
     }
 }
 
+/// The bits of the node coordinates along one ring edge, keyed by (ring, edge).
+type RingEdgeNodes = ((u32, u32), Vec<[u64; 2]>);
+
 /// The node coordinates along every ring edge of `domain`, by (ring, edge).
-fn ring_edge_nodes(mesh: &Mesh, domain: i32) -> Vec<((u32, u32), Vec<[u64; 2]>)> {
-    let mut out: Vec<((u32, u32), Vec<[u64; 2]>)> = Vec::new();
+fn ring_edge_nodes(mesh: &Mesh, domain: i32) -> Vec<RingEdgeNodes> {
+    let mut out: Vec<RingEdgeNodes> = Vec::new();
     for e in mesh.boundary_edges.iter().filter(|e| e.domain == domain) {
         let xy = |n: u32| mesh.nodes[n as usize].map(f64::to_bits);
         match out.last_mut() {

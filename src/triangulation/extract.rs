@@ -34,12 +34,11 @@ impl Triangulation {
             }
         }
         let mut vertex_of_local: Vec<u32> = (0..RECTANGLE_VERTICES).collect();
-        for v in 0..RECTANGLE_VERTICES as usize {
-            local_of_vertex[v] = v as u32;
-        }
-        for v in RECTANGLE_VERTICES as usize..self.points.len() {
-            if local_of_vertex[v] == 0 {
-                local_of_vertex[v] = vertex_of_local.len() as u32;
+        for (v, slot) in local_of_vertex.iter_mut().enumerate() {
+            if v < RECTANGLE_VERTICES as usize {
+                *slot = v as u32;
+            } else if *slot == 0 {
+                *slot = vertex_of_local.len() as u32;
                 vertex_of_local.push(v as u32);
             }
         }
