@@ -82,6 +82,25 @@ pub fn insert_direct(
     alpha: f64,
     max_nodes: usize,
 ) -> Result<InteriorCounts, MeshError> {
+    insert_centroids(tri, max_nodes, |tri, t, p, m| {
+        let s = tri.triangle(t).v.map(|v| tri.spacing(v));
+        let (practical, spacing) = centroid_spacings(p, s, m, alpha);
+        (practical > s[0].min(s[1]).min(s[2])).then_some((spacing, None))
+    })
+}
+
+/// The loop both of the paper's methods share: every triangle of a domain
+/// proposes its centroid m, newest triangles first; `judge(tri, t, corners,
+/// m)` says whether the method accepts it and with which spacing (and, when
+/// it prepared m's cavity itself, whether that is star-shaped); an accepted
+/// centroid then meets the termination rule and is inserted, and its new
+/// triangles are queued. The loop ends when the queue is empty, when the
+/// vertex count reaches `max_nodes`, or after a bounded number of pops.
+pub(crate) fn insert_centroids(
+    tri: &mut Triangulation,
+    max_nodes: usize,
+    mut judge: impl FnMut(&mut Triangulation, u32, [DVec2; 3], DVec2) -> Option<(f64, Option<bool>)>,
+) -> Result<InteriorCounts, MeshError> {
     let mut counts = InteriorCounts::default();
     let mut queue: VecDeque<u32> = tri.live_triangles().collect();
     let pop_bound = 64usize.saturating_mul(max_nodes.max(queue.len()));
@@ -97,18 +116,16 @@ pub fn insert_direct(
             continue;
         }
         let p = tri.corners(t);
-        let s = tr.v.map(|v| tri.spacing(v));
         let m = (p[0] + p[1] + p[2]) / 3.0;
-        let (practical, spacing) = centroid_spacings(p, s, m, alpha);
-        if practical <= s[0].min(s[1]).min(s[2]) {
-            continue;
-        }
         // The floating-point centroid of a sliver may fall on or outside it.
         let inside = (0..3)
             .all(|i| orient2d(p[(i + 1) % 3], p[(i + 2) % 3], m) == Orientation::CounterClockwise);
         if !inside {
             continue;
         }
+        let Some((spacing, prepared)) = judge(tri, t, p, m) else {
+            continue;
+        };
         if near_constrained_edge(tri, t, p, m, spacing) {
             counts.rejected_near_boundary += 1;
             continue;
@@ -117,7 +134,10 @@ pub fn insert_direct(
             counts.budget_exhausted = true;
             break;
         }
-        let star = tri.prepare_cavity(m, t);
+        let star = match prepared {
+            Some(star) => star,
+            None => tri.prepare_cavity(m, t),
+        };
         insert_candidate(tri, t, m, spacing, star, &mut counts, &mut queue)?;
     }
     Ok(counts)

@@ -14,11 +14,9 @@
 //! paper's comparison, Fig. 7). psmesh's reading of the termination rule
 //! (III.F.3) is the same as for the direct method (see [`super`]).
 
-use super::{insert_candidate, near_constrained_edge, InteriorCounts};
+use super::{insert_centroids, InteriorCounts};
 use crate::error::MeshError;
-use crate::predicates::{orient2d, Orientation};
 use crate::triangulation::Triangulation;
-use std::collections::VecDeque;
 
 /// The practical spacing ps'(Pm) of eq. (12), the assigned spacing ps(Pm) of
 /// eq. (13) and ps(min) of the points `neighbours` that a new point at `m`
@@ -43,27 +41,7 @@ pub fn insert_pretest(
     tri: &mut Triangulation,
     max_nodes: usize,
 ) -> Result<InteriorCounts, MeshError> {
-    let mut counts = InteriorCounts::default();
-    let mut queue: VecDeque<u32> = tri.live_triangles().collect();
-    let pop_bound = 64usize.saturating_mul(max_nodes.max(queue.len()));
-    let mut pops = 0usize;
-    while let Some(t) = queue.pop_back() {
-        pops += 1;
-        if pops > pop_bound {
-            counts.budget_exhausted = true;
-            break;
-        }
-        let tr = tri.triangle(t);
-        if !tr.is_alive() || tri.domain(t) == 0 {
-            continue;
-        }
-        let p = tri.corners(t);
-        let m = (p[0] + p[1] + p[2]) / 3.0;
-        let inside = (0..3)
-            .all(|i| orient2d(p[(i + 1) % 3], p[(i + 2) % 3], m) == Orientation::CounterClockwise);
-        if !inside {
-            continue;
-        }
+    insert_centroids(tri, max_nodes, |tri, t, _, m| {
         // Step (2): suppose Pm is inserted; its cavity gives the points P'i.
         let star = tri.prepare_cavity(m, t);
         let spacings = if star {
@@ -73,25 +51,13 @@ pub fn insert_pretest(
                     .map(|u| (tri.point(u), tri.spacing(u))),
             )
         } else {
-            cavity_spacings(m, tr.v.iter().map(|&u| (tri.point(u), tri.spacing(u))))
+            let corners = tri.triangle(t).v;
+            cavity_spacings(m, corners.iter().map(|&u| (tri.point(u), tri.spacing(u))))
         };
-        let Some((practical, spacing, smallest)) = spacings else {
-            continue;
-        };
-        if practical <= smallest {
-            continue; // eq. (12) against ps(min): rejected
-        }
-        if near_constrained_edge(tri, t, p, m, spacing) {
-            counts.rejected_near_boundary += 1;
-            continue;
-        }
-        if tri.vertex_count() >= max_nodes {
-            counts.budget_exhausted = true;
-            break;
-        }
-        insert_candidate(tri, t, m, spacing, star, &mut counts, &mut queue)?;
-    }
-    Ok(counts)
+        let (practical, spacing, smallest) = spacings?;
+        // eq. (12) against ps(min): accepted above it.
+        (practical > smallest).then_some((spacing, Some(star)))
+    })
 }
 
 #[cfg(test)]
