@@ -265,24 +265,8 @@ fn check_resolution(
     };
     let below =
         |points: Vec<u32>, detail: String| GeometryError::BelowResolution { points, detail };
-    let mut order: Vec<u32> = (0..g.points.len() as u32)
-        .filter(|&i| used[i as usize])
-        .collect();
-    let key = |i: u32| {
-        let p = checker.at(i);
-        (p.x + 0.0, p.y + 0.0)
-    };
-    order.sort_by(|&a, &b| {
-        let (ka, kb) = (key(a), key(b));
-        ka.0.total_cmp(&kb.0)
-            .then(ka.1.total_cmp(&kb.1))
-            .then(a.cmp(&b))
-    });
-    for pair in order.windows(2) {
-        if key(pair[0]) == key(pair[1]) {
-            let (a, b) = (pair[0].min(pair[1]), pair[0].max(pair[1]));
-            return Err(below(vec![a, b], format!("points {a} and {b} coincide")));
-        }
+    if let Some((a, b, _)) = rules::first_coincident_pair(used, |i| checker.at(i)) {
+        return Err(below(vec![a, b], format!("points {a} and {b} coincide")));
     }
     for info in rings {
         let (p0, p1) = (info.points[0], info.points[1]);

@@ -5,6 +5,7 @@
 use super::exact::{box_within, Checker};
 use super::{CcwRing, RingInfo, Side};
 use crate::geometry::{Geometry, GeometryError};
+use glam::DVec2;
 use std::collections::HashMap;
 
 /// An embedded line refers to existing points and has at least two of them.
@@ -147,14 +148,18 @@ pub(super) fn check_point_values(g: &Geometry) -> Result<(), GeometryError> {
     Ok(())
 }
 
-/// Rule group 2b: no two used point indices at the same place.
-pub(super) fn check_coincident(g: &Geometry, used: &[bool]) -> Result<(), GeometryError> {
+/// The first two used points (lowest indices first) at the same place by
+/// `at`, with that place; -0.0 and 0.0 are the same place.
+pub(super) fn first_coincident_pair(
+    used: &[bool],
+    at: impl Fn(u32) -> DVec2,
+) -> Option<(u32, u32, DVec2)> {
     // `+ 0.0` turns -0.0 into 0.0, so that total_cmp sorts equal places together.
     let key = |i: u32| {
-        let p = &g.points[i as usize];
+        let p = at(i);
         (p.x + 0.0, p.y + 0.0)
     };
-    let mut order: Vec<u32> = (0..g.points.len() as u32)
+    let mut order: Vec<u32> = (0..used.len() as u32)
         .filter(|&i| used[i as usize])
         .collect();
     order.sort_by(|&a, &b| {
@@ -163,18 +168,33 @@ pub(super) fn check_coincident(g: &Geometry, used: &[bool]) -> Result<(), Geomet
             .then(ka.1.total_cmp(&kb.1))
             .then(a.cmp(&b))
     });
-    for pair in order.windows(2) {
+    order.windows(2).find_map(|pair| {
         let (ka, kb) = (key(pair[0]), key(pair[1]));
-        if ka == kb {
-            return Err(GeometryError::CoincidentPoints {
-                first: pair[0].min(pair[1]),
-                second: pair[0].max(pair[1]),
-                x: ka.0,
-                y: ka.1,
-            });
-        }
+        (ka == kb).then(|| {
+            (
+                pair[0].min(pair[1]),
+                pair[0].max(pair[1]),
+                DVec2::new(ka.0, ka.1),
+            )
+        })
+    })
+}
+
+/// Rule group 2b: no two used point indices at the same place.
+pub(super) fn check_coincident(g: &Geometry, used: &[bool]) -> Result<(), GeometryError> {
+    let at = |i: u32| {
+        let p = &g.points[i as usize];
+        DVec2::new(p.x, p.y)
+    };
+    match first_coincident_pair(&used[..g.points.len().min(used.len())], at) {
+        Some((first, second, p)) => Err(GeometryError::CoincidentPoints {
+            first,
+            second,
+            x: p.x,
+            y: p.y,
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// Rule group 4b: rings meeting at a shared point touch there but do not cross.
