@@ -92,6 +92,7 @@ module psmesh
      integer(c_int64_t) :: smoothing_refused
      integer(c_int64_t) :: flips
      integer(c_int64_t) :: curved_segments
+     integer(c_int64_t) :: line_splits
      integer(c_int64_t) :: nodes
      integer(c_int64_t) :: triangles
      integer(c_int32_t) :: budget_exhausted

@@ -13,7 +13,7 @@
  * The ABI version returned by `psm_abi_version`: raised whenever a function,
  * struct or status of this header changes meaning or layout.
  */
-#define PSM_ABI_VERSION 1
+#define PSM_ABI_VERSION 2
 
 /**
  * What `psm_mesh_neighbors` writes across a mesh-boundary edge, whatever the
@@ -253,6 +253,10 @@ typedef struct psm_report {
    * Curved segments of the boundary, each meshed on its interpolating B-spline.
    */
   int64_t curved_segments;
+  /**
+   * Embedded lines split at a point lying on them (a well on a river).
+   */
+  int64_t line_splits;
   /**
    * Nodes in the mesh.
    */

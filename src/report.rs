@@ -54,6 +54,8 @@ pub struct Report {
     /// Curved segments of the boundary, each meshed on its interpolating
     /// B-spline (III.C).
     pub curved_segments: usize,
+    /// Embedded lines split at a point lying on them (a well on a river).
+    pub line_splits: usize,
     /// True when [`crate::Options::max_nodes`] stopped interior point insertion.
     pub budget_exhausted: bool,
     /// Nodes in the mesh.

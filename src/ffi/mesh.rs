@@ -59,6 +59,8 @@ pub struct psm_report {
     pub flips: i64,
     /// Curved segments of the boundary, each meshed on its interpolating B-spline.
     pub curved_segments: i64,
+    /// Embedded lines split at a point lying on them (a well on a river).
+    pub line_splits: i64,
     /// Nodes in the mesh.
     pub nodes: i64,
     /// Triangles in the mesh.
@@ -101,6 +103,7 @@ impl From<&Report> for psm_report {
             smoothing_refused: count(report.smoothing_refused),
             flips: count(report.flips),
             curved_segments: count(report.curved_segments),
+            line_splits: count(report.line_splits),
             nodes: count(report.nodes),
             triangles: count(report.triangles),
             budget_exhausted: i32::from(report.budget_exhausted),

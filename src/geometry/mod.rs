@@ -149,6 +149,20 @@ pub struct ValidDomain {
     pub rings: Vec<ValidRing>,
 }
 
+/// A point found exactly inside a segment of an embedded line that did not
+/// list it; validation splits the line there (a well on a river).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub struct LineSplit {
+    /// The embedded line.
+    pub line: u32,
+    /// The segment's first point, as the user gave the line.
+    pub from: u32,
+    /// The segment's second point.
+    pub to: u32,
+    /// The point on it, now a point of the line.
+    pub point: u32,
+}
+
 /// A geometry that passed every rule: what the mesher consumes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValidGeometry {
@@ -165,6 +179,9 @@ pub struct ValidGeometry {
     pub curved_edges: usize,
     /// The boundary cut into segments at special corner points (III.C).
     pub segmentation: Segmentation,
+    /// Embedded lines split at points lying on them (segment positions of a
+    /// split line count the new points).
+    pub line_splits: Vec<LineSplit>,
     /// Lower-left corner of the bounding box of all referenced points.
     pub min: [f64; 2],
     /// Upper-right corner of the bounding box of all referenced points.

@@ -57,6 +57,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     let started = Instant::now();
     let mut report = Report {
         curved_segments: valid.segmentation.curved.len(),
+        line_splits: valid.line_splits.len(),
         ..Report::default()
     };
     let mut clock = Instant::now();

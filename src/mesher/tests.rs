@@ -63,6 +63,7 @@ pub(crate) mod cases {
             embedded_points: vec![],
             curved_edges: 0,
             segmentation: Default::default(),
+            line_splits: Vec::new(),
             min,
             max,
         }

@@ -39,7 +39,7 @@ mod rules;
 
 pub(in crate::geometry) use rules::check_embedded_line_shape;
 
-use super::{CrossingPlace, Geometry, GeometryError, ValidGeometry};
+use super::{CrossingPlace, Geometry, GeometryError, LineSplit, ValidGeometry};
 use crate::predicates::{unit_scale, LocalFrame, Orientation};
 use crossings::check_crossings;
 use edge_graph::build_edge_graph;
@@ -108,7 +108,47 @@ struct Segment {
 pub(crate) fn validate(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
     check_structure(g)?;
     check_point_values(g)?;
+    let splits = rules::points_on_embedded_lines(g);
+    if splits.is_empty() {
+        return validate_checked(g, Vec::new());
+    }
+    // A well on a river (an embedded point, or another line's point, lying
+    // exactly on an embedded segment that does not list it) splits the
+    // segment there, as the user drew it.
+    let mut repaired = g.clone();
+    for (line, lines) in repaired.embedded.lines.iter_mut().enumerate() {
+        let mut k = 0;
+        while k + 1 < lines.len() {
+            let (a, b) = (lines[k], lines[k + 1]);
+            let at = |i: u32| {
+                let p = &g.points[i as usize];
+                glam::DVec2::new(p.x, p.y)
+            };
+            let pa = at(a);
+            let mut inside: Vec<u32> = splits
+                .iter()
+                .filter(|s| s.line == line as u32 && s.from == a && s.to == b)
+                .map(|s| s.point)
+                .collect();
+            inside.sort_by(|&p, &q| {
+                pa.distance_squared(at(p))
+                    .total_cmp(&pa.distance_squared(at(q)))
+                    .then(p.cmp(&q))
+            });
+            inside.dedup();
+            let count = inside.len();
+            for (j, p) in inside.into_iter().enumerate() {
+                lines.insert(k + 1 + j, p);
+            }
+            k += count + 1;
+        }
+    }
+    check_structure(&repaired)?;
+    validate_checked(&repaired, splits)
+}
 
+/// [`validate`] on a geometry whose structure and point values passed.
+fn validate_checked(g: &Geometry, splits: Vec<LineSplit>) -> Result<ValidGeometry, GeometryError> {
     let mut used = vec![false; g.points.len()];
     let mut is_ring_point = vec![false; g.points.len()];
     for domain in &g.domains {
@@ -235,6 +275,7 @@ pub(crate) fn validate(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
     let segmentation = super::segments::segment(&edges, g.points.len());
     Ok(ValidGeometry {
         points: g.points.clone(),
+        line_splits: splits,
         segmentation,
         edges,
         domains,
