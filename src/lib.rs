@@ -36,6 +36,7 @@ pub mod export;
 #[allow(unsafe_code)]
 pub mod ffi;
 pub mod geometry;
+mod grading;
 mod interior;
 pub mod mesh;
 pub mod mesher;

@@ -3,7 +3,7 @@
 //! ```text
 //! psmesh mesh GEOMETRY.json [-o OUT.{vtu,msh,node,disv,svg}]... [--format F]
 //!             [--method direct] [--alpha A] [--smooth N] [--spacing-factor F]
-//!             [--json] [--quiet] [writer options]
+//!             [--gradation G] [--json] [--quiet] [writer options]
 //! psmesh check GEOMETRY.json [--json]
 //! psmesh info MESH.{vtu,msh,node} [--json]
 //! psmesh --version
@@ -88,6 +88,11 @@ struct MeshArgs {
     /// Multiply every input spacing by F (> 0), as Gmsh's -clscale does.
     #[arg(long, value_name = "F", default_value_t = Options::default().spacing_factor, allow_negative_numbers = true)]
     spacing_factor: f64,
+
+    /// Spacing gradation G: the spacing grows by at most G per unit length
+    /// away from finer spacings (|grad h| <= G); 0 is off, otherwise in (0, 10].
+    #[arg(long, value_name = "G", default_value_t = Options::default().gradation, allow_negative_numbers = true)]
+    gradation: f64,
 
     /// Worker threads for the per-domain stages (0: one per core); the mesh
     /// is bitwise the same for any number.
@@ -310,6 +315,7 @@ impl MeshArgs {
             alpha: self.alpha,
             smoothing_iterations: self.smooth as u32,
             spacing_factor: self.spacing_factor,
+            gradation: self.gradation,
             boundary_method: match self.boundary {
                 BoundaryArg::Equidistributed => BoundaryMethod::Equidistributed,
                 BoundaryArg::Halving => BoundaryMethod::Halving,

@@ -15,6 +15,7 @@ use crate::boundary::{insert_boundary_points, BoundarySettings};
 use crate::domains;
 use crate::error::MeshError;
 use crate::geometry::{Geometry, ValidGeometry};
+use crate::grading::{grade_interior_spacing, grade_spacing};
 use crate::interior::{clean_up, insert_direct, insert_frontal, insert_pretest};
 use crate::mesh::Mesh;
 use crate::recovery::{recover_lost_edges, remove_exterior, remove_pseudo_points, RecoveryCounts};
@@ -43,6 +44,10 @@ pub fn generate_valid(valid: &ValidGeometry, options: &Options) -> Result<Mesh, 
 
 /// The smallest angle, degrees, the quality method's clean-up aims at.
 const QUALITY_ANGLE_BAR_DEG: f64 = 30.0;
+
+/// Rounds of interior grading and refinement after the first insertion
+/// (`Options::gradation`).
+const GRADATION_ROUNDS: usize = 8;
 
 /// Time since the last lap, in seconds; restarts the clock.
 fn lap(clock: &mut Instant) -> f64 {
@@ -105,6 +110,10 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     report.pseudo_points_left = recovery.pseudo_points_left;
     report.times.recovery = lap(&mut clock);
 
+    // Spacing gradation on the whole model's table, so that every domain,
+    // and a run over some of them, sees the same spacings on shared nodes.
+    grade_spacing(&mut tri, options.gradation);
+
     // III.G: from here on every domain has a table of its own, refined,
     // smoothed and flipped independently on the worker threads.
     // The node budget, before any large allocation (`output::expected_*`).
@@ -128,11 +137,28 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
                 .saturating_sub(d.tri.vertex_count())
                 .min(budget - d.tri.vertex_count()),
         );
-        let counts = match options.method {
-            InteriorMethod::Direct => insert_direct(&mut d.tri, options.alpha, budget)?,
-            InteriorMethod::PreTest => insert_pretest(&mut d.tri, budget)?,
-            InteriorMethod::Quality => insert_frontal(&mut d.tri, budget)?,
+        let insert = |tri: &mut Triangulation| match options.method {
+            InteriorMethod::Direct => insert_direct(tri, options.alpha, budget),
+            InteriorMethod::PreTest => insert_pretest(tri, budget),
+            InteriorMethod::Quality => insert_frontal(tri, budget),
         };
+        let mut counts = insert(&mut d.tri)?;
+        // The new points got interpolated spacings, which may grow faster
+        // than the gradation along the new edges: grade the interior
+        // spacings and refine again, a bounded number of rounds.
+        for _ in 0..GRADATION_ROUNDS {
+            if options.gradation == 0.0
+                || counts.budget_exhausted
+                || grade_interior_spacing(&mut d.tri, options.gradation) == 0
+            {
+                break;
+            }
+            let more = insert(&mut d.tri)?;
+            counts.inserted += more.inserted;
+            counts.rejected_near_boundary += more.rejected_near_boundary;
+            counts.rejected_too_close += more.rejected_too_close;
+            counts.budget_exhausted |= more.budget_exhausted;
+        }
         let new_of_old = d.tri.reorder_spatially();
         d.renumber(&new_of_old);
         Ok((counts, budget))

@@ -110,6 +110,33 @@ pub struct Options {
     /// exactly the triangles of those domains, that the whole-model run
     /// gives: MPI ranks can mesh their own domains without communicating.
     pub domains: Vec<i32>,
+    /// Spacing gradation g: after the boundary stage every node's spacing
+    /// is lowered to the smallest `h_j + g * d` over the nodes j, `d` the
+    /// distance along the edges, so the spacing grows by at most g per
+    /// unit length (|grad h| <= g, as JIGSAW's and Gmsh's size-field
+    /// smoothing) and a fine well spacing beside a coarse one grows in
+    /// steps. Only spacings are lowered (input points' too); no node moves.
+    /// The boundary stage's table is graded exactly; interior points get
+    /// interpolated spacings, so the interior spacings are graded again and
+    /// refined, up to 8 rounds, while boundary nodes keep theirs (shared
+    /// nodes stay the same in every domain); edges from a boundary node,
+    /// and nodes moved by smoothing, may still exceed g (up to about 2 g).
+    /// 0 turns it off; otherwise in (0, 10]. Default: 0 (off).
+    ///
+    /// Off because the measurement shows no consistent gain on the shared
+    /// cases (`cargo run --release --example gradation_study`; g: nodes,
+    /// smallest angle, mean radius ratio, tau; direct method):
+    /// `aquifer_utm` (wells of 10 m, 400 m elsewhere) 0: 8921, 22.7, 0.946,
+    /// 0.873; 0.2: 9577, 24.0, 0.946, 0.873; 0.3: 9123, 22.7, 0.947, 0.873;
+    /// 0.5: 8923, 22.7, 0.946, 0.873; quality method 0: 10474, 29.1, 0.981;
+    /// 0.2: 12238, 33.4, 0.982; 0.3: 11444, 29.3, 0.982; 0.5: 10474, 32.7,
+    /// 0.981. `nine_domains` is unchanged by every g (its spacings already
+    /// grow slower than 0.2). The equidistributed boundary points already
+    /// grade the spacing along every edge, and the interpolated interior
+    /// spacing grows linearly between them, so the option pays (up to 17 %
+    /// more nodes for a few degrees of smallest angle) only where a fine
+    /// point sits next to a coarse boundary.
+    pub gradation: f64,
 }
 
 impl Default for Options {
@@ -126,6 +153,7 @@ impl Default for Options {
             min_points_per_turn: 0.0,
             threads: 0,
             domains: Vec::new(),
+            gradation: 0.0,
         }
     }
 }
@@ -178,6 +206,10 @@ impl Options {
         let n = self.min_points_per_turn;
         if !(n == 0.0 || (1.0..=10_000.0).contains(&n)) {
             return bad("min_points_per_turn", n, "must be 0 (off) or in [1, 10000]");
+        }
+        let g = self.gradation;
+        if !(g == 0.0 || (g > 0.0 && g <= 10.0)) {
+            return bad("gradation", g, "must be 0 (off) or in (0, 10]");
         }
         Ok(())
     }

@@ -289,6 +289,12 @@ impl Triangulation {
         self.spacing[v as usize]
     }
 
+    /// Sets the point spacing of vertex `v` (the gradation lowers it).
+    #[inline]
+    pub fn set_spacing(&mut self, v: u32, spacing: f64) {
+        self.spacing[v as usize] = spacing;
+    }
+
     /// What vertex `v` stands for.
     #[inline]
     pub fn kind(&self, v: u32) -> VertexKind {
