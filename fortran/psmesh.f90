@@ -45,6 +45,8 @@ module psmesh
   integer, parameter, public :: PSM_PARSE = 9
   !> Written by psm_mesh_neighbors across a mesh-boundary edge, for either base.
   integer(c_int32_t), parameter, public :: PSM_NO_NEIGHBOR = -1_c_int32_t
+  !> Bins of psm_quality_summary_t%min_angle_histogram (5 degrees each, 0 to 60).
+  integer, parameter, public :: PSM_QUALITY_HISTOGRAM_BINS = 12
   !> The direct interior-point method (paper III.F.1, eq. (10)-(11)).
   integer, parameter, public :: PSM_METHOD_DIRECT = 0
   !> The pre-test interior-point method (paper III.F.2, eq. (12)-(13)).
@@ -105,6 +107,37 @@ module psmesh
      real(c_double) :: time_total
   end type psm_report_t
 
+  !> The quality summary of a mesh or of one domain (psm_quality_summary in
+  !> psmesh.h, 304 bytes), filled by psm_mesh_quality_summary: counts >= 0,
+  !> angles in degrees, edge lengths l relative to the wanted spacing s.
+  type, bind(C), public :: psm_quality_summary_t
+     integer(c_int32_t) :: domain                 !< the domain, 0 for the whole mesh
+     integer(c_int32_t) :: reserved               !< always 0 (alignment)
+     integer(c_int64_t) :: triangles
+     integer(c_int64_t) :: edges                  !< unique edges
+     integer(c_int64_t) :: degenerate_triangles   !< zero area
+     integer(c_int64_t) :: inverted_triangles     !< clockwise
+     integer(c_int64_t) :: degenerate_edges       !< no usable length or spacing
+     integer(c_int64_t) :: triangles_below_30_deg !< smallest angle below 30 degrees
+     integer(c_int64_t) :: triangles_at_sharp_corners !< touching a corner below 60 degrees
+     integer(c_int64_t) :: triangles_below_30_deg_away_from_sharp_corners
+     real(c_double) :: min_angle_deg
+     real(c_double) :: max_angle_deg
+     real(c_double) :: mean_min_angle_deg
+     real(c_double) :: min_radius_ratio           !< 2 r_in / R_circ, 1 = equilateral
+     real(c_double) :: mean_radius_ratio
+     real(c_double) :: tau                        !< spacing efficiency, 1 = every edge s long
+     real(c_double) :: min_length_ratio           !< smallest l/s
+     real(c_double) :: max_length_ratio           !< largest l/s
+     real(c_double) :: edges_within_band          !< share of edges with l/s in [0.7, 1.4]
+     real(c_double) :: min_angle_away_from_sharp_corners_deg
+     real(c_double) :: total_area
+     real(c_double) :: min_angle_percentiles_deg(3) !< percentiles 1, 5, 50
+     real(c_double) :: radius_ratio_percentiles(3)  !< percentiles 1, 5, 50
+     !> bin k: smallest angle in [5(k-1), 5k) degrees, 60 in the last bin
+     integer(c_int64_t) :: min_angle_histogram(PSM_QUALITY_HISTOGRAM_BINS)
+  end type psm_quality_summary_t
+
   public :: psm_geometry_create, psm_geometry_destroy, psm_read_json, psm_validate
   public :: psm_add_point, psm_add_points, psm_add_domain, psm_add_ring, psm_add_curved_ring
   public :: psm_add_embedded_point, psm_add_embedded_line
@@ -121,6 +154,7 @@ module psmesh
   public :: psm_set_threads, psm_get_threads, psm_set_domains, psm_get_domains, psm_mesh_domain
   public :: psm_last_error, psm_status_text, psm_library_version, psm_library_abi_version
   public :: psm_mesh_write
+  public :: psm_mesh_quality_summary, psm_mesh_element_quality
 
   !> Sets the node budget; takes a default (c_int32_t) or a c_int64_t integer.
   interface psm_set_max_nodes
@@ -504,6 +538,51 @@ module psmesh
        type(psm_report_t), intent(out) :: report
        integer(c_int) :: status
      end function c_psm_mesh_report
+
+     function c_psm_mesh_quality_summary(mesh, domain, summary) &
+          bind(C, name="psm_mesh_quality_summary") result(status)
+       import :: c_ptr, c_int, c_int32_t, psm_quality_summary_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), value :: domain
+       type(psm_quality_summary_t), intent(inout) :: summary
+       integer(c_int) :: status
+     end function c_psm_mesh_quality_summary
+
+     function c_psm_mesh_triangle_min_angles(mesh, values, capacity) &
+          bind(C, name="psm_mesh_triangle_min_angles") result(status)
+       import :: c_ptr, c_int, c_size_t, c_double
+       type(c_ptr), value :: mesh
+       real(c_double), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_triangle_min_angles
+
+     function c_psm_mesh_triangle_max_angles(mesh, values, capacity) &
+          bind(C, name="psm_mesh_triangle_max_angles") result(status)
+       import :: c_ptr, c_int, c_size_t, c_double
+       type(c_ptr), value :: mesh
+       real(c_double), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_triangle_max_angles
+
+     function c_psm_mesh_triangle_radius_ratios(mesh, values, capacity) &
+          bind(C, name="psm_mesh_triangle_radius_ratios") result(status)
+       import :: c_ptr, c_int, c_size_t, c_double
+       type(c_ptr), value :: mesh
+       real(c_double), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_triangle_radius_ratios
+
+     function c_psm_mesh_triangle_jacobians(mesh, values, capacity) &
+          bind(C, name="psm_mesh_triangle_jacobians") result(status)
+       import :: c_ptr, c_int, c_size_t, c_double
+       type(c_ptr), value :: mesh
+       real(c_double), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_triangle_jacobians
      function c_psm_options_set_threads(options, value) &
           bind(C, name="psm_options_set_threads") result(status)
        import :: c_ptr, c_int, c_int32_t
@@ -1165,6 +1244,40 @@ contains
     integer, intent(out) :: ierr
     ierr = int(c_psm_mesh_report(mesh%ptr, report))
   end subroutine psm_mesh_report
+
+  !> The quality summary of domain `domain` (0: the whole mesh): angles,
+  !> radius ratios, tau, edge lengths, percentiles and the 5-degree histogram
+  !> of the smallest angles. A domain with no triangles in the mesh gives
+  !> ierr = PSM_INVALID_INDEX (psm_last_error() names it) and leaves
+  !> `summary` as it was.
+  subroutine psm_mesh_quality_summary(mesh, domain, summary, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer, intent(in) :: domain
+    type(psm_quality_summary_t), intent(inout) :: summary
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_mesh_quality_summary(mesh%ptr, int(domain, c_int32_t), summary))
+  end subroutine psm_mesh_quality_summary
+
+  !> Quality of each triangle, in triangle order: smallest and largest angle
+  !> (degrees), radius ratio 2 r_in / R_circ, and the Jacobian of eq. (7)-(8)
+  !> (twice the signed area, > 0 for a counter-clockwise triangle). The
+  !> wrapper allocates the arrays (the caller owns them); on failure none is
+  !> allocated.
+  subroutine psm_mesh_element_quality(mesh, min_angles, max_angles, radius_ratios, jacobians, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    real(c_double), allocatable, intent(out) :: min_angles(:), max_angles(:)
+    real(c_double), allocatable, intent(out) :: radius_ratios(:), jacobians(:)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    ierr = int(c_psm_mesh_triangle_count(mesh%ptr, count))
+    if (ierr /= PSM_OK) return
+    allocate (min_angles(count), max_angles(count), radius_ratios(count), jacobians(count))
+    ierr = int(c_psm_mesh_triangle_min_angles(mesh%ptr, min_angles, count))
+    if (ierr == PSM_OK) ierr = int(c_psm_mesh_triangle_max_angles(mesh%ptr, max_angles, count))
+    if (ierr == PSM_OK) ierr = int(c_psm_mesh_triangle_radius_ratios(mesh%ptr, radius_ratios, count))
+    if (ierr == PSM_OK) ierr = int(c_psm_mesh_triangle_jacobians(mesh%ptr, jacobians, count))
+    if (ierr /= PSM_OK) deallocate (min_angles, max_angles, radius_ratios, jacobians)
+  end subroutine psm_mesh_element_quality
 
   ! ---------------------------------------------------------------- domains
 

@@ -46,6 +46,12 @@
 #define PSM_METHOD_QUALITY 2
 
 /**
+ * Bins of `psm_quality_summary::min_angle_histogram`: 5 degrees each over
+ * the smallest angle's range [0, 60] degrees (60 itself goes into the last).
+ */
+#define PSM_QUALITY_HISTOGRAM_BINS 12
+
+/**
  * `psm_mesh_write` format: from the file name's extension (`.vtu`, `.msh`
  * = MSH 4.1, `.node` = Triangle, `.disv` = one cell per triangle, `.svg`).
  */
@@ -299,6 +305,117 @@ typedef struct psm_report {
    */
   double time_total;
 } psm_report;
+
+/**
+ * The quality summary of a mesh or of one domain, filled by
+ * `psm_mesh_quality_summary`. Plain data the caller owns (C struct, Fortran
+ * `bind(C)` derived type `psm_quality_summary_t`): no pointers, counts not
+ * negative, angles in degrees, lengths relative to the wanted spacing s
+ * (l/s); 304 bytes, no hidden padding.
+ */
+typedef struct psm_quality_summary {
+  /**
+   * The domain summarised, or 0 for the whole mesh.
+   */
+  int32_t domain;
+  /**
+   * Always 0; keeps the fields below 8-byte aligned without hidden padding.
+   */
+  int32_t reserved;
+  /**
+   * Number of triangles.
+   */
+  int64_t triangles;
+  /**
+   * Number of unique edges (an edge shared by two triangles counts once).
+   */
+  int64_t edges;
+  /**
+   * Triangles with zero area (or broken node indices / non-finite coordinates).
+   */
+  int64_t degenerate_triangles;
+  /**
+   * Triangles whose corners run clockwise (negative area).
+   */
+  int64_t inverted_triangles;
+  /**
+   * Edges without a usable length or spacing; each makes `tau` 0.
+   */
+  int64_t degenerate_edges;
+  /**
+   * Triangles with a smallest angle below 30 degrees.
+   */
+  int64_t triangles_below_30_deg;
+  /**
+   * Triangles touching a sharp corner: a boundary node where the triangles
+   * of one domain meet at a total angle below 60 degrees.
+   */
+  int64_t triangles_at_sharp_corners;
+  /**
+   * Triangles below 30 degrees that touch no sharp corner.
+   */
+  int64_t triangles_below_30_deg_away_from_sharp_corners;
+  /**
+   * Smallest interior angle over the triangles, degrees.
+   */
+  double min_angle_deg;
+  /**
+   * Largest interior angle over the triangles, degrees.
+   */
+  double max_angle_deg;
+  /**
+   * Mean over the triangles of each one's smallest angle, degrees.
+   */
+  double mean_min_angle_deg;
+  /**
+   * Smallest normalised radius ratio 2 r_in / R_circ (1: equilateral).
+   */
+  double min_radius_ratio;
+  /**
+   * Mean normalised radius ratio.
+   */
+  double mean_radius_ratio;
+  /**
+   * Spacing efficiency tau = exp(mean over unique edges of ln(min(l/s, s/l))),
+   * s the mean spacing of the edge's end nodes; 1: every edge exactly s long.
+   */
+  double tau;
+  /**
+   * Smallest l/s over the edges (0 without edges).
+   */
+  double min_length_ratio;
+  /**
+   * Largest l/s over the edges (0 without edges).
+   */
+  double max_length_ratio;
+  /**
+   * Share (0 to 1) of the edges with l/s in [0.7, 1.4].
+   */
+  double edges_within_band;
+  /**
+   * Smallest angle over the triangles touching no sharp corner, degrees.
+   */
+  double min_angle_away_from_sharp_corners_deg;
+  /**
+   * Total (absolute) area of the triangles, in the unit of x and y squared.
+   */
+  double total_area;
+  /**
+   * Percentiles 1, 5 and 50 of the triangles' smallest angles, degrees
+   * (nearest rank).
+   */
+  double min_angle_percentiles_deg[3];
+  /**
+   * Percentiles 1, 5 and 50 of the radius ratios.
+   */
+  double radius_ratio_percentiles[3];
+  /**
+   * Triangles per 5-degree bin of smallest angle: bin k holds [5k, 5k + 5)
+   * degrees, 60 in the last bin, degenerate triangles in bin 0. Sums to
+   * `triangles`.
+   */
+  int64_t min_angle_histogram[PSM_QUALITY_HISTOGRAM_BINS];
+} psm_quality_summary;
 
 #ifdef __cplusplus
 extern "C" {
@@ -1015,6 +1132,75 @@ enum psm_status psm_options_get_max_nodes(const struct psm_options *options,
  */
 enum psm_status psm_options_get_index_base(const struct psm_options *options,
                                            int32_t *out_index_base);
+
+/**
+ * Writes the quality summary of domain `domain` of `mesh` (0: the whole
+ * mesh) to `*out_summary`, a struct the caller owns. A domain id (other than
+ * 0) with no triangles in the mesh gives `PSM_INVALID_INDEX`, with
+ * `psm_last_error_message` naming it and the mesh's domains; nothing is
+ * written then. Takes time linear in the size of the mesh (plus a sort).
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_summary` must point to one
+ * `psm_quality_summary`.
+ */
+enum psm_status psm_mesh_quality_summary(const struct psm_mesh *mesh,
+                                         int32_t domain,
+                                         struct psm_quality_summary *out_summary);
+
+/**
+ * Copies the smallest interior angle of each triangle, degrees (0 for a
+ * degenerate triangle), into `out_values`, which holds `capacity` doubles
+ * (>= triangle count, else `PSM_BUFFER_TOO_SMALL` and nothing is written).
+ * The caller owns the array.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_values` must point to `capacity` doubles.
+ */
+enum psm_status psm_mesh_triangle_min_angles(const struct psm_mesh *mesh,
+                                             double *out_values,
+                                             size_t capacity);
+
+/**
+ * Copies the largest interior angle of each triangle, degrees (180 for a
+ * degenerate triangle), into `out_values`, which holds `capacity` doubles
+ * (>= triangle count, else `PSM_BUFFER_TOO_SMALL` and nothing is written).
+ * The caller owns the array.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_values` must point to `capacity` doubles.
+ */
+enum psm_status psm_mesh_triangle_max_angles(const struct psm_mesh *mesh,
+                                             double *out_values,
+                                             size_t capacity);
+
+/**
+ * Copies the normalised radius ratio 2 r_in / R_circ of each triangle (1
+ * for an equilateral triangle, 0 for a degenerate one) into `out_values`,
+ * which holds `capacity` doubles (>= triangle count, else
+ * `PSM_BUFFER_TOO_SMALL` and nothing is written). The caller owns the array.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_values` must point to `capacity` doubles.
+ */
+enum psm_status psm_mesh_triangle_radius_ratios(const struct psm_mesh *mesh,
+                                                double *out_values,
+                                                size_t capacity);
+
+/**
+ * Copies the Jacobian of eq. (7) and eq. (8) of each triangle,
+ * det [[xi - xk, yi - yk], [xj - xi, yj - yi]]: for a linear triangle the
+ * same at its three corners, twice its signed area (unit of x and y
+ * squared), > 0 for a counter-clockwise triangle. `out_values` holds
+ * `capacity` doubles (>= triangle count, else `PSM_BUFFER_TOO_SMALL` and
+ * nothing is written). The caller owns the array.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_values` must point to `capacity` doubles.
+ */
+enum psm_status psm_mesh_triangle_jacobians(const struct psm_mesh *mesh,
+                                            double *out_values,
+                                            size_t capacity);
 
 /**
  * Creates write options with the defaults: VTU encoding `PSM_VTU_AUTO`, no

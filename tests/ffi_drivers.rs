@@ -237,6 +237,7 @@ fn driver_args(driver: &str) -> Vec<String> {
             "{MANIFEST_DIR}/../shared/geometries/concave_slots.json"
         )],
         "domains" | "mpi_domains" => vec![nine_domains()],
+        "quality" => vec![nested_three()],
         "errors" => vec![scratch_dir(&format!("errors-{}", std::process::id()))
             .display()
             .to_string()],
@@ -248,6 +249,11 @@ fn driver_args(driver: &str) -> Vec<String> {
         ],
         _ => Vec::new(),
     }
+}
+
+/// The shared three nested squares (domains 1, 2, 3) of the quality drivers.
+fn nested_three() -> String {
+    format!("{MANIFEST_DIR}/../shared/geometries/nested_three.json")
 }
 
 /// The shared nine-domain case (3 x 3 blocks) of the domain drivers.
@@ -533,6 +539,31 @@ fn c_domains_shared() {
 #[test]
 fn valgrind_c_domains_shared() {
     run_c_driver_under_valgrind("domains");
+}
+
+#[test]
+fn c_quality_static() {
+    run_c_driver("quality", Linkage::Static);
+}
+
+#[test]
+fn c_quality_shared() {
+    run_c_driver("quality", Linkage::Shared);
+}
+
+#[test]
+fn valgrind_c_quality_shared() {
+    run_c_driver_under_valgrind("quality");
+}
+
+#[test]
+fn fortran_quality_static() {
+    run_fortran_program("quality", &[nested_three()], Linkage::Static);
+}
+
+#[test]
+fn fortran_quality_shared() {
+    run_fortran_program("quality", &[nested_three()], Linkage::Shared);
 }
 
 #[test]

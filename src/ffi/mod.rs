@@ -30,6 +30,7 @@ pub mod geometry;
 pub mod info;
 pub mod mesh;
 pub mod options;
+pub mod quality;
 pub mod write;
 
 pub use boundary::psm_status;
@@ -40,6 +41,7 @@ pub use info::{
 };
 pub use mesh::{psm_mesh, psm_report, PSM_NO_NEIGHBOR};
 pub use options::psm_options;
+pub use quality::{psm_quality_summary, PSM_QUALITY_HISTOGRAM_BINS};
 pub use write::psm_write_options;
 
 // The panic boundary relies on unwinding: with `panic = "abort"` a panic in the

@@ -914,3 +914,255 @@ fn a_domain_meshed_alone_equals_its_part_of_the_whole_mesh() {
         psm_geometry_free(geometry);
     }
 }
+
+#[test]
+fn quality_summary_layout_has_no_hidden_padding() {
+    use super::quality::psm_quality_summary;
+    use std::mem::{align_of, offset_of, size_of};
+    // 2 int32, 8 int64 counts, 11 doubles, 2 x 3 percentiles, 12 int64 bins:
+    // the C and Fortran drivers check the same size and offsets.
+    assert_eq!(
+        size_of::<psm_quality_summary>(),
+        2 * 4 + 8 * 8 + 11 * 8 + 6 * 8 + 12 * 8
+    );
+    assert_eq!(size_of::<psm_quality_summary>(), 304);
+    assert_eq!(align_of::<psm_quality_summary>(), 8);
+    assert_eq!(offset_of!(psm_quality_summary, triangles), 8);
+    assert_eq!(offset_of!(psm_quality_summary, min_angle_deg), 72);
+    assert_eq!(
+        offset_of!(psm_quality_summary, min_angle_percentiles_deg),
+        160
+    );
+    assert_eq!(offset_of!(psm_quality_summary, min_angle_histogram), 208);
+}
+
+/// The summary through the C ABI, for the whole mesh and each domain, is
+/// bitwise psmesh::quality::quality_summary, field by field.
+#[test]
+fn quality_summaries_through_the_abi_are_bitwise_the_core_ones() {
+    use super::quality::{psm_mesh_quality_summary, psm_quality_summary};
+    use crate::quality::quality_summary;
+    let geometry = two_squares();
+    let mesh = mesh_domains(geometry, 1, &[]).expect("two squares mesh");
+    let mut triangles_per_domain = 0;
+    for domain in [0, 1, 2] {
+        let mut got = psm_quality_summary::default();
+        // SAFETY: a live mesh and a writable struct.
+        let status = unsafe { psm_mesh_quality_summary(mesh, domain, &mut got) };
+        assert_eq!(status, psm_status::PSM_OK, "{}", last_error());
+        // SAFETY: a live mesh handle.
+        let want = quality_summary(unsafe { &(*mesh).inner }, domain);
+        let m = &want.mesh;
+        assert_eq!(got.domain, domain);
+        assert_eq!(got.reserved, 0);
+        assert!(got.triangles > 0);
+        let counts = [
+            (got.triangles, m.triangles),
+            (got.edges, m.edges),
+            (got.degenerate_triangles, m.degenerate_triangles),
+            (got.inverted_triangles, m.inverted_triangles),
+            (got.degenerate_edges, m.degenerate_edges),
+            (got.triangles_below_30_deg, want.triangles_below_bar),
+            (
+                got.triangles_at_sharp_corners,
+                want.triangles_at_sharp_corners,
+            ),
+            (
+                got.triangles_below_30_deg_away_from_sharp_corners,
+                want.triangles_below_bar_away_from_sharp_corners,
+            ),
+        ];
+        for (k, (a, b)) in counts.iter().enumerate() {
+            assert_eq!(*a, *b as i64, "domain {domain}, count {k}");
+        }
+        let doubles = [
+            (got.min_angle_deg, m.min_angle_deg),
+            (got.max_angle_deg, m.max_angle_deg),
+            (got.mean_min_angle_deg, m.mean_min_angle_deg),
+            (got.min_radius_ratio, m.min_radius_ratio),
+            (got.mean_radius_ratio, m.mean_radius_ratio),
+            (got.tau, m.spacing_efficiency),
+            (got.min_length_ratio, m.min_length_ratio),
+            (got.max_length_ratio, m.max_length_ratio),
+            (got.edges_within_band, want.edges_within_band),
+            (
+                got.min_angle_away_from_sharp_corners_deg,
+                want.min_angle_away_from_sharp_corners_deg,
+            ),
+            (got.total_area, m.total_area),
+            (
+                got.min_angle_percentiles_deg[0],
+                want.min_angle_percentiles_deg[0],
+            ),
+            (
+                got.min_angle_percentiles_deg[1],
+                want.min_angle_percentiles_deg[1],
+            ),
+            (
+                got.min_angle_percentiles_deg[2],
+                want.min_angle_percentiles_deg[2],
+            ),
+            (
+                got.radius_ratio_percentiles[0],
+                want.radius_ratio_percentiles[0],
+            ),
+            (
+                got.radius_ratio_percentiles[1],
+                want.radius_ratio_percentiles[1],
+            ),
+            (
+                got.radius_ratio_percentiles[2],
+                want.radius_ratio_percentiles[2],
+            ),
+        ];
+        for (k, (a, b)) in doubles.iter().enumerate() {
+            assert_eq!(a.to_bits(), b.to_bits(), "domain {domain}, double {k}");
+        }
+        for (k, (a, b)) in got
+            .min_angle_histogram
+            .iter()
+            .zip(&want.min_angle_histogram)
+            .enumerate()
+        {
+            assert_eq!(*a, *b as i64, "domain {domain}, bin {k}");
+        }
+        assert_eq!(got.min_angle_histogram.iter().sum::<i64>(), got.triangles);
+        // A unit square of domain 1 or 2 (area 1), both together (area 2).
+        let area = if domain == 0 { 2.0 } else { 1.0 };
+        assert!((got.total_area - area).abs() < 1e-12, "{}", got.total_area);
+        if domain != 0 {
+            triangles_per_domain += got.triangles;
+        }
+    }
+    let mut whole = psm_quality_summary::default();
+    // SAFETY: a live mesh and a writable struct; the mesh and geometry are freed once.
+    unsafe {
+        assert_eq!(
+            psm_mesh_quality_summary(mesh, 0, &mut whole),
+            psm_status::PSM_OK
+        );
+        psm_mesh_free(mesh);
+        psm_geometry_free(geometry);
+    }
+    assert_eq!(triangles_per_domain, whole.triangles);
+}
+
+/// The per-triangle arrays are bitwise psmesh::quality::element_qualities,
+/// and the Jacobians are twice the (positive) triangle areas.
+#[test]
+fn per_triangle_quality_arrays_are_bitwise_the_core_ones() {
+    use super::mesh::psm_mesh_triangle_count;
+    use super::quality::*;
+    use crate::quality::{element_qualities, element_quality};
+    let geometry = two_squares();
+    let mesh = mesh_domains(geometry, 0, &[]).expect("two squares mesh");
+    // SAFETY: a live mesh; every array holds `triangles` doubles.
+    unsafe {
+        let mut triangles = 0usize;
+        assert_eq!(
+            psm_mesh_triangle_count(mesh, &mut triangles),
+            psm_status::PSM_OK
+        );
+        let want = element_qualities(&(*mesh).inner);
+        assert_eq!(want.len(), triangles);
+        type Query = unsafe extern "C" fn(*const psm_mesh, *mut f64, usize) -> psm_status;
+        type Field = fn(&crate::quality::ElementQuality) -> f64;
+        let queries: [(Query, Field); 4] = [
+            (psm_mesh_triangle_min_angles, |e| e.min_angle_deg),
+            (psm_mesh_triangle_max_angles, |e| e.max_angle_deg),
+            (psm_mesh_triangle_radius_ratios, |e| e.radius_ratio),
+            (psm_mesh_triangle_jacobians, |e| e.jacobian),
+        ];
+        for (k, (query, field)) in queries.iter().enumerate() {
+            let mut got = vec![f64::NAN; triangles];
+            assert_eq!(query(mesh, got.as_mut_ptr(), got.len()), psm_status::PSM_OK);
+            for (t, (g, w)) in got.iter().zip(&want).enumerate() {
+                assert_eq!(g.to_bits(), field(w).to_bits(), "query {k}, triangle {t}");
+            }
+        }
+        let mut jacobians = vec![0.0; triangles];
+        assert_eq!(
+            psm_mesh_triangle_jacobians(mesh, jacobians.as_mut_ptr(), triangles),
+            psm_status::PSM_OK
+        );
+        for (t, j) in jacobians.iter().enumerate() {
+            let q = element_quality(&(*mesh).inner, t).expect("in range");
+            assert!(*j > 0.0, "triangle {t}: {j}");
+            assert_eq!(j.to_bits(), (2.0 * q.area).to_bits(), "triangle {t}");
+        }
+        psm_mesh_free(mesh);
+        psm_geometry_free(geometry);
+    }
+}
+
+#[test]
+fn quality_queries_refuse_null_unknown_domains_and_short_arrays_untouched() {
+    use super::quality::*;
+    let geometry = two_squares();
+    let mesh = mesh_domains(geometry, 0, &[]).expect("two squares mesh");
+    let sentinel = psm_quality_summary {
+        domain: 77,
+        triangles: -5,
+        ..psm_quality_summary::default()
+    };
+    // SAFETY: a live mesh; NULL only where the refusal is tested; short arrays sized as passed.
+    unsafe {
+        let mut out = sentinel;
+        assert_eq!(
+            psm_mesh_quality_summary(ptr::null(), 0, &mut out),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        assert!(last_error().contains("mesh"), "{}", last_error());
+        assert_eq!(
+            psm_mesh_quality_summary(mesh, 0, ptr::null_mut()),
+            psm_status::PSM_NULL_ARGUMENT
+        );
+        assert!(last_error().contains("out_summary"), "{}", last_error());
+        for domain in [3, -1] {
+            assert_eq!(
+                psm_mesh_quality_summary(mesh, domain, &mut out),
+                psm_status::PSM_INVALID_INDEX
+            );
+            let message = last_error();
+            assert!(message.contains(&format!("domain {domain} ")), "{message}");
+            assert!(message.contains("1, 2"), "{message}");
+            assert_eq!(out, sentinel);
+        }
+
+        let mut triangles = 0usize;
+        assert_eq!(
+            super::mesh::psm_mesh_triangle_count(mesh, &mut triangles),
+            psm_status::PSM_OK
+        );
+        type Query = unsafe extern "C" fn(*const psm_mesh, *mut f64, usize) -> psm_status;
+        let queries: [Query; 4] = [
+            psm_mesh_triangle_min_angles,
+            psm_mesh_triangle_max_angles,
+            psm_mesh_triangle_radius_ratios,
+            psm_mesh_triangle_jacobians,
+        ];
+        for query in queries {
+            let mut short = vec![-3.0; triangles - 1];
+            assert_eq!(
+                query(mesh, short.as_mut_ptr(), short.len()),
+                psm_status::PSM_BUFFER_TOO_SMALL
+            );
+            assert!(
+                last_error().contains(&format!("needs {triangles} values")),
+                "{}",
+                last_error()
+            );
+            assert!(short.iter().all(|&v| v == -3.0));
+            assert_eq!(
+                query(mesh, ptr::null_mut(), triangles),
+                psm_status::PSM_NULL_ARGUMENT
+            );
+            assert_eq!(
+                query(ptr::null(), short.as_mut_ptr(), short.len()),
+                psm_status::PSM_NULL_ARGUMENT
+            );
+        }
+        psm_mesh_free(mesh);
+        psm_geometry_free(geometry);
+    }
+}
