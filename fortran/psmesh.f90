@@ -149,6 +149,7 @@ module psmesh
   public :: psm_get_spacing_factor, psm_get_max_nodes, psm_get_index_base
   public :: psm_set_spline_degree, psm_get_spline_degree
   public :: psm_set_min_points_per_turn, psm_get_min_points_per_turn
+  public :: psm_set_gradation, psm_get_gradation
   public :: psm_generate, psm_mesh_destroy
   public :: psm_mesh_nodes, psm_mesh_spacing, psm_mesh_triangles, psm_mesh_domains
   public :: psm_mesh_neighbors, psm_mesh_boundary_edges, psm_mesh_report, psm_mesh_index_base
@@ -309,6 +310,22 @@ module psmesh
        real(c_double), value :: value
        integer(c_int) :: status
      end function c_psm_options_set_alpha
+
+     function c_psm_options_set_gradation(options, value) &
+          bind(C, name="psm_options_set_gradation") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_gradation
+
+     function c_psm_options_get_gradation(options, value) &
+          bind(C, name="psm_options_get_gradation") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_gradation
 
      function c_psm_options_set_spline_degree(options, value) &
           bind(C, name="psm_options_set_spline_degree") result(status)
@@ -935,6 +952,27 @@ contains
     integer, intent(out) :: ierr
     ierr = int(c_psm_options_set_alpha(options%ptr, alpha))
   end subroutine psm_set_alpha
+
+  !> Spacing gradation g: the spacing grows by at most g per unit of
+  !> distance between neighbouring nodes; 0 turns it off (the default),
+  !> otherwise g is in (0, 10]. Out of range: PSM_INVALID_ARGUMENT.
+  subroutine psm_set_gradation(options, gradation, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(in) :: gradation
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_gradation(options%ptr, gradation))
+  end subroutine psm_set_gradation
+
+  !> The spacing gradation g (0: off).
+  subroutine psm_get_gradation(options, gradation, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(out) :: gradation
+    integer, intent(out) :: ierr
+    real(c_double) :: value
+    gradation = 0.0_c_double
+    ierr = int(c_psm_options_get_gradation(options%ptr, value))
+    if (ierr == PSM_OK) gradation = value
+  end subroutine psm_get_gradation
 
   !> Degree of the interpolating B-splines of curved segments, in [1, 7];
   !> default 3 (cubic). Out of range: PSM_INVALID_ARGUMENT.

@@ -468,6 +468,25 @@ enum psm_status psm_options_get_min_points_per_turn(const struct psm_options *op
                                                     double *out_points_per_turn);
 
 /**
+ * Sets the spacing gradation g: the spacing may grow by at most g per unit
+ * of distance between neighbouring nodes (|grad h| <= g). 0 turns it off
+ * (the default); otherwise g is in (0, 10]. Out of range:
+ * `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
+enum psm_status psm_options_set_gradation(struct psm_options *options, double gradation);
+
+/**
+ * Writes the spacing gradation g (0: off) to `*out_gradation`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_gradation` must point to one `double`.
+ */
+enum psm_status psm_options_get_gradation(const struct psm_options *options, double *out_gradation);
+
+/**
  * Sets the number of worker threads for the per-domain stages (interior
  * points, smoothing), in [0, 1024]; 0 (the default) uses one per core. The
  * mesh is bitwise the same for every thread count. Out of range (negative

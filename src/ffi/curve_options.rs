@@ -1,6 +1,8 @@
-//! The options of curved boundaries: the degree of the interpolating
-//! B-splines and the curvature refinement (their Rust counterparts are
-//! `Options::spline_degree` and `Options::min_points_per_turn`).
+//! The options of the spacing field along curves and across the domain:
+//! the degree of the interpolating B-splines, the curvature refinement and
+//! the spacing gradation (their Rust counterparts are
+//! `Options::spline_degree`, `Options::min_points_per_turn` and
+//! `Options::gradation`).
 
 use super::boundary::{ffi_boundary, psm_status};
 use super::options::{psm_options, read, update};
@@ -85,4 +87,37 @@ pub unsafe extern "C" fn psm_options_get_min_points_per_turn(
             }
         }
     )
+}
+
+/// Sets the spacing gradation g: the spacing may grow by at most g per unit
+/// of distance between neighbouring nodes (|grad h| <= g). 0 turns it off
+/// (the default); otherwise g is in (0, 10]. Out of range:
+/// `PSM_INVALID_ARGUMENT`.
+///
+/// # Safety
+/// `options` must be a live handle not used by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_set_gradation(
+    options: *mut psm_options,
+    gradation: f64,
+) -> psm_status {
+    ffi_boundary!("psm_options_set_gradation", [options], {
+        // SAFETY: checked non-NULL by the boundary.
+        unsafe { update(options, |o| o.gradation = gradation) }
+    })
+}
+
+/// Writes the spacing gradation g (0: off) to `*out_gradation`.
+///
+/// # Safety
+/// `options` must be a live handle; `out_gradation` must point to one `double`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_get_gradation(
+    options: *const psm_options,
+    out_gradation: *mut f64,
+) -> psm_status {
+    ffi_boundary!("psm_options_get_gradation", [options, out_gradation], {
+        // SAFETY: both checked non-NULL; the caller guarantees the rest.
+        unsafe { read(options, out_gradation, |o| o.inner.gradation) }
+    })
 }

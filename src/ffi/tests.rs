@@ -540,6 +540,18 @@ fn curve_options_read_back_and_refuse_their_out_of_range_values() {
             psm_status::PSM_OK
         );
         assert_eq!(per_turn, 24.0);
+        let mut gradation = -1.0f64;
+        assert_eq!(psm_options_set_gradation(handle, 0.3), psm_status::PSM_OK);
+        assert_eq!(
+            psm_options_set_gradation(handle, 11.0),
+            psm_status::PSM_INVALID_ARGUMENT
+        );
+        assert!(last_error().contains("gradation"), "{}", last_error());
+        assert_eq!(
+            psm_options_get_gradation(handle, &mut gradation),
+            psm_status::PSM_OK
+        );
+        assert_eq!(gradation, 0.3);
         assert_eq!(
             psm_options_get_spline_degree(handle, ptr::null_mut()),
             psm_status::PSM_NULL_ARGUMENT
