@@ -53,41 +53,6 @@ fn bitwise_difference(a: &Mesh, b: &Mesh) -> Option<String> {
     })
 }
 
-/// First difference in triangles, neighbours, domains or boundary edges.
-fn connectivity_difference(a: &Mesh, b: &Mesh) -> Option<String> {
-    if a.triangles.len() != b.triangles.len() || a.nodes.len() != b.nodes.len() {
-        return Some(format!(
-            "sizes differ: {} / {} nodes, {} / {} triangles",
-            a.nodes.len(),
-            b.nodes.len(),
-            a.triangles.len(),
-            b.triangles.len()
-        ));
-    }
-    let differing = (0..a.triangles.len())
-        .filter(|&t| a.triangles[t] != b.triangles[t])
-        .count();
-    if differing > 0 {
-        let t = (0..a.triangles.len())
-            .find(|&t| a.triangles[t] != b.triangles[t])
-            .unwrap_or_default();
-        return Some(format!(
-            "{differing} triangles differ, first {t}: {:?} vs {:?}",
-            a.triangles[t], b.triangles[t]
-        ));
-    }
-    if a.neighbors != b.neighbors {
-        return Some("neighbors differ".into());
-    }
-    if a.triangle_domain != b.triangle_domain {
-        return Some("triangle_domain differs".into());
-    }
-    if a.boundary_edges != b.boundary_edges {
-        return Some("boundary_edges differ".into());
-    }
-    None
-}
-
 fn translated(geometry: &Geometry) -> Geometry {
     let mut moved = geometry.clone();
     for p in &mut moved.points {

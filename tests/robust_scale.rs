@@ -40,34 +40,6 @@ fn unscaled(mesh: &Mesh, k: i32) -> Mesh {
     m
 }
 
-fn connectivity_difference(a: &Mesh, b: &Mesh) -> Option<String> {
-    if a.nodes.len() != b.nodes.len() || a.triangles.len() != b.triangles.len() {
-        return Some(format!(
-            "sizes differ: {} / {} nodes, {} / {} triangles",
-            a.nodes.len(),
-            b.nodes.len(),
-            a.triangles.len(),
-            b.triangles.len()
-        ));
-    }
-    if let Some(t) = (0..a.triangles.len()).find(|&t| a.triangles[t] != b.triangles[t]) {
-        return Some(format!(
-            "triangle {t}: {:?} vs {:?}",
-            a.triangles[t], b.triangles[t]
-        ));
-    }
-    if a.neighbors != b.neighbors {
-        return Some("neighbors differ".into());
-    }
-    if a.triangle_domain != b.triangle_domain {
-        return Some("triangle_domain differs".into());
-    }
-    if a.boundary_edges != b.boundary_edges {
-        return Some("boundary_edges differ".into());
-    }
-    None
-}
-
 fn check_case(file: &str) {
     let base = shared_case(file);
     let reference = mesh_default(&base);
