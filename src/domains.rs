@@ -14,7 +14,7 @@
 //! whole-model run does, with the same nodes along every shared edge: an
 //! MPI rank can mesh its own domains without talking to the others.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
 use std::sync::Mutex;
 
@@ -34,6 +34,9 @@ pub struct DomainTable {
     /// For each vertex of `tri`: its vertex id in the boundary stage's
     /// table, or [`NO_VERTEX`] for a vertex the domain added itself.
     pub global: Vec<u32>,
+    /// The most vertices the table may reach (its own share of the node
+    /// budget, see `split`).
+    pub budget: usize,
 }
 
 impl DomainTable {
@@ -68,15 +71,22 @@ impl DomainTable {
     }
 }
 
-/// The tables of the domains `ids`, in that order.
-pub fn split(tri: &Triangulation, ids: &[i32]) -> Vec<DomainTable> {
+/// The tables of the domains `ids`, in that order; each may add
+/// `interior_budgets[id]` vertices to the ones it starts with.
+pub fn split(
+    tri: &Triangulation,
+    ids: &[i32],
+    interior_budgets: &BTreeMap<i32, usize>,
+) -> Vec<DomainTable> {
     ids.iter()
         .map(|&id| {
             let (table, global) = tri.extract_domain(id);
+            let budget = table.vertex_count() + interior_budgets.get(&id).copied().unwrap_or(0);
             DomainTable {
                 id,
                 tri: table,
                 global,
+                budget,
             }
         })
         .collect()

@@ -56,6 +56,16 @@ pub struct InteriorCounts {
     pub budget_exhausted: bool,
 }
 
+impl InteriorCounts {
+    /// Adds the counts of another pass over the same table.
+    pub fn absorb(&mut self, other: InteriorCounts) {
+        self.inserted += other.inserted;
+        self.rejected_near_boundary += other.rejected_near_boundary;
+        self.rejected_too_close += other.rejected_too_close;
+        self.budget_exhausted |= other.budget_exhausted;
+    }
+}
+
 /// The practical spacing ps'(Pm) of eq. (10) and the spacing ps(Pm) of
 /// eq. (11) of point `m` inside the triangle with corners `p` and spacings `s`.
 pub fn centroid_spacings(p: [DVec2; 3], s: [f64; 3], m: DVec2, alpha: f64) -> (f64, f64) {

@@ -5,22 +5,20 @@
 
 mod options;
 mod output;
+mod per_domain;
 
 pub use options::{BoundaryMethod, InteriorMethod, Options};
 
-use std::collections::BTreeMap;
 use std::time::Instant;
 
 use crate::boundary::{insert_boundary_points, BoundarySettings};
 use crate::domains;
 use crate::error::MeshError;
 use crate::geometry::{Geometry, ValidGeometry};
-use crate::grading::{grade_interior_spacing, grade_spacing};
-use crate::interior::{clean_up, insert_direct, insert_frontal, insert_pretest};
+use crate::grading::grade_spacing;
 use crate::mesh::Mesh;
 use crate::recovery::{recover_lost_edges, remove_exterior, remove_pseudo_points, RecoveryCounts};
 use crate::report::Report;
-use crate::smooth::{smooth, smooth_worst};
 use crate::triangulation::{Triangulation, VertexKind, RECTANGLE_VERTICES};
 
 /// Meshes `geometry` with `options`: validation, boundary points (III.C-D),
@@ -41,13 +39,6 @@ pub fn generate_valid(valid: &ValidGeometry, options: &Options) -> Result<Mesh, 
     options.validate()?;
     run_stages(valid, options)
 }
-
-/// The smallest angle, degrees, the quality method's clean-up aims at.
-const QUALITY_ANGLE_BAR_DEG: f64 = 30.0;
-
-/// Rounds of interior grading and refinement after the first insertion
-/// (`Options::gradation`).
-const GRADATION_ROUNDS: usize = 8;
 
 /// Time since the last lap, in seconds; restarts the clock.
 fn lap(clock: &mut Instant) -> f64 {
@@ -126,45 +117,13 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     let ids = options.domain_ids(valid)?;
     let budgets = output::interior_budgets(&tri, valid, max_nodes);
     let chain_domains = domains::embedded_chain_domains(&tri, &boundary, valid);
-    let mut tables = domains::split(&tri, &ids);
+    let mut tables = domains::split(&tri, &ids, &budgets);
 
-    // III.F.1-3: interior points, with each table reserved once for its
-    // expected node count.
+    // III.F.1-3: interior points.
     let counts = domains::for_each(options.threads, &mut tables, |d| {
-        let budget = d.tri.vertex_count() + budgets.get(&d.id).copied().unwrap_or(0);
-        let expected = output::expected_nodes(&d.tri) as usize;
-        d.tri.reserve(
-            expected
-                .saturating_sub(d.tri.vertex_count())
-                .min(budget - d.tri.vertex_count()),
-        );
-        let insert = |tri: &mut Triangulation| match options.method {
-            InteriorMethod::Direct => insert_direct(tri, options.alpha, budget),
-            InteriorMethod::PreTest => insert_pretest(tri, budget),
-            InteriorMethod::Quality => insert_frontal(tri, budget),
-        };
-        let mut counts = insert(&mut d.tri)?;
-        // The new points got interpolated spacings, which may grow faster
-        // than the gradation along the new edges: grade the interior
-        // spacings and refine again, a bounded number of rounds.
-        for _ in 0..GRADATION_ROUNDS {
-            if options.gradation == 0.0
-                || counts.budget_exhausted
-                || grade_interior_spacing(&mut d.tri, options.gradation) == 0
-            {
-                break;
-            }
-            let more = insert(&mut d.tri)?;
-            counts.inserted += more.inserted;
-            counts.rejected_near_boundary += more.rejected_near_boundary;
-            counts.rejected_too_close += more.rejected_too_close;
-            counts.budget_exhausted |= more.budget_exhausted;
-        }
-        let new_of_old = d.tri.reorder_spatially();
-        d.renumber(&new_of_old);
-        Ok((counts, budget))
+        per_domain::interior_points(d, options)
     })?;
-    for (c, _) in &counts {
+    for c in &counts {
         report.interior_points += c.inserted;
         report.interior_rejected_near_boundary += c.rejected_near_boundary;
         report.interior_rejected_too_close += c.rejected_too_close;
@@ -172,38 +131,16 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     }
     report.times.interior = lap(&mut clock);
 
-    // III.F.4: smoothing and flips; the quality method's smoothing never
-    // worsens a star's worst triangle, and its clean-up follows.
-    let budget_of: BTreeMap<i32, usize> = tables
-        .iter()
-        .zip(&counts)
-        .map(|(d, (_, budget))| (d.id, *budget))
-        .collect();
+    // III.F.4: smoothing and flips (and the quality method's clean-up).
     let smoothed = domains::for_each(options.threads, &mut tables, |d| {
-        if options.method != InteriorMethod::Quality {
-            let s = smooth(&mut d.tri, options.smoothing_iterations, options.relaxation)?;
-            return Ok((s.moves, s.refused, s.flips, 0, false));
-        }
-        let budget = budget_of.get(&d.id).copied().unwrap_or(0);
-        let first = smooth_worst(&mut d.tri, options.smoothing_iterations)?;
-        let max_new = d.tri.vertex_count() / 4 + 64;
-        let cleaned = clean_up(&mut d.tri, QUALITY_ANGLE_BAR_DEG, max_new, budget)?;
-        let polished = smooth_worst(&mut d.tri, options.smoothing_iterations)?;
-        d.renumber_appended();
-        Ok((
-            first.moves + polished.moves,
-            first.refused + polished.refused,
-            first.flips + polished.flips,
-            cleaned.inserted,
-            cleaned.budget_exhausted && d.tri.vertex_count() >= budget,
-        ))
+        per_domain::smoothing(d, options)
     })?;
-    for &(moves, refused, flips, inserted, exhausted) in &smoothed {
-        report.smoothing_moves += moves;
-        report.smoothing_refused += refused;
-        report.flips += flips;
-        report.interior_points += inserted;
-        report.budget_exhausted |= exhausted;
+    for (s, cleaned) in &smoothed {
+        report.smoothing_moves += s.moves;
+        report.smoothing_refused += s.refused;
+        report.flips += s.flips;
+        report.interior_points += cleaned.inserted;
+        report.budget_exhausted |= cleaned.budget_exhausted;
     }
     report.times.smoothing = lap(&mut clock);
 
