@@ -6,8 +6,8 @@
     PSMESH_BENCH_REPEATS=5 python3 benches/disk_vs_triangle.py
 
 psmesh: `target/release/psmesh mesh disk.json --spacing-factor F --method M
---json` for the default method (`direct`, the paper's) and for `quality`; time = `seconds_meshing` (meshing
-alone), peak memory = the whole process's maximum resident set (getrusage of
+--json` for the default method (`quality`) and for the paper's `direct`;
+time = `seconds_meshing` (meshing alone), peak memory = the whole process's maximum resident set (getrusage of
 the child). Triangle: the `triangle` package from PyPI (Shewchuk's Triangle
 1.6 compiled as a Python extension), installed here into a virtualenv under
 target/, called as `triangle.triangulate({'vertices', 'segments'}, 'pq30a<A>')`
@@ -81,7 +81,8 @@ def child_peak_kb(cmd, env=None):
     return out, max(after, before)
 
 
-METHODS = ["direct", "quality"]
+METHODS = ["quality", "direct"]
+LABELS = {"quality": "quality, the default", "direct": "direct, the paper's"}
 
 
 def psmesh_run(factor, method):
@@ -107,7 +108,7 @@ def main():
                 ps=summary, q=summary["quality_summaries"][0],
                 t_ps=statistics.median(r[0]["seconds_meshing"] for r in runs),
                 mem_ps=statistics.median(r[1] for r in runs) * 1024 / summary["triangles"])
-        summary = methods["direct"]["ps"]
+        summary = methods["quality"]["ps"]
         boundary_chords = summary["input_points"] + summary["boundary_points"]
         tri_runs = []
         for _ in range(REPEATS):
@@ -140,7 +141,7 @@ def write(rows, parallel):
         for method, v in r["methods"].items():
             m, q = v["ps"]["quality"], v["q"]
             n = v["ps"]["triangles"]
-            lines.append(f"| {r['label']} | {r['factor']} | psmesh ({method}) | {n} | {v['t_ps']:.3f} | {n / v['t_ps']:.0f} | "
+            lines.append(f"| {r['label']} | {r['factor']} | psmesh ({LABELS[method]}) | {n} | {v['t_ps']:.3f} | {n / v['t_ps']:.0f} | "
                          f"{v['mem_ps']:.0f} (whole process) | {m['min_angle_deg']:.2f} | {m['mean_radius_ratio']:.4f} | "
                          f"{m['spacing_efficiency']:.4f} | {100 * q['edges_within_band']:.1f} % | {q['triangles_below_bar']} |")
         t = r["tr"]
@@ -154,7 +155,7 @@ def write(rows, parallel):
     if "1M" in by and "4M" in by:
         for method in METHODS:
             t1, t4 = by["1M"]["methods"][method]["t_ps"], by["4M"]["methods"][method]["t_ps"]
-            lines += ["", f"psmesh ({method}): t(4M)/t(1M) {t4 / t1:.2f}; psmesh / Triangle time at 1M "
+            lines += ["", f"psmesh ({LABELS[method]}): t(4M)/t(1M) {t4 / t1:.2f}; psmesh / Triangle time at 1M "
                           f"{t1 / by['1M']['t_tr']:.2f}."]
         lines += ["", f"Triangle: t(4M)/t(1M) {by['4M']['t_tr'] / by['1M']['t_tr']:.2f}."]
     lines += ["", "## Domains in parallel", "",

@@ -188,7 +188,7 @@ static void option_getters(void) {
 
     CHECK_STATUS(psm_options_new(&options), PSM_OK);
     CHECK_STATUS(psm_options_get_method(options, &int_value), PSM_OK);
-    CHECK(int_value == PSM_METHOD_DIRECT);
+    CHECK(int_value == PSM_METHOD_QUALITY);
     CHECK_STATUS(psm_options_get_alpha(options, &real_value), PSM_OK);
     CHECK(real_value == 1.3);
     CHECK_STATUS(psm_options_get_smoothing_iterations(options, &int_value), PSM_OK);

@@ -937,7 +937,7 @@ contains
     options%ptr = c_null_ptr
   end subroutine psm_options_destroy
 
-  !> Interior-point method: PSM_METHOD_DIRECT (the default), PSM_METHOD_PRETEST or PSM_METHOD_QUALITY.
+  !> Interior-point method: PSM_METHOD_QUALITY (the default), PSM_METHOD_DIRECT or PSM_METHOD_PRETEST.
   subroutine psm_set_method(options, method, ierr)
     type(psm_options_t), intent(in) :: options
     integer, intent(in) :: method

@@ -992,7 +992,7 @@ enum psm_status psm_mesh_boundary_edges(const struct psm_mesh *mesh,
 enum psm_status psm_mesh_report(const struct psm_mesh *mesh, struct psm_report *out_report);
 
 /**
- * Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
+ * Creates options with the documented defaults: method `PSM_METHOD_QUALITY`,
  * alpha 1.3, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
  * max nodes 50,000,000, index base 0. Every setter has a matching
  * `psm_options_get_*` that reads the value back.
@@ -1016,7 +1016,7 @@ void psm_options_free(struct psm_options *options);
 
 /**
  * Sets the interior-point method: `PSM_METHOD_DIRECT` (0),
- * `PSM_METHOD_PRETEST` (1) or `PSM_METHOD_QUALITY` (2); default `PSM_METHOD_DIRECT`; any
+ * `PSM_METHOD_PRETEST` (1) or `PSM_METHOD_QUALITY` (2); default `PSM_METHOD_QUALITY`; any
  * other value gives `PSM_INVALID_ARGUMENT`.
  *
  * # Safety

@@ -29,10 +29,12 @@ use std::collections::VecDeque;
 
 pub mod cleanup;
 pub mod frontal;
+pub mod lattice;
 pub mod pretest;
 
 pub use cleanup::clean_up;
 pub use frontal::insert_frontal;
+pub use lattice::insert_lattice;
 pub use pretest::insert_pretest;
 
 /// A centroid closer than this times its spacing to a constrained edge of

@@ -139,6 +139,22 @@ pub struct LocalFrame {
     pub user_scale: f64,
 }
 
+/// Significant bits a local spacing keeps (see [`LocalFrame::length_to_local`]).
+pub const SPACING_BITS: u32 = 40;
+
+/// A finite positive `x` rounded to its nearest value with `bits`
+/// significant bits (ties away from zero); anything else unchanged.
+#[inline]
+fn round_significand(x: f64, bits: u32) -> f64 {
+    if !(x.is_finite() && x > 0.0) || bits >= 52 {
+        return x;
+    }
+    let drop = 52 - bits;
+    let raw = x.to_bits();
+    let rounded = (raw + (1u64 << (drop - 1))) & !((1u64 << drop) - 1);
+    f64::from_bits(rounded)
+}
+
 /// `x` rounded to a multiple of 2^-[`GRID_BITS`] (exact operations only).
 #[inline]
 fn to_grid(x: f64) -> f64 {
@@ -184,10 +200,13 @@ impl LocalFrame {
         ]
     }
 
-    /// A user length (a point spacing) in local units.
+    /// A user length (a point spacing) in local units, rounded to
+    /// [`SPACING_BITS`] significant bits: the same spacing given at another
+    /// scale (so off by an ulp or two after the division) comes out the
+    /// same, as coordinates do on their grid.
     #[inline]
     pub fn length_to_local(&self, length: f64) -> f64 {
-        length / self.length
+        round_significand(length / self.length, SPACING_BITS)
     }
 
     /// A local length back in user units.
@@ -241,8 +260,11 @@ mod tests {
             assert_eq!(f.user_scale.to_bits() & ((1u64 << 52) - 1), 0, "{k}");
             let corner = f.to_local(8.0 * size, 3.0 * size);
             assert_eq!(corner, DVec2::new(0.5, 0.1875), "{k}");
+            // A spacing keeps SPACING_BITS significant bits in the frame.
             let back = f.length_to_user(f.length_to_local(0.05 * size));
-            assert!((back - 0.05 * size).abs() <= 1e-15 * back, "{k}");
+            assert!((back - 0.05 * size).abs() <= 2f64.powi(-40) * back, "{k}");
+            let ulp_off = f64::from_bits((0.05 * size).to_bits() + 1);
+            assert_eq!(f.length_to_local(ulp_off), f.length_to_local(0.05 * size));
         }
         assert_eq!(power_of_two(-3), 0.125);
         assert_eq!(binary_exponent(0.75), -1);

@@ -124,6 +124,14 @@ pub fn unique_edges(mesh: &Mesh) -> Vec<[u32; 2]> {
 
 /// Measures every triangle and every unique edge of `mesh`.
 pub fn mesh_quality(mesh: &Mesh) -> MeshQuality {
+    let mut q = triangle_figures(mesh, |_, _| {});
+    edge_figures(mesh, &mut q);
+    q
+}
+
+/// The triangle figures of [`MeshQuality`], calling `each(t, quality)` for
+/// every triangle on the way.
+fn triangle_figures(mesh: &Mesh, mut each: impl FnMut(usize, &TriangleQuality)) -> MeshQuality {
     let mut q = MeshQuality {
         triangles: mesh.triangles.len(),
         min_angle_deg: f64::INFINITY,
@@ -134,6 +142,7 @@ pub fn mesh_quality(mesh: &Mesh) -> MeshQuality {
     let mut sum_ratio = 0.0;
     for t in 0..mesh.triangles.len() {
         let e = element_quality(mesh, t).unwrap_or(TriangleQuality::DEGENERATE);
+        each(t, &e);
         if e.is_degenerate() {
             q.degenerate_triangles += 1;
         } else if e.area < 0.0 {
@@ -153,12 +162,19 @@ pub fn mesh_quality(mesh: &Mesh) -> MeshQuality {
         q.min_angle_deg = 0.0;
         q.min_radius_ratio = 0.0;
     }
+    q
+}
 
+/// The edge figures of [`MeshQuality`] (count, degenerate edges, tau, the
+/// smallest and largest l/s), from one pass over [`unique_edges`]; returns
+/// the number of edges with l/s in [`LENGTH_BAND`].
+fn edge_figures(mesh: &Mesh, q: &mut MeshQuality) -> usize {
     let edges = unique_edges(mesh);
     q.edges = edges.len();
     let mut sum_log = 0.0;
     let mut min_ratio = f64::INFINITY;
     let mut max_ratio = 0.0f64;
+    let mut within = 0usize;
     for [a, b] in edges {
         match edge_length_ratio(mesh, a, b) {
             Some(ratio) => {
@@ -166,6 +182,7 @@ pub fn mesh_quality(mesh: &Mesh) -> MeshQuality {
                 sum_log -= ratio.ln().abs();
                 min_ratio = min_ratio.min(ratio);
                 max_ratio = max_ratio.max(ratio);
+                within += usize::from((LENGTH_BAND.0..=LENGTH_BAND.1).contains(&ratio));
             }
             None => q.degenerate_edges += 1,
         }
@@ -183,7 +200,7 @@ pub fn mesh_quality(mesh: &Mesh) -> MeshQuality {
         };
         q.max_length_ratio = max_ratio;
     }
-    q
+    within
 }
 
 /// l/s of edge (a, b): its length over the mean spacing of its end nodes, or
@@ -390,23 +407,28 @@ fn domain_part(mesh: &Mesh, domain: i32) -> Mesh {
 }
 
 /// The quality summary of domain `domain` of `mesh` (the whole mesh when 0).
+/// Measures every triangle once, keeping only its smallest angle and radius
+/// ratio (for the percentiles), and every unique edge once.
 pub fn quality_summary(mesh: &Mesh, domain: i32) -> QualitySummary {
     let part;
-    let mesh = if domain == 0 {
+    let whole = domain == 0 || mesh.triangle_domain.iter().all(|&d| d == domain);
+    let mesh = if whole {
         mesh
     } else {
         part = domain_part(mesh, domain);
         &part
     };
     let sharp = sharp_corners(mesh);
-    let elements = element_qualities(mesh);
     let mut summary = QualitySummary {
         domain,
-        mesh: mesh_quality(mesh),
-        min_angle_away_from_sharp_corners_deg: if elements.is_empty() { 0.0 } else { 60.0 },
+        min_angle_away_from_sharp_corners_deg: if mesh.triangles.is_empty() { 0.0 } else { 60.0 },
         ..QualitySummary::default()
     };
-    for (tri, e) in mesh.triangles.iter().zip(&elements) {
+    let mut angles: Vec<f64> = Vec::with_capacity(mesh.triangles.len());
+    let mut ratios: Vec<f64> = Vec::with_capacity(mesh.triangles.len());
+    summary.mesh = triangle_figures(mesh, |t, e| {
+        angles.push(e.min_angle_deg);
+        ratios.push(e.radius_ratio);
         let k = (e.min_angle_deg / 5.0).floor();
         let k = if k.is_finite() && k > 0.0 {
             (k as usize).min(HISTOGRAM_BINS - 1)
@@ -414,7 +436,7 @@ pub fn quality_summary(mesh: &Mesh, domain: i32) -> QualitySummary {
             0
         };
         summary.min_angle_histogram[k] += 1;
-        let at_sharp = tri
+        let at_sharp = mesh.triangles[t]
             .iter()
             .any(|&v| sharp.get(v as usize).copied().unwrap_or(false));
         let below = e.min_angle_deg < ANGLE_BAR_DEG;
@@ -427,22 +449,18 @@ pub fn quality_summary(mesh: &Mesh, domain: i32) -> QualitySummary {
                 .min_angle_away_from_sharp_corners_deg
                 .min(e.min_angle_deg);
         }
-    }
-    let mut angles: Vec<f64> = elements.iter().map(|e| e.min_angle_deg).collect();
+    });
+    drop(sharp);
     angles.sort_unstable_by(f64::total_cmp);
-    let mut ratios: Vec<f64> = elements.iter().map(|e| e.radius_ratio).collect();
     ratios.sort_unstable_by(f64::total_cmp);
     for (k, p) in [1.0, 5.0, 50.0].into_iter().enumerate() {
         summary.min_angle_percentiles_deg[k] = percentile(&angles, p);
         summary.radius_ratio_percentiles[k] = percentile(&ratios, p);
     }
-    let lengths = edge_length_ratios(mesh);
-    if !lengths.is_empty() {
-        let within = lengths
-            .iter()
-            .filter(|&&r| (LENGTH_BAND.0..=LENGTH_BAND.1).contains(&r))
-            .count();
-        summary.edges_within_band = within as f64 / lengths.len() as f64;
+    drop((angles, ratios));
+    let within = edge_figures(mesh, &mut summary.mesh);
+    if summary.mesh.edges > 0 {
+        summary.edges_within_band = within as f64 / summary.mesh.edges as f64;
     }
     summary
 }
@@ -453,7 +471,17 @@ pub fn quality_summaries(mesh: &Mesh) -> Vec<QualitySummary> {
     let mut ids: Vec<i32> = mesh.triangle_domain.clone();
     ids.sort_unstable();
     ids.dedup();
-    let mut out = vec![quality_summary(mesh, 0)];
+    let whole = quality_summary(mesh, 0);
+    if let [only] = ids[..] {
+        if only == 0 {
+            return vec![whole];
+        }
+        // One domain: its summary is the whole mesh's.
+        let mut domain = whole.clone();
+        domain.domain = only;
+        return vec![whole, domain];
+    }
+    let mut out = vec![whole];
     out.extend(
         ids.into_iter()
             .filter(|&d| d != 0)

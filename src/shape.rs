@@ -94,3 +94,20 @@ pub fn triangle_quality(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> TriangleQualit
 pub fn min_angle_deg(a: DVec2, b: DVec2, c: DVec2) -> f64 {
     triangle_quality(a.to_array(), b.to_array(), c.to_array()).min_angle_deg
 }
+
+/// The sine of the smallest angle and the radius ratio 2 r / R of the
+/// triangle (a, b, c), in plain floating point: the cheap form of
+/// [`triangle_quality`] for the inner loop of smoothing, whose caller has
+/// already checked the orientation exactly. The smallest angle lies opposite
+/// the shortest side, and its sine is 2A over the product of the other two.
+#[inline]
+pub fn sine_min_angle_and_radius_ratio(a: DVec2, b: DVec2, c: DVec2) -> (f64, f64) {
+    let (ab, bc, ca) = (b - a, c - b, a - c);
+    let twice_area = ab.perp_dot(-ca).abs();
+    let (l0, l1, l2) = (ab.length(), bc.length(), ca.length());
+    let product = l0 * l1 * l2;
+    let shortest = l0.min(l1).min(l2);
+    let sine = (twice_area * shortest / product).min(1.0);
+    let ratio = (4.0 * twice_area * twice_area / ((l0 + l1 + l2) * product)).min(1.0);
+    (sine, ratio)
+}

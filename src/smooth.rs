@@ -10,7 +10,7 @@
 
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
-use crate::shape::triangle_quality;
+use crate::shape::sine_min_angle_and_radius_ratio;
 use crate::triangulation::{Fan, Triangulation, RECTANGLE_VERTICES};
 use glam::DVec2;
 
@@ -142,6 +142,11 @@ pub fn smooth(
 /// (the same input translated far from the origin) from deciding a move.
 const MIN_GAIN_DEG: f64 = 1e-3;
 
+/// A node whose star's smallest angle is at least this many degrees is
+/// left where it is: its triangles are already near equilateral, and
+/// [`smooth_worst`] spends its work where the bar is at stake.
+pub const GOOD_STAR_DEG: f64 = 57.0;
+
 /// See [`MIN_GAIN_DEG`].
 const MIN_RATIO_GAIN: f64 = 1e-6;
 
@@ -149,7 +154,7 @@ const MIN_RATIO_GAIN: f64 = 1e-6;
 /// triangles (v, ring[k], ring[k+1]) with `v` at `p`, or `None` when one of
 /// them is not strictly counter-clockwise (exact orient2d).
 fn star_shape(tri: &Triangulation, p: DVec2, ring: &[u32]) -> Option<(f64, f64)> {
-    let mut worst = f64::INFINITY;
+    let mut worst_sine = f64::INFINITY;
     let mut ratio_sum = 0.0;
     for k in 0..ring.len() {
         let a = tri.point(ring[k]);
@@ -157,11 +162,12 @@ fn star_shape(tri: &Triangulation, p: DVec2, ring: &[u32]) -> Option<(f64, f64)>
         if orient2d(p, a, b) != Orientation::CounterClockwise {
             return None;
         }
-        let q = triangle_quality(p.to_array(), a.to_array(), b.to_array());
-        worst = worst.min(q.min_angle_deg);
-        ratio_sum += q.radius_ratio;
+        let (sine, ratio) = sine_min_angle_and_radius_ratio(p, a, b);
+        worst_sine = worst_sine.min(sine);
+        ratio_sum += ratio;
     }
-    Some((worst, ratio_sum))
+    // The smallest angle is at most 60 degrees, where the sine is monotone.
+    Some((worst_sine.asin().to_degrees(), ratio_sum))
 }
 
 /// Worst-element smoothing for the quality method: `iterations` Gauss-Seidel
@@ -173,7 +179,11 @@ fn star_shape(tri: &Triangulation, p: DVec2, ring: &[u32]) -> Option<(f64, f64)>
 /// and no neighbour comes closer than [`MIN_DISTANCE_FACTOR`] x the smaller
 /// spacing. So no move inverts or flattens a triangle, and no move makes the
 /// worst triangle of a star worse. Delaunay flips follow.
-pub fn smooth_worst(tri: &mut Triangulation, iterations: u32) -> Result<SmoothCounts, MeshError> {
+pub fn smooth_worst(
+    tri: &mut Triangulation,
+    iterations: u32,
+    only: Option<&[u32]>,
+) -> Result<SmoothCounts, MeshError> {
     let mut counts = SmoothCounts::default();
     if iterations == 0 {
         return Ok(counts);
@@ -181,10 +191,26 @@ pub fn smooth_worst(tri: &mut Triangulation, iterations: u32) -> Result<SmoothCo
     let n = tri.vertex_count() as u32;
     let mut ring: Vec<u32> = Vec::with_capacity(16);
     let mut fan = Fan::default();
+    // The nodes to try in this sweep: all at first (or those of `only` and
+    // their neighbours), then those next to a node that moved (a star
+    // nothing moved in stays as it was judged).
+    let mut due = vec![only.is_none(); n as usize];
+    for &v in only.unwrap_or(&[]) {
+        due[v as usize] = true;
+        tri.fan_into(v, &mut fan);
+        for &t in &fan.triangles {
+            for u in tri.triangle(t).v {
+                due[u as usize] = true;
+            }
+        }
+    }
+    let mut due_next = vec![false; n as usize];
+    let mut moved: Vec<u32> = Vec::new();
+    let mut was_moved = vec![false; n as usize];
     for _ in 0..iterations {
         let mut moved_this_sweep = 0usize;
         for v in RECTANGLE_VERTICES..n {
-            if tri.kind(v).is_fixed() {
+            if tri.kind(v).is_fixed() || !due[v as usize] {
                 continue;
             }
             tri.fan_into(v, &mut fan);
@@ -204,6 +230,9 @@ pub fn smooth_worst(tri: &mut Triangulation, iterations: u32) -> Result<SmoothCo
             let Some((worst0, sum0)) = star_shape(tri, p0, &ring) else {
                 continue;
             };
+            if worst0 >= GOOD_STAR_DEG {
+                continue;
+            }
             let mean = ring.iter().map(|&u| tri.point(u)).sum::<DVec2>() / ring.len() as f64;
             let mut best = None;
             for step in [1.0, 0.5] {
@@ -231,6 +260,17 @@ pub fn smooth_worst(tri: &mut Triangulation, iterations: u32) -> Result<SmoothCo
                 Some(p) => {
                     tri.set_position(v, p);
                     moved_this_sweep += 1;
+                    if !was_moved[v as usize] {
+                        was_moved[v as usize] = true;
+                        moved.push(v);
+                    }
+                    due_next[v as usize] = true;
+                    for &u in &ring {
+                        due_next[u as usize] = true;
+                        if u > v {
+                            due[u as usize] = true; // still ahead in this sweep
+                        }
+                    }
                 }
                 None => counts.refused += 1,
             }
@@ -239,7 +279,11 @@ pub fn smooth_worst(tri: &mut Triangulation, iterations: u32) -> Result<SmoothCo
         if moved_this_sweep == 0 {
             break;
         }
+        std::mem::swap(&mut due, &mut due_next);
+        due_next.iter_mut().for_each(|d| *d = false);
     }
-    counts.flips += tri.legalize("smoothing")?;
+    drop((due, due_next, was_moved));
+    moved.sort_unstable();
+    counts.flips += tri.legalize_around(&moved, "smoothing")?;
     Ok(counts)
 }

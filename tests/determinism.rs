@@ -73,9 +73,10 @@ fn same_input_twice_gives_bitwise_identical_mesh() {
     }
 }
 
-/// The options each translated case is meshed with. Translation rounds the
-/// input coordinates, so connectivity can only survive it where no decision
-/// of the mesher is an exact tie. The square with its square hole is a
+/// The options each translated case is meshed with: the paper's direct
+/// method (the default quality method has a test of its own below).
+/// Translation rounds the input coordinates, so connectivity can only
+/// survive it where no decision of the mesher is an exact tie. The square with its square hole is a
 /// lattice: its equidistributed boundary points (steps of L / n) make
 /// exactly cocircular quadruples whose incircle tests the rounding of the
 /// translation tips one way or the other, so it is checked with the paper's
@@ -87,6 +88,7 @@ fn translation_options(geometry: &Geometry) -> psmesh::Options {
         psmesh::BoundaryMethod::Equidistributed
     };
     psmesh::Options {
+        method: psmesh::InteriorMethod::Direct,
         boundary_method,
         ..psmesh::Options::default()
     }
@@ -99,10 +101,8 @@ fn translation_options(geometry: &Geometry) -> psmesh::Options {
 /// must still be valid and of the same size within 1 %.
 #[test]
 fn translated_input_with_the_quality_method_gives_a_valid_mesh_of_the_same_size() {
-    let options = psmesh::Options {
-        method: psmesh::InteriorMethod::Quality,
-        ..psmesh::Options::default()
-    };
+    let options = psmesh::Options::default();
+    assert_eq!(options.method, psmesh::InteriorMethod::Quality);
     for geometry in cases() {
         let here = psmesh::generate(&geometry, &options).unwrap();
         let far = psmesh::generate(&translated(&geometry), &options).unwrap();

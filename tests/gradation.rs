@@ -113,8 +113,9 @@ fn zero_gradation_is_the_mesh_without_it() {
         common::shared_case("aquifer_utm.json"),
     ] {
         let plain = generate(&geometry, &Options::default()).unwrap();
-        let off = generate(&geometry, &with(InteriorMethod::Direct, 0.0)).unwrap();
-        let on = generate(&geometry, &with(InteriorMethod::Direct, 0.3)).unwrap();
+        let method = Options::default().method;
+        let off = generate(&geometry, &with(method, 0.0)).unwrap();
+        let on = generate(&geometry, &with(method, 0.3)).unwrap();
         assert_eq!(plain.nodes, off.nodes);
         assert_eq!(plain.triangles, off.triangles);
         assert_eq!(

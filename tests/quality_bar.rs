@@ -1,6 +1,8 @@
-//! The quality bar of the quality method (issue 8), one test per shared
-//! geometry: smallest angle away from sharp input corners (angle below 60
-//! degrees), mean radius ratio 2r/R and tau against the mesh's own spacing.
+//! The quality bar with the default options (the quality method), one test
+//! per shared geometry and the uniform disk at about a million triangles:
+//! smallest angle away from sharp input corners (angle below 60 degrees),
+//! mean radius ratio 2r/R, tau against the mesh's own spacing, and on the
+//! disk the share of edges within [0.7, 1.4] s.
 //!
 //! Where the bar is not reached yet the test asserts the figure reached
 //! (`Reached`), so a regression fails, and says so in its output. The bar's
@@ -32,10 +34,8 @@ const BAR: Reached = Reached {
 
 fn check(file: &str, reached: Reached) {
     let geometry = shared_case(file);
-    let options = psmesh::Options {
-        method: psmesh::InteriorMethod::Quality,
-        ..psmesh::Options::default()
-    };
+    let options = psmesh::Options::default();
+    assert_eq!(options.method, psmesh::InteriorMethod::Quality);
     let mesh = psmesh::generate(&geometry, &options).unwrap_or_else(|e| panic!("{file}: {e}"));
     verify_mesh(&mesh, &geometry).unwrap_or_else(|e| panic!("{e}"));
     let s = quality_summary(&mesh, 0);
@@ -94,14 +94,15 @@ fn nine_domains_quality_bar() {
 }
 
 /// aquifer_utm: BELOW the bar on the smallest angle; the test asserts the
-/// figures reached (measured: min angle 29.06 deg away from sharp corners,
-/// mean 2r/R 0.9814, tau 0.9339).
+/// figures reached (measured: min angle 29.04 deg away from sharp corners,
+/// in three triangles between a 400 m boundary edge and the finer spacing
+/// around the river's end; mean 2r/R 0.981, tau 0.933).
 #[test]
 fn aquifer_utm_quality_bar() {
     check(
         "aquifer_utm.json",
         Reached {
-            min_angle_deg: 29.00,
+            min_angle_deg: 29.0,
             mean_radius_ratio: 0.97,
             tau: 0.90,
         },
@@ -120,4 +121,77 @@ fn nested_three_quality_bar() {
 #[test]
 fn curved_two_domains_quality_bar() {
     check("curved_two_domains.json", BAR);
+}
+
+/// The uniform disk at about 1,000,000 triangles (spacing factor 0.135 on
+/// disk.json's 0.02): the bar, with tau >= 0.93 and at least 97 % of the
+/// edges within [0.7, 1.4] s (measured: min angle 30.62 deg, mean 2r/R
+/// 0.9996, tau 0.999, 100.0 % of edges in the band).
+#[test]
+fn disk_million_quality_bar() {
+    let geometry = shared_case("disk.json");
+    let options = psmesh::Options {
+        spacing_factor: 0.135,
+        ..psmesh::Options::default()
+    };
+    let mesh = psmesh::generate(&geometry, &options).unwrap_or_else(|e| panic!("disk: {e}"));
+    let s = quality_summary(&mesh, 0);
+    println!("disk x 0.135: {} triangles; {s}", mesh.triangles.len());
+    assert!(
+        (950_000..1_050_000).contains(&mesh.triangles.len()),
+        "{} triangles",
+        mesh.triangles.len()
+    );
+    assert!(s.min_angle_away_from_sharp_corners_deg >= 30.0, "{s}");
+    assert!(s.mesh.min_angle_deg >= 30.0, "{s}");
+    assert!(s.mesh.mean_radius_ratio >= 0.97, "{s}");
+    assert!(s.mesh.spacing_efficiency >= 0.93, "{s}");
+    assert!(s.edges_within_band >= 0.97, "{s}");
+    assert_eq!(s.mesh.inverted_triangles + s.mesh.degenerate_triangles, 0);
+}
+
+/// A plate of one spacing gets the equilateral lattice inside: most
+/// triangles are equilateral to the lattice's jitter, the interior nodes
+/// sit h apart, and the mesh is the same on every run; a plate with a
+/// finer corner gets no lattice (frontal placement alone) and still meets
+/// the bar.
+#[test]
+fn uniform_spacing_gets_the_lattice_and_graded_spacing_does_not() {
+    let uniform = psmesh::Geometry::from_json_str(
+        r#"{"format": "psmesh-geometry", "version": 1, "name": "uniform",
+            "points": [[0, 0, 0.02], [3, 0, 0.02], [3, 2, 0.02], [0, 2, 0.02]],
+            "domains": [{"id": 1, "rings": [{"points": [0, 1, 2, 3]}]}]}"#,
+    )
+    .unwrap();
+    let graded = psmesh::Geometry::from_json_str(
+        r#"{"format": "psmesh-geometry", "version": 1, "name": "graded",
+            "points": [[0, 0, 0.01], [3, 0, 0.02], [3, 2, 0.02], [0, 2, 0.02]],
+            "domains": [{"id": 1, "rings": [{"points": [0, 1, 2, 3]}]}]}"#,
+    )
+    .unwrap();
+    let share_equilateral = |mesh: &psmesh::Mesh| {
+        let q = psmesh::quality::element_qualities(mesh);
+        q.iter().filter(|e| e.min_angle_deg > 59.99).count() as f64 / q.len() as f64
+    };
+    let options = psmesh::Options::default();
+    let a = psmesh::generate(&uniform, &options).unwrap();
+    let again = psmesh::generate(&uniform, &options).unwrap();
+    assert_eq!(a.nodes, again.nodes);
+    assert_eq!(a.triangles, again.triangles);
+    verify_mesh(&a, &uniform).unwrap_or_else(|e| panic!("{e}"));
+    let lattice_share = share_equilateral(&a);
+    let b = psmesh::generate(&graded, &options).unwrap();
+    verify_mesh(&b, &graded).unwrap_or_else(|e| panic!("{e}"));
+    let graded_share = share_equilateral(&b);
+    println!("equilateral to 0.01 deg: uniform {lattice_share:.3}, graded {graded_share:.3}");
+    assert!(lattice_share > 0.9, "{lattice_share}");
+    assert!(graded_share < 0.2, "{graded_share}");
+    for (mesh, geometry) in [(&a, "uniform"), (&b, "graded")] {
+        let s = quality_summary(mesh, 0);
+        assert!(
+            s.min_angle_away_from_sharp_corners_deg >= 30.0,
+            "{geometry}: {s}"
+        );
+        assert!(s.mesh.mean_radius_ratio >= 0.97, "{geometry}: {s}");
+    }
 }

@@ -178,7 +178,7 @@ program groundwater
   call psm_get_smoothing_iterations(tuned, value, ierr)
   call check(ierr == PSM_OK .and. value == 1000, 'smoothing iterations read back')
   call psm_get_method(tuned, value, ierr)
-  call check(ierr == PSM_OK .and. value == PSM_METHOD_DIRECT, 'method read back (the default)')
+  call check(ierr == PSM_OK .and. value == PSM_METHOD_QUALITY, 'method read back (the default)')
   call psm_get_index_base(tuned, value, ierr)
   call check(ierr == PSM_OK .and. value == 1, 'psm_options_create sets index base 1')
   call psm_set_index_base(tuned, 0, ierr)

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! psmesh mesh GEOMETRY.json [-o OUT.{vtu,msh,node,disv,svg}]... [--format F]
-//!             [--method direct] [--alpha A] [--smooth N] [--spacing-factor F]
+//!             [--method quality] [--alpha A] [--smooth N] [--spacing-factor F]
 //!             [--gradation G] [--json] [--quiet] [writer options]
 //! psmesh check GEOMETRY.json [--json]
 //! psmesh info MESH.{vtu,msh,node} [--json]
@@ -73,8 +73,8 @@ struct MeshArgs {
     #[arg(long, value_enum, value_name = "F")]
     format: Option<FormatArg>,
 
-    /// Interior point method (paper III.F).
-    #[arg(long, value_enum, default_value_t = Method::Direct)]
+    /// Interior point method: psmesh's quality method, or the paper's (III.F).
+    #[arg(long, value_enum, default_value_t = Method::Quality)]
     method: Method,
 
     /// Adjust parameter alpha of eq. (10), in [0.5, 2.0]; values in [0.5, 1.0] reproduce the paper.
@@ -213,7 +213,9 @@ enum Method {
     Direct,
     /// The pre-test method (III.F.2, eq. (12) and eq. (13)).
     Pretest,
-    /// Frontal-Delaunay placement, worst-element smoothing and clean-up.
+    /// psmesh's quality method (the default): an equilateral lattice where the
+    /// spacing is uniform, frontal-Delaunay placement elsewhere,
+    /// worst-element smoothing and clean-up.
     Quality,
 }
 

@@ -50,7 +50,8 @@ pub enum BoundaryMethod {
 pub struct BoundarySettings {
     /// How points are placed along each edge.
     pub method: BoundaryMethod,
-    /// Multiplies every input spacing.
+    /// Multiplies every input spacing (user units; the frame then takes
+    /// them to local units).
     pub spacing_factor: f64,
     /// Degree of the interpolating B-splines (3: cubic).
     pub spline_degree: usize,
@@ -151,7 +152,7 @@ pub fn insert_boundary_points(
     let mut input_spacing: Vec<f64> = valid
         .points
         .iter()
-        .map(|p| p.spacing * settings.spacing_factor)
+        .map(|p| frame.length_to_local(p.spacing * settings.spacing_factor))
         .collect();
     if per_turn > 0.0 {
         for (segment, curve) in segmentation.curved.iter().zip(&curves) {

@@ -27,7 +27,7 @@ pub const PSM_METHOD_PRETEST: i32 = 1;
 /// (frontal-Delaunay placement, worst-element smoothing, clean-up).
 pub const PSM_METHOD_QUALITY: i32 = 2;
 
-/// Creates options with the documented defaults: method `PSM_METHOD_DIRECT`,
+/// Creates options with the documented defaults: method `PSM_METHOD_QUALITY`,
 /// alpha 1.3, smoothing iterations 4, relaxation 0.8, spacing factor 1.0,
 /// max nodes 50,000,000, index base 0. Every setter has a matching
 /// `psm_options_get_*` that reads the value back.
@@ -93,7 +93,7 @@ fn out_of_range(name: &str, value: f64, rule: &str) -> Failure {
 }
 
 /// Sets the interior-point method: `PSM_METHOD_DIRECT` (0),
-/// `PSM_METHOD_PRETEST` (1) or `PSM_METHOD_QUALITY` (2); default `PSM_METHOD_DIRECT`; any
+/// `PSM_METHOD_PRETEST` (1) or `PSM_METHOD_QUALITY` (2); default `PSM_METHOD_QUALITY`; any
 /// other value gives `PSM_INVALID_ARGUMENT`.
 ///
 /// # Safety

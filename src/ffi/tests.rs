@@ -250,7 +250,7 @@ fn every_getter_reads_back_its_setter() {
         );
         psm_options_free(handle);
     }
-    assert_eq!(method, PSM_METHOD_DIRECT);
+    assert_eq!(method, PSM_METHOD_QUALITY);
     assert_eq!(alpha, 1.75);
     assert_eq!(iterations, 1000);
     assert_eq!(relaxation, 0.3);

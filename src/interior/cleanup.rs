@@ -23,7 +23,7 @@
 use super::frontal::{circumcenter, creates_sliver, interpolate_spacing, NEAR_BOUNDARY_FACTOR};
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
-use crate::shape::min_angle_deg;
+use crate::shape::{min_angle_deg, sine_min_angle_and_radius_ratio};
 use crate::triangulation::{Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR};
 
 /// A boundary corner whose angle (inside its domain, between two
@@ -120,9 +120,15 @@ pub fn clean_up(
         }
         sharp[v as usize] == 1
     };
+    // A triangle the cheap sine clears by a degree is not bad; the exact
+    // measure decides the rest.
+    let clear_sine = (bar_deg + 1.0).min(60.0).to_radians().sin();
     let is_bad = |tri: &Triangulation, t: u32| -> bool {
         let [a, b, c] = tri.corners(t);
-        tri.triangle(t).is_alive() && tri.domain(t) != 0 && min_angle_deg(a, b, c) < bar_deg
+        tri.triangle(t).is_alive()
+            && tri.domain(t) != 0
+            && sine_min_angle_and_radius_ratio(a, b, c).0 < clear_sine
+            && min_angle_deg(a, b, c) < bar_deg
     };
     let mut stack: Vec<u32> = tri.live_triangles().filter(|&t| is_bad(tri, t)).collect();
     stack.reverse(); // lowest id first

@@ -77,9 +77,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     // III.C-D: boundary points.
     let settings = BoundarySettings {
         method: options.boundary_method,
-        // Spacings in local units: the frame's scale is a power of two, so
-        // the product is exact.
-        spacing_factor: options.spacing_factor * frame.scale,
+        spacing_factor: options.spacing_factor,
         spline_degree: options.spline_degree as usize,
         min_points_per_turn: options.min_points_per_turn,
         max_vertices: max_nodes,
@@ -149,7 +147,14 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     let boundary_vertices = tri.vertex_count();
     let flips = domains::for_each(options.threads, &mut tables, |d| {
         let local = d.local_of_global(boundary_vertices);
-        output::to_user_frame(&mut d.tri, &local, &boundary, valid, &frame)?;
+        output::to_user_frame(
+            &mut d.tri,
+            &local,
+            &boundary,
+            valid,
+            &frame,
+            options.spacing_factor,
+        )?;
         let flips = d.tri.legalize("output")?;
         if cfg!(any(test, debug_assertions)) {
             // Every invariant of ARCHITECTURE.md, checked in the unit tests

@@ -12,8 +12,7 @@ use crate::geometry::ValidGeometry;
 pub enum InteriorMethod {
     /// The direct method (III.F.1, eq. (10) and eq. (11)): the centroid of a triangle is
     /// accepted when its practical spacing exceeds the smallest corner spacing.
-    /// Smoothing is the paper's Laplacian step (eq. (14)). The default.
-    #[default]
+    /// Smoothing is the paper's Laplacian step (eq. (14)).
     Direct,
     /// The pre-test method (III.F.2, eq. (12) and eq. (13)): the centroid is
     /// tested against the cavity it would open (the paper expects more
@@ -21,11 +20,13 @@ pub enum InteriorMethod {
     /// Smoothing as for `Direct`.
     #[cfg_attr(feature = "serde", serde(rename = "pretest"))]
     PreTest,
-    /// psmesh's quality method: frontal-Delaunay point placement (new points
-    /// on the bisector of a front edge at the height of the equilateral
-    /// triangle of the local spacing), smoothing that improves the worst
-    /// triangle of every node's star, then circumcentre insertion into the
-    /// triangles still below 30 degrees.
+    /// psmesh's quality method, the default: an equilateral lattice where
+    /// a domain's spacing is uniform, frontal-Delaunay point placement
+    /// elsewhere (new points on the bisector of a front edge at the height
+    /// of the equilateral triangle of the local spacing), smoothing that
+    /// improves the worst triangle of every node's star, then circumcentre
+    /// insertion into the triangles still below 30 degrees.
+    #[default]
     Quality,
 }
 
@@ -45,13 +46,12 @@ impl InteriorMethod {
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Options {
-    /// Interior point method. Default: [`InteriorMethod::Direct`], the
-    /// paper's method (as is [`InteriorMethod::PreTest`]).
-    /// [`InteriorMethod::Quality`] gives far better elements (smallest
-    /// angles of 30 degrees and more, mean radius ratio about 0.97 on the
-    /// shared cases) but takes about 8 times as long and twice the memory
-    /// (BENCHMARKS.md); it becomes the default once it runs at the
-    /// direct method's speed.
+    /// Interior point method. Default: [`InteriorMethod::Quality`]
+    /// (smallest angles of 30 degrees and more away from sharp corners, mean
+    /// radius ratio 0.97 and more on the shared cases, at Triangle's speed
+    /// on a uniform disk: BENCHMARKS.md). [`InteriorMethod::Direct`] and
+    /// [`InteriorMethod::PreTest`] are the paper's methods, kept so its
+    /// results can be reproduced.
     pub method: InteriorMethod,
     /// The adjust parameter alpha of eq. (10), in [0.5, 2.0]. Default: 1.3.
     ///
@@ -142,7 +142,7 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Self {
-            method: InteriorMethod::Direct,
+            method: InteriorMethod::Quality,
             alpha: 1.3,
             smoothing_iterations: 4,
             relaxation: 0.8,

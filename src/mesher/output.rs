@@ -178,7 +178,24 @@ pub(super) fn to_user_frame(
     boundary: &Boundary,
     valid: &ValidGeometry,
     frame: &LocalFrame,
+    spacing_factor: f64,
 ) -> Result<(), MeshError> {
+    // An input point whose spacing no stage changed gets the user's value
+    // back exactly (the frame keeps a spacing to SPACING_BITS bits).
+    let mut exact_spacing: Vec<(u32, f64)> = Vec::new();
+    for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
+        let local = local_of_global
+            .get(v as usize)
+            .copied()
+            .unwrap_or(NO_VERTEX);
+        if v == NO_VERTEX || local == NO_VERTEX {
+            continue;
+        }
+        let user = valid.points[i].spacing * spacing_factor;
+        if tri.spacing(local) == frame.length_to_local(user) {
+            exact_spacing.push((local, user));
+        }
+    }
     for v in 0..tri.vertex_count() as u32 {
         let [x, y] = frame.to_user(tri.point(v));
         tri.set_position(v, DVec2::new(x, y) * frame.user_scale);
@@ -194,6 +211,9 @@ pub(super) fn to_user_frame(
         }
     }
     tri.scale_spacing(frame.length);
+    for (v, user) in exact_spacing {
+        tri.set_spacing(v, user);
+    }
     for t in tri.live_triangles() {
         let [a, b, c] = tri.corners(t);
         if orient2d(a, b, c) != Orientation::CounterClockwise {

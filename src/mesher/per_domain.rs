@@ -5,7 +5,9 @@
 use crate::domains::DomainTable;
 use crate::error::MeshError;
 use crate::grading::grade_interior_spacing;
-use crate::interior::{clean_up, insert_direct, insert_frontal, insert_pretest, InteriorCounts};
+use crate::interior::{
+    clean_up, insert_direct, insert_frontal, insert_lattice, insert_pretest, InteriorCounts,
+};
 use crate::mesher::{InteriorMethod, Options};
 use crate::smooth::{smooth, smooth_worst, SmoothCounts};
 use crate::triangulation::Triangulation;
@@ -35,7 +37,11 @@ pub(super) fn interior_points(
     let insert = |tri: &mut Triangulation| match options.method {
         InteriorMethod::Direct => insert_direct(tri, options.alpha, budget),
         InteriorMethod::PreTest => insert_pretest(tri, budget),
-        InteriorMethod::Quality => insert_frontal(tri, budget),
+        InteriorMethod::Quality => {
+            let mut counts = insert_lattice(tri, budget)?;
+            counts.absorb(insert_frontal(tri, budget)?);
+            Ok(counts)
+        }
     };
     let mut counts = insert(&mut d.tri)?;
     // The new points got interpolated spacings, which may grow faster than
@@ -67,10 +73,14 @@ pub(super) fn smoothing(
         let s = smooth(&mut d.tri, options.smoothing_iterations, options.relaxation)?;
         return Ok((s, InteriorCounts::default()));
     }
-    let first = smooth_worst(&mut d.tri, options.smoothing_iterations)?;
+    let first = smooth_worst(&mut d.tri, options.smoothing_iterations, None)?;
     let max_new = d.tri.vertex_count() / 4 + 64;
+    let before = d.tri.vertex_count() as u32;
     let cleaned = clean_up(&mut d.tri, QUALITY_ANGLE_BAR_DEG, max_new, d.budget)?;
-    let polished = smooth_worst(&mut d.tri, options.smoothing_iterations)?;
+    // The second smoothing starts at the clean-up's points: elsewhere the
+    // first one has already settled.
+    let added: Vec<u32> = (before..d.tri.vertex_count() as u32).collect();
+    let polished = smooth_worst(&mut d.tri, options.smoothing_iterations, Some(&added))?;
     d.renumber_appended();
     let smoothed = SmoothCounts {
         moves: first.moves + polished.moves,

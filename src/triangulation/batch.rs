@@ -59,3 +59,76 @@ impl Triangulation {
         Ok(())
     }
 }
+
+/// What [`Triangulation::insert_positions`] did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct BatchCounts {
+    /// Points inserted.
+    pub inserted: usize,
+    /// Points that fell outside every domain, on an existing vertex, or were
+    /// declined by the caller's test.
+    pub skipped: usize,
+    /// True when the vertex count reached the budget before the end.
+    pub budget_exhausted: bool,
+}
+
+impl Triangulation {
+    /// Inserts the points `point_of(0..count)` in BRIO order as vertices of
+    /// kind `kind` and spacing `spacing`, each only where it falls strictly
+    /// inside a triangle of a domain (not on a vertex, not outside every
+    /// domain) for which `accept(self, t)` holds; a vertex is pushed only when
+    /// its point is inserted, so declined points leave no trace. Stops when
+    /// the vertex count reaches `max_nodes`. Errors as
+    /// [`Triangulation::insert_for_stage`].
+    pub fn insert_positions(
+        &mut self,
+        count: usize,
+        point_of: impl Fn(usize) -> DVec2,
+        spacing: f64,
+        kind: super::VertexKind,
+        max_nodes: usize,
+        stage: &'static str,
+    ) -> Result<BatchCounts, MeshError> {
+        use super::locate::Location;
+        let mut counts = BatchCounts::default();
+        if count == 0 {
+            return Ok(counts);
+        }
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for i in 0..count {
+            lo = lo.min(point_of(i));
+            hi = hi.max(point_of(i));
+        }
+        let grid = super::reorder::HilbertGrid::new(lo, hi);
+        let rounds = (usize::BITS - count.leading_zeros()).max(1);
+        // (round << 32 | Hilbert index, point): 12 bytes a point.
+        let mut keyed: Vec<(u64, u32)> = (0..count)
+            .map(|i| {
+                let round = (mix(i as u32).trailing_zeros()).min(rounds - 1);
+                let key = ((rounds - 1 - round) as u64) << 32 | grid.index(point_of(i));
+                (key, i as u32)
+            })
+            .collect();
+        keyed.sort_unstable();
+        for &(_, i) in &keyed {
+            if self.vertex_count() >= max_nodes {
+                counts.budget_exhausted = true;
+                break;
+            }
+            let p = point_of(i as usize);
+            let t = match self.locate(p) {
+                Location::Inside(t) if self.domain(t) != 0 => t,
+                _ => {
+                    counts.skipped += 1;
+                    continue;
+                }
+            };
+            let v = self.push_vertex(p, spacing, kind);
+            if let Err(e) = self.insert_vertex_in(v, t) {
+                return Err(self.stage_error(v, e, stage));
+            }
+            counts.inserted += 1;
+        }
+        Ok(counts)
+    }
+}

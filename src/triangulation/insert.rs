@@ -58,6 +58,10 @@ pub(crate) struct CavityEdge {
     pub domain: i32,
 }
 
+/// Cavities with at most this many boundary edges are searched linearly on
+/// commit.
+const SMALL_CAVITY: usize = 16;
+
 /// Reused buffers: no allocation per insertion once warmed up.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Scratch {
@@ -89,21 +93,26 @@ impl Triangulation {
     /// [`Triangulation::insert_vertex`] for a stage of the mesher: each
     /// [`InsertError`] becomes the [`MeshError`] that names `stage`.
     pub fn insert_for_stage(&mut self, v: u32, stage: &'static str) -> Result<(), MeshError> {
-        match self.insert_vertex(v) {
-            Ok(()) => Ok(()),
-            Err(InsertError::Duplicate { existing }) => Err(MeshError::CoincidentNodes {
+        self.insert_vertex(v)
+            .map_err(|e| self.stage_error(v, e, stage))
+    }
+
+    /// The [`MeshError`] naming `stage` for the failed insertion of `v`.
+    pub(super) fn stage_error(&self, v: u32, e: InsertError, stage: &'static str) -> MeshError {
+        match e {
+            InsertError::Duplicate { existing } => MeshError::CoincidentNodes {
                 x: self.point(v).x,
                 y: self.point(v).y,
                 detail: format!("a generated node coincides with node {existing}"),
-            }),
-            Err(InsertError::Outside) => Err(MeshError::Internal {
+            },
+            InsertError::Outside => MeshError::Internal {
                 stage,
                 detail: "a point fell outside the bounding rectangle".into(),
-            }),
-            Err(InsertError::FlipsDidNotSettle { flips }) => Err(MeshError::LimitReached {
+            },
+            InsertError::FlipsDidNotSettle { flips } => MeshError::LimitReached {
                 stage,
                 detail: format!("Delaunay flips did not settle after {flips} flips"),
-            }),
+            },
         }
     }
 
@@ -248,8 +257,19 @@ impl Triangulation {
             sc.new_triangles.push(t);
             sc.starts_at.push((e.a, t));
         }
-        sc.starts_at.sort_unstable_by_key(|&(a, _)| a);
+        // A cavity has a handful of boundary edges: a linear search beats
+        // sorting them; a large one is sorted and searched by halving.
+        let sorted = sc.starts_at.len() > SMALL_CAVITY;
+        if sorted {
+            sc.starts_at.sort_unstable_by_key(|&(a, _)| a);
+        }
         let find = |starts: &[(u32, u32)], a: u32| -> u32 {
+            if !sorted {
+                return starts
+                    .iter()
+                    .find(|&&(x, _)| x == a)
+                    .map_or(NO_NEIGHBOR, |&(_, t)| t);
+            }
             match starts.binary_search_by_key(&a, |&(x, _)| x) {
                 Ok(k) => starts[k].1,
                 Err(_) => NO_NEIGHBOR,

@@ -199,6 +199,29 @@ impl Triangulation {
             })
     }
 
+    /// [`Triangulation::legalize`] for a Delaunay table in which only the
+    /// vertices `moved` have moved: the sides of their triangles are the
+    /// only ones whose Delaunay test can have changed.
+    pub fn legalize_around(
+        &mut self,
+        moved: &[u32],
+        stage: &'static str,
+    ) -> Result<usize, MeshError> {
+        let mut stack: Vec<(u32, u8)> = Vec::with_capacity(moved.len() * 18);
+        let mut fan = Fan::default();
+        for &v in moved {
+            self.fan_into(v, &mut fan);
+            for &t in &fan.triangles {
+                stack.extend_from_slice(&[(t, 0), (t, 1), (t, 2)]);
+            }
+        }
+        self.lawson(&mut stack, Focus::All, None)
+            .map_err(|flips| MeshError::LimitReached {
+                stage,
+                detail: format!("Delaunay flips did not settle after {flips} flips"),
+            })
+    }
+
     /// The one Lawson loop: pops sides from `stack`, flips each that is
     /// unconstrained and not locally Delaunay, and pushes the sides the flip
     /// exposed. With [`Focus::All`] an entry `(t, i)` is side `i` of `t` and
