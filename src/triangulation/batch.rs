@@ -60,6 +60,10 @@ impl Triangulation {
     }
 }
 
+/// [`Triangulation::insert_positions`] inserts one point in this many in
+/// BRIO rounds before the rest.
+const SPARSE_SHARE: usize = 16;
+
 /// What [`Triangulation::insert_positions`] did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct BatchCounts {
@@ -94,18 +98,39 @@ impl Triangulation {
         if count == 0 {
             return Ok(counts);
         }
+        // The Hilbert curve of the box of every vertex and point, the one
+        // `reorder_spatially` will use: the vertices come out nearly in its
+        // order, and so do the triangles, so the renumbering moves little.
         let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for &p in &self.points[super::RECTANGLE_VERTICES as usize..] {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
         for i in 0..count {
             lo = lo.min(point_of(i));
             hi = hi.max(point_of(i));
         }
         let grid = super::reorder::HilbertGrid::new(lo, hi);
-        let rounds = (usize::BITS - count.leading_zeros()).max(1);
+        // BRIO rounds for one point in SPARSE_SHARE (chosen by hash), enough
+        // to make the triangulation dense everywhere; then the rest in one
+        // round along the Hilbert curve, so that consecutive insertions touch
+        // triangles close together in memory as well as in the plane.
+        let sparse = (count / SPARSE_SHARE).max(1);
+        let rounds = (usize::BITS - sparse.leading_zeros()).max(1);
         // (round << 32 | Hilbert index, point): 12 bytes a point.
         let mut keyed: Vec<(u64, u32)> = (0..count)
             .map(|i| {
-                let round = (mix(i as u32).trailing_zeros()).min(rounds - 1);
-                let key = ((rounds - 1 - round) as u64) << 32 | grid.index(point_of(i));
+                let hash = mix(i as u32);
+                let round = if hash % SPARSE_SHARE as u64 == 0 {
+                    rounds
+                        - 1
+                        - (hash / SPARSE_SHARE as u64)
+                            .trailing_zeros()
+                            .min(rounds - 1)
+                } else {
+                    rounds
+                };
+                let key = (round as u64) << 32 | grid.index(point_of(i));
                 (key, i as u32)
             })
             .collect();

@@ -119,12 +119,12 @@ impl Triangulation {
         let grid = HilbertGrid::new(lo, hi);
         // Vertices.
         let n = self.points.len();
-        let mut order: Vec<(u64, u32)> = (RECTANGLE_VERTICES..n as u32)
-            .map(|v| (grid.index(self.points[v as usize]), v))
+        let mut order: Vec<u64> = (RECTANGLE_VERTICES..n as u32)
+            .map(|v| grid.index(self.points[v as usize]) << 32 | v as u64)
             .collect();
         order.sort_unstable();
         let old_of_new: Vec<u32> = (0..RECTANGLE_VERTICES)
-            .chain(order.iter().map(|&(_, v)| v))
+            .chain(order.iter().map(|&k| k as u32))
             .collect();
         drop(order);
         let mut new_of_old: Vec<u32> = vec![0; n];
@@ -141,15 +141,16 @@ impl Triangulation {
                 *v = new_of_old[*v as usize];
             }
         }
-        // Triangles, by the Hilbert index of their centroid.
-        let mut torder: Vec<(u64, u32)> = (0..self.triangles.len() as u32)
+        // Triangles, by the Hilbert index of their centroid: (index << 32 |
+        // triangle) sorts in 8 bytes a triangle, ties to the lower id.
+        let mut torder: Vec<u64> = (0..self.triangles.len() as u32)
             .map(|t| {
                 let [a, b, c] = self.corners(t);
-                (grid.index((a + b + c) / 3.0), t)
+                grid.index((a + b + c) / 3.0) << 32 | t as u64
             })
             .collect();
         torder.sort_unstable();
-        let old_of_new_t: Vec<u32> = torder.iter().map(|&(_, t)| t).collect();
+        let old_of_new_t: Vec<u32> = torder.iter().map(|&k| k as u32).collect();
         drop(torder);
         let mut new_t = vec![0u32; self.triangles.len()];
         for (new, &old) in old_of_new_t.iter().enumerate() {
