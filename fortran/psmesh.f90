@@ -95,6 +95,9 @@ module psmesh
      integer(c_int64_t) :: flips
      integer(c_int64_t) :: curved_segments
      integer(c_int64_t) :: line_splits
+     integer(c_int64_t) :: ring_splits
+     integer(c_int64_t) :: crossing_nodes
+     integer(c_int64_t) :: clipped_pieces
      integer(c_int64_t) :: nodes
      integer(c_int64_t) :: triangles
      integer(c_int32_t) :: budget_exhausted

@@ -13,7 +13,7 @@
  * The ABI version returned by `psm_abi_version`: raised whenever a function,
  * struct or status of this header changes meaning or layout.
  */
-#define PSM_ABI_VERSION 2
+#define PSM_ABI_VERSION 3
 
 /**
  * What `psm_mesh_neighbors` writes across a mesh-boundary edge, whatever the
@@ -263,6 +263,19 @@ typedef struct psm_report {
    * Embedded lines split at a point lying on them (a well on a river).
    */
   int64_t line_splits;
+  /**
+   * Ring edges split at a point lying on them (a T-junction, a well on a
+   * boundary, a line ending on one).
+   */
+  int64_t ring_splits;
+  /**
+   * Nodes added where an embedded line crosses another line or a ring edge.
+   */
+  int64_t crossing_nodes;
+  /**
+   * Pieces of embedded lines outside every domain, dropped.
+   */
+  int64_t clipped_pieces;
   /**
    * Nodes in the mesh.
    */

@@ -50,7 +50,10 @@ mod triangulation;
 
 pub use boundary::bspline;
 pub use error::MeshError;
-pub use geometry::{Geometry, GeometryError, GeometryErrorKind, ValidGeometry};
+pub use geometry::{
+    ClippedPiece, CrossingPlace, Geometry, GeometryError, GeometryErrorKind, LineCrossing,
+    LineSplit, Meeting, RingSplit, ValidGeometry,
+};
 pub use mesh::{BoundaryEdge, DomainMesh, Mesh};
 pub use mesher::{generate, generate_valid, BoundaryMethod, InteriorMethod, Options};
 pub use report::{Report, StageTimes};

@@ -56,6 +56,19 @@ pub struct Report {
     pub curved_segments: usize,
     /// Embedded lines split at a point lying on them (a well on a river).
     pub line_splits: usize,
+    /// Ring edges split at a point lying on them (a ring point of another
+    /// ring, an embedded point, a point of an embedded line), counted once
+    /// per edge and point however many rings hold the edge.
+    pub ring_splits: usize,
+    /// Nodes added where an embedded line crosses another embedded line or
+    /// a ring edge.
+    pub crossing_nodes: usize,
+    /// Where those nodes are, `[x, y]` in the user's frame (Rust only: the
+    /// C struct and the Fortran type carry the count).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub crossing_positions: Vec<[f64; 2]>,
+    /// Pieces of embedded lines outside every domain, dropped.
+    pub clipped_pieces: usize,
     /// True when [`crate::Options::max_nodes`] stopped interior point insertion.
     pub budget_exhausted: bool,
     /// Nodes in the mesh.

@@ -357,6 +357,8 @@ fn a_curve_that_overshoots_across_another_ring_is_refused_and_named() {
             sorted.sort_unstable();
             assert_eq!(sorted, vec![4, 5, 6, 7]);
             assert!(breaks.contains("domain 1, ring 0"), "{breaks}");
+            // The bulge passes through the plate's bottom edge.
+            assert!(breaks.starts_with("crosses "), "{breaks}");
         }
         other => panic!("expected CurveCrosses, got {other:?}"),
     }

@@ -740,6 +740,12 @@ fn print_human_summary(run: &Run<'_>) {
             report.curved_segments
         );
     }
+    if report.line_splits + report.ring_splits + report.crossing_nodes + report.clipped_pieces > 0 {
+        println!(
+            "  topology         {} line splits, {} ring edge splits, {} crossing nodes, {} clipped pieces",
+            report.line_splits, report.ring_splits, report.crossing_nodes, report.clipped_pieces
+        );
+    }
     print_quality(&run.quality);
     for summary in &run.summaries {
         let whom = match summary.domain {

@@ -247,7 +247,7 @@ pub(super) fn check_discretised(
             .add_embedded_point(p)
             .map_err(MeshError::Geometry)?;
     }
-    let Err(error) = synthetic.validate() else {
+    let Err(error) = synthetic.validate_as_given() else {
         return Ok(());
     };
     // Translate the synthetic places back to the user's.
@@ -293,19 +293,24 @@ pub(super) fn check_discretised(
             (EdgeKind::Ring, None) => format!("the edge from point {} to {}", edge.a, edge.b),
         }
     };
+    // How it meets: crosses, touches or overlaps (two chain points at one
+    // place touch).
+    let meets = error
+        .meeting()
+        .map_or_else(|| "touches".to_owned(), |m| m.to_string());
     let (curve, breaks) = match (curve_of(mine), curve_of(other)) {
-        (Some(a), Some(b)) if a == b => (a, "crosses or touches itself".to_owned()),
+        (Some(a), Some(b)) if a == b => (a, format!("{meets} itself")),
         (Some(a), _) => (
             a,
             format!(
-                "crosses or touches {}",
+                "{meets} {}",
                 other.map_or("another boundary".into(), describe)
             ),
         ),
         (None, Some(b)) => (
             b,
             format!(
-                "crosses or touches {}",
+                "{meets} {}",
                 mine.map_or("another boundary".into(), describe)
             ),
         ),

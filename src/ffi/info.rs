@@ -6,7 +6,7 @@ use super::boundary::{ffi_boundary, last_error_ptr, psm_status, set_last_error};
 
 /// The ABI version returned by `psm_abi_version`: raised whenever a function,
 /// struct or status of this header changes meaning or layout.
-pub const PSM_ABI_VERSION: i32 = 2;
+pub const PSM_ABI_VERSION: i32 = 3;
 
 const VERSION_NUL: &str = concat!(env!("CARGO_PKG_VERSION"), "\0");
 

@@ -61,6 +61,13 @@ pub struct psm_report {
     pub curved_segments: i64,
     /// Embedded lines split at a point lying on them (a well on a river).
     pub line_splits: i64,
+    /// Ring edges split at a point lying on them (a T-junction, a well on a
+    /// boundary, a line ending on one).
+    pub ring_splits: i64,
+    /// Nodes added where an embedded line crosses another line or a ring edge.
+    pub crossing_nodes: i64,
+    /// Pieces of embedded lines outside every domain, dropped.
+    pub clipped_pieces: i64,
     /// Nodes in the mesh.
     pub nodes: i64,
     /// Triangles in the mesh.
@@ -104,6 +111,9 @@ impl From<&Report> for psm_report {
             flips: count(report.flips),
             curved_segments: count(report.curved_segments),
             line_splits: count(report.line_splits),
+            ring_splits: count(report.ring_splits),
+            crossing_nodes: count(report.crossing_nodes),
+            clipped_pieces: count(report.clipped_pieces),
             nodes: count(report.nodes),
             triangles: count(report.triangles),
             budget_exhausted: i32::from(report.budget_exhausted),

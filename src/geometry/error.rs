@@ -202,8 +202,10 @@ pub enum GeometryError {
         ring: usize,
     },
     /// Two edges of one ring cross, touch or fold back onto each other.
-    #[error("domain {domain}, ring {ring}: edges {first_edge} and {second_edge} cross (a ring must not cross itself)")]
+    #[error("domain {domain}, ring {ring}: edge {first_edge} {meeting} edge {second_edge} (a ring must not cross, touch or overlap itself)")]
     RingSelfIntersection {
+        /// How the edges meet.
+        meeting: Meeting,
         /// Domain id.
         domain: i32,
         /// Ring position within the domain.
@@ -213,9 +215,13 @@ pub enum GeometryError {
         /// The higher edge position.
         second_edge: usize,
     },
-    /// Edges of two different rings cross or touch away from shared points and edges.
-    #[error("domain {domain_a}, ring {ring_a}, edge {edge_a} and domain {domain_b}, ring {ring_b}, edge {edge_b} cross (rings may only meet at shared points and shared edges)")]
+    /// Edges of two different rings cross (or, where validation could not
+    /// split one at the other's point, touch or overlap) away from shared
+    /// points and edges.
+    #[error("domain {domain_a}, ring {ring_a}, edge {edge_a} {meeting} domain {domain_b}, ring {ring_b}, edge {edge_b} (rings may only meet at shared points and shared edges)")]
     RingsIntersect {
+        /// How the edges meet.
+        meeting: Meeting,
         /// Domain id of the first ring.
         domain_a: i32,
         /// Position of the first ring.
@@ -230,7 +236,7 @@ pub enum GeometryError {
         edge_b: usize,
     },
     /// Two rings pass through a shared point and cross each other there.
-    #[error("domain {domain_a}, ring {ring_a} and domain {domain_b}, ring {ring_b} cross each other at point {point} (rings may touch at a shared point but not cross)")]
+    #[error("domain {domain_a}, ring {ring_a} crosses domain {domain_b}, ring {ring_b} at point {point} (rings may touch at a shared point but not cross)")]
     RingsCrossAtPoint {
         /// Domain id of the first ring.
         domain_a: i32,
@@ -254,7 +260,7 @@ pub enum GeometryError {
         ring: usize,
     },
     /// An inner ring lies inside (or coincides with) another inner ring of the same domain.
-    #[error("domain {domain}: inner ring {inner} lies inside inner ring {outer} (inner rings of one domain must not lie inside each other)")]
+    #[error("domain {domain}: inner ring {inner} overlaps inner ring {outer}: it lies inside it (inner rings of one domain must not lie inside each other)")]
     NestedInnerRings {
         /// Domain id.
         domain: i32,
@@ -264,7 +270,7 @@ pub enum GeometryError {
         inner: usize,
     },
     /// One domain lies inside another domain's region.
-    #[error("domain {inner} lies inside domain {outer} (domains must not overlap; give domain {inner}'s outer ring as an inner ring of domain {outer})")]
+    #[error("domain {inner} overlaps domain {outer}: it lies inside domain {outer}'s region (domains must not overlap; give domain {inner}'s outer ring as an inner ring of domain {outer})")]
     DomainInsideDomain {
         /// Id of the enclosed domain.
         inner: i32,
@@ -272,7 +278,7 @@ pub enum GeometryError {
         outer: i32,
     },
     /// Two domains have the same outer ring.
-    #[error("domains {first} and {second} have the same outer ring (domains must not overlap)")]
+    #[error("domain {first} overlaps domain {second}: they have the same outer ring (domains must not overlap)")]
     IdenticalOuterRings {
         /// Id of the first domain.
         first: i32,
@@ -280,7 +286,7 @@ pub enum GeometryError {
         second: i32,
     },
     /// An edge is run in the same direction by two rings (their regions overlap).
-    #[error("the edge between points {a} and {b} has domain {domain_a} (ring {ring_a}, edge {edge_a}) and domain {domain_b} (ring {ring_b}, edge {edge_b}) on the same side (regions overlap there; a shared edge must be listed in opposite directions)")]
+    #[error("domain {domain_a} (ring {ring_a}, edge {edge_a}) overlaps domain {domain_b} (ring {ring_b}, edge {edge_b}) along the edge between points {a} and {b}: both lie on the same side of it (a shared edge must be listed in opposite directions)")]
     EdgeSameDirection {
         /// First end point.
         a: u32,
@@ -361,9 +367,12 @@ pub enum GeometryError {
         /// Point index.
         point: u32,
     },
-    /// An embedded line segment crosses or touches a ring edge.
-    #[error("embedded line {line}, segment {segment} crosses domain {domain}, ring {ring}, edge {edge} (lines may meet rings only at shared points)")]
+    /// An embedded line segment runs along a ring edge (or crosses or
+    /// touches one where validation could not split them).
+    #[error("embedded line {line}, segment {segment} {meeting} domain {domain}, ring {ring}, edge {edge} (a line may cross or end on a ring edge, but not run along it)")]
     EmbeddedLineCrossesRing {
+        /// How the segment and the edge meet.
+        meeting: Meeting,
         /// Index of the embedded line.
         line: usize,
         /// Segment position within the line.
@@ -375,9 +384,12 @@ pub enum GeometryError {
         /// Edge position.
         edge: usize,
     },
-    /// Two embedded line segments cross or touch away from shared points.
-    #[error("embedded line {line_a}, segment {segment_a} and embedded line {line_b}, segment {segment_b} cross (lines may meet only at shared points)")]
+    /// Two embedded line segments overlap (or, within one line, cross or
+    /// touch) away from shared points.
+    #[error("embedded line {line_a}, segment {segment_a} {meeting} embedded line {line_b}, segment {segment_b} (lines may cross each other, but not run along each other, and a line must not cross or touch itself)")]
     EmbeddedLinesCross {
+        /// How the segments meet.
+        meeting: Meeting,
         /// First line.
         line_a: usize,
         /// Segment in the first line.
@@ -442,6 +454,28 @@ pub enum GeometryError {
     },
 }
 
+/// How two edges that must not meet there meet, as the error messages say it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Meeting {
+    /// Each passes from one side of the other to its other side, at one
+    /// point inside both.
+    Crosses,
+    /// An end point of one lies on the other, or on it, without crossing.
+    Touches,
+    /// They run along each other for some length (or are the same edge).
+    Overlaps,
+}
+
+impl std::fmt::Display for Meeting {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Meeting::Crosses => "crosses",
+            Meeting::Touches => "touches",
+            Meeting::Overlaps => "overlaps",
+        })
+    }
+}
+
 /// An edge a crossing error names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CrossingPlace {
@@ -475,6 +509,7 @@ impl GeometryError {
                 ring,
                 first_edge,
                 second_edge,
+                ..
             } => Some([
                 RingEdge {
                     domain,
@@ -494,6 +529,7 @@ impl GeometryError {
                 domain_b,
                 ring_b,
                 edge_b,
+                ..
             } => Some([
                 RingEdge {
                     domain: domain_a,
@@ -512,6 +548,7 @@ impl GeometryError {
                 domain,
                 ring,
                 edge,
+                ..
             } => Some([
                 RingEdge { domain, ring, edge },
                 LineSegment { line, segment },
@@ -521,6 +558,7 @@ impl GeometryError {
                 segment_a,
                 line_b,
                 segment_b,
+                ..
             } => Some([
                 LineSegment {
                     line: line_a,
@@ -531,6 +569,18 @@ impl GeometryError {
                     segment: segment_b,
                 },
             ]),
+            _ => None,
+        }
+    }
+
+    /// How the two edges of a crossing error meet; `None` for any other
+    /// error.
+    pub fn meeting(&self) -> Option<Meeting> {
+        match *self {
+            GeometryError::RingSelfIntersection { meeting, .. }
+            | GeometryError::RingsIntersect { meeting, .. }
+            | GeometryError::EmbeddedLineCrossesRing { meeting, .. }
+            | GeometryError::EmbeddedLinesCross { meeting, .. } => Some(meeting),
             _ => None,
         }
     }

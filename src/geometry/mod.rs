@@ -18,7 +18,7 @@ mod validate;
 #[cfg(test)]
 mod tests;
 
-pub use error::{CrossingPlace, GeometryError, GeometryErrorKind};
+pub use error::{CrossingPlace, GeometryError, GeometryErrorKind, Meeting};
 pub use segments::{CurvedSegment, Segmentation};
 
 use std::path::Path;
@@ -163,6 +163,53 @@ pub struct LineSplit {
     pub point: u32,
 }
 
+/// A point found exactly inside a ring edge that did not list it (a ring
+/// point of another ring: a T-junction; an embedded point; a point of an
+/// embedded line); validation splits the edge there in every ring that
+/// holds it, so that both sides of a shared edge stay the same.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub struct RingSplit {
+    /// The edge's lower end point index.
+    pub a: u32,
+    /// The edge's higher end point index.
+    pub b: u32,
+    /// The point on it, now a point of every ring holding the edge (of
+    /// the edge's curve too, when the edge is curved).
+    pub point: u32,
+}
+
+/// A node added where an embedded line crosses another embedded line or a
+/// ring edge at a point inside both: the crossing, computed and rounded to
+/// the nearest `f64`, becomes a new point (appended after the input
+/// points) of both, so that they meet at a node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineCrossing {
+    /// Index of the new point in [`ValidGeometry::points`] (at or past the
+    /// input's point count), or of an input point when the crossing rounds
+    /// exactly onto one.
+    pub point: u32,
+    /// Its coordinates.
+    pub x: f64,
+    /// Its coordinates.
+    pub y: f64,
+    /// The embedded line segment that crosses (places as the geometry
+    /// stood when the crossing was found: positions count earlier splits).
+    pub line: CrossingPlace,
+    /// What it crosses: another embedded line's segment or a ring edge.
+    pub other: CrossingPlace,
+}
+
+/// A piece of an embedded line outside every domain, dropped by
+/// validation (the line is clipped at the boundary it leaves through).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ClippedPiece {
+    /// The embedded line, as the user numbered it.
+    pub line: u32,
+    /// The piece's points, in the line's order (the end points that lie on
+    /// the boundary stay points of the kept line).
+    pub points: Vec<u32>,
+}
+
 /// A geometry that passed every rule: what the mesher consumes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValidGeometry {
@@ -182,6 +229,20 @@ pub struct ValidGeometry {
     /// Embedded lines split at points lying on them (segment positions of a
     /// split line count the new points).
     pub line_splits: Vec<LineSplit>,
+    /// Ring edges split at points lying on them.
+    pub ring_splits: Vec<RingSplit>,
+    /// Nodes added where embedded lines cross each other or ring edges.
+    pub crossings: Vec<LineCrossing>,
+    /// Pieces of embedded lines outside every domain, dropped. When a line
+    /// leaves and enters the domains again, its first kept piece keeps the
+    /// line's index and each further one is appended as a new line, after
+    /// the input's lines.
+    pub clipped_pieces: Vec<ClippedPiece>,
+    /// The geometry as repaired, when a repair changed it (`None`: the
+    /// input as given). Its numbering of points, ring edges and line
+    /// segments is the one [`ValidGeometry`] and the mesh's boundary edges
+    /// use.
+    pub repaired: Option<Geometry>,
     /// Lower-left corner of the bounding box of all referenced points.
     pub min: [f64; 2],
     /// Upper-right corner of the bounding box of all referenced points.
@@ -316,8 +377,23 @@ impl Geometry {
         json::read_file(path)
     }
 
-    /// Checks every rule of the geometry format and returns the normalised form.
+    /// Checks every rule of the geometry format and returns the normalised
+    /// form. Topology that users draw is repaired first, exactly, and
+    /// reported in the result: a point lying inside an embedded segment or
+    /// a ring edge that does not list it splits the segment or edge there
+    /// ([`ValidGeometry::line_splits`], [`ValidGeometry::ring_splits`]); an
+    /// embedded line crossing another line or a ring edge gets a node at the
+    /// crossing, in both ([`ValidGeometry::crossings`]); the pieces of an
+    /// embedded line outside every domain are dropped
+    /// ([`ValidGeometry::clipped_pieces`]). Places in errors found after a
+    /// repair count the points it added.
     pub fn validate(&self) -> Result<ValidGeometry, GeometryError> {
         validate::validate(self)
+    }
+
+    /// [`Geometry::validate`] without the repairs: every rule as given
+    /// (the curve check's synthetic geometry, whose every meeting is a fault).
+    pub(crate) fn validate_as_given(&self) -> Result<ValidGeometry, GeometryError> {
+        validate::validate_as_given(self)
     }
 }

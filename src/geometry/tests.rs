@@ -357,6 +357,7 @@ fn bow_tie_ring_is_rejected_naming_the_crossing_edges() {
     assert_eq!(
         e,
         GeometryError::RingSelfIntersection {
+            meeting: Meeting::Crosses,
             domain: 3,
             ring: 0,
             first_edge: 0,
@@ -365,7 +366,7 @@ fn bow_tie_ring_is_rejected_naming_the_crossing_edges() {
     );
     assert_eq!(
         e.to_string(),
-        "domain 3, ring 0: edges 0 and 2 cross (a ring must not cross itself)"
+        "domain 3, ring 0: edge 0 crosses edge 2 (a ring must not cross, touch or overlap itself)"
     );
     assert_eq!(e.kind(), GeometryErrorKind::InvalidGeometry);
 }
@@ -380,6 +381,7 @@ fn adjacent_edges_folding_back_are_rejected() {
     assert_eq!(
         err(&g),
         GeometryError::RingSelfIntersection {
+            meeting: Meeting::Overlaps,
             domain: 1,
             ring: 0,
             first_edge: 0,
@@ -412,6 +414,7 @@ fn ring_vertex_touching_its_own_edge_is_rejected() {
     assert_eq!(
         err(&g),
         GeometryError::RingSelfIntersection {
+            meeting: Meeting::Touches,
             domain: 1,
             ring: 0,
             first_edge: 0,
@@ -438,6 +441,7 @@ fn crossing_rings_of_two_domains_are_rejected() {
     assert_eq!(
         err(&g),
         GeometryError::RingsIntersect {
+            meeting: Meeting::Crosses,
             domain_a: 1,
             ring_a: 0,
             edge_a: 2,
@@ -690,11 +694,11 @@ fn shared_edge_curved_on_one_side_only_is_rejected() {
 // ---------------------------------------------------------------- embedded rules
 
 #[test]
-fn embedded_point_outside_or_in_a_hole_or_on_a_boundary_is_rejected() {
+fn embedded_point_outside_or_in_a_hole_is_rejected_and_on_a_boundary_splits_it() {
     let mut points = vec![(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)];
     points.extend([(4.0, 4.0), (4.0, 6.0), (6.0, 6.0), (6.0, 4.0)]);
     let base = build(&points, &[(1, &[&[0, 1, 2, 3], &[4, 5, 6, 7]])]);
-    for (x, y) in [(11.0, 5.0), (5.0, 5.0), (5.0, 0.0), (4.0, 5.0)] {
+    for (x, y) in [(11.0, 5.0), (5.0, 5.0)] {
         let mut g = base.clone();
         let p = g.add_point(x, y, 0.1);
         g.add_embedded_point(1).unwrap(); // a ring point: fine
@@ -707,6 +711,23 @@ fn embedded_point_outside_or_in_a_hole_or_on_a_boundary_is_rejected() {
             },
             "({x}, {y})"
         );
+    }
+    // On the outer ring or on the hole: the ring edge is split there.
+    for ((x, y), ring, edge) in [((5.0, 0.0), 0, (0, 1)), ((4.0, 5.0), 1, (4, 5))] {
+        let mut g = base.clone();
+        let p = g.add_point(x, y, 0.1);
+        g.add_embedded_point(p).unwrap();
+        let valid = g.validate().unwrap();
+        check_edge_graph(&valid);
+        assert_eq!(
+            valid.ring_splits,
+            vec![RingSplit {
+                a: edge.0,
+                b: edge.1,
+                point: p
+            }]
+        );
+        assert!(valid.domains[0].rings[ring].points.contains(&p));
     }
     let mut g = base.clone();
     let p = g.add_point(2.0, 5.0, 0.1);
@@ -733,40 +754,41 @@ fn embedded_line_in_a_hole_is_rejected() {
 }
 
 #[test]
-fn embedded_line_crossing_a_ring_or_another_line_is_rejected() {
+fn embedded_line_crossing_a_ring_or_another_line_is_repaired_and_along_a_ring_edge_rejected() {
     let mut points = SQUARE.to_vec();
     points.extend([(1.0, 1.0), (5.0, 1.0), (3.0, 0.5), (3.0, 3.0)]);
+    // Leaving through edge 1 (x = 4): split there, the piece outside dropped.
     let mut g = build(&points, &[(1, &[&[0, 1, 2, 3]])]);
     g.add_embedded_line(&[4, 5]).unwrap();
-    assert_eq!(
-        err(&g),
-        GeometryError::EmbeddedLineCrossesRing {
-            line: 0,
-            segment: 0,
-            domain: 1,
-            ring: 0,
-            edge: 1
-        }
-    );
+    let valid = g.validate().unwrap();
+    check_edge_graph(&valid);
+    assert_eq!(valid.crossings.len(), 1);
+    assert_eq!((valid.crossings[0].x, valid.crossings[0].y), (4.0, 1.0));
+    assert_eq!(valid.clipped_pieces.len(), 1);
+    assert_eq!(valid.clipped_pieces[0].points, vec![8, 5]);
+    assert_eq!(valid.domains[0].rings[0].points, vec![0, 1, 8, 2, 3]);
+    // Two lines crossing get a node at the crossing, in both.
     let mut g = build(&points, &[(1, &[&[0, 1, 2, 3]])]);
     g.add_embedded_line(&[4, 6]).unwrap();
     let p = g.add_point(2.0, 0.5, 0.1);
     g.add_embedded_line(&[p, 7]).unwrap();
-    assert_eq!(
-        err(&g),
-        GeometryError::EmbeddedLinesCross {
-            line_a: 0,
-            segment_a: 0,
-            line_b: 1,
-            segment_b: 0
-        }
-    );
+    let valid = g.validate().unwrap();
+    check_edge_graph(&valid);
+    assert_eq!(valid.crossings.len(), 1);
+    let embedded: Vec<(u32, u32)> = valid
+        .edges
+        .iter()
+        .filter(|e| matches!(e.kind, EdgeKind::Embedded { .. }))
+        .map(|e| (e.a, e.b))
+        .collect();
+    assert_eq!(embedded, vec![(4, 9), (9, 6), (8, 9), (9, 7)]);
     // An embedded line along a ring edge overlaps it.
     let mut g = build(&points, &[(1, &[&[0, 1, 2, 3]])]);
     g.add_embedded_line(&[0, 1]).unwrap();
     assert_eq!(
         err(&g),
         GeometryError::EmbeddedLineCrossesRing {
+            meeting: Meeting::Overlaps,
             line: 0,
             segment: 0,
             domain: 1,
@@ -1115,6 +1137,7 @@ fn ring_with_100k_points_validates_without_quadratic_work() {
     assert_eq!(
         broken.validate(),
         Err(GeometryError::RingSelfIntersection {
+            meeting: Meeting::Crosses,
             domain: 1,
             ring: 0,
             first_edge: 49_999,
@@ -1171,17 +1194,14 @@ fn river_crossing_an_interface_at_a_shared_point_is_accepted() {
     let valid = g.validate().unwrap();
     check_edge_graph(&valid);
     assert_eq!(valid.edges.len(), 7 + 2);
-    // The same river cutting the interface between points is rejected.
+    // The same river cutting the interface between points gets a node
+    // there, in the river and in both rings.
     let mut g2 = g.clone();
     g2.embedded.lines[0] = vec![a, b];
-    assert_eq!(
-        err(&g2),
-        GeometryError::EmbeddedLineCrossesRing {
-            line: 0,
-            segment: 0,
-            domain: 1,
-            ring: 0,
-            edge: 1
-        }
-    );
+    let valid = g2.validate().unwrap();
+    check_edge_graph(&valid);
+    let node = valid.crossings[0].point;
+    assert_eq!((valid.crossings[0].x, valid.crossings[0].y), (1.0, 0.5));
+    assert_eq!(valid.domains[0].rings[0].points, vec![0, 1, node, 2, 3]);
+    assert_eq!(valid.domains[1].rings[0].points, vec![1, 4, 5, 2, node]);
 }

@@ -54,6 +54,10 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     let mut report = Report {
         curved_segments: valid.segmentation.curved.len(),
         line_splits: valid.line_splits.len(),
+        ring_splits: valid.ring_splits.len(),
+        crossing_nodes: valid.crossings.len(),
+        crossing_positions: valid.crossings.iter().map(|c| [c.x, c.y]).collect(),
+        clipped_pieces: valid.clipped_pieces.len(),
         ..Report::default()
     };
     let mut clock = Instant::now();

@@ -64,6 +64,10 @@ pub(crate) mod cases {
             curved_edges: 0,
             segmentation: Default::default(),
             line_splits: Vec::new(),
+            ring_splits: Vec::new(),
+            crossings: Vec::new(),
+            clipped_pieces: Vec::new(),
+            repaired: None,
             min,
             max,
         }

@@ -2,14 +2,17 @@
 //! crossings and touchings, by exact orient2d.
 
 use super::exact::Checker;
+use super::sweep::overlapping_boxes;
 use super::{RingInfo, Segment, Source};
-use crate::geometry::GeometryError;
+use crate::geometry::{GeometryError, Meeting};
+use glam::DVec2;
+use std::ops::ControlFlow;
 
-/// Rule group 3b: one sweep over all segments, sorted by their lowest x;
-/// a segment is compared only with the segments whose x-range reaches it and
-/// whose y-range overlaps it (interval pruning). Work is bounded by the
-/// square of the segment count, and is near-linear for rings whose edges are
-/// short against the ring.
+/// Rule group 3b: one sweep over all segments ([`overlapping_boxes`]): a
+/// segment is compared only with the segments whose boxes meet its box.
+/// Work is bounded by the square of the segment count, and is near-linear
+/// for rings whose edges are short against the ring, whichever way the
+/// rings run.
 pub(super) fn check_crossings(
     checker: &Checker,
     rings: &[RingInfo],
@@ -41,38 +44,37 @@ pub(super) fn check_crossings(
             push(pair[0], pair[1], Source::Line { line, segment });
         }
     }
-    let mut order: Vec<usize> = (0..segments.len()).collect();
-    order.sort_by(|&a, &b| {
-        segments[a]
-            .min
-            .x
-            .total_cmp(&segments[b].min.x)
-            .then(a.cmp(&b))
-    });
-    let mut active: Vec<usize> = Vec::new();
-    for &s in &order {
-        let current = &segments[s];
-        active.retain(|&a| segments[a].max.x >= current.min.x);
-        for &a in &active {
-            let other = &segments[a];
-            if other.max.y < current.min.y || other.min.y > current.max.y {
-                continue;
-            }
-            if checker.segments_conflict(other, current) {
-                return Err(crossing_error(rings, other.source, current.source));
-            }
+    let boxes: Vec<(DVec2, DVec2)> = segments.iter().map(|s| (s.min, s.max)).collect();
+    match overlapping_boxes(&boxes, |a, b| {
+        let (other, current) = (&segments[a], &segments[b]);
+        if checker.segments_conflict(other, current) {
+            ControlFlow::Break(crossing_error(
+                rings,
+                other.source,
+                current.source,
+                checker.meeting(other, current),
+            ))
+        } else {
+            ControlFlow::Continue(())
         }
-        active.push(s);
+    }) {
+        ControlFlow::Break(error) => Err(error),
+        ControlFlow::Continue(()) => Ok(()),
     }
-    Ok(())
 }
 
-pub(super) fn crossing_error(rings: &[RingInfo], a: Source, b: Source) -> GeometryError {
+pub(super) fn crossing_error(
+    rings: &[RingInfo],
+    a: Source,
+    b: Source,
+    meeting: Meeting,
+) -> GeometryError {
     match (a, b) {
         (Source::Ring { ring: ra, edge: ea }, Source::Ring { ring: rb, edge: eb }) => {
             if ra == rb {
                 let info = &rings[ra];
                 GeometryError::RingSelfIntersection {
+                    meeting,
                     domain: info.domain,
                     ring: info.ring,
                     first_edge: ea.min(eb),
@@ -85,6 +87,7 @@ pub(super) fn crossing_error(rings: &[RingInfo], a: Source, b: Source) -> Geomet
                     ((rb, eb), (ra, ea))
                 };
                 GeometryError::RingsIntersect {
+                    meeting,
                     domain_a: rings[ra].domain,
                     ring_a: rings[ra].ring,
                     edge_a: ea,
@@ -97,6 +100,7 @@ pub(super) fn crossing_error(rings: &[RingInfo], a: Source, b: Source) -> Geomet
         (Source::Ring { ring, edge }, Source::Line { line, segment })
         | (Source::Line { line, segment }, Source::Ring { ring, edge }) => {
             GeometryError::EmbeddedLineCrossesRing {
+                meeting,
                 line,
                 segment,
                 domain: rings[ring].domain,
@@ -120,6 +124,7 @@ pub(super) fn crossing_error(rings: &[RingInfo], a: Source, b: Source) -> Geomet
                 ((lb, sb), (la, sa))
             };
             GeometryError::EmbeddedLinesCross {
+                meeting,
                 line_a: la,
                 segment_a: sa,
                 line_b: lb,

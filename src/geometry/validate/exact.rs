@@ -2,7 +2,7 @@
 //! ring, cones and wedges at shared points, ring orientation, boxes.
 
 use super::{CcwRing, Segment, Side, Source};
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, Meeting};
 use crate::predicates::{orient2d, LocalFrame, Orientation};
 use glam::DVec2;
 use std::cmp::Ordering;
@@ -128,6 +128,32 @@ impl Checker<'_> {
                 self.orient(c, x, y) == Orientation::Collinear && self.same_direction(c, x, y)
             }
             None => self.segments_meet(a.p, a.q, b.p, b.q),
+        }
+    }
+
+    /// How two conflicting segments (see [`Checker::segments_conflict`])
+    /// meet: the same edge, or running along each other, is an overlap;
+    /// passing through each other at one point inside both is a crossing;
+    /// anything else (an end point on the other segment) a touching.
+    pub(super) fn meeting(&self, a: &Segment, b: &Segment) -> Meeting {
+        let shares_a_point = a.p == b.p || a.p == b.q || a.q == b.p || a.q == b.q;
+        if shares_a_point {
+            // The same pair, or folding back from the shared point.
+            return Meeting::Overlaps;
+        }
+        let o1 = self.orient(a.p, a.q, b.p);
+        let o2 = self.orient(a.p, a.q, b.q);
+        let o3 = self.orient(b.p, b.q, a.p);
+        let o4 = self.orient(b.p, b.q, a.q);
+        let strictly_apart = |x: Orientation, y: Orientation| {
+            x != Orientation::Collinear && y != Orientation::Collinear && x != y
+        };
+        if o1 == Orientation::Collinear && o2 == Orientation::Collinear {
+            Meeting::Overlaps
+        } else if strictly_apart(o1, o2) && strictly_apart(o3, o4) {
+            Meeting::Crosses
+        } else {
+            Meeting::Touches
         }
     }
 

@@ -6,7 +6,12 @@
 //!
 //! 1. structure: domains, ids, ring lengths, point indices, curved flags,
 //!    repeated indices, embedded lines;
-//! 2. point values (every point, used or not), then coincident used points;
+//! 2. point values (every point, used or not); then the repairs of the
+//!    topology users draw (`repair`: points on edges split them, embedded
+//!    lines crossing lines or ring edges get a node there, pieces of lines
+//!    outside every domain are dropped), after which structure is checked
+//!    again and every later rule sees the repaired geometry; then
+//!    coincident used points;
 //! 3. ring area, then one sweep over all ring edges and embedded segments
 //!    for crossings and touchings (exact `orient2d`);
 //! 4. ring orientation, then rings that meet at a shared point must not
@@ -20,31 +25,36 @@
 //! 7. embedded features strictly inside some domain.
 //!
 //! Every geometric decision is taken by exact predicates on input
-//! coordinates (no epsilon, no computed intersection points), so the result
-//! does not depend on rounding and is the same on every run. The predicates
+//! coordinates (no epsilon), so the result does not depend on rounding and
+//! is the same on every run; the one computed point is a crossing node of
+//! the repairs, which the rules then check like any input point. The predicates
 //! see the coordinates times a power of two that brings them to order one
 //! (`exact::Checker`): exact, and safe from overflow and underflow at any
 //! scale of the input.
 
 //!
 //! The rules live in their own files by concern: `exact` (the exact
-//! geometric helpers every rule uses), `rules` (rule groups 1, 2, 4b, 5 and
-//! 7), `crossings` (rule group 3b, the sweep) and `edge_graph` (rule group
-//! 6, the global edge graph).
+//! geometric helpers every rule uses), `repair` (the repairs), `sweep` (the
+//! box sweep the repairs and the crossing rule share), `rules` (rule groups
+//! 1, 2, 4b, 5 and 7), `crossings` (rule group 3b) and `edge_graph` (rule
+//! group 6, the global edge graph).
 
 mod crossings;
 mod edge_graph;
 mod exact;
+mod repair;
 mod rules;
+mod sweep;
 
 pub(in crate::geometry) use rules::check_embedded_line_shape;
 
-use super::{CrossingPlace, Geometry, GeometryError, LineSplit, ValidGeometry};
+use super::{CrossingPlace, Geometry, GeometryError, ValidGeometry};
 use crate::predicates::{unit_scale, LocalFrame, Orientation};
 use crossings::check_crossings;
 use edge_graph::build_edge_graph;
 use exact::{bounding_box, ring_is_ccw, Checker};
 use glam::DVec2;
+use repair::Repairs;
 use rules::{
     check_coincident, check_domains_inside_domains, check_embedded_inside,
     check_identical_outer_rings, check_inner_rings, check_point_values, check_shared_points,
@@ -108,47 +118,27 @@ struct Segment {
 pub(crate) fn validate(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
     check_structure(g)?;
     check_point_values(g)?;
-    let splits = rules::points_on_embedded_lines(g);
-    if splits.is_empty() {
-        return validate_checked(g, Vec::new());
-    }
-    // A well on a river (an embedded point, or another line's point, lying
-    // exactly on an embedded segment that does not list it) splits the
-    // segment there, as the user drew it.
-    let mut repaired = g.clone();
-    for (line, lines) in repaired.embedded.lines.iter_mut().enumerate() {
-        let mut k = 0;
-        while k + 1 < lines.len() {
-            let (a, b) = (lines[k], lines[k + 1]);
-            let at = |i: u32| {
-                let p = &g.points[i as usize];
-                glam::DVec2::new(p.x, p.y)
-            };
-            let pa = at(a);
-            let mut inside: Vec<u32> = splits
-                .iter()
-                .filter(|s| s.line == line as u32 && s.from == a && s.to == b)
-                .map(|s| s.point)
-                .collect();
-            inside.sort_by(|&p, &q| {
-                pa.distance_squared(at(p))
-                    .total_cmp(&pa.distance_squared(at(q)))
-                    .then(p.cmp(&q))
-            });
-            inside.dedup();
-            let count = inside.len();
-            for (j, p) in inside.into_iter().enumerate() {
-                lines.insert(k + 1 + j, p);
-            }
-            k += count + 1;
+    let (repaired, repairs) = repair::repair(g);
+    match repaired {
+        None => validate_checked(g, repairs),
+        Some(repaired) => {
+            check_structure(&repaired)?;
+            let mut valid = validate_checked(&repaired, repairs)?;
+            valid.repaired = Some(repaired);
+            Ok(valid)
         }
     }
-    check_structure(&repaired)?;
-    validate_checked(&repaired, splits)
+}
+
+/// [`validate`] without the repairs.
+pub(crate) fn validate_as_given(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
+    check_structure(g)?;
+    check_point_values(g)?;
+    validate_checked(g, Repairs::default())
 }
 
 /// [`validate`] on a geometry whose structure and point values passed.
-fn validate_checked(g: &Geometry, splits: Vec<LineSplit>) -> Result<ValidGeometry, GeometryError> {
+fn validate_checked(g: &Geometry, repairs: Repairs) -> Result<ValidGeometry, GeometryError> {
     let mut used = vec![false; g.points.len()];
     let mut is_ring_point = vec![false; g.points.len()];
     for domain in &g.domains {
@@ -275,7 +265,11 @@ fn validate_checked(g: &Geometry, splits: Vec<LineSplit>) -> Result<ValidGeometr
     let segmentation = super::segments::segment(&edges, g.points.len());
     Ok(ValidGeometry {
         points: g.points.clone(),
-        line_splits: splits,
+        line_splits: repairs.line_splits,
+        ring_splits: repairs.ring_splits,
+        crossings: repairs.crossings,
+        clipped_pieces: repairs.clipped_pieces,
+        repaired: None,
         segmentation,
         edges,
         domains,

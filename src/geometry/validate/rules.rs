@@ -4,8 +4,7 @@
 
 use super::exact::{box_within, Checker};
 use super::{CcwRing, RingInfo, Side};
-use crate::geometry::{Geometry, GeometryError, LineSplit};
-use crate::predicates::{orient2d, Orientation};
+use crate::geometry::{Geometry, GeometryError};
 use glam::DVec2;
 use std::collections::HashMap;
 
@@ -147,60 +146,6 @@ pub(super) fn check_point_values(g: &Geometry) -> Result<(), GeometryError> {
         }
     }
     Ok(())
-}
-
-/// Every embedded point, and every point of an embedded line, that lies
-/// exactly inside a segment of another embedded line that does not list it
-/// (a well on a river, a tributary ending on a river), by exact orient2d and
-/// coordinate comparison; ordered by line, segment and point.
-pub(in crate::geometry) fn points_on_embedded_lines(g: &Geometry) -> Vec<LineSplit> {
-    let at = |i: u32| {
-        let p = &g.points[i as usize];
-        DVec2::new(p.x, p.y)
-    };
-    let mut candidates: Vec<(u32, Option<usize>)> =
-        g.embedded.points.iter().map(|&p| (p, None)).collect();
-    for (line, points) in g.embedded.lines.iter().enumerate() {
-        candidates.extend(points.iter().map(|&p| (p, Some(line))));
-    }
-    candidates.sort_unstable();
-    candidates.dedup();
-    let mut splits = Vec::new();
-    for (line, points) in g.embedded.lines.iter().enumerate() {
-        for w in points.windows(2) {
-            let (a, b) = (at(w[0]), at(w[1]));
-            let (lo, hi) = (a.min(b), a.max(b));
-            for &(p, own) in &candidates {
-                if own == Some(line) || points.contains(&p) {
-                    continue;
-                }
-                let q = at(p);
-                if q.x < lo.x || q.x > hi.x || q.y < lo.y || q.y > hi.y {
-                    continue;
-                }
-                if orient2d(a, b, q) != Orientation::Collinear {
-                    continue;
-                }
-                // Collinear: strictly between the ends along the longer axis.
-                let inside = if lo.x < hi.x {
-                    lo.x < q.x && q.x < hi.x
-                } else {
-                    lo.y < q.y && q.y < hi.y
-                };
-                if inside {
-                    splits.push(LineSplit {
-                        line: line as u32,
-                        from: w[0],
-                        to: w[1],
-                        point: p,
-                    });
-                }
-            }
-        }
-    }
-    splits.sort_unstable_by_key(|s| (s.line, s.from, s.to, s.point));
-    splits.dedup();
-    splits
 }
 
 /// The first two used points (lowest indices first) at the same place by
