@@ -846,3 +846,64 @@ fn threads_and_domains_flags_reach_the_mesher() {
         );
     }
 }
+
+#[test]
+fn drawn_topology_is_repaired_and_counted_in_the_json_summary() {
+    let dir = TempDir::new("drawn-topology");
+    let geometry = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/drawn_topology.json"
+    );
+    let output = dir.file("drawn.vtu");
+    let run = psmesh(&["mesh", geometry, "--json", "-o", path_str(&output)]);
+    assert!(run.status.success(), "stderr: {}", text(&run.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&run.stdout).expect("one JSON object");
+    // The T-junction at (4, 4) and the well on the interface x = 4.
+    assert_eq!(count(&summary, "ring_splits"), 2, "{summary}");
+    // The river across the interface, the one leaving through x = 8, and
+    // the two rivers crossing each other.
+    assert_eq!(count(&summary, "crossing_nodes"), 3, "{summary}");
+    // The leaving river's piece beyond x = 8.
+    assert_eq!(count(&summary, "clipped_pieces"), 1, "{summary}");
+    assert_eq!(count(&summary, "line_splits"), 0, "{summary}");
+    let mesh = read_vtu_file(&output).expect("the VTU reads back");
+    let points: Vec<[f64; 2]> = mesh.nodes.clone();
+    assert!(points.contains(&[4.0, 4.0]) && points.contains(&[4.0, 1.5]));
+    assert!(
+        points.iter().all(|p| p[0] <= 8.0),
+        "nothing of the clipped piece is meshed"
+    );
+    // The clipped river ends on the boundary x = 8, at its height there.
+    let y = 6.0 + 0.5 * 2.0 / 4.0;
+    assert!(points.contains(&[8.0, y]), "a node at (8, {y})");
+    // The human summary names the repairs.
+    let run = psmesh(&["mesh", geometry]);
+    assert!(run.status.success(), "stderr: {}", text(&run.stderr));
+    assert!(
+        text(&run.stdout)
+            .contains("topology         0 line splits, 2 ring edge splits, 3 crossing nodes, 1 clipped pieces"),
+        "{}",
+        text(&run.stdout)
+    );
+}
+
+#[test]
+fn a_ring_touching_itself_is_exit_2_saying_it_touches() {
+    let dir = TempDir::new("ring-touches");
+    // Point 3 = (2, 0) of the ring lies on its own edge 0.
+    let geometry = one_ring_geometry(
+        &[
+            [0.0, 0.0, 0.5],
+            [4.0, 0.0, 0.5],
+            [4.0, 4.0, 0.5],
+            [2.0, 0.0, 0.5],
+            [0.0, 4.0, 0.5],
+        ],
+        &[0, 1, 2, 3, 4],
+    );
+    let message = expect_invalid(&dir, &geometry);
+    assert!(
+        message.contains("domain 7, ring 0: edge 0 touches edge 3"),
+        "{message}"
+    );
+}

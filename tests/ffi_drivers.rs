@@ -457,6 +457,16 @@ fn c_concave_slots_shared() {
 }
 
 #[test]
+fn c_topology_static() {
+    run_c_driver("topology", Linkage::Static);
+}
+
+#[test]
+fn c_topology_shared() {
+    run_c_driver("topology", Linkage::Shared);
+}
+
+#[test]
 fn c_errors_static() {
     run_c_driver("errors", Linkage::Static);
 }

@@ -269,8 +269,14 @@ pub unsafe extern "C" fn psm_geometry_add_embedded_point(
 /// fewer than 2 points (`PSM_INVALID_GEOMETRY`), a negative or out-of-range
 /// index (`PSM_INVALID_INDEX`), a point listed twice
 /// (`PSM_INVALID_GEOMETRY`). On any failure the geometry is left unchanged.
-/// Whether the line lies inside a domain and crosses nothing is checked by
-/// `psm_geometry_validate` and `psm_generate`.
+/// Whether the line lies inside a domain is checked by
+/// `psm_geometry_validate` and `psm_generate`, which also repair it: a line
+/// crossing another line or a ring edge gets a node at the crossing in both,
+/// a line point on a ring edge splits the edge, and the pieces outside every
+/// domain are dropped (a line that leaves and comes back keeps its first
+/// piece; each further piece is appended after the lines added). The
+/// counts are in `psm_report`; segment positions in the mesh's boundary
+/// edges count the points the repairs added.
 ///
 /// # Safety
 /// `geometry` must be a live handle; `points` must point to `count` `int32_t`.
@@ -325,9 +331,12 @@ pub unsafe extern "C" fn psm_geometry_add_embedded_line(
     })
 }
 
-/// Checks every rule of the geometry format without meshing. Returns
-/// `PSM_OK`, or the status of the first broken rule with
-/// `psm_last_error_message` naming it and its place (domain, ring, point, edge).
+/// Checks every rule of the geometry format without meshing, after the
+/// repairs of drawn topology that `psm_generate` makes too (points on edges
+/// split them, crossing lines get a node, lines are clipped to the
+/// domains). Returns `PSM_OK`, or the status of the first broken rule with
+/// `psm_last_error_message` naming it and its place (domain, ring, point,
+/// edge) and saying whether edges cross, touch or overlap.
 ///
 /// # Safety
 /// `geometry` must be a live handle.
