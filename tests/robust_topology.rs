@@ -597,3 +597,55 @@ fn overlapping_domains_and_a_river_along_a_boundary_are_refused_as_overlapping()
         "{error}"
     );
 }
+
+// ---------------------------------------------------------------------------
+// The sweep of the repairs and of the crossing rule along a thin strip.
+
+/// A thin wavy strip of `2 * half` points, 1 wide and 1000 long, along x,
+/// or the same strip turned to run along y. Its sides wave with a period of
+/// a few edges (a digitised river bank), so that across the strip every
+/// edge spans most of a side's width.
+fn wavy_strip(half: usize, along_y: bool) -> Geometry {
+    let mut g = Geometry::new();
+    let place = |x: f64, y: f64| if along_y { (y, x) } else { (x, y) };
+    let length = 1000.0;
+    let wave = |t: f64| 0.1 * (t * 50.0).sin();
+    let mut ring = Vec::with_capacity(2 * half);
+    for k in 0..half {
+        let t = length * k as f64 / (half - 1) as f64;
+        let (x, y) = place(t, wave(t));
+        ring.push(g.add_point(x, y, 0.5));
+    }
+    for k in (0..half).rev() {
+        let t = length * k as f64 / (half - 1) as f64;
+        let (x, y) = place(t, 1.0 + wave(t));
+        ring.push(g.add_point(x, y, 0.5));
+    }
+    if along_y {
+        ring.reverse();
+    }
+    g.add_domain(1).unwrap();
+    g.add_ring(1, &ring, None).unwrap();
+    g
+}
+
+#[test]
+fn a_thin_strip_along_y_validates_as_fast_as_along_x() {
+    let half = 50_000;
+    let time = |along_y: bool| {
+        let g = wavy_strip(half, along_y);
+        let start = std::time::Instant::now();
+        let valid = g.validate().expect("a simple strip");
+        assert_eq!(valid.edges.len(), 2 * half);
+        assert!(valid.repaired.is_none());
+        start.elapsed().as_secs_f64()
+    };
+    let along_x = time(false);
+    let along_y = time(true);
+    // One sweep along the strip's length: the same work either way (a sweep
+    // across it would keep every edge active and take minutes).
+    assert!(
+        along_y < 4.0 * along_x + 0.5 && along_x < 4.0 * along_y + 0.5,
+        "along x {along_x:.3} s, along y {along_y:.3} s"
+    );
+}
