@@ -61,7 +61,7 @@ pub struct Report {
     /// per edge and point however many rings hold the edge.
     pub ring_splits: usize,
     /// Nodes added where an embedded line crosses another embedded line or
-    /// a ring edge.
+    /// a ring edge (nearly concurrent lines share one node: each counts once).
     pub crossing_nodes: usize,
     /// Where those nodes are, `[x, y]` in the user's frame (Rust only: the
     /// C struct and the Fortran type carry the count).

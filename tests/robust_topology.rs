@@ -101,6 +101,13 @@ fn as_meshed(geometry: &Geometry, valid: &ValidGeometry) -> Geometry {
 /// geometry, the domain areas against the input's (within 1e-9), and that
 /// the repaired geometry needs no further repair.
 fn mesh_and_verify(geometry: &Geometry) -> (ValidGeometry, Mesh) {
+    mesh_and_verify_with(geometry, true)
+}
+
+/// [`mesh_and_verify`], without the minimum node distance when
+/// `min_distance` is false (lines crossing at a sharp angle bring their
+/// boundary points closer than half their spacing, as a sharp corner does).
+fn mesh_and_verify_with(geometry: &Geometry, min_distance: bool) -> (ValidGeometry, Mesh) {
     let valid = geometry.validate().expect("repaired, not refused");
     let meshed = as_meshed(geometry, &valid);
     let again = meshed.validate().expect("the repaired geometry is valid");
@@ -113,7 +120,7 @@ fn mesh_and_verify(geometry: &Geometry) -> (ValidGeometry, Mesh) {
         "the repaired geometry needs no further repair: {again:?}"
     );
     let mesh = mesh_default(geometry);
-    verify_mesh(&mesh, &meshed).unwrap();
+    verify_mesh_with(&mesh, &meshed, min_distance).unwrap();
     check_area(&mesh, geometry).unwrap();
     (valid, mesh)
 }
@@ -648,4 +655,117 @@ fn a_thin_strip_along_y_validates_as_fast_as_along_x() {
         along_y < 4.0 * along_x + 0.5 && along_x < 4.0 * along_y + 0.5,
         "along x {along_x:.3} s, along y {along_y:.3} s"
     );
+}
+
+// ---------------------------------------------------------------------------
+// Many rivers drawn at random across two domains.
+
+/// Two domains [0,5]x[0,10] and [5,10]x[0,10], and `lines` random rivers,
+/// each from a point inside the model to a point anywhere in [-3, 13]^2, with
+/// coordinates of full f64 precision (their crossings are not representable).
+fn random_rivers(seed: u64, lines: usize) -> Geometry {
+    let mut state = seed;
+    let mut next = move || {
+        // SplitMix64: deterministic, no dependency.
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        (z ^ (z >> 31)) as f64 / u64::MAX as f64
+    };
+    let mut g = Geometry::new();
+    for (x, y) in [
+        (0.0, 0.0),
+        (5.0, 0.0),
+        (10.0, 0.0),
+        (10.0, 10.0),
+        (5.0, 10.0),
+        (0.0, 10.0),
+    ] {
+        g.add_point(x, y, 1.0);
+    }
+    g.add_domain(1).unwrap();
+    g.add_ring(1, &[0, 1, 4, 5], None).unwrap();
+    g.add_domain(2).unwrap();
+    g.add_ring(2, &[1, 2, 3, 4], None).unwrap();
+    for _ in 0..lines {
+        let a = g.add_point(0.5 + 9.0 * next(), 0.5 + 9.0 * next(), 0.4);
+        let b = g.add_point(-3.0 + 16.0 * next(), -3.0 + 16.0 * next(), 0.4);
+        g.add_embedded_line(&[a, b]).unwrap();
+    }
+    g.name = format!("random_rivers_{seed}");
+    g
+}
+
+#[test]
+fn random_rivers_are_split_at_their_crossings_and_clipped_to_the_model() {
+    for seed in 1..=6 {
+        let geometry = random_rivers(seed, 12);
+        let (valid, mesh) = mesh_and_verify_with(&geometry, false);
+        let repaired = valid.repaired.as_ref().unwrap();
+        assert!(!valid.crossings.is_empty(), "seed {seed}");
+        // Every crossing node is a node of the mesh, on every line listing it.
+        for crossing in &valid.crossings {
+            let node = node_at(&mesh, crossing.x, crossing.y);
+            for (line, points) in repaired.embedded.lines.iter().enumerate() {
+                if points.contains(&crossing.point) {
+                    assert!(
+                        line_chain(&mesh, line as u32).contains(&node),
+                        "seed {seed}"
+                    );
+                }
+            }
+        }
+        // Nothing outside the model is left.
+        assert!(
+            mesh.nodes
+                .iter()
+                .all(|p| (0.0..=10.0).contains(&p[0]) && (0.0..=10.0).contains(&p[1])),
+            "seed {seed}"
+        );
+        assert_eq!(mesh.report.crossing_nodes, valid.crossings.len());
+        assert_eq!(mesh.report.clipped_pieces, valid.clipped_pieces.len());
+        // Both sides of the interface carry the same nodes.
+        assert_eq!(
+            nodes_on_line(&mesh, 1, [5.0, 0.0], [5.0, 10.0]),
+            nodes_on_line(&mesh, 2, [5.0, 0.0], [5.0, 10.0]),
+            "seed {seed}"
+        );
+    }
+}
+
+#[test]
+fn nearly_concurrent_rivers_meet_at_one_node() {
+    // Five rivers through (5.1, 4.7), each end rounded on its own: their ten
+    // crossings lie a rounding error apart and snap to one node.
+    for seed in 0..4 {
+        let mut geometry = Geometry::new();
+        for (x, y) in [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)] {
+            geometry.add_point(x, y, 1.0);
+        }
+        geometry.add_domain(1).unwrap();
+        geometry.add_ring(1, &[0, 1, 2, 3], None).unwrap();
+        let (cx, cy) = (5.1 + seed as f64 * 1e-3, 4.7);
+        for i in 0..5 {
+            let t = 0.3 + std::f64::consts::PI * i as f64 / 5.0 + seed as f64 * 0.01;
+            let a = geometry.add_point(cx + 3.0 * t.cos(), cy + 3.0 * t.sin(), 0.3);
+            let b = geometry.add_point(cx - 3.1 * t.cos(), cy - 3.1 * t.sin(), 0.3);
+            geometry.add_embedded_line(&[a, b]).unwrap();
+        }
+        geometry.name = format!("star_{seed}");
+        let (valid, mesh) = mesh_and_verify_with(&geometry, false);
+        assert_eq!(valid.crossings.len(), 10, "seed {seed}");
+        let positions = valid.crossing_node_positions();
+        assert_eq!(positions.len(), 1, "seed {seed}: {positions:?}");
+        assert_eq!(mesh.report.crossing_nodes, 1);
+        let [x, y] = positions[0];
+        assert!(
+            (x - cx).abs() < 1e-12 && (y - cy).abs() < 1e-12,
+            "seed {seed}"
+        );
+        let node = node_at(&mesh, x, y);
+        for line in 0..5 {
+            assert!(line_chain(&mesh, line).contains(&node), "seed {seed}");
+        }
+    }
 }

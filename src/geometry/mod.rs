@@ -249,6 +249,20 @@ pub struct ValidGeometry {
     pub max: [f64; 2],
 }
 
+impl ValidGeometry {
+    /// The positions of the nodes added at crossings, each once, in the
+    /// order of [`ValidGeometry::crossings`] (nearly concurrent lines share
+    /// one node, which several crossings then name).
+    pub fn crossing_node_positions(&self) -> Vec<[f64; 2]> {
+        let mut seen = std::collections::HashSet::new();
+        self.crossings
+            .iter()
+            .filter(|c| seen.insert(c.point))
+            .map(|c| [c.x, c.y])
+            .collect()
+    }
+}
+
 impl Geometry {
     /// An empty geometry.
     pub fn new() -> Self {

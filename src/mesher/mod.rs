@@ -51,12 +51,13 @@ fn lap(clock: &mut Instant) -> f64 {
 /// The stages in the paper's order, on options already checked.
 fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshError> {
     let started = Instant::now();
+    let crossing_positions = valid.crossing_node_positions();
     let mut report = Report {
         curved_segments: valid.segmentation.curved.len(),
         line_splits: valid.line_splits.len(),
         ring_splits: valid.ring_splits.len(),
-        crossing_nodes: valid.crossings.len(),
-        crossing_positions: valid.crossings.iter().map(|c| [c.x, c.y]).collect(),
+        crossing_nodes: crossing_positions.len(),
+        crossing_positions,
         clipped_pieces: valid.clipped_pieces.len(),
         ..Report::default()
     };

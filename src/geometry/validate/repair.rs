@@ -141,6 +141,14 @@ pub(super) fn repair(g: &Geometry) -> (Option<Geometry>, Repairs) {
     if converged {
         let geometry = current.as_ref().unwrap_or(g);
         if let Some(clipped) = clip(geometry, &mut repairs.clipped_pieces) {
+            // Crossings and line splits in the dropped pieces are gone with
+            // them.
+            let mut on_line = vec![false; clipped.points.len()];
+            for &p in clipped.embedded.lines.iter().flatten() {
+                on_line[p as usize] = true;
+            }
+            repairs.crossings.retain(|c| on_line[c.point as usize]);
+            repairs.line_splits.retain(|s| on_line[s.point as usize]);
             current = Some(clipped);
         }
     }
@@ -315,21 +323,21 @@ fn apply(checker: &Checker, used: &[bool], found: Found, repairs: &mut Repairs) 
         split_at.entry(target).or_default().push(p);
     }
     if !found.crossings.is_empty() {
-        // A crossing that rounds onto a point already there meets at it.
-        let key = |x: f64, y: f64| ((x + 0.0).to_bits(), (y + 0.0).to_bits());
-        let mut point_at: HashMap<(u64, u64), u32> = (0..used.len() as u32)
-            .filter(|&p| used[p as usize])
-            .map(|p| (key(g.points[p as usize].x, g.points[p as usize].y), p))
-            .collect();
+        let mut snap = Snap::new(g, used);
         for &(line, other) in &found.crossings {
             let ((a, b), (c, d)) = (ends(line), ends(other));
             let (node, spacing) = crossing_node(checker, a, b, c, d);
             let x = node.x / checker.scale;
             let y = node.y / checker.scale;
-            let point = *point_at.entry(key(x, y)).or_insert_with(|| {
-                out.points.push(InputPoint { x, y, spacing });
-                (out.points.len() - 1) as u32
-            });
+            let point = match snap.near(&out.points, x, y) {
+                Some(point) => point,
+                None => {
+                    out.points.push(InputPoint { x, y, spacing });
+                    let point = (out.points.len() - 1) as u32;
+                    snap.insert(point, x, y);
+                    point
+                }
+            };
             for (target, (p, q)) in [(line, (a, b)), (other, (c, d))] {
                 if point != p && point != q {
                     split_at.entry(target).or_default().push(point);
@@ -403,6 +411,75 @@ fn apply(checker: &Checker, used: &[bool], found: Found, repairs: &mut Repairs) 
     }
     out.points = all_points;
     out
+}
+
+/// Crossing nodes closer than this, relative to the larger side of the
+/// bounding box, to a point already there (an input point or another
+/// crossing node) are that point: nearly concurrent lines meet at one node
+/// instead of at a cluster of nodes a rounding error apart, whose tiny
+/// segments would cross again or run along each other. It is far above the
+/// rounding error of a crossing (about 2^-52) and far below the frame's
+/// resolution (2^-48 would refuse the cluster as below resolution): 2^-40.
+const SNAP: f64 = 1.0 / (1u64 << 40) as f64;
+
+/// The points a crossing node snaps to, on a grid of cells [`SNAP`] wide.
+struct Snap {
+    origin: DVec2,
+    cell: f64,
+    points: HashMap<(i64, i64), Vec<u32>>,
+}
+
+impl Snap {
+    fn new(g: &Geometry, used: &[bool]) -> Self {
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        for (p, _) in g.points.iter().zip(used).filter(|(_, &u)| u) {
+            lo = lo.min(DVec2::new(p.x, p.y));
+            hi = hi.max(DVec2::new(p.x, p.y));
+        }
+        let mut snap = Snap {
+            origin: lo,
+            cell: ((hi - lo).max_element() * SNAP).max(f64::MIN_POSITIVE),
+            points: HashMap::new(),
+        };
+        for (i, p) in g.points.iter().enumerate() {
+            if used[i] {
+                snap.insert(i as u32, p.x, p.y);
+            }
+        }
+        snap
+    }
+
+    fn key(&self, x: f64, y: f64) -> (i64, i64) {
+        (
+            ((x - self.origin.x) / self.cell).floor() as i64,
+            ((y - self.origin.y) / self.cell).floor() as i64,
+        )
+    }
+
+    fn insert(&mut self, point: u32, x: f64, y: f64) {
+        let key = self.key(x, y);
+        self.points.entry(key).or_default().push(point);
+    }
+
+    /// The point within one cell width of (x, y) in both coordinates,
+    /// nearest first (then the lowest index), if any.
+    fn near(&self, points: &[InputPoint], x: f64, y: f64) -> Option<u32> {
+        let (kx, ky) = self.key(x, y);
+        let mut best: Option<(f64, u32)> = None;
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for &p in self.points.get(&(kx + dx, ky + dy)).into_iter().flatten() {
+                    let q = &points[p as usize];
+                    let distance = (q.x - x).abs().max((q.y - y).abs());
+                    if distance <= self.cell && best.is_none_or(|(d, b)| (distance, p) < (d, b)) {
+                        best = Some((distance, p));
+                    }
+                }
+            }
+        }
+        best.map(|(_, p)| p)
+    }
 }
 
 /// Where point `p` lies along the segment `a -> b`, on the segment's
