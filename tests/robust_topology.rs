@@ -769,3 +769,66 @@ fn nearly_concurrent_rivers_meet_at_one_node() {
         }
     }
 }
+
+#[test]
+fn a_river_crossing_a_curved_edge_is_refused_naming_both() {
+    // The curved interface of the well-on-a-curve case, crossed by a river
+    // between the curve's data points: the crossing with the chord is not
+    // on the curve, so no node is made there.
+    let mut g = Geometry::new();
+    for (x, y) in [
+        (0.0, 0.0),
+        (4.0, 0.0),
+        (4.4, 2.0),
+        (4.0, 4.0),
+        (0.0, 4.0),
+        (8.0, 0.0),
+        (8.0, 4.0),
+        (2.0, 1.0),
+        (6.0, 1.5),
+    ] {
+        g.add_point(x, y, 0.4);
+    }
+    g.add_domain(1).unwrap();
+    g.add_ring(
+        1,
+        &[0, 1, 2, 3, 4],
+        Some(&[false, true, true, false, false]),
+    )
+    .unwrap();
+    g.add_domain(2).unwrap();
+    g.add_ring(
+        2,
+        &[1, 5, 6, 3, 2],
+        Some(&[false, false, false, true, true]),
+    )
+    .unwrap();
+    g.add_embedded_line(&[7, 8]).unwrap();
+    let error = g.validate().unwrap_err();
+    assert_eq!(
+        error,
+        GeometryError::LineCrossesCurve {
+            line: 0,
+            segment: 0,
+            domain: 1,
+            ring: 0,
+            edge: 1
+        }
+    );
+    assert_eq!(error.meeting(), Some(Meeting::Crosses));
+    assert!(error.to_string().starts_with(
+        "embedded line 0, segment 0 crosses domain 1, ring 0, edge 1, which is curved"
+    ));
+    // Given as a data point of the curve and of the river, it is accepted.
+    let mut given = g.clone();
+    let node = given.add_point(4.2, 1.0, 0.4);
+    given.domains[0].rings[0].points = vec![0, 1, node, 2, 3, 4];
+    given.domains[0].rings[0].curved = vec![false, true, true, true, false, false];
+    given.domains[1].rings[0].points = vec![1, 5, 6, 3, 2, node];
+    given.domains[1].rings[0].curved = vec![false, false, false, true, true, true];
+    given.embedded.lines[0] = vec![7, node, 8];
+    given.name = "river_through_a_curve_point".into();
+    let (_, mesh) = mesh_and_verify(&given);
+    let at = node_at(&mesh, 4.2, 1.0);
+    assert!(line_chain(&mesh, 0).contains(&at));
+}

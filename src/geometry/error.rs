@@ -399,6 +399,22 @@ pub enum GeometryError {
         /// Segment in the second line.
         segment_b: usize,
     },
+    /// An embedded line crosses a curved ring edge between the curve's data
+    /// points: the crossing node would have to lie on the curve, which
+    /// validation knows only by its chord.
+    #[error("embedded line {line}, segment {segment} crosses domain {domain}, ring {ring}, edge {edge}, which is curved (a crossing node can be made on straight edges only; add the crossing as a data point of both the curve and the line)")]
+    LineCrossesCurve {
+        /// Index of the embedded line.
+        line: usize,
+        /// Segment position within the line.
+        segment: usize,
+        /// Domain id.
+        domain: i32,
+        /// Ring position.
+        ring: usize,
+        /// Edge position.
+        edge: usize,
+    },
     /// A curved segment, once discretised, crosses or touches itself, another
     /// boundary or an embedded feature: the interpolating B-spline overshoots
     /// between its data points.
@@ -553,6 +569,16 @@ impl GeometryError {
                 RingEdge { domain, ring, edge },
                 LineSegment { line, segment },
             ]),
+            GeometryError::LineCrossesCurve {
+                line,
+                segment,
+                domain,
+                ring,
+                edge,
+            } => Some([
+                RingEdge { domain, ring, edge },
+                LineSegment { line, segment },
+            ]),
             GeometryError::EmbeddedLinesCross {
                 line_a,
                 segment_a,
@@ -581,6 +607,7 @@ impl GeometryError {
             | GeometryError::RingsIntersect { meeting, .. }
             | GeometryError::EmbeddedLineCrossesRing { meeting, .. }
             | GeometryError::EmbeddedLinesCross { meeting, .. } => Some(meeting),
+            GeometryError::LineCrossesCurve { .. } => Some(Meeting::Crosses),
             _ => None,
         }
     }

@@ -118,7 +118,7 @@ struct Segment {
 pub(crate) fn validate(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
     check_structure(g)?;
     check_point_values(g)?;
-    let (repaired, repairs) = repair::repair(g);
+    let (repaired, repairs) = repair::repair(g)?;
     match repaired {
         None => validate_checked(g, repairs),
         Some(repaired) => {

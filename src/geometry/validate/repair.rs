@@ -31,7 +31,8 @@ use super::rules::{strictly_in_some_domain, Probe};
 use super::sweep::overlapping_boxes;
 use super::CcwRing;
 use crate::geometry::{
-    ClippedPiece, CrossingPlace, Geometry, InputPoint, LineCrossing, LineSplit, RingSplit,
+    ClippedPiece, CrossingPlace, Geometry, GeometryError, InputPoint, LineCrossing, LineSplit,
+    RingSplit,
 };
 use crate::predicates::{unit_scale, Orientation};
 use glam::DVec2;
@@ -69,6 +70,8 @@ struct RingEdge {
     b: u32,
     /// The first use, as the user numbers it: (domain id, ring, edge).
     first_use: (i32, usize, usize),
+    /// Curved (then on both sides, or the rules refuse it).
+    curved: bool,
     /// Global ring numbers (domain by domain) of the rings holding it.
     holders: Vec<usize>,
 }
@@ -119,7 +122,7 @@ fn checker_of<'a>(g: &'a Geometry, used: &[bool]) -> Checker<'a> {
 /// Repairs `g` (structure and point values already checked). Returns the
 /// repaired geometry, or `None` when there was nothing to repair, and what
 /// was done.
-pub(super) fn repair(g: &Geometry) -> (Option<Geometry>, Repairs) {
+pub(super) fn repair(g: &Geometry) -> Result<(Option<Geometry>, Repairs), GeometryError> {
     let mut repairs = Repairs::default();
     let mut current: Option<Geometry> = None;
     let mut converged = false;
@@ -135,6 +138,7 @@ pub(super) fn repair(g: &Geometry) -> (Option<Geometry>, Repairs) {
         if round == MAX_ROUNDS {
             break;
         }
+        refuse_crossed_curves(&found)?;
         let next = apply(&checker, &used, found, &mut repairs);
         current = Some(next);
     }
@@ -152,7 +156,31 @@ pub(super) fn repair(g: &Geometry) -> (Option<Geometry>, Repairs) {
             current = Some(clipped);
         }
     }
-    (current, repairs)
+    Ok((current, repairs))
+}
+
+/// A line crossing a curved ring edge is refused: the crossing is computed
+/// with the edge's chord, and a node there, made a data point of the curve,
+/// would pull the curve onto its chord. (A point given exactly on a curved
+/// edge's chord, by contrast, is the user's own: it becomes a data point of
+/// the curve, in every ring holding the edge.)
+fn refuse_crossed_curves(found: &Found) -> Result<(), GeometryError> {
+    for &(line, other) in &found.crossings {
+        if let (Target::Line { line, segment }, Target::Ring(e)) = (line, other) {
+            let edge = &found.ring_edges[e];
+            if edge.curved {
+                let (domain, ring, k) = edge.first_use;
+                return Err(GeometryError::LineCrossesCurve {
+                    line,
+                    segment,
+                    domain,
+                    ring,
+                    edge: k,
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// One search: every point strictly inside a segment that does not list
@@ -176,6 +204,7 @@ fn find(checker: &Checker, used: &[bool]) -> Found {
                         a: key.0,
                         b: key.1,
                         first_use: (domain.id, r, k),
+                        curved: ring.curved.get(k).copied().unwrap_or(false),
                         holders: Vec::new(),
                     });
                     ring_edges.len() - 1
