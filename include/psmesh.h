@@ -269,7 +269,8 @@ typedef struct psm_report {
    */
   int64_t ring_splits;
   /**
-   * Nodes added where an embedded line crosses another line or a ring edge.
+   * Nodes where an embedded line crosses another line or a ring edge (new,
+   * or a point within 2^-40 of the model's size the crossing snapped to).
    */
   int64_t crossing_nodes;
   /**

@@ -60,8 +60,10 @@ pub struct Report {
     /// ring, an embedded point, a point of an embedded line), counted once
     /// per edge and point however many rings hold the edge.
     pub ring_splits: usize,
-    /// Nodes added where an embedded line crosses another embedded line or
-    /// a ring edge (nearly concurrent lines share one node: each counts once).
+    /// Nodes where an embedded line crosses another embedded line or a ring
+    /// edge, each counted once: new nodes, or points already there within
+    /// 2^-40 of the model's size that the crossing snapped to (nearly
+    /// concurrent lines share one node).
     pub crossing_nodes: usize,
     /// Where those nodes are, `[x, y]` in the user's frame (Rust only: the
     /// C struct and the Fortran type carry the count).

@@ -832,3 +832,64 @@ fn a_river_crossing_a_curved_edge_is_refused_naming_both() {
     let at = node_at(&mesh, 4.2, 1.0);
     assert!(line_chain(&mesh, 0).contains(&at));
 }
+
+#[test]
+fn a_river_through_a_corner_it_does_not_list_is_split_there() {
+    // From domain 1 through the corner (4, 4) of domains 1, 2 and 3 into
+    // domain 3: the corner becomes a point of the river.
+    let mut geometry = t_junction();
+    let a = geometry.add_point(2.0, 2.0, 0.3);
+    let b = geometry.add_point(6.0, 6.0, 0.3);
+    geometry.add_embedded_line(&[a, b]).unwrap();
+    let (valid, mesh) = mesh_and_verify(&geometry);
+    let splits: Vec<(u32, u32)> = valid
+        .line_splits
+        .iter()
+        .map(|s| (s.line, s.point))
+        .collect();
+    assert_eq!(splits, vec![(0, 4)]);
+    assert!(valid.crossings.is_empty() && valid.clipped_pieces.is_empty());
+    assert_eq!(
+        valid.repaired.as_ref().unwrap().embedded.lines,
+        vec![vec![a, 4, b]]
+    );
+    assert!(line_chain(&mesh, 0).contains(&node_at(&mesh, 4.0, 4.0)));
+    // The same geometry validates the same way every time.
+    assert_eq!(geometry.validate(), Ok(valid));
+}
+
+#[test]
+fn fifty_thousand_t_junctions_on_one_edge_are_repaired_in_near_linear_time() {
+    // Domain 1 = [0, n] x [0, 1] with its top as one edge; domain 2 on top
+    // of it, [0, n] x [1, 2], with a point at every integer of their
+    // interface: n - 1 T-junctions on domain 1's top edge.
+    let n = 50_000u32;
+    let mut g = Geometry::new();
+    let bottom = [g.add_point(0.0, 0.0, 1.0), g.add_point(n as f64, 0.0, 1.0)];
+    let interface: Vec<u32> = (0..=n).map(|k| g.add_point(k as f64, 1.0, 1.0)).collect();
+    let top = [g.add_point(n as f64, 2.0, 1.0), g.add_point(0.0, 2.0, 1.0)];
+    g.add_domain(1).unwrap();
+    g.add_ring(
+        1,
+        &[bottom[0], bottom[1], interface[n as usize], interface[0]],
+        None,
+    )
+    .unwrap();
+    let mut upper: Vec<u32> = interface.clone();
+    upper.extend(top);
+    g.add_domain(2).unwrap();
+    g.add_ring(2, &upper, None).unwrap();
+    let start = std::time::Instant::now();
+    let valid = g.validate().expect("repaired");
+    let seconds = start.elapsed().as_secs_f64();
+    assert_eq!(valid.ring_splits.len(), n as usize - 1);
+    let repaired = valid.repaired.as_ref().unwrap();
+    // Domain 1's top now runs back through every interface point, in order.
+    let ring = &repaired.domains[0].rings[0].points;
+    assert_eq!(ring.len(), 4 + n as usize - 1);
+    assert!(ring[2..].windows(2).all(|w| w[0] == w[1] + 1));
+    // Shared edges: every interface edge is used by both domains.
+    assert!(valid.edges.iter().filter(|e| e.uses.len() == 2).count() == n as usize);
+    // Generous (shared machine); a loop over all pairs would take minutes.
+    assert!(seconds < 5.0, "{seconds:.2} s");
+}

@@ -64,7 +64,8 @@ pub struct psm_report {
     /// Ring edges split at a point lying on them (a T-junction, a well on a
     /// boundary, a line ending on one).
     pub ring_splits: i64,
-    /// Nodes added where an embedded line crosses another line or a ring edge.
+    /// Nodes where an embedded line crosses another line or a ring edge (new,
+    /// or a point within 2^-40 of the model's size the crossing snapped to).
     pub crossing_nodes: i64,
     /// Pieces of embedded lines outside every domain, dropped.
     pub clipped_pieces: i64,

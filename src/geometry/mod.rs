@@ -178,15 +178,16 @@ pub struct RingSplit {
     pub point: u32,
 }
 
-/// A node added where an embedded line crosses another embedded line or a
-/// ring edge at a point inside both: the crossing, computed and rounded to
-/// the nearest `f64`, becomes a new point (appended after the input
-/// points) of both, so that they meet at a node.
+/// A node where an embedded line crosses another embedded line or a ring
+/// edge at a point inside both: the crossing, computed and rounded to the
+/// nearest `f64`, becomes a new point (appended after the input points) of
+/// both, so that they meet at a node. A crossing within 2^-40 of the
+/// model's size of a point already there (an input point, another crossing
+/// node) is that point instead.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LineCrossing {
     /// Index of the new point in [`ValidGeometry::points`] (at or past the
-    /// input's point count), or of an input point when the crossing rounds
-    /// exactly onto one.
+    /// input's point count), or of the point it snapped to.
     pub point: u32,
     /// Its coordinates.
     pub x: f64,

@@ -353,6 +353,8 @@ fn apply(checker: &Checker, used: &[bool], found: Found, repairs: &mut Repairs) 
     }
     if !found.crossings.is_empty() {
         let mut snap = Snap::new(g, used);
+        let exactly_on: std::collections::HashSet<(Target, u32)> =
+            found.splits.iter().copied().collect();
         for &(line, other) in &found.crossings {
             let ((a, b), (c, d)) = (ends(line), ends(other));
             let (node, spacing) = crossing_node(checker, a, b, c, d);
@@ -371,6 +373,11 @@ fn apply(checker: &Checker, used: &[bool], found: Found, repairs: &mut Repairs) 
                 if point != p && point != q {
                     split_at.entry(target).or_default().push(point);
                 }
+            }
+            if exactly_on.contains(&(line, point)) && exactly_on.contains(&(other, point)) {
+                // They cross at a point of the input lying exactly on both
+                // (a river through a T-junction): split there, no node made.
+                continue;
             }
             repairs.crossings.push(LineCrossing {
                 point,
