@@ -888,6 +888,32 @@ fn drawn_topology_is_repaired_and_counted_in_the_json_summary() {
 }
 
 #[test]
+fn check_reports_the_repairs_of_drawn_topology() {
+    let geometry = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/drawn_topology.json"
+    );
+    let run = psmesh(&["check", geometry, "--json"]);
+    assert!(run.status.success(), "stderr: {}", text(&run.stderr));
+    let found: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    for (key, expected) in [
+        ("line_splits", 0),
+        ("ring_splits", 2),
+        ("crossing_nodes", 3),
+        ("clipped_pieces", 1),
+        ("embedded_lines", 4),
+    ] {
+        assert_eq!(count(&found, key), expected, "{key} in {found}");
+    }
+    let human = psmesh(&["check", geometry]);
+    assert!(
+        text(&human.stdout).contains("repaired         0 line splits, 2 ring edge splits, 3 crossing nodes, 1 clipped pieces"),
+        "{}",
+        text(&human.stdout)
+    );
+}
+
+#[test]
 fn a_ring_touching_itself_is_exit_2_saying_it_touches() {
     let dir = TempDir::new("ring-touches");
     // Point 3 = (2, 0) of the ring lies on its own edge 0.

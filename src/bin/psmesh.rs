@@ -847,6 +847,10 @@ struct CheckSummary {
     curved_segments: usize,
     closed_curves: usize,
     special_corner_points: Vec<u32>,
+    line_splits: usize,
+    ring_splits: usize,
+    crossing_nodes: usize,
+    clipped_pieces: usize,
     min_spacing: f64,
     max_spacing: f64,
     expected_triangles: u64,
@@ -955,12 +959,22 @@ fn run_check(args: &CheckArgs) -> Result<(), Failure> {
         boundary_edges: valid.edges.iter().filter(|e| e.uses.len() == 1).count(),
         shared_edges: valid.edges.iter().filter(|e| e.uses.len() == 2).count(),
         embedded_points: valid.embedded_points.len(),
-        embedded_lines: geometry.embedded.lines.len(),
+        embedded_lines: valid
+            .repaired
+            .as_ref()
+            .unwrap_or(&geometry)
+            .embedded
+            .lines
+            .len(),
         embedded_segments,
         curved_edges: valid.curved_edges,
         curved_segments,
         closed_curves,
         special_corner_points: special,
+        line_splits: valid.line_splits.len(),
+        ring_splits: valid.ring_splits.len(),
+        crossing_nodes: valid.crossing_node_positions().len(),
+        clipped_pieces: valid.clipped_pieces.len(),
         min_spacing: if min_spacing.is_finite() {
             min_spacing
         } else {
@@ -1026,6 +1040,12 @@ fn run_check(args: &CheckArgs) -> Result<(), Failure> {
         "  curved           {} edges in {} segments ({} closed curves); meshed as straight chords for now",
         s.curved_edges, s.curved_segments, s.closed_curves
     );
+    if s.line_splits + s.ring_splits + s.crossing_nodes + s.clipped_pieces > 0 {
+        println!(
+            "  repaired         {} line splits, {} ring edge splits, {} crossing nodes, {} clipped pieces (places below count the points added)",
+            s.line_splits, s.ring_splits, s.crossing_nodes, s.clipped_pieces
+        );
+    }
     let corners: Vec<String> = s
         .special_corner_points
         .iter()
