@@ -893,3 +893,45 @@ fn fifty_thousand_t_junctions_on_one_edge_are_repaired_in_near_linear_time() {
     // Generous (shared machine); a loop over all pairs would take minutes.
     assert!(seconds < 5.0, "{seconds:.2} s");
 }
+
+#[test]
+fn a_river_across_the_notch_of_a_u_shaped_domain_loses_the_piece_in_the_notch() {
+    let mut g = Geometry::new();
+    for (x, y) in [
+        (0.0, 0.0),
+        (3.0, 0.0),
+        (3.0, 3.0),
+        (2.0, 3.0),
+        (2.0, 1.0),
+        (1.0, 1.0),
+        (1.0, 3.0),
+        (0.0, 3.0),
+    ] {
+        g.add_point(x, y, 0.25);
+    }
+    g.add_domain(1).unwrap();
+    g.add_ring(1, &[0, 1, 2, 3, 4, 5, 6, 7], None).unwrap();
+    let a = g.add_point(0.5, 2.0, 0.1);
+    let b = g.add_point(2.5, 2.2, 0.1);
+    g.add_embedded_line(&[a, b]).unwrap();
+    g.name = "u_notch_river".into();
+    let (valid, mesh) = mesh_and_verify(&g);
+    // Two crossings, on x = 1 and x = 2; the piece between them (its two
+    // ends both on the boundary) lies in the notch.
+    assert_eq!(valid.crossings.len(), 2);
+    let left = valid.crossings.iter().find(|c| c.x == 1.0).unwrap().point;
+    let right = valid.crossings.iter().find(|c| c.x == 2.0).unwrap().point;
+    assert_eq!(
+        valid.clipped_pieces,
+        vec![psmesh::ClippedPiece {
+            line: 0,
+            points: vec![left, right]
+        }]
+    );
+    assert_eq!(
+        valid.repaired.as_ref().unwrap().embedded.lines,
+        vec![vec![a, left], vec![right, b]]
+    );
+    assert_eq!(mesh.report.clipped_pieces, 1);
+    assert_eq!(mesh.report.crossing_nodes, 2);
+}
