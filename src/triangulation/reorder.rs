@@ -47,32 +47,13 @@ impl HilbertGrid {
     }
 }
 
-/// Reorders `data` so that `data[new] = old data[old_of_new[new]]`, following
-/// the permutation's cycles instead of building a second array.
-fn permute_in_place<T: Copy>(data: &mut [T], old_of_new: &[u32], visited: &mut Vec<bool>) {
-    visited.clear();
-    visited.resize(data.len(), false);
-    for start in 0..data.len() {
-        if visited[start] {
-            continue;
-        }
-        let first = data[start];
-        let mut at = start;
-        loop {
-            visited[at] = true;
-            let from = old_of_new[at] as usize;
-            if from == start {
-                data[at] = first;
-                break;
-            }
-            data[at] = data[from];
-            at = from;
-        }
-    }
+/// `data` reordered so that `new[k] = data[old_of_new[k]]`.
+fn gather<T: Copy>(data: &[T], old_of_new: &[u32]) -> Vec<T> {
+    old_of_new.iter().map(|&old| data[old as usize]).collect()
 }
 
-/// [`permute_in_place`] of the three per-triangle arrays in one pass over
-/// the cycles.
+/// Reorders the three per-triangle arrays so that triangle `new` is the
+/// old `old_of_new[new]`, following the permutation's cycles in one pass.
 fn permute_triangles_in_place(
     tri: &mut Triangulation,
     old_of_new: &[u32],
@@ -131,10 +112,13 @@ impl Triangulation {
         for (new, &old) in old_of_new.iter().enumerate() {
             new_of_old[old as usize] = new as u32;
         }
-        let mut visited = Vec::new();
-        permute_in_place(&mut self.points, &old_of_new, &mut visited);
-        permute_in_place(&mut self.spacing, &old_of_new, &mut visited);
-        permute_in_place(&mut self.kind, &old_of_new, &mut visited);
+        // Gathered array by array (one spare array at a time): reads in the
+        // permutation's order, writes in sequence. Following the
+        // permutation's cycles in place instead touches a new cache line at
+        // every step when the order is nearly a shift, as it is here.
+        self.points = gather(&self.points, &old_of_new);
+        self.spacing = gather(&self.spacing, &old_of_new);
+        self.kind = gather(&self.kind, &old_of_new);
         drop(old_of_new);
         for tri in self.triangles.iter_mut() {
             for v in tri.v.iter_mut() {
@@ -156,7 +140,9 @@ impl Triangulation {
         for (new, &old) in old_of_new_t.iter().enumerate() {
             new_t[old as usize] = new as u32;
         }
-        permute_triangles_in_place(self, &old_of_new_t, &mut visited);
+        // The triangles, the table's largest array, are permuted in place
+        // (no second copy at the table's peak of memory).
+        permute_triangles_in_place(self, &old_of_new_t, &mut Vec::new());
         drop(old_of_new_t);
         for tri in self.triangles.iter_mut() {
             for nb in tri.n.iter_mut() {
@@ -165,6 +151,7 @@ impl Triangulation {
                 }
             }
         }
+        drop(new_t);
         self.repair_vertex_triangles();
         self.last = if self.triangles.is_empty() {
             NO_NEIGHBOR
@@ -180,15 +167,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn permutation_in_place_matches_a_gather() {
+    fn gather_follows_the_permutation() {
         let data: Vec<u32> = (0..50).map(|k| k * 7 + 3).collect();
         let mut old_of_new: Vec<u32> = (0..50).collect();
-        // A permutation with several cycles and fixed points.
         old_of_new.sort_by_key(|&k| ((k * 17) % 50, k));
-        let gathered: Vec<u32> = old_of_new.iter().map(|&k| data[k as usize]).collect();
-        let mut moved = data.clone();
-        permute_in_place(&mut moved, &old_of_new, &mut Vec::new());
-        assert_eq!(moved, gathered);
+        let moved = gather(&data, &old_of_new);
+        for (new, &old) in old_of_new.iter().enumerate() {
+            assert_eq!(moved[new], data[old as usize]);
+        }
     }
 
     #[test]
