@@ -957,8 +957,8 @@ contains
   end subroutine psm_set_alpha
 
   !> Spacing gradation g: the spacing grows by at most g per unit of
-  !> distance between neighbouring nodes; 0 turns it off (the default),
-  !> otherwise g is in (0, 10]. Out of range: PSM_INVALID_ARGUMENT.
+  !> distance between neighbouring nodes; 0 turns it off, otherwise g is
+  !> in (0, 10]; the default is 0.2. Out of range: PSM_INVALID_ARGUMENT.
   subroutine psm_set_gradation(options, gradation, ierr)
     type(psm_options_t), intent(in) :: options
     real(c_double), intent(in) :: gradation

@@ -483,8 +483,8 @@ enum psm_status psm_options_get_min_points_per_turn(const struct psm_options *op
 
 /**
  * Sets the spacing gradation g: the spacing may grow by at most g per unit
- * of distance between neighbouring nodes (|grad h| <= g). 0 turns it off
- * (the default); otherwise g is in (0, 10]. Out of range:
+ * of distance between neighbouring nodes (|grad h| <= g). 0 turns it off;
+ * otherwise g is in (0, 10]; the default is 0.2. Out of range:
  * `PSM_INVALID_ARGUMENT`.
  *
  * # Safety

@@ -31,9 +31,29 @@ pub fn grade_interior_spacing(tri: &mut Triangulation, gradation: f64) -> usize 
     grade(tri, gradation, true)
 }
 
+/// True when no edge of a live triangle lets a spacing be lowered: for
+/// every side (u, v) whose end u may change, h(u) <= h(v) + g |uv|. Then no
+/// path can lower h(u) either (sum the inequalities along it), so the
+/// grading would change nothing.
+fn is_graded(tri: &Triangulation, gradation: f64, interior_only: bool) -> bool {
+    tri.live_triangles().all(|t| {
+        let v = tri.triangle(t).v;
+        (0..3).all(|k| {
+            let (a, b) = (v[k], v[(k + 1) % 3]);
+            let bound = gradation * tri.point(a).distance(tri.point(b));
+            let may_lower = |u: u32| !interior_only || tri.kind(u) == VertexKind::Interior;
+            (!may_lower(a) || tri.spacing(a) <= tri.spacing(b) + bound)
+                && (!may_lower(b) || tri.spacing(b) <= tri.spacing(a) + bound)
+        })
+    })
+}
+
 fn grade(tri: &mut Triangulation, gradation: f64, interior_only: bool) -> usize {
     if gradation <= 0.0 {
         return 0;
+    }
+    if is_graded(tri, gradation, interior_only) {
+        return 0; // nothing to lower: skip the adjacency and the heap
     }
     let n = tri.vertex_count();
     // The edges of the live triangles as a compressed adjacency list (each

@@ -105,33 +105,40 @@ fn every_edge_of_the_fine_corner_square_is_graded() {
 }
 
 #[test]
-fn zero_gradation_is_the_mesh_without_it() {
-    assert_eq!(Options::default().gradation, 0.0, "the documented default");
+fn the_default_gradation_is_documented_and_off_changes_the_graded_cases_only() {
+    assert_eq!(Options::default().gradation, 0.2, "the documented default");
+    let method = Options::default().method;
     for geometry in [
         square_with_fine_corner(),
         square_with_well(),
         common::shared_case("aquifer_utm.json"),
     ] {
         let plain = generate(&geometry, &Options::default()).unwrap();
-        let method = Options::default().method;
+        let same = generate(&geometry, &with(method, 0.2)).unwrap();
         let off = generate(&geometry, &with(method, 0.0)).unwrap();
-        let on = generate(&geometry, &with(method, 0.3)).unwrap();
-        assert_eq!(plain.nodes, off.nodes);
-        assert_eq!(plain.triangles, off.triangles);
-        assert_eq!(
-            plain
-                .node_spacing
-                .iter()
-                .map(|s| s.to_bits())
-                .collect::<Vec<_>>(),
-            off.node_spacing
+        assert_eq!(plain.nodes, same.nodes);
+        assert_eq!(plain.triangles, same.triangles);
+        let bits = |m: &psmesh::Mesh| {
+            m.node_spacing
                 .iter()
                 .map(|s| s.to_bits())
                 .collect::<Vec<_>>()
-        );
+        };
+        assert_eq!(bits(&plain), bits(&same));
         // The option does something on each of them.
-        assert!(plain.node_spacing != on.node_spacing, "{:?}", geometry.name);
+        assert!(
+            plain.node_spacing != off.node_spacing,
+            "{:?}",
+            geometry.name
+        );
     }
+    // A uniform spacing is graded already: the default gives the mesh of
+    // g = 0, bit for bit.
+    let disk = common::shared_case("disk.json");
+    let plain = generate(&disk, &Options::default()).unwrap();
+    let off = generate(&disk, &with(method, 0.0)).unwrap();
+    assert_eq!(plain.nodes, off.nodes);
+    assert_eq!(plain.triangles, off.triangles);
 }
 
 #[test]

@@ -93,20 +93,13 @@ fn nine_domains_quality_bar() {
     check("nine_domains.json", BAR);
 }
 
-/// aquifer_utm: BELOW the bar on the smallest angle; the test asserts the
-/// figures reached (measured: min angle 29.04 deg away from sharp corners,
-/// in three triangles between a 400 m boundary edge and the finer spacing
-/// around the river's end; mean 2r/R 0.981, tau 0.933).
+/// aquifer_utm: meets the bar with the default gradation 0.2 (measured: min
+/// angle 31.10 deg away from sharp corners, mean 2r/R 0.982, tau 0.935;
+/// without the gradation 29.04 deg, in three triangles between a 400 m
+/// boundary edge and the finer spacing around the river's end).
 #[test]
 fn aquifer_utm_quality_bar() {
-    check(
-        "aquifer_utm.json",
-        Reached {
-            min_angle_deg: 29.0,
-            mean_radius_ratio: 0.97,
-            tau: 0.90,
-        },
-    );
+    check("aquifer_utm.json", BAR);
 }
 
 /// nested_three: meets the bar (measured: min angle 36.15 deg away from sharp

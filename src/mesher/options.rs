@@ -121,21 +121,21 @@ pub struct Options {
     /// refined, up to 8 rounds, while boundary nodes keep theirs (shared
     /// nodes stay the same in every domain); edges from a boundary node,
     /// and nodes moved by smoothing, may still exceed g (up to about 2 g).
-    /// 0 turns it off; otherwise in (0, 10]. Default: 0 (off).
+    /// 0 turns it off; otherwise in (0, 10]. Default: 0.2.
     ///
-    /// Off because the measurement shows no consistent gain on the shared
-    /// cases (`cargo run --release --example gradation_study`; g: nodes,
-    /// smallest angle, mean radius ratio, tau; direct method):
-    /// `aquifer_utm` (wells of 10 m, 400 m elsewhere) 0: 8921, 22.7, 0.946,
-    /// 0.873; 0.2: 9577, 24.0, 0.946, 0.873; 0.3: 9123, 22.7, 0.947, 0.873;
-    /// 0.5: 8923, 22.7, 0.946, 0.873; quality method 0: 10474, 29.1, 0.981;
-    /// 0.2: 12238, 33.4, 0.982; 0.3: 11444, 29.3, 0.982; 0.5: 10474, 32.7,
-    /// 0.981. `nine_domains` is unchanged by every g (its spacings already
-    /// grow slower than 0.2). The equidistributed boundary points already
-    /// grade the spacing along every edge, and the interpolated interior
-    /// spacing grows linearly between them, so the option pays (up to 17 %
-    /// more nodes for a few degrees of smallest angle) only where a fine
-    /// point sits next to a coarse boundary.
+    /// 0.2 because it is what brings every shared case to the quality bar
+    /// (30 degrees) with the default method, at no cost where the spacing
+    /// already grows slowly (`cargo run --release --example gradation_study`;
+    /// g: nodes, smallest angle, mean radius ratio, tau; quality method):
+    /// `aquifer_utm` (wells of 10 m and a river end of 60 m 600 m from a
+    /// 400 m boundary) 0: 9730, 29.04, 0.981, 0.933; 0.2: 12553, 31.10, 0.982,
+    /// 0.935; 0.3: 10677, 29.71; 0.5: 9731, 27.86. `nine_domains` 0: 2482,
+    /// 35.55, 0.9718; 0.2: 2487, 35.55, 0.9715. The square, the slots, the
+    /// flange, the nested domains and the curved domains change by at most
+    /// 0.4 % of their nodes, and a uniform spacing (the disk) not at all
+    /// (the grading is skipped when every edge is already graded). With the
+    /// direct method g = 0.2 gives aquifer_utm 9577 nodes and 24.0 degrees
+    /// against 8921 and 22.7.
     pub gradation: f64,
 }
 
@@ -153,7 +153,7 @@ impl Default for Options {
             min_points_per_turn: 0.0,
             threads: 0,
             domains: Vec::new(),
-            gradation: 0.0,
+            gradation: 0.2,
         }
     }
 }
