@@ -24,6 +24,7 @@ use std::fmt;
 use glam::DVec2;
 
 use crate::mesh::Mesh;
+use crate::predicates::unit_scale;
 pub use crate::shape::{triangle_quality, TriangleQuality};
 
 /// Quality of triangle `t` of `mesh`; `None` when `t` is out of range. A
@@ -210,7 +211,8 @@ fn edge_length_ratio(mesh: &Mesh, a: u32, b: u32) -> Option<f64> {
     let pb = DVec2::from(*mesh.nodes.get(b as usize)?);
     let sa = *mesh.node_spacing.get(a as usize)?;
     let sb = *mesh.node_spacing.get(b as usize)?;
-    let length = (pb - pa).length();
+    let d = pb - pa;
+    let length = d.x.hypot(d.y); // no underflow at 1e-250, no overflow at 1e250
     let spacing = 0.5 * (sa + sb);
     let ratio = length / spacing;
     (sa > 0.0 && sb > 0.0 && ratio > 0.0 && ratio.is_finite()).then_some(ratio)
@@ -325,6 +327,10 @@ pub fn sharp_corners(mesh: &Mesh) -> Vec<bool> {
                 continue;
             }
             let (u, w) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+            // A power of two brings both to order one (exact): the angle's
+            // products neither underflow nor overflow at any scale.
+            let scale = unit_scale(u.abs().max(w.abs()).max_element());
+            let (u, w) = (u * scale, w * scale);
             angles.push((
                 tri[k],
                 domain,
@@ -588,20 +594,23 @@ mod tests {
     fn tiny_and_huge_triangles_keep_their_shape() {
         // Without scaling, 16 A^2 and the length products underflow (0 / 0)
         // for sides ~1e-90 and overflow for sides ~1e90.
-        for scale in [1e-90, 1e-30, 1.0, 1e30, 1e90] {
+        for scale in [1e-250, 1e-90, 1e-30, 1.0, 1e30, 1e90, 1e250] {
             let q = triangle_quality([0.0, 0.0], [scale, 0.0], [0.0, scale]);
             assert!(!q.is_degenerate(), "{scale}");
-            assert!(q.area > 0.0);
+            assert!(q.area > 0.0 || scale < 1e-150, "{scale}"); // 1e-500 underflows
             assert!((q.min_angle_deg - 45.0).abs() < 1e-9, "{scale}");
             assert!(
                 (q.radius_ratio - 2.0 * (2f64.sqrt() - 1.0)).abs() < 1e-12,
                 "{scale}"
             );
         }
-        // Overflowing side lengths: reported degenerate, not NaN.
+        // Side lengths beyond f64: the shape is still measured (the area
+        // in the user's units overflows), never NaN.
         let q = triangle_quality([-1e308, -1e308], [1e308, -1e308], [0.0, 1e308]);
-        assert!(q.is_degenerate());
+        assert!(!q.is_degenerate());
+        assert!((q.min_angle_deg - 53.130102354156).abs() < 1e-6, "{q:?}");
         assert!(!q.min_angle_deg.is_nan() && !q.radius_ratio.is_nan());
+        assert!(q.area > 0.0);
     }
 
     #[test]

@@ -4,7 +4,7 @@
 
 use glam::DVec2;
 
-use crate::predicates::orient2d_value;
+use crate::predicates::{orient2d_value, unit_scale};
 
 /// Quality of one triangle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,13 +30,13 @@ impl TriangleQuality {
         area: 0.0,
     };
 
-    /// True when the triangle has no usable shape: zero area, a non-finite
-    /// corner, or side lengths whose products over- or underflow (radius
-    /// ratio 0). A clockwise triangle with non-zero area is not degenerate:
-    /// its shape measures are those of its mirror image and its `area` is
-    /// negative.
+    /// True when the triangle has no usable shape: collinear corners or a
+    /// non-finite one (radius ratio 0). A clockwise triangle with non-zero
+    /// area is not degenerate: its shape measures are those of its mirror
+    /// image and its `area` is negative. (A tiny triangle whose area
+    /// underflows in the user's units keeps its shape and is not degenerate.)
     pub fn is_degenerate(&self) -> bool {
-        self.area == 0.0 || self.radius_ratio == 0.0
+        self.radius_ratio == 0.0
     }
 }
 
@@ -51,6 +51,13 @@ pub fn triangle_quality(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> TriangleQualit
     if !(pa.is_finite() && pb.is_finite() && pc.is_finite()) {
         return TriangleQuality::DEGENERATE;
     }
+    // Measured on the corners times a power of two that brings the largest
+    // coordinate to order one (exact): the products of the angles and the
+    // radius ratio neither underflow for a mesh at 1e-250 nor overflow at
+    // 1e250. The area is scaled back at the end.
+    let largest = pa.abs().max(pb.abs()).max(pc.abs()).max_element();
+    let scale = unit_scale(largest);
+    let (pa, pb, pc) = (pa * scale, pb * scale, pc * scale);
     // Exact sign; magnitude accurate to rounding of the (local) differences.
     let twice_area = orient2d_value(pa, pb, pc);
     if twice_area == 0.0 || !twice_area.is_finite() {
@@ -74,7 +81,7 @@ pub fn triangle_quality(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> TriangleQualit
     if !radius_ratio.is_finite() {
         // Only reachable when a side length overflows (coordinates ~1e308).
         return TriangleQuality {
-            area: 0.5 * twice_area,
+            area: 0.5 * twice_area / scale / scale,
             ..TriangleQuality::DEGENERATE
         };
     }
@@ -84,7 +91,7 @@ pub fn triangle_quality(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> TriangleQualit
         min_angle_deg,
         max_angle_deg,
         radius_ratio,
-        area: 0.5 * twice_area,
+        area: 0.5 * twice_area / scale / scale,
     }
 }
 

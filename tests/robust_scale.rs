@@ -105,6 +105,32 @@ fn check_case(file: &str) {
                 g.name
             );
         }
+        // The quality report of the scaled mesh itself, in its own units.
+        let own = mesh_quality(&mesh);
+        for (name, a, b) in [
+            (
+                "min angle",
+                own.min_angle_deg,
+                reference_quality.min_angle_deg,
+            ),
+            (
+                "mean radius ratio",
+                own.mean_radius_ratio,
+                reference_quality.mean_radius_ratio,
+            ),
+            (
+                "spacing efficiency",
+                own.spacing_efficiency,
+                reference_quality.spacing_efficiency,
+            ),
+        ] {
+            assert!(
+                (a - b).abs() <= 1e-9 * b.abs(),
+                "{} (own units): {name} {a} vs {b}",
+                g.name
+            );
+        }
+        assert_eq!(own.degenerate_triangles, 0, "{}", g.name);
         if let Err(text) = verify_mesh(&back, &base) {
             panic!("{}: {text}", g.name);
         }
