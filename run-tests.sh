@@ -13,7 +13,10 @@
 # clang, gfortran, valgrind, python3 or MPI (Open MPI: openmpi-bin
 # libopenmpi-dev) is installed with apt-get when running as
 # root, missing Python packages with pip, otherwise the script stops and
-# says so.
+# says so. The C drivers also run built with AddressSanitizer (LeakSanitizer
+# included). After the tests, the fuzz targets run for FUZZ_SECONDS (45) each
+# (fuzz/run.sh) when the nightly toolchain is there, cargo-fuzz installed if
+# missing; without nightly the script says loudly that they did not run.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
@@ -89,7 +92,7 @@ cargo test --release --no-fail-fast 2>&1 | tee "$log" || status=$?
 
 echo
 echo "== what ran"
-grep -E '^test (c_|fortran_|mpi_|valgrind_|docs_|shared_library_|every_extern|every_header|committed_header|header_compiles|meshio_|flopy_)' "$log" | sed 's/^test /  /' || true
+grep -E '^test (c_|fortran_|mpi_|valgrind_|asan_|docs_|json_reader_|random_polygons_|shared_library_|every_extern|every_header|committed_header|header_compiles|meshio_|flopy_)' "$log" | sed 's/^test /  /' || true
 grep -E '^     Running|^   Doc-tests' "$log" | sed 's/^ *//; s/^/  /' || true
 passed=0
 failed=0
@@ -97,5 +100,39 @@ while read -r p f; do
     passed=$((passed + p))
     failed=$((failed + f))
 done < <(sed -nE 's/^test result: [A-Za-z]+\. ([0-9]+) passed; ([0-9]+) failed.*/\1 \2/p' "$log")
-echo "run-tests: ${passed} passed, ${failed} failed"
+
+# The fuzz smoke run: every cargo-fuzz target for a bounded time (fuzz/run.sh,
+# FUZZ_SECONDS per target, 45 by default). cargo-fuzz needs the nightly
+# toolchain; without it the run is not done, and this says so.
+fuzz_seconds="${FUZZ_SECONDS:-45}"
+fuzz_status=0
+fuzz_note=""
+if cargo +nightly --version >/dev/null 2>&1; then
+    if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
+        echo "== installing cargo-fuzz (cargo install cargo-fuzz --locked)"
+        cargo install cargo-fuzz --locked || {
+            echo "run-tests.sh: cannot install cargo-fuzz (cargo install cargo-fuzz --locked);" \
+                 "the fuzz smoke run is never skipped when nightly is present." >&2
+            exit 1
+        }
+    fi
+    echo "== fuzz smoke run: fuzz/run.sh ${fuzz_seconds} ($(cargo +nightly --version))"
+    fuzz/run.sh "$fuzz_seconds" || fuzz_status=$?
+    if [ "$fuzz_status" -ne 0 ]; then
+        fuzz_note="; FUZZ FINDING or fuzz failure (fuzz/run.sh exit ${fuzz_status}, see fuzz/artifacts/)"
+        [ "$status" -eq 0 ] && status=$fuzz_status
+    else
+        fuzz_note="; fuzz smoke run: no finding (${fuzz_seconds} s per target)"
+    fi
+else
+    fuzz_note="; FUZZ SMOKE RUN NOT DONE (no nightly toolchain)"
+    echo
+    echo "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!" >&2
+    echo "!!! run-tests.sh: the FUZZ SMOKE RUN WAS NOT DONE: \`cargo +nightly\` is not" >&2
+    echo "!!! available, and cargo-fuzz (fuzz/run.sh) needs the nightly toolchain." >&2
+    echo "!!! Install it (rustup toolchain install nightly) to run the fuzz targets;" >&2
+    echo "!!! their stored findings still ran above (tests/fuzz_regressions.rs)." >&2
+    echo "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!" >&2
+fi
+echo "run-tests: ${passed} passed, ${failed} failed${fuzz_note}"
 exit "$status"

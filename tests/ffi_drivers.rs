@@ -3,7 +3,9 @@
 //! dynamically (libpsmesh.so), runs them and fails on a non-zero exit or a
 //! missing compiler. The C drivers also run under valgrind against the shared
 //! library when valgrind is installed (required when PSMESH_REQUIRE_VALGRIND=1,
-//! as run-tests.sh sets it). A last test checks that libpsmesh.so exports only
+//! as run-tests.sh sets it), and once more built with AddressSanitizer
+//! (`-fsanitize=address`, LeakSanitizer included where it works) against
+//! libpsmesh.a. A last test checks that libpsmesh.so exports only
 //! `psm_` symbols, and every function the header declares.
 //!
 //! The libraries are looked up next to this test executable (target/<profile>/):
@@ -187,6 +189,11 @@ fn build_c_driver(driver: &str, linkage: Linkage, tag: &str) -> PathBuf {
 
 /// Compiles `source` with the house C flags and links it against psmesh.
 fn build_c_program(source: &Path, name: &str, linkage: Linkage) -> PathBuf {
+    build_c_program_with(source, name, linkage, &[])
+}
+
+/// [`build_c_program`] with `extra` compiler flags (a sanitizer's).
+fn build_c_program_with(source: &Path, name: &str, linkage: Linkage, extra: &[&str]) -> PathBuf {
     let out = scratch_dir("c").join(name);
     let mut command = c_compiler();
     command
@@ -198,6 +205,7 @@ fn build_c_program(source: &Path, name: &str, linkage: Linkage) -> PathBuf {
             "-pedantic",
             "-pthread",
         ])
+        .args(extra)
         .arg(format!("-I{MANIFEST_DIR}/include"))
         .arg(format!("-I{MANIFEST_DIR}/c_tests"))
         .arg(source)
@@ -317,6 +325,125 @@ fn run_c_driver_under_valgrind(driver: &str) {
     assert!(
         output.contains("ERROR SUMMARY: 0 errors"),
         "{driver} under valgrind:\n{output}"
+    );
+}
+
+/// Flags of the AddressSanitizer builds: the C driver is instrumented (its
+/// own accesses, and every malloc / free through the interceptors, the Rust
+/// library's allocations included); the Rust code itself is not.
+const ASAN_FLAGS: &[&str] = &["-fsanitize=address", "-fno-omit-frame-pointer", "-g"];
+
+/// What the sanitizer runs are told: stop at the first error, leak
+/// detection on or off (see [`leak_sanitizer_works`]), reports to stderr.
+fn asan_options(detect_leaks: bool) -> String {
+    format!(
+        "detect_leaks={}:halt_on_error=1:abort_on_error=0:strict_string_checks=1:\
+         detect_stack_use_after_return=1:check_initialization_order=1",
+        u8::from(detect_leaks)
+    )
+}
+
+/// Whether LeakSanitizer (which ASan runs at exit) works here: it stops the
+/// process's threads with ptrace, which a container without the ptrace
+/// capability, or a process already being traced (strace, gdb), refuses
+/// ("LeakSanitizer has encountered a fatal error" / "does not work under
+/// ptrace"). A canary that leaks on purpose must be caught; when
+/// LeakSanitizer cannot run at all, the drivers run under ASan without
+/// leak detection and the test says so loudly. Checked once per process.
+fn leak_sanitizer_works() -> bool {
+    static WORKS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *WORKS.get_or_init(|| {
+        let dir = scratch_dir("asan-canary");
+        let source = dir.join("leak_canary.c");
+        std::fs::write(
+            &source,
+            "#include <stdlib.h>\n#include <stdio.h>\n\
+             int main(void) { char *volatile p = malloc(77); p[0] = 1;\n\
+             printf(\"%d\\n\", p[0]); p = NULL; return 0; }\n",
+        )
+        .expect("write the canary");
+        let out = dir.join("leak_canary");
+        let mut command = c_compiler();
+        command.args(ASAN_FLAGS).arg(&source).arg("-o").arg(&out);
+        run_checked(command, "compiling the LeakSanitizer canary");
+        // AddressSanitizer itself, first: a read past a heap block is caught.
+        let overflow = dir.join("overflow_canary.c");
+        std::fs::write(
+            &overflow,
+            "#include <stdlib.h>\n\
+             int main(void) { char *volatile p = malloc(4); int r = p[4]; free(p); return r; }\n",
+        )
+        .expect("write the canary");
+        let overflow_out = dir.join("overflow_canary");
+        let mut command = c_compiler();
+        command
+            .args(ASAN_FLAGS)
+            .arg(&overflow)
+            .arg("-o")
+            .arg(&overflow_out);
+        run_checked(command, "compiling the AddressSanitizer canary");
+        let output = Command::new(&overflow_out)
+            .env("ASAN_OPTIONS", asan_options(false))
+            .output()
+            .expect("run the canary");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(
+            !output.status.success() && stderr.contains("heap-buffer-overflow"),
+            "AddressSanitizer missed a heap overflow ({}):\n{stderr}",
+            output.status
+        );
+        let output = Command::new(&out)
+            .env("ASAN_OPTIONS", asan_options(true))
+            .output()
+            .expect("run the canary");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        if stderr.contains("ERROR: LeakSanitizer: detected memory leaks")
+            && !output.status.success()
+        {
+            println!("LeakSanitizer works here: the leak checks run");
+            return true;
+        }
+        assert!(
+            stderr.contains("LeakSanitizer has encountered a fatal error")
+                || stderr.contains("does not work under ptrace"),
+            "the leaking canary was neither caught nor refused by LeakSanitizer \
+             ({}):\n{stderr}",
+            output.status
+        );
+        eprintln!(
+            "\n!!! LeakSanitizer cannot run in this environment (ptrace refused):\n\
+             !!! the C drivers run under AddressSanitizer WITHOUT leak detection\n\
+             !!! (valgrind's leak check still runs: valgrind_c_* tests).\n{stderr}"
+        );
+        false
+    })
+}
+
+/// c_tests/<driver>.c built with AddressSanitizer against libpsmesh.a, run:
+/// it must pass its checks with no sanitizer report (leaks included where
+/// LeakSanitizer works).
+fn run_c_driver_under_asan(driver: &str) {
+    let detect_leaks = leak_sanitizer_works();
+    let source = PathBuf::from(format!("{MANIFEST_DIR}/c_tests/{driver}.c"));
+    let executable = build_c_program_with(
+        &source,
+        &format!("{driver}-asan"),
+        Linkage::Static,
+        ASAN_FLAGS,
+    );
+    let mut command = Command::new(&executable);
+    command
+        .env("ASAN_OPTIONS", asan_options(detect_leaks))
+        .env(
+            "LSAN_OPTIONS",
+            format!("suppressions={MANIFEST_DIR}/c_tests/lsan.supp:print_suppressions=0"),
+        )
+        .args(driver_args(driver));
+    let output = run_checked(command, &format!("ASan c_tests/{driver} (static)"));
+    assert!(output.contains("all checks passed"), "{driver}: {output}");
+    assert!(
+        !output.contains("Sanitizer"),
+        "{driver} under AddressSanitizer:\n{output}"
     );
 }
 
@@ -509,6 +636,46 @@ fn valgrind_c_errors_shared() {
 #[test]
 fn valgrind_c_threads_shared() {
     run_c_driver_under_valgrind("threads");
+}
+
+#[test]
+fn asan_c_square_hole_static() {
+    run_c_driver_under_asan("square_hole");
+}
+
+#[test]
+fn asan_c_concave_slots_static() {
+    run_c_driver_under_asan("concave_slots");
+}
+
+#[test]
+fn asan_c_errors_static() {
+    run_c_driver_under_asan("errors");
+}
+
+#[test]
+fn asan_c_threads_static() {
+    run_c_driver_under_asan("threads");
+}
+
+#[test]
+fn asan_c_write_static() {
+    run_c_driver_under_asan("write");
+}
+
+#[test]
+fn asan_c_curved_static() {
+    run_c_driver_under_asan("curved");
+}
+
+#[test]
+fn asan_c_domains_static() {
+    run_c_driver_under_asan("domains");
+}
+
+#[test]
+fn asan_c_quality_static() {
+    run_c_driver_under_asan("quality");
 }
 
 #[test]

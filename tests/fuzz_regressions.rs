@@ -1,0 +1,235 @@
+//! Replays every stored fuzz finding (`tests/data/fuzz/<target>/`) and
+//! every seed (`fuzz/corpus/<target>/`) through the checks the fuzz
+//! targets run (`tests/fuzz_support`): each must end in a typed error or a
+//! mesh that meets the invariants, and never panic. The fuzz targets
+//! themselves need nightly (`fuzz/run.sh`); this runs on stable in every
+//! `cargo test`.
+
+mod fuzz_support;
+
+use fuzz_support::{json_case, PolygonCase};
+use std::path::{Path, PathBuf};
+
+const MANIFEST_DIR: &str = env!("CARGO_MANIFEST_DIR");
+
+/// The files of `dir`, sorted (none when it does not exist).
+fn inputs(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| Some(e.ok()?.path()))
+        .filter(|p| p.is_file() && p.extension().is_none_or(|e| e != "md"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// Runs `check` on every input of `target` (findings and seeds); fails with
+/// all the failures together.
+fn replay(target: &str, check: impl Fn(&[u8]) -> Result<(), String>) -> usize {
+    let dirs = [
+        Path::new(MANIFEST_DIR).join("tests/data/fuzz").join(target),
+        Path::new(MANIFEST_DIR).join("fuzz/corpus").join(target),
+    ];
+    let mut failures = Vec::new();
+    let mut count = 0;
+    for path in dirs.iter().flat_map(|d| inputs(d)) {
+        let bytes = std::fs::read(&path).expect("readable input");
+        count += 1;
+        // A panic is a failure of this input, reported with the others.
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| check(&bytes)))
+            .unwrap_or_else(|panic| {
+                let text = panic
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_default();
+                Err(format!("panicked: {text}"))
+            });
+        if let Err(report) = outcome {
+            failures.push(format!("{}:\n{report}", path.display()));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {count} {target} inputs fail:\n{}",
+        failures.len(),
+        failures.join("\n\n")
+    );
+    count
+}
+
+#[test]
+fn json_reader_findings_and_seeds_give_a_typed_error_or_a_valid_mesh() {
+    let count = replay("json_reader", json_case);
+    assert!(count >= 4, "only {count} json_reader inputs");
+}
+
+#[test]
+fn random_polygons_findings_and_seeds_give_a_typed_error_or_a_valid_mesh() {
+    let count = replay("random_polygons", |bytes| {
+        PolygonCase::from_bytes(bytes).run()
+    });
+    assert!(count >= 1, "only {count} random_polygons inputs");
+}
+
+/// The polygon target's first finding, a fault of the check, not of
+/// psmesh: a run over domain 1 alone (`Options::domains`) was checked
+/// against every domain of the input, so domain 2's edges were "missing".
+/// Kept as the geometry the finding printed, since the byte input it came
+/// from reads differently under the input model of today.
+#[test]
+fn a_subset_run_is_checked_against_its_own_domains() {
+    let mut geometry = psmesh::Geometry::new();
+    for [x, y, spacing] in [
+        [514595.0, 4201000.0, 87.5],
+        [512345.0, 4203750.0, 750.0],
+        [515345.0, 4204000.0, 87.5],
+        [512345.0, 4201000.0, 87.5],
+        [512595.0, 4201000.0, 87.5],
+        [512595.0, 4201250.0, 87.5],
+        [512345.0, 4201250.0, 87.5],
+    ] {
+        geometry.add_point(x, y, spacing);
+    }
+    geometry.add_domain(1).unwrap();
+    geometry.add_ring(1, &[0, 1, 2], Some(&[true; 3])).unwrap();
+    geometry.add_domain(2).unwrap();
+    geometry
+        .add_ring(2, &[3, 4, 5, 6], Some(&[true; 4]))
+        .unwrap();
+    let options = psmesh::Options {
+        smoothing_iterations: 0,
+        spline_degree: 1,
+        domains: vec![1],
+        threads: 1,
+        max_nodes: fuzz_support::MAX_NODES,
+        ..psmesh::Options::default()
+    };
+    let mesh = psmesh::generate(&geometry, &options).expect("domain 1 meshes");
+    assert!(mesh.triangle_domain.iter().all(|&d| d == 1));
+    fuzz_support::check_outcome(&geometry, &options, Ok(mesh)).unwrap();
+}
+
+/// How the inputs of a corpus end (meshed, or which error), for judging a
+/// target's input model: `PSMESH_FUZZ_CORPUS=fuzz/target/corpus/random_polygons
+/// cargo test --release --test fuzz_regressions corpus_outcomes -- --ignored --nocapture`.
+#[test]
+#[ignore = "statistics over a corpus named by PSMESH_FUZZ_CORPUS"]
+fn corpus_outcomes() {
+    let Ok(dir) = std::env::var("PSMESH_FUZZ_CORPUS") else {
+        return;
+    };
+    let dir = PathBuf::from(dir);
+    let json = dir.to_string_lossy().contains("json");
+    let mut counts = std::collections::BTreeMap::<String, usize>::new();
+    for path in inputs(&dir) {
+        let bytes = std::fs::read(&path).expect("readable input");
+        let word = if json {
+            match std::str::from_utf8(&bytes).map(psmesh::Geometry::from_json_str) {
+                Err(_) => "not UTF-8".into(),
+                Ok(Err(e)) => format!("reader: {:?}", e.kind()),
+                Ok(Ok(g)) => {
+                    fuzz_support::outcome_word(&psmesh::generate(&g, &fuzz_support::json_options()))
+                }
+            }
+        } else {
+            let case = PolygonCase::from_bytes(&bytes);
+            let word = match &case.refused {
+                Some(_) => "refused by the builder".into(),
+                None => {
+                    fuzz_support::outcome_word(&psmesh::generate(&case.geometry, &case.options))
+                }
+            };
+            if std::env::var_os("PSMESH_FUZZ_LIST").is_some() {
+                let g = &case.geometry;
+                println!(
+                    "{} domains {} rings {} wells {} rivers {} curved {} {:?}: {word}",
+                    path.display(),
+                    g.domains.len(),
+                    g.domains.iter().map(|d| d.rings.len()).sum::<usize>(),
+                    g.embedded.points.len(),
+                    g.embedded.lines.len(),
+                    g.domains
+                        .iter()
+                        .flat_map(|d| &d.rings)
+                        .any(|r| r.curved.contains(&true)),
+                    case.options.method,
+                );
+            }
+            word
+        };
+        *counts.entry(word).or_default() += 1;
+    }
+    for (word, count) in counts {
+        println!("{count:7} {word}");
+    }
+}
+
+/// Writes the seed corpus of the polygon target (`fuzz/corpus/random_polygons`):
+/// deterministic pseudo-random byte strings, the first of each kind that
+/// meshes (neighbouring domains, holes, a nested domain, wells and rivers,
+/// curves, each interior method):
+/// `PSMESH_FUZZ_MAKE_SEEDS=fuzz/corpus/random_polygons cargo test --release
+/// --test fuzz_regressions make_polygon_seeds -- --ignored`.
+#[test]
+#[ignore = "writes the seed corpus named by PSMESH_FUZZ_MAKE_SEEDS"]
+fn make_polygon_seeds() {
+    let Ok(dir) = std::env::var("PSMESH_FUZZ_MAKE_SEEDS") else {
+        return;
+    };
+    let mut state = 0x2026_1218_u64;
+    let mut next = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 33) as u8
+    };
+    type Kind = (&'static str, fn(&PolygonCase) -> bool);
+    let kinds: [Kind; 7] = [
+        ("two_domains", |c| c.geometry.domains.len() == 2),
+        ("three_domains", |c| c.geometry.domains.len() == 3),
+        ("hole", |c| {
+            c.geometry.domains.iter().any(|d| d.rings.len() > 1)
+        }),
+        ("wells_and_river", |c| {
+            !c.geometry.embedded.points.is_empty() && !c.geometry.embedded.lines.is_empty()
+        }),
+        ("curved", |c| {
+            c.geometry
+                .domains
+                .iter()
+                .flat_map(|d| &d.rings)
+                .any(|r| r.curved.contains(&true))
+        }),
+        ("quality", |c| {
+            c.options.method == psmesh::InteriorMethod::Quality
+        }),
+        ("pretest", |c| {
+            c.options.method == psmesh::InteriorMethod::PreTest
+        }),
+    ];
+    let mut found = vec![false; kinds.len()];
+    for _ in 0..200_000 {
+        if found.iter().all(|&f| f) {
+            break;
+        }
+        let length = 24 + usize::from(next()) % 96;
+        let bytes: Vec<u8> = (0..length).map(|_| next()).collect();
+        let case = PolygonCase::from_bytes(&bytes);
+        if case.refused.is_some() {
+            continue;
+        }
+        let wanted: Vec<usize> = (0..kinds.len())
+            .filter(|&k| !found[k] && (kinds[k].1)(&case))
+            .collect();
+        if wanted.is_empty() || psmesh::generate(&case.geometry, &case.options).is_err() {
+            continue;
+        }
+        let k = wanted[0];
+        found[k] = true;
+        std::fs::write(Path::new(&dir).join(kinds[k].0), &bytes).expect("write a seed");
+        println!("{}: {} bytes", kinds[k].0, bytes.len());
+    }
+}
