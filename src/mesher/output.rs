@@ -196,14 +196,83 @@ pub(super) fn to_user_frame(
     tri.scale_spacing(frame.length);
     for t in tri.live_triangles() {
         let [a, b, c] = tri.corners(t);
-        if orient2d(a, b, c) != Orientation::CounterClockwise {
-            return Err(MeshError::Internal {
-                stage: "output",
-                detail: format!(
-                    "triangle {t} is not counter-clockwise after translation to the user frame"
-                ),
-            });
+        let orientation = orient2d(a, b, c);
+        if orientation != Orientation::CounterClockwise {
+            return Err(turned_by_rounding(
+                tri,
+                t,
+                orientation,
+                local_of_global,
+                boundary,
+                valid,
+                frame,
+            ));
         }
     }
     Ok(())
+}
+
+/// The error for triangle `t`, counter-clockwise in the local frame but
+/// not in the user's: the change of frame is exact up to rounding (a scale
+/// and a shift), so only rounding turned it, to the user's coordinates and
+/// to the input points' exact ones: the geometry has a feature (a well or
+/// a corner a fraction of the local grid from an edge, say) finer than the
+/// coordinates can hold. A typed [`GeometryError::BelowResolution`], naming
+/// the input points at or nearest to the triangle's corners, not an
+/// internal error.
+///
+/// [`GeometryError::BelowResolution`]: crate::geometry::GeometryError::BelowResolution
+fn turned_by_rounding(
+    tri: &Triangulation,
+    t: u32,
+    orientation: Orientation,
+    local_of_global: &[u32],
+    boundary: &Boundary,
+    valid: &ValidGeometry,
+    frame: &LocalFrame,
+) -> MeshError {
+    let corners = tri.triangle(t).v;
+    let user = |v: u32| tri.point(v) / frame.user_scale;
+    let input_at = |v: u32| {
+        boundary
+            .vertex_of_input
+            .iter()
+            .position(|&g| g != NO_VERTEX && local_of_global.get(g as usize).copied() == Some(v))
+    };
+    let nearest_input = |p: DVec2| {
+        (0..valid.points.len())
+            .filter(|&i| boundary.vertex_of_input[i] != NO_VERTEX)
+            .min_by(|&i, &j| {
+                let d =
+                    |k: usize| p.distance_squared(DVec2::new(valid.points[k].x, valid.points[k].y));
+                d(i).total_cmp(&d(j)).then(i.cmp(&j))
+            })
+    };
+    let mut points: Vec<u32> = corners
+        .iter()
+        .filter_map(|&v| input_at(v).or_else(|| nearest_input(user(v))))
+        .map(|i| i as u32)
+        .collect();
+    points.sort_unstable();
+    points.dedup();
+    let shown: Vec<String> = corners
+        .iter()
+        .map(|&v| {
+            let p = user(v);
+            format!("({:?}, {:?})", p.x, p.y)
+        })
+        .collect();
+    let what = if orientation == Orientation::Collinear {
+        "flattens"
+    } else {
+        "turns over"
+    };
+    MeshError::Geometry(crate::geometry::GeometryError::BelowResolution {
+        points,
+        detail: format!(
+            "the mesh triangle {} there {what} when its corners are rounded to the \
+             user's coordinates",
+            shown.join(", ")
+        ),
+    })
 }

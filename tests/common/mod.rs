@@ -185,10 +185,22 @@ pub fn constrained_edges(mesh: &Mesh) -> HashSet<(u32, u32)> {
         .collect()
 }
 
-/// The mesh node at input point (x, y), found by coordinates: the output is
-/// translated back from the local frame, so it may differ from the input in
-/// the last bits. `None` when no node is close or two nodes are.
+/// The mesh node at input point (x, y), found by coordinates. Input points
+/// take their exact input coordinates back from the local frame
+/// (ARCHITECTURE.md), so the one node exactly there is taken first: a node
+/// a rounding away (a boundary point where a well lies within rounding of
+/// the boundary) is another node. Otherwise a node within 1e-7 x `spacing`
+/// plus rounding. `None` when no node is close, or two nodes are (or are
+/// exactly there).
 pub fn find_node(mesh: &Mesh, x: f64, y: f64, spacing: f64) -> Option<u32> {
+    let mut exact = mesh
+        .nodes
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p[0] == x && p[1] == y);
+    if let Some((n, _)) = exact.next() {
+        return exact.next().is_none().then_some(n as u32);
+    }
     let tolerance = 1e-7 * spacing + 16.0 * f64::EPSILON * x.abs().max(y.abs());
     let mut found = None;
     for (n, p) in mesh.nodes.iter().enumerate() {

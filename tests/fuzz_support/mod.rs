@@ -38,8 +38,9 @@ pub const MAX_NODES: usize = 20_000;
 /// Delaunay property of the unconstrained edges together pin the mesh down.
 ///
 /// A run over a subset of the domains (`Options::domains`) is checked
-/// against those domains alone, without the embedded features (which of
-/// them lie in the subset is not known from the input alone).
+/// against those domains alone, without matching its embedded segments to
+/// the input (which of them lie in the subset is not known from the input
+/// alone).
 pub fn check_outcome(
     geometry: &Geometry,
     options: &Options,
@@ -62,12 +63,19 @@ pub fn check_outcome(
     };
     common::check_arrays(&mesh)?;
     let geometry = &as_meshed(geometry, &options.domains);
+    // A subset run is checked without the embedded features (see
+    // `as_meshed`): the segments it lists are still checked to be triangle
+    // edges (check_open_edges_are_boundary), not matched to the input.
+    let mut rings_only = mesh.clone();
+    if !options.domains.is_empty() {
+        rings_only.boundary_edges.retain(|e| e.domain != 0);
+    }
     let failures: Vec<String> = [
         common::check_orientation(&mesh),
         common::check_neighbors(&mesh),
         common::check_no_orphan_nodes(&mesh),
         common::check_open_edges_are_boundary(&mesh),
-        common::check_input_edges_present(&mesh, geometry),
+        common::check_input_edges_present(&rings_only, geometry),
         common::check_embedded_points_are_nodes(&mesh, geometry),
         common::check_area(&mesh, geometry),
         common::check_delaunay(&mesh),
@@ -95,18 +103,8 @@ pub fn check_outcome(
 /// segments are those of `Mesh::boundary_edges`.
 /// With a subset of `domains`, the other domains and the embedded features
 /// are left out.
-///
-/// The spacings are set to the smallest positive number: the checkers find
-/// the mesh node of an input point by coordinates within 1e-7 x its spacing
-/// (plus rounding), which a spacing far above the geometry's size (the
-/// format allows any) turns into a radius holding many nodes; input points
-/// keep their exact input coordinates in the mesh, so the rounding term
-/// alone finds them.
 fn as_meshed(geometry: &Geometry, domains: &[i32]) -> Geometry {
     let mut meshed = geometry.clone();
-    for point in &mut meshed.points {
-        point.spacing = f64::MIN_POSITIVE;
-    }
     if !domains.is_empty() {
         meshed.domains.retain(|d| domains.contains(&d.id));
         meshed.embedded = Default::default();
