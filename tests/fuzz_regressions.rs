@@ -112,6 +112,78 @@ fn a_subset_run_is_checked_against_its_own_domains() {
     fuzz_support::check_outcome(&geometry, &options, Ok(mesh)).unwrap();
 }
 
+/// The first psmesh fault the fuzzers found: a well a third of a grid step
+/// from a ring edge met the boundary point beside it in the user's
+/// coordinates, and the output stage reported the turned triangle as an
+/// internal error. It is a feature below the coordinates' resolution.
+#[test]
+fn a_triangle_turned_by_rounding_to_the_user_frame_is_below_resolution() {
+    let path = Path::new(MANIFEST_DIR)
+        .join("tests/data/fuzz/json_reader/well_a_third_of_a_grid_step_from_an_edge.json");
+    let geometry = psmesh::Geometry::from_json_file(&path).expect("valid JSON");
+    geometry.validate().expect("valid in its own coordinates");
+    match psmesh::generate(&geometry, &psmesh::Options::default()) {
+        Err(psmesh::MeshError::Geometry(psmesh::GeometryError::BelowResolution {
+            points,
+            detail,
+        })) => {
+            assert!(points.contains(&6), "the well is named: {points:?}");
+            assert!(detail.contains("user's coordinates"), "{detail}");
+        }
+        other => panic!("expected BelowResolution, got {other:?}"),
+    }
+}
+
+/// The second psmesh fault the fuzzers found: a spline of degree 4 through
+/// a thin 0.1 x 1.1 outline bulges out of the data points' box by more than
+/// the bounding rectangle's margin, and its boundary points fell outside the
+/// rectangle (`MeshError::Internal` "a point fell outside the bounding
+/// rectangle"). The rectangle now encloses the planned boundary points.
+#[test]
+fn a_curve_bulging_beyond_the_rectangle_meshes() {
+    let mut geometry = psmesh::Geometry::new();
+    for [x, y, spacing] in [
+        [-1.9, 7.1, 0.1],
+        [-1.7999999999999998, 7.1, 0.05],
+        [-1.7999999999999998, 7.2, 0.30000000000000004],
+        [-1.7999999999999998, 8.2, 0.1],
+        [-1.9, 8.2, 0.17],
+        [-1.9, 8.0, 0.034999999999999996],
+        [-1.9, 7.8, 0.17],
+    ] {
+        geometry.add_point(x, y, spacing);
+    }
+    geometry.add_domain(1).unwrap();
+    let curved = [true, true, true, true, true, false, true];
+    geometry
+        .add_ring(1, &[0, 1, 2, 3, 4, 5, 6], Some(&curved))
+        .unwrap();
+    let options = psmesh::Options {
+        method: psmesh::InteriorMethod::PreTest,
+        alpha: 0.5,
+        smoothing_iterations: 2,
+        boundary_method: psmesh::BoundaryMethod::Halving,
+        spline_degree: 4,
+        gradation: 1.0,
+        threads: 1,
+        max_nodes: fuzz_support::MAX_NODES,
+        ..psmesh::Options::default()
+    };
+    let mesh = psmesh::generate(&geometry, &options).expect("the bulging curve meshes");
+    // The data points' box is x in [-1.9, -1.8], y in [7.1, 8.2]; the old
+    // rectangle reached one larger side (1.1) beyond it, to x = -3.0.
+    let leftmost = mesh
+        .nodes
+        .iter()
+        .map(|p| p[0])
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        leftmost < -3.0,
+        "the curve bulges past the old rectangle: {leftmost}"
+    );
+    fuzz_support::check_outcome(&geometry, &options, Ok(mesh)).unwrap();
+}
+
 /// How the inputs of a corpus end (meshed, or which error), for judging a
 /// target's input model: `PSMESH_FUZZ_CORPUS=fuzz/target/corpus/random_polygons
 /// cargo test --release --test fuzz_regressions corpus_outcomes -- --ignored --nocapture`.

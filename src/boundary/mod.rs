@@ -263,6 +263,7 @@ pub fn insert_boundary_points(
             .map(|c| c.points.iter().map(|&(p, _, _)| p).collect())
             .collect();
         check_discretised(valid, frame, &positions)?;
+        enclose_curves(valid, frame, &positions, tri);
     }
 
     // Insert, edge by edge.
@@ -325,6 +326,32 @@ pub fn insert_boundary_points(
         curves,
         boundary_points,
     })
+}
+
+/// III.B's rectangle must enclose every boundary point, but it is sized by
+/// the data points' box: a curve that bulges out of that box by more than
+/// the rectangle's margin (a spline of high degree through a thin outline)
+/// would put boundary points outside it. The table holds nothing but its
+/// rectangle yet, so it is made again around the box and every planned
+/// point, only then (every other geometry keeps its rectangle).
+fn enclose_curves(
+    valid: &ValidGeometry,
+    frame: &LocalFrame,
+    chains: &[Vec<DVec2>],
+    tri: &mut Triangulation,
+) {
+    let (corner_lo, corner_hi) = (tri.point(0), tri.point(2));
+    let inside = |p: &DVec2| p.cmpgt(corner_lo).all() && p.cmplt(corner_hi).all();
+    if chains.iter().flatten().all(inside) || tri.vertex_count() != RECTANGLE_VERTICES as usize {
+        return;
+    }
+    let mut lo = frame.to_local(valid.min[0], valid.min[1]);
+    let mut hi = frame.to_local(valid.max[0], valid.max[1]);
+    for &p in chains.iter().flatten() {
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    *tri = Triangulation::with_bounds(lo, hi);
 }
 
 #[cfg(test)]
