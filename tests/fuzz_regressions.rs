@@ -184,6 +184,38 @@ fn a_curve_bulging_beyond_the_rectangle_meshes() {
     fuzz_support::check_outcome(&geometry, &options, Ok(mesh)).unwrap();
 }
 
+/// The third psmesh fault the fuzzers found: a well within rounding of a
+/// ring edge, inside by exact predicates, fell on the edge's other side in
+/// the local frame and the mesh came back without it. Validation now
+/// refuses it as below the resolution, naming the well.
+#[test]
+fn a_well_off_its_domain_once_rounded_is_below_resolution() {
+    let mut geometry = psmesh::Geometry::new();
+    for [x, y, spacing] in [
+        [-2.7, 7.6, 0.05],
+        [-2.4, 7.4, 0.05],
+        [-2.0, 7.8, 0.08],
+        [-2.3, 8.0, 0.3],
+        [-2.5, 7.9, 0.1],
+        [-2.6, 7.9, 0.17],
+        [-2.5, 7.5, 0.17],
+    ] {
+        geometry.add_point(x, y, spacing);
+    }
+    // Three quarters along edge 1-2, as the polygon target computes it.
+    let well = geometry.add_point(-3.0 + 9.0 * 0.1, 7.0 + 7.0 * 0.1, 0.1);
+    geometry.add_domain(1).unwrap();
+    geometry.add_ring(1, &[0, 1, 2, 3, 4, 5], None).unwrap();
+    geometry.add_embedded_point(6).unwrap();
+    geometry.add_embedded_point(well).unwrap();
+    match geometry.validate() {
+        Err(psmesh::GeometryError::BelowResolution { points, .. }) => {
+            assert_eq!(points, vec![well]);
+        }
+        other => panic!("expected BelowResolution, got {other:?}"),
+    }
+}
+
 /// How the inputs of a corpus end (meshed, or which error), for judging a
 /// target's input model: `PSMESH_FUZZ_CORPUS=fuzz/target/corpus/random_polygons
 /// cargo test --release --test fuzz_regressions corpus_outcomes -- --ignored --nocapture`.

@@ -265,6 +265,7 @@ fn validate_checked(g: &Geometry, splits: Vec<LineSplit>) -> Result<ValidGeometr
         &rings,
         checker.scale,
         LocalFrame::centred(min, max),
+        (&ring_start, &ccw_rings, &is_ring_point),
     )?;
     let curved_edges = g
         .domains
@@ -290,14 +291,18 @@ fn validate_checked(g: &Geometry, splits: Vec<LineSplit>) -> Result<ValidGeometr
 /// stay valid in the frame the mesher works in (`frame`, whose coordinates
 /// are rounded to a grid of 2^-48 of the bounding box): no two used points
 /// at one place, no flat ring, no crossing or touching, every ring turning
-/// the same way. A rule that breaks only there is reported as
-/// [`GeometryError::BelowResolution`], naming the points involved.
+/// the same way, every embedded point still strictly inside a domain (a
+/// well a fraction of a grid step from an edge may land on it, or across
+/// it, and be lost with the exterior). A rule that breaks only there is
+/// reported as [`GeometryError::BelowResolution`], naming the points
+/// involved.
 fn check_resolution(
     g: &Geometry,
     used: &[bool],
     rings: &[RingInfo],
     exact_scale: f64,
     frame: LocalFrame,
+    (ring_start, ccw_rings, is_ring_point): (&[usize], &[CcwRing], &[bool]),
 ) -> Result<(), GeometryError> {
     let checker = Checker {
         geometry: g,
@@ -343,6 +348,32 @@ fn check_resolution(
                 ),
             ));
         }
+    }
+    // The same rings with their boxes in the local frame.
+    let local_rings: Vec<CcwRing> = ccw_rings
+        .iter()
+        .map(|ring| {
+            let (mut min, mut max) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+            for &p in &ring.points {
+                min = min.min(checker.at(p));
+                max = max.max(checker.at(p));
+            }
+            CcwRing {
+                points: ring.points.clone(),
+                position: ring.position.clone(),
+                min,
+                max,
+            }
+        })
+        .collect();
+    if let Err(error) = check_embedded_inside(&checker, g, ring_start, &local_rings, is_ring_point)
+    {
+        let points = match error {
+            GeometryError::EmbeddedPointOutside { point, .. }
+            | GeometryError::EmbeddedLineOutside { point, .. } => vec![point],
+            _ => Vec::new(),
+        };
+        return Err(below(points, format!("{error}, once rounded to the grid")));
     }
     Ok(())
 }
