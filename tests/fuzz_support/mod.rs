@@ -104,15 +104,25 @@ pub fn check_outcome(
 /// With a subset of `domains`, the other domains and the embedded features
 /// are left out.
 fn as_meshed(geometry: &Geometry, domains: &[i32]) -> Geometry {
-    let mut meshed = geometry.clone();
+    let valid = geometry.validate();
+    // Validation's repairs (T-junctions, crossings, clipped pieces) renumber
+    // the ring edges and line segments the mesh's boundary edges name: the
+    // mesh is checked against the geometry as repaired.
+    let mut meshed = match &valid {
+        Ok(v) => v.repaired.clone().unwrap_or_else(|| geometry.clone()),
+        Err(_) => geometry.clone(),
+    };
     if !domains.is_empty() {
         meshed.domains.retain(|d| domains.contains(&d.id));
         meshed.embedded = Default::default();
         return meshed;
     }
-    let Ok(valid) = geometry.validate() else {
+    let Ok(valid) = valid else {
         return meshed;
     };
+    if valid.repaired.is_some() {
+        return meshed;
+    }
     let at = |i: u32| {
         let p = geometry.points[i as usize];
         [p.x, p.y]
