@@ -117,7 +117,7 @@ if cargo +nightly --version >/dev/null 2>&1; then
         }
     fi
     echo "== fuzz smoke run: fuzz/run.sh ${fuzz_seconds} ($(cargo +nightly --version))"
-    fuzz/run.sh "$fuzz_seconds" || fuzz_status=$?
+    FUZZ_SEED="${FUZZ_SEED:-1}" fuzz/run.sh "$fuzz_seconds" || fuzz_status=$?
     if [ "$fuzz_status" -ne 0 ]; then
         fuzz_note="; FUZZ FINDING or fuzz failure (fuzz/run.sh exit ${fuzz_status}, see fuzz/artifacts/)"
         [ "$status" -eq 0 ] && status=$fuzz_status

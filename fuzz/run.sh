@@ -15,7 +15,9 @@
 # fuzz/artifacts/<target>/; the script prints per target how long it ran
 # and how many inputs it executed, and exits non-zero when any target found
 # something. Environment: FUZZ_TARGETS (default: all), FUZZ_RSS_LIMIT_MB
-# (2048), FUZZ_TIMEOUT (seconds per input, 20), FUZZ_TOOLCHAIN (nightly).
+# (2048), FUZZ_TIMEOUT (seconds per input, 20), FUZZ_TOOLCHAIN (nightly),
+# FUZZ_SEED (libFuzzer's -seed; unset: a new seed each run; run-tests.sh
+# sets 1, so that a run from a fresh corpus repeats the same inputs).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
@@ -27,6 +29,13 @@ toolchain="${FUZZ_TOOLCHAIN:-nightly}"
 rss_limit_mb="${FUZZ_RSS_LIMIT_MB:-2048}"
 timeout="${FUZZ_TIMEOUT:-20}"
 targets="${FUZZ_TARGETS:-json_reader random_polygons}"
+seed_flag=()
+if [ -n "${FUZZ_SEED:-}" ]; then
+    case "$FUZZ_SEED" in
+        *[!0-9]*) echo "fuzz/run.sh: FUZZ_SEED must be a whole number, not '$FUZZ_SEED'" >&2; exit 2 ;;
+    esac
+    seed_flag=(-seed="$FUZZ_SEED")
+fi
 # Debug assertions and overflow checks on; no sanitizer: psmesh's core has
 # no unsafe code (the FFI layer, the only unsafe, is not fuzzed here; the C
 # drivers run under AddressSanitizer in tests/ffi_asan.rs), and without
@@ -62,7 +71,7 @@ for target in $targets; do
     rc=0
     cargo "+$toolchain" fuzz run "${build_flags[@]}" "$target" "${corpora[@]}" -- \
         -max_total_time="$seconds" -rss_limit_mb="$rss_limit_mb" -timeout="$timeout" \
-        -print_final_stats=1 "${extra[@]}" >"$log" 2>&1 || rc=$?
+        -print_final_stats=1 "${seed_flag[@]}" "${extra[@]}" >"$log" 2>&1 || rc=$?
     ended=$(date +%s.%N)
     wall=$(awk -v a="$started" -v b="$ended" 'BEGIN { printf "%.1f", b - a }')
     execs=$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+).*/\1/p' "$log" | tail -n1)
