@@ -191,10 +191,23 @@ pub fn smooth_worst(
     let n = tri.vertex_count() as u32;
     let mut ring: Vec<u32> = Vec::with_capacity(16);
     let mut fan = Fan::default();
-    // The nodes to try in this sweep: all at first (or those of `only` and
-    // their neighbours), then those next to a node that moved (a star
-    // nothing moved in stays as it was judged).
-    let mut due = vec![only.is_none(); n as usize];
+    // The nodes to try in this sweep: at first every node of a triangle
+    // below GOOD_STAR_DEG (one pass over the triangles: a star with none is
+    // left alone anyway), or those of `only` and their neighbours; then
+    // those next to a node that moved (a star nothing moved in stays as it
+    // was judged).
+    let mut due = vec![false; n as usize];
+    if only.is_none() {
+        let good_sine = GOOD_STAR_DEG.to_radians().sin();
+        for t in tri.live_triangles() {
+            let [a, b, c] = tri.corners(t);
+            if sine_min_angle_and_radius_ratio(a, b, c).0 < good_sine {
+                for v in tri.triangle(t).v {
+                    due[v as usize] = true;
+                }
+            }
+        }
+    }
     for &v in only.unwrap_or(&[]) {
         due[v as usize] = true;
         tri.fan_into(v, &mut fan);

@@ -423,13 +423,12 @@ fn a_river_wholly_outside_every_domain_is_still_refused() {
     ));
 }
 
-#[test]
-fn a_well_on_a_curved_edge_becomes_a_data_point_of_the_curve_on_both_sides() {
-    // Domain 1: a square whose right side is a curve through (4,0), (4.4,2),
-    // (4,4), shared with domain 2 on its right; the well (4.2, 1) lies on the
-    // chord (4,0)-(4.4,2).
+/// Two domains sharing a curved edge through (4,0), (4.4,2), (4,4): domain
+/// 1 the square [0,4]^2 with that curve as its right side, domain 2 the rest
+/// of [0,8]x[0,4]; points 0-6, then `extra` from 7 on, all of spacing 0.4.
+fn curved_interface(extra: &[(f64, f64)]) -> Geometry {
     let mut g = Geometry::new();
-    for (x, y) in [
+    let corners = [
         (0.0, 0.0),
         (4.0, 0.0),
         (4.4, 2.0),
@@ -437,8 +436,8 @@ fn a_well_on_a_curved_edge_becomes_a_data_point_of_the_curve_on_both_sides() {
         (0.0, 4.0),
         (8.0, 0.0),
         (8.0, 4.0),
-        (4.2, 1.0),
-    ] {
+    ];
+    for &(x, y) in corners.iter().chain(extra) {
         g.add_point(x, y, 0.4);
     }
     g.add_domain(1).unwrap();
@@ -455,6 +454,15 @@ fn a_well_on_a_curved_edge_becomes_a_data_point_of_the_curve_on_both_sides() {
         Some(&[false, false, false, true, true]),
     )
     .unwrap();
+    g
+}
+
+#[test]
+fn a_well_on_a_curved_edge_becomes_a_data_point_of_the_curve_on_both_sides() {
+    // Domain 1: a square whose right side is a curve through (4,0), (4.4,2),
+    // (4,4), shared with domain 2 on its right; the well (4.2, 1) lies on the
+    // chord (4,0)-(4.4,2).
+    let mut g = curved_interface(&[(4.2, 1.0)]);
     g.add_embedded_point(7).unwrap();
     g.name = "curved_interface_well".into();
     let valid = g.validate().unwrap();
@@ -775,34 +783,7 @@ fn a_river_crossing_a_curved_edge_is_refused_naming_both() {
     // The curved interface of the well-on-a-curve case, crossed by a river
     // between the curve's data points: the crossing with the chord is not
     // on the curve, so no node is made there.
-    let mut g = Geometry::new();
-    for (x, y) in [
-        (0.0, 0.0),
-        (4.0, 0.0),
-        (4.4, 2.0),
-        (4.0, 4.0),
-        (0.0, 4.0),
-        (8.0, 0.0),
-        (8.0, 4.0),
-        (2.0, 1.0),
-        (6.0, 1.5),
-    ] {
-        g.add_point(x, y, 0.4);
-    }
-    g.add_domain(1).unwrap();
-    g.add_ring(
-        1,
-        &[0, 1, 2, 3, 4],
-        Some(&[false, true, true, false, false]),
-    )
-    .unwrap();
-    g.add_domain(2).unwrap();
-    g.add_ring(
-        2,
-        &[1, 5, 6, 3, 2],
-        Some(&[false, false, false, true, true]),
-    )
-    .unwrap();
+    let mut g = curved_interface(&[(2.0, 1.0), (6.0, 1.5)]);
     g.add_embedded_line(&[7, 8]).unwrap();
     let error = g.validate().unwrap_err();
     assert_eq!(

@@ -909,6 +909,17 @@ pub fn verify_mesh_with(
     if min_distance {
         results.push(check_min_node_distance(mesh));
     }
+    verdict(mesh, geometry, results)
+}
+
+/// `Ok` when every check passed, else one report naming the mesh and
+/// listing every failed check.
+#[allow(dead_code)]
+pub fn verdict(
+    mesh: &Mesh,
+    geometry: &Geometry,
+    results: Vec<Result<(), String>>,
+) -> Result<(), String> {
     let failures: Vec<String> = results.into_iter().filter_map(Result::err).collect();
     if failures.is_empty() {
         Ok(())

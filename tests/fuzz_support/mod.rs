@@ -70,31 +70,20 @@ pub fn check_outcome(
     if !options.domains.is_empty() {
         rings_only.boundary_edges.retain(|e| e.domain != 0);
     }
-    let failures: Vec<String> = [
-        common::check_orientation(&mesh),
-        common::check_neighbors(&mesh),
-        common::check_no_orphan_nodes(&mesh),
-        common::check_open_edges_are_boundary(&mesh),
-        common::check_input_edges_present(&rings_only, geometry),
-        common::check_embedded_points_are_nodes(&mesh, geometry),
-        common::check_area(&mesh, geometry),
-        common::check_delaunay(&mesh),
-    ]
-    .into_iter()
-    .filter_map(Result::err)
-    .collect();
-    if failures.is_empty() {
-        Ok(())
-    } else {
-        Err(format!(
-            "mesh of {:?} ({} nodes, {} triangles) breaks {} invariant(s):\n{}",
-            geometry.name,
-            mesh.nodes.len(),
-            mesh.triangles.len(),
-            failures.len(),
-            failures.join("\n")
-        ))
-    }
+    common::verdict(
+        &mesh,
+        geometry,
+        vec![
+            common::check_orientation(&mesh),
+            common::check_neighbors(&mesh),
+            common::check_no_orphan_nodes(&mesh),
+            common::check_open_edges_are_boundary(&mesh),
+            common::check_input_edges_present(&rings_only, geometry),
+            common::check_embedded_points_are_nodes(&mesh, geometry),
+            common::check_area(&mesh, geometry),
+            common::check_delaunay(&mesh),
+        ],
+    )
 }
 
 /// `geometry` with its embedded lines split where validation splits them
