@@ -143,7 +143,10 @@ def cases(folder):
     put("spacing 1e-12 on the unit square", square(1.0, 1e-12))
     put("spacing 1e-4 on the unit square", square(1.0, 1e-4))
     put("circle of 200,000 points, spacing = edge", circle(200_000))
-    for n in (25_000, 50_000, 100_000, 200_000):
+    # The whole mesh of the strip grows as the square of its points (1.2M
+    # triangles at 50k); its boundary stage at 25k to 200k points is
+    # `cargo bench --bench boundary_scaling`.
+    for n in (25_000, 50_000):
         put(f"wavy strip, {n} points", wavy_strip(n))
     put("T-junction between domains", two_squares_t_junction())
     put("well on the boundary", well_on_boundary())
