@@ -8,10 +8,10 @@ peak memory (the process's maximum resident set, from /usr/bin/time).
 
 Each case is a small geometry written to a temporary folder (the shared cases
 are read in place from ../shared/geometries); `psmesh mesh CASE --json` runs
-with the default options unless a case names others. Exit status 0 is a mesh,
-1 a refusal of the geometry or the options (the message is quoted), 2 an input
-that could not be read. Nothing here asserts: the tests do (tests/robust_*.rs,
-tests/cli.rs, tests/fuzz_regressions.rs).
+with the default options unless a case names others. Exit status 0 is a mesh;
+a geometry, an option or a budget that is refused exits with the CLI's status
+for it (README) and its message, quoted here. Nothing here asserts: the tests
+do (tests/robust_*.rs, tests/cli.rs, tests/fuzz_regressions.rs).
 """
 import json, math, os, subprocess, sys, tempfile, time
 
