@@ -20,7 +20,7 @@ use std::sync::Mutex;
 
 use crate::boundary::Boundary;
 use crate::error::MeshError;
-use crate::geometry::{EdgeKind, ValidGeometry};
+use crate::geometry::{EdgeKind, GeometryError, ValidGeometry};
 use crate::mesh::{BoundaryEdge, Mesh};
 use crate::triangulation::{TableParts, Triangulation, NO_NEIGHBOR, NO_VERTEX};
 
@@ -159,24 +159,32 @@ pub fn for_each<T: Send>(
 
 /// The domain of every embedded chain (the domain of a triangle along its
 /// first piece), so that a subset run keeps the embedded lines of its own
-/// domains. `None` for a chain that is not an embedded line.
+/// domains. `None` for a chain that is not an embedded line. A segment of
+/// an embedded line that lies outside every domain once the curved edges
+/// are discretised (validation sees the curves' chords) is refused as
+/// [`GeometryError::EmbeddedLineOutside`], never dropped.
 pub fn embedded_chain_domains(
     tri: &Triangulation,
     boundary: &Boundary,
     valid: &ValidGeometry,
-) -> Vec<Option<i32>> {
+) -> Result<Vec<Option<i32>>, MeshError> {
     boundary
         .chains
         .iter()
         .map(|chain| {
-            if !matches!(
-                valid.edges[chain.edge as usize].kind,
-                EdgeKind::Embedded { .. }
-            ) {
-                return None;
-            }
+            let edge = &valid.edges[chain.edge as usize];
+            let EdgeKind::Embedded { line, segment } = edge.kind else {
+                return Ok(None);
+            };
             let (a, b) = (chain.vertices[0], chain.vertices[1]);
-            tri.find_edge(a, b).map(|(t, _)| tri.domain(t))
+            match tri.find_edge(a, b).map(|(t, _)| tri.domain(t)) {
+                Some(domain) if domain != 0 => Ok(Some(domain)),
+                _ => Err(MeshError::Geometry(GeometryError::EmbeddedLineOutside {
+                    line: line as usize,
+                    position: segment as usize,
+                    point: edge.a,
+                })),
+            }
         })
         .collect()
 }

@@ -119,7 +119,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     )?;
     let ids = options.domain_ids(valid)?;
     let budgets = output::interior_budgets(&tri, valid, max_nodes);
-    let chain_domains = domains::embedded_chain_domains(&tri, &boundary, valid);
+    let chain_domains = domains::embedded_chain_domains(&tri, &boundary, valid)?;
     let mut tables = domains::split(&tri, &ids, &budgets);
 
     // III.F.1-3: interior points.

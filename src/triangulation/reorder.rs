@@ -1,7 +1,6 @@
-//! Spatial renumbering along a Hilbert curve: nodes that are close in the
-//! plane get close numbers, and triangles follow their nodes. Smoothing and
-//! flips then walk memory in order, and finite-element codes get a small
-//! matrix bandwidth.
+//! Spatial renumbering along a Hilbert curve: nodes and triangles that are
+//! close in the plane get close numbers. Smoothing and flips then walk memory
+//! in order, and finite-element codes get a small matrix bandwidth.
 
 use super::{Triangulation, NO_NEIGHBOR, RECTANGLE_VERTICES};
 use glam::DVec2;
@@ -84,8 +83,8 @@ fn permute_triangles_in_place(
 }
 
 impl Triangulation {
-    /// Renumbers vertices (except the rectangle corners, which keep 0..4)
-    /// along a Hilbert curve, and triangles by their smallest vertex. Returns `new_of_old` for vertices so
+    /// Renumbers vertices (except the rectangle corners, which keep 0..4) and
+    /// triangles along a Hilbert curve. Returns `new_of_old` for vertices so
     /// that callers can renumber what refers to them. Dead slots are removed.
     pub fn reorder_spatially(&mut self) -> Vec<u32> {
         self.compact();
@@ -126,14 +125,13 @@ impl Triangulation {
                 *v = new_of_old[*v as usize];
             }
         }
-        // Triangles, by their smallest (new) vertex number, which follows
-        // the Hilbert curve: (vertex << 32 | triangle) sorts in 8 bytes a
-        // triangle, ties to the lower id.
-        let mut torder: Vec<u64> = self
-            .triangles
-            .iter()
-            .enumerate()
-            .map(|(t, tri)| (tri.v[0].min(tri.v[1]).min(tri.v[2]) as u64) << 32 | t as u64)
+        // Triangles, by the Hilbert index of their centroid: (index << 32 |
+        // triangle) sorts in 8 bytes a triangle, ties to the lower id.
+        let mut torder: Vec<u64> = (0..self.triangles.len() as u32)
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                grid.index((a + b + c) / 3.0) << 32 | t as u64
+            })
             .collect();
         torder.sort_unstable();
         let old_of_new_t: Vec<u32> = torder.iter().map(|&k| k as u32).collect();
