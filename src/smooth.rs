@@ -178,7 +178,10 @@ fn star_shape(tri: &Triangulation, p: DVec2, ring: &[u32]) -> Option<(f64, f64)>
 /// angle does not shrink, growing either it or the star's mean radius ratio,
 /// and no neighbour comes closer than [`MIN_DISTANCE_FACTOR`] x the smaller
 /// spacing. So no move inverts or flattens a triangle, and no move makes the
-/// worst triangle of a star worse. Delaunay flips follow.
+/// worst triangle of a star worse. The first sweep tries the nodes of the
+/// triangles below [`GOOD_STAR_DEG`] (or, with `only`, those nodes and
+/// their neighbours), each later one the nodes next to a node that moved.
+/// Delaunay flips follow, around the nodes that moved.
 pub fn smooth_worst(
     tri: &mut Triangulation,
     iterations: u32,
@@ -218,7 +221,6 @@ pub fn smooth_worst(
         }
     }
     let mut due_next = vec![false; n as usize];
-    let mut moved: Vec<u32> = Vec::new();
     let mut was_moved = vec![false; n as usize];
     for _ in 0..iterations {
         let mut moved_this_sweep = 0usize;
@@ -273,10 +275,7 @@ pub fn smooth_worst(
                 Some(p) => {
                     tri.set_position(v, p);
                     moved_this_sweep += 1;
-                    if !was_moved[v as usize] {
-                        was_moved[v as usize] = true;
-                        moved.push(v);
-                    }
+                    was_moved[v as usize] = true;
                     due_next[v as usize] = true;
                     for &u in &ring {
                         due_next[u as usize] = true;
@@ -295,8 +294,9 @@ pub fn smooth_worst(
         std::mem::swap(&mut due, &mut due_next);
         due_next.iter_mut().for_each(|d| *d = false);
     }
-    drop((due, due_next, was_moved));
-    moved.sort_unstable();
+    drop((due, due_next));
+    let moved: Vec<u32> = (0..n).filter(|&v| was_moved[v as usize]).collect();
+    drop(was_moved);
     counts.flips += tri.legalize_around(&moved, "smoothing")?;
     Ok(counts)
 }

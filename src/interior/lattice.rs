@@ -193,7 +193,9 @@ pub fn insert_lattice(
     let h = sum / nodes.len() as f64;
     let columns = ((hi.x - lo.x) / h).floor() as usize + 1;
     let rows = ((hi.y - lo.y) / (ROW_HEIGHT * h)).floor() as usize + 1;
-    // The lattice cannot hold more points than the budget leaves room for.
+    // The candidate list is bounded before it is built: a lattice over the
+    // box of more than four times the room the budget leaves is not laid
+    // (frontal placement then meets the budget one point at a time).
     let room = max_nodes.saturating_sub(tri.vertex_count());
     if columns.saturating_mul(rows) / 2 > room.saturating_mul(2) || room == 0 {
         counts.budget_exhausted = room == 0;

@@ -67,23 +67,21 @@ const SPARSE_SHARE: usize = 16;
 /// What [`Triangulation::insert_positions`] did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct BatchCounts {
-    /// Points inserted.
+    /// Points inserted (the others fell outside every domain or on an
+    /// existing vertex).
     pub inserted: usize,
-    /// Points that fell outside every domain, on an existing vertex, or were
-    /// declined by the caller's test.
-    pub skipped: usize,
     /// True when the vertex count reached the budget before the end.
     pub budget_exhausted: bool,
 }
 
 impl Triangulation {
-    /// Inserts the points `point_of(0..count)` in BRIO order as vertices of
-    /// kind `kind` and spacing `spacing`, each only where it falls strictly
+    /// Inserts the points `point_of(0..count)` as vertices of kind `kind`
+    /// and spacing `spacing` (one in [`SPARSE_SHARE`] in BRIO rounds, then
+    /// the rest along the Hilbert curve), each only where it falls strictly
     /// inside a triangle of a domain (not on a vertex, not outside every
-    /// domain) for which `accept(self, t)` holds; a vertex is pushed only when
-    /// its point is inserted, so declined points leave no trace. Stops when
-    /// the vertex count reaches `max_nodes`. Errors as
-    /// [`Triangulation::insert_for_stage`].
+    /// domain); a vertex is pushed only when its point is inserted, so
+    /// declined points leave no trace. Stops when the vertex count reaches
+    /// `max_nodes`. Errors as [`Triangulation::insert_for_stage`].
     pub fn insert_positions(
         &mut self,
         count: usize,
@@ -117,7 +115,7 @@ impl Triangulation {
         // triangles close together in memory as well as in the plane.
         let sparse = (count / SPARSE_SHARE).max(1);
         let rounds = (usize::BITS - sparse.leading_zeros()).max(1);
-        // (round << 32 | Hilbert index, point): 12 bytes a point.
+        // (round << 32 | Hilbert index, point), 16 bytes a point.
         let mut keyed: Vec<(u64, u32)> = (0..count)
             .map(|i| {
                 let hash = mix(i as u32);
@@ -143,10 +141,7 @@ impl Triangulation {
             let p = point_of(i as usize);
             let t = match self.locate(p) {
                 Location::Inside(t) if self.domain(t) != 0 => t,
-                _ => {
-                    counts.skipped += 1;
-                    continue;
-                }
+                _ => continue,
             };
             let v = self.push_vertex(p, spacing, kind);
             if let Err(e) = self.insert_vertex_in(v, t) {

@@ -192,11 +192,7 @@ impl Triangulation {
                 }
             }
         }
-        self.lawson(&mut stack, Focus::All, None)
-            .map_err(|flips| MeshError::LimitReached {
-                stage,
-                detail: format!("Delaunay flips did not settle after {flips} flips"),
-            })
+        self.settle(&mut stack, stage)
     }
 
     /// [`Triangulation::legalize`] for a Delaunay table in which only the
@@ -215,7 +211,17 @@ impl Triangulation {
                 stack.extend_from_slice(&[(t, 0), (t, 1), (t, 2)]);
             }
         }
-        self.lawson(&mut stack, Focus::All, None)
+        self.settle(&mut stack, stage)
+    }
+
+    /// [`Triangulation::lawson`] over every side of `stack`, a flip budget
+    /// that runs out reported as [`MeshError::LimitReached`] for `stage`.
+    fn settle(
+        &mut self,
+        stack: &mut Vec<(u32, u8)>,
+        stage: &'static str,
+    ) -> Result<usize, MeshError> {
+        self.lawson(stack, Focus::All, None)
             .map_err(|flips| MeshError::LimitReached {
                 stage,
                 detail: format!("Delaunay flips did not settle after {flips} flips"),
