@@ -224,19 +224,27 @@ pub fn insert_lattice(
         exact + JITTER * h * jitter(i, j)
     };
     let (node_gap, edge_gap) = (VERTEX_CLEARANCE * h, EDGE_CLEARANCE * h);
-    let mut points: Vec<DVec2> = Vec::new();
-    for j in 0..rows {
-        for i in 0..columns {
-            let p = at(i, j);
-            if p.x <= hi.x && grid.is_clear(p, node_gap, edge_gap) {
-                points.push(p);
-            }
+    // The points kept, as cell numbers j * columns + i (4 bytes a point; the
+    // positions are recomputed when inserted). A lattice of more cells than
+    // that numbering holds would have more points than vertex ids.
+    let Ok(cells) = u32::try_from(columns.saturating_mul(rows)) else {
+        return Ok(counts);
+    };
+    let mut kept: Vec<u32> = Vec::new();
+    for cell in 0..cells {
+        let (i, j) = (cell as usize % columns, cell as usize / columns);
+        let p = at(i, j);
+        if p.x <= hi.x && grid.is_clear(p, node_gap, edge_gap) {
+            kept.push(cell);
         }
     }
     drop(grid);
     let batch = tri.insert_positions(
-        points.len(),
-        |k| points[k],
+        kept.len(),
+        |k| {
+            let cell = kept[k] as usize;
+            at(cell % columns, cell / columns)
+        },
         h,
         VertexKind::Interior,
         max_nodes,

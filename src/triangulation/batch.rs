@@ -61,8 +61,12 @@ impl Triangulation {
 }
 
 /// [`Triangulation::insert_positions`] inserts one point in this many in
-/// BRIO rounds before the rest.
-const SPARSE_SHARE: usize = 16;
+/// BRIO rounds before the rest. The sparse triangulation they make is read
+/// again by every later insertion near it, so it is kept small enough to
+/// stay in cache: on the 4M-triangle disk one in 16 took the batch 2.0 s
+/// (5.1 times its time at 1M), one in 256 takes it 1.43 s (4.3 times), for
+/// 7.0 new triangles an insertion instead of 6.2.
+const SPARSE_SHARE: usize = 256;
 
 /// What [`Triangulation::insert_positions`] did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -110,7 +114,7 @@ impl Triangulation {
         }
         let grid = super::reorder::HilbertGrid::new(lo, hi);
         // BRIO rounds for one point in SPARSE_SHARE (chosen by hash), enough
-        // to make the triangulation dense everywhere; then the rest in one
+        // to spread vertices over the whole domain; then the rest in one
         // round along the Hilbert curve, so that consecutive insertions touch
         // triangles close together in memory as well as in the plane.
         let sparse = (count / SPARSE_SHARE).max(1);

@@ -2,7 +2,7 @@
 //! close in the plane get close numbers. Smoothing and flips then walk memory
 //! in order, and finite-element codes get a small matrix bandwidth.
 
-use super::{Triangulation, NO_NEIGHBOR, RECTANGLE_VERTICES};
+use super::{Triangulation, VertexKind, NO_NEIGHBOR, RECTANGLE_VERTICES};
 use glam::DVec2;
 
 /// Position of cell (x, y) along the Hilbert curve filling a 2^16 x 2^16 grid.
@@ -47,36 +47,123 @@ impl HilbertGrid {
     }
 }
 
-/// `data` reordered so that `new[k] = data[old_of_new[k]]`.
-fn gather<T: Copy>(data: &[T], old_of_new: &[u32]) -> Vec<T> {
-    old_of_new.iter().map(|&old| data[old as usize]).collect()
+/// The low half of a packed permutation entry.
+const LOW: u64 = 0xFFFF_FFFF;
+
+/// Turns `entries`, sorted keys `(key << 32 | old)` (so that the record
+/// at `new` is the old `old`), into the permutation both ways in the same
+/// 8 bytes a record: entry `k` becomes `new_of_old[k] << 32 |
+/// old_of_new[k]`. Only low halves are read and only high halves written.
+fn pack_permutation(entries: &mut [u64]) {
+    for new in 0..entries.len() {
+        let old = (entries[new] & LOW) as usize;
+        entries[old] = (entries[old] & LOW) | (new as u64) << 32;
+    }
 }
 
-/// Reorders the three per-triangle arrays so that triangle `new` is the
-/// old `old_of_new[new]`, following the permutation's cycles in one pass.
-fn permute_triangles_in_place(
-    tri: &mut Triangulation,
-    old_of_new: &[u32],
-    visited: &mut Vec<bool>,
-) {
-    visited.clear();
-    visited.resize(tri.triangles.len(), false);
-    for start in 0..tri.triangles.len() {
+/// Arrays reordered together, one record (an entry of each) at a time.
+trait Records {
+    type Record: Copy;
+    fn get(&self, i: usize) -> Self::Record;
+    fn set(&mut self, i: usize, r: Self::Record);
+}
+
+/// The per-vertex arrays that move with a vertex.
+struct VertexArrays<'a>(&'a mut [DVec2], &'a mut [f64], &'a mut [VertexKind]);
+
+impl Records for VertexArrays<'_> {
+    type Record = (DVec2, f64, VertexKind);
+    fn get(&self, i: usize) -> Self::Record {
+        (self.0[i], self.1[i], self.2[i])
+    }
+    fn set(&mut self, i: usize, r: Self::Record) {
+        (self.0[i], self.1[i], self.2[i]) = r;
+    }
+}
+
+/// The per-triangle arrays that move with a triangle.
+struct TriangleArrays<'a>(&'a mut [super::Triangle], &'a mut [[u8; 3]], &'a mut [i32]);
+
+impl Records for TriangleArrays<'_> {
+    type Record = (super::Triangle, [u8; 3], i32);
+    fn get(&self, i: usize) -> Self::Record {
+        (self.0[i], self.1[i], self.2[i])
+    }
+    fn set(&mut self, i: usize, r: Self::Record) {
+        (self.0[i], self.1[i], self.2[i]) = r;
+    }
+}
+
+/// Marks the low half of a permutation entry that names a stashed record.
+const STASHED: u64 = 1 << 31;
+
+/// Reorders `arrays` in place so that record `new` is the old
+/// `old_of_new[new]`, with `perm` as [`pack_permutation`] leaves it; the
+/// low halves of `perm` are used up, the high halves (`new_of_old`) stay.
+///
+/// The slots are filled in one sweep, in the direction most records move
+/// (towards lower numbers when most do): a slot's own record is stashed
+/// before it is overwritten only when its destination comes later in the
+/// sweep, and `perm` then names the stash entry; every other source is
+/// still in place when it is read. After a batch insertion most records sit
+/// a roughly constant distance from their place, so the sweep reads and
+/// writes memory in sequence and the stash holds the few that move against
+/// it (about 8 % of the disk's triangles). Following the permutation's
+/// cycles instead costs one dependent cache miss a record.
+fn permute_in_place<A: Records>(arrays: &mut A, perm: &mut [u64]) {
+    let n = perm.len();
+    if n as u64 >= STASHED {
+        permute_by_cycles(arrays, perm);
+        return;
+    }
+    let towards_higher = perm
+        .iter()
+        .enumerate()
+        .filter(|&(old, &e)| (e >> 32) as usize > old)
+        .count();
+    let forward = towards_higher <= n / 2;
+    let against = if forward {
+        towards_higher
+    } else {
+        n - towards_higher
+    };
+    let mut stash: Vec<A::Record> = Vec::with_capacity(against);
+    for step in 0..n {
+        let k = if forward { step } else { n - 1 - step };
+        let src = perm[k] & LOW;
+        let incoming = if src & STASHED != 0 {
+            stash[(src & !STASHED) as usize]
+        } else {
+            arrays.get(src as usize)
+        };
+        let dest = (perm[k] >> 32) as usize;
+        if (forward && dest > k) || (!forward && dest < k) {
+            perm[dest] = (perm[dest] & !LOW) | STASHED | stash.len() as u64;
+            stash.push(arrays.get(k));
+        }
+        arrays.set(k, incoming);
+    }
+}
+
+/// [`permute_in_place`] by following the permutation's cycles: a bit a
+/// record of extra memory; for tables too large for the stash's marks.
+fn permute_by_cycles<A: Records>(arrays: &mut A, perm: &[u64]) {
+    let mut visited = vec![false; perm.len()];
+    for start in 0..perm.len() {
         if visited[start] {
             continue;
         }
-        let first = (tri.triangles[start], tri.flags[start], tri.domain[start]);
+        let first = arrays.get(start);
         let mut at = start;
         loop {
             visited[at] = true;
-            let from = old_of_new[at] as usize;
+            let from = (perm[at] & LOW) as usize;
             if from == start {
-                (tri.triangles[at], tri.flags[at], tri.domain[at]) = first;
+                arrays.set(at, first);
                 break;
             }
-            tri.triangles[at] = tri.triangles[from];
-            tri.flags[at] = tri.flags[from];
-            tri.domain[at] = tri.domain[from];
+            let moved = arrays.get(from);
+            arrays.set(at, moved);
             at = from;
         }
     }
@@ -98,60 +185,55 @@ impl Triangulation {
             return (0..self.points.len() as u32).collect();
         }
         let grid = HilbertGrid::new(lo, hi);
-        // Vertices.
+        // Vertices (the rectangle's corners keep 0..4), by Hilbert index,
+        // ties to the lower id.
         let n = self.points.len();
-        let mut order: Vec<u64> = (RECTANGLE_VERTICES..n as u32)
-            .map(|v| grid.index(self.points[v as usize]) << 32 | v as u64)
+        let corners = RECTANGLE_VERTICES as usize;
+        let mut perm: Vec<u64> = (0..n)
+            .map(|v| {
+                let key = if v < corners {
+                    0
+                } else {
+                    grid.index(self.points[v])
+                };
+                key << 32 | v as u64
+            })
             .collect();
-        order.sort_unstable();
-        let old_of_new: Vec<u32> = (0..RECTANGLE_VERTICES)
-            .chain(order.iter().map(|&k| k as u32))
-            .collect();
-        drop(order);
-        let mut new_of_old: Vec<u32> = vec![0; n];
-        for (new, &old) in old_of_new.iter().enumerate() {
-            new_of_old[old as usize] = new as u32;
-        }
-        // Gathered array by array (one spare array at a time): reads in the
-        // permutation's order, writes in sequence. Following the
-        // permutation's cycles in place instead touches a new cache line at
-        // every step when the order is nearly a shift, as it is here.
-        self.points = gather(&self.points, &old_of_new);
-        self.spacing = gather(&self.spacing, &old_of_new);
-        self.kind = gather(&self.kind, &old_of_new);
-        drop(old_of_new);
+        perm[corners..].sort_unstable();
+        pack_permutation(&mut perm);
+        permute_in_place(
+            &mut VertexArrays(&mut self.points, &mut self.spacing, &mut self.kind),
+            &mut perm,
+        );
+        let new_of_old: Vec<u32> = perm.iter().map(|&e| (e >> 32) as u32).collect();
+        drop(perm);
         for tri in self.triangles.iter_mut() {
             for v in tri.v.iter_mut() {
                 *v = new_of_old[*v as usize];
             }
         }
-        // Triangles, by the Hilbert index of their centroid: (index << 32 |
-        // triangle) sorts in 8 bytes a triangle, ties to the lower id.
-        let mut torder: Vec<u64> = (0..self.triangles.len() as u32)
+        // Triangles, by the Hilbert index of their centroid, ties to the
+        // lower id.
+        let mut perm: Vec<u64> = (0..self.triangles.len() as u32)
             .map(|t| {
                 let [a, b, c] = self.corners(t);
                 grid.index((a + b + c) / 3.0) << 32 | t as u64
             })
             .collect();
-        torder.sort_unstable();
-        let old_of_new_t: Vec<u32> = torder.iter().map(|&k| k as u32).collect();
-        drop(torder);
-        let mut new_t = vec![0u32; self.triangles.len()];
-        for (new, &old) in old_of_new_t.iter().enumerate() {
-            new_t[old as usize] = new as u32;
-        }
-        // The triangles, the table's largest array, are permuted in place
-        // (no second copy at the table's peak of memory).
-        permute_triangles_in_place(self, &old_of_new_t, &mut Vec::new());
-        drop(old_of_new_t);
+        perm.sort_unstable();
+        pack_permutation(&mut perm);
+        permute_in_place(
+            &mut TriangleArrays(&mut self.triangles, &mut self.flags, &mut self.domain),
+            &mut perm,
+        );
         for tri in self.triangles.iter_mut() {
             for nb in tri.n.iter_mut() {
                 if *nb != NO_NEIGHBOR {
-                    *nb = new_t[*nb as usize];
+                    *nb = (perm[*nb as usize] >> 32) as u32;
                 }
             }
         }
-        drop(new_t);
+        drop(perm);
         self.repair_vertex_triangles();
         self.last = if self.triangles.is_empty() {
             NO_NEIGHBOR
@@ -166,14 +248,60 @@ impl Triangulation {
 mod tests {
     use super::*;
 
+    /// A permutation of `n` records that mostly shifts them down by
+    /// `shift`, with some sent far the other way.
+    fn shifted_order(n: usize, shift: usize) -> Vec<u64> {
+        (0..n as u64)
+            .map(|old| {
+                let key = if old % 13 == 0 {
+                    old * 7 % n as u64
+                } else {
+                    (old + n as u64 - shift as u64) % n as u64
+                };
+                key << 32 | old
+            })
+            .collect()
+    }
+
+    struct Plain<'a>(&'a mut [u32]);
+
+    impl Records for Plain<'_> {
+        type Record = u32;
+        fn get(&self, i: usize) -> u32 {
+            self.0[i]
+        }
+        fn set(&mut self, i: usize, r: u32) {
+            self.0[i] = r;
+        }
+    }
+
     #[test]
-    fn gather_follows_the_permutation() {
-        let data: Vec<u32> = (0..50).map(|k| k * 7 + 3).collect();
-        let mut old_of_new: Vec<u32> = (0..50).collect();
-        old_of_new.sort_by_key(|&k| ((k * 17) % 50, k));
-        let moved = gather(&data, &old_of_new);
-        for (new, &old) in old_of_new.iter().enumerate() {
-            assert_eq!(moved[new], data[old as usize]);
+    fn permutation_in_place_matches_a_gather_both_ways() {
+        for (n, shift) in [(1, 0), (2, 1), (50, 7), (1000, 100), (1000, 900), (777, 0)] {
+            for reverse in [false, true] {
+                let mut entries = shifted_order(n, shift);
+                if reverse {
+                    // Mostly moving up instead: the sweep runs backwards.
+                    for e in entries.iter_mut() {
+                        let key = n as u64 - 1 - (*e >> 32);
+                        *e = key << 32 | (*e & LOW);
+                    }
+                }
+                entries.sort_unstable();
+                let old_of_new: Vec<u32> = entries.iter().map(|&e| e as u32).collect();
+                let data: Vec<u32> = (0..n as u32).map(|k| k * 3 + 1).collect();
+                let expected: Vec<u32> = old_of_new.iter().map(|&o| data[o as usize]).collect();
+                pack_permutation(&mut entries);
+                for (new, &old) in old_of_new.iter().enumerate() {
+                    assert_eq!(entries[old as usize] >> 32, new as u64);
+                }
+                let mut moved = data.clone();
+                permute_in_place(&mut Plain(&mut moved), &mut entries.clone());
+                assert_eq!(moved, expected, "n {n}, shift {shift}, reverse {reverse}");
+                let mut cycled = data.clone();
+                permute_by_cycles(&mut Plain(&mut cycled), &entries);
+                assert_eq!(cycled, expected);
+            }
         }
     }
 
