@@ -27,8 +27,8 @@
 //! [`TOO_CLOSE_FACTOR`] x the spacing long; otherwise the triangle is
 //! accepted as it is. The triangles the insertion creates are measured and
 //! queued. Every pop removes a triangle or accepts one, and a node budget
-//! bounds the loop. The order is a max-heap keyed by (ratio, triangle id),
-//! so the result is deterministic.
+//! bounds the loop. The order is that of a max-heap keyed by (ratio,
+//! triangle id), so the result is deterministic.
 
 use super::InteriorCounts;
 use crate::error::MeshError;
@@ -112,11 +112,64 @@ pub(crate) fn creates_flat(tri: &Triangulation, p: DVec2, min_height: f64) -> bo
     })
 }
 
+/// An entry of the front's queue: (quantised size ratio, triangle,
+/// generation of its slot), the largest first, ties to the lower id.
+type Entry = (u64, Reverse<u32>, u32);
+
+/// Buckets of [`Queue`] per doubling of the quantised size ratio.
+const BUCKETS_PER_OCTAVE: f64 = 256.0;
+
+/// The active triangles, in the order of one max-heap of [`Entry`] but
+/// split by size class: bucket k holds the entries whose key has
+/// floor(log2(key) x [`BUCKETS_PER_OCTAVE`]) = k, each bucket a heap of its
+/// own. Equal keys share a bucket and a larger key never sits in a lower
+/// one, so the largest entry is the top of the highest bucket that is not
+/// empty. Every pop works on one bucket's heap, a small part of the queue
+/// that stays in cache, where a single heap of a million entries misses
+/// at every level (the frontal stage spent half its time there).
+#[derive(Default)]
+struct Queue {
+    buckets: Vec<BinaryHeap<Entry>>,
+    /// No bucket above this one holds an entry.
+    top: usize,
+    len: usize,
+}
+
+impl Queue {
+    fn push(&mut self, entry: Entry) {
+        let k = if entry.0 == 0 {
+            0
+        } else {
+            ((entry.0 as f64).log2() * BUCKETS_PER_OCTAVE) as usize
+        };
+        if self.buckets.len() <= k {
+            self.buckets.resize_with(k + 1, BinaryHeap::new);
+        }
+        self.buckets[k].push(entry);
+        self.top = self.top.max(k);
+        self.len += 1;
+    }
+
+    fn pop(&mut self) -> Option<Entry> {
+        if self.len == 0 {
+            return None;
+        }
+        // Bounded: `len` entries lie in buckets 0..=top.
+        loop {
+            if let Some(entry) = self.buckets[self.top].pop() {
+                self.len -= 1;
+                return Some(entry);
+            }
+            self.top -= 1;
+        }
+    }
+}
+
 /// Per-slot state of the front.
 struct Front {
     accepted: Vec<bool>,
     generation: Vec<u32>,
-    heap: BinaryHeap<(u64, Reverse<u32>, u32)>,
+    queue: Queue,
 }
 
 impl Front {
@@ -141,7 +194,7 @@ impl Front {
         // translated far from the origin) does not reorder near-equal
         // triangles; ties go to the lower id.
         let key = (size_ratio(tri, t).min(1e12) * 65536.0) as u64;
-        self.heap
+        self.queue
             .push((key, Reverse(t), self.generation[t as usize]));
     }
 }
@@ -168,7 +221,7 @@ pub fn insert_frontal(
     let mut front = Front {
         accepted: vec![false; slots],
         generation: vec![0; slots],
-        heap: BinaryHeap::new(),
+        queue: Queue::default(),
     };
     let live: Vec<u32> = tri.live_triangles().collect();
     for &t in &live {
@@ -180,10 +233,10 @@ pub fn insert_frontal(
     drop(live);
     let pop_bound = 16usize
         .saturating_mul(max_nodes)
-        .saturating_add(4 * front.heap.len());
+        .saturating_add(4 * front.queue.len);
     let mut pops = 0usize;
     let sqrt3 = 3f64.sqrt();
-    while let Some((_, Reverse(t), generation)) = front.heap.pop() {
+    while let Some((_, Reverse(t), generation)) = front.queue.pop() {
         pops += 1;
         if pops > pop_bound {
             counts.budget_exhausted = true;
