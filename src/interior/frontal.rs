@@ -165,37 +165,60 @@ impl Queue {
     }
 }
 
+/// The bit of [`Front::state`] that marks an accepted triangle.
+const ACCEPTED: u32 = 1 << 31;
+
 /// Per-slot state of the front.
 struct Front {
-    accepted: Vec<bool>,
-    generation: Vec<u32>,
+    /// Per slot: the generation of the triangle in it (bumped each time the
+    /// slot gets a new triangle), with [`ACCEPTED`] once it is accepted: one
+    /// array, so that checking a queued entry reads one place.
+    state: Vec<u32>,
     queue: Queue,
 }
 
 impl Front {
     fn grow(&mut self, slots: usize) {
-        if self.accepted.len() < slots {
-            self.accepted.resize(slots, false);
-            self.generation.resize(slots, 0);
+        if self.state.len() < slots {
+            self.state.resize(slots, 0);
         }
+    }
+
+    fn is_accepted(&self, t: u32) -> bool {
+        self.state[t as usize] & ACCEPTED != 0
+    }
+
+    fn accept(&mut self, t: u32) {
+        self.state[t as usize] |= ACCEPTED;
+    }
+
+    /// Slot `t` holds a new triangle, accepted or not.
+    fn renew(&mut self, t: u32, accepted: bool) {
+        let generation = self.state[t as usize].wrapping_add(1) & !ACCEPTED;
+        self.state[t as usize] = generation | if accepted { ACCEPTED } else { 0 };
     }
 
     /// True when side `i` of `t` is a front edge.
     fn is_front_edge(&self, tri: &Triangulation, t: u32, i: usize) -> bool {
         let nb = tri.triangle(t).n[i];
-        tri.edge_flags(t, i) & CONSTRAINED != 0 || nb == NO_NEIGHBOR || self.accepted[nb as usize]
+        tri.edge_flags(t, i) & CONSTRAINED != 0 || nb == NO_NEIGHBOR || self.is_accepted(nb)
     }
 
     fn push_if_active(&mut self, tri: &Triangulation, t: u32) {
-        if self.accepted[t as usize] || !(0..3).any(|i| self.is_front_edge(tri, t, i)) {
+        self.push_if_active_with(tri, t, None);
+    }
+
+    /// [`Front::push_if_active`] with `t`'s size ratio when it is known.
+    fn push_if_active_with(&mut self, tri: &Triangulation, t: u32, ratio: Option<f64>) {
+        if self.is_accepted(t) || !(0..3).any(|i| self.is_front_edge(tri, t, i)) {
             return;
         }
         // Quantised to 2^-16, so that rounding noise (the same geometry
         // translated far from the origin) does not reorder near-equal
         // triangles; ties go to the lower id.
-        let key = (size_ratio(tri, t).min(1e12) * 65536.0) as u64;
-        self.queue
-            .push((key, Reverse(t), self.generation[t as usize]));
+        let ratio = ratio.unwrap_or_else(|| size_ratio(tri, t));
+        let key = (ratio.min(1e12) * 65536.0) as u64;
+        self.queue.push((key, Reverse(t), self.state[t as usize]));
     }
 }
 
@@ -219,13 +242,14 @@ pub fn insert_frontal(
     let mut counts = FrontalCounts::default();
     let slots = tri.triangle_slots();
     let mut front = Front {
-        accepted: vec![false; slots],
-        generation: vec![0; slots],
+        state: vec![0; slots],
         queue: Queue::default(),
     };
     let live: Vec<u32> = tri.live_triangles().collect();
     for &t in &live {
-        front.accepted[t as usize] = tri.domain(t) == 0 || size_ratio(tri, t) < ACCEPT_RATIO;
+        if tri.domain(t) == 0 || size_ratio(tri, t) < ACCEPT_RATIO {
+            front.accept(t);
+        }
     }
     for &t in &live {
         front.push_if_active(tri, t);
@@ -236,17 +260,21 @@ pub fn insert_frontal(
         .saturating_add(4 * front.queue.len);
     let mut pops = 0usize;
     let sqrt3 = 3f64.sqrt();
+    let mut created: Vec<(u32, f64)> = Vec::new();
     while let Some((_, Reverse(t), generation)) = front.queue.pop() {
         pops += 1;
         if pops > pop_bound {
             counts.budget_exhausted = true;
             break;
         }
+        // Queued with this generation and not accepted since (an entry
+        // queued with ACCEPTED never passes: entries are only queued for
+        // triangles not accepted).
+        if front.state[t as usize] != generation {
+            continue;
+        }
         let tr = tri.triangle(t);
-        if !tr.is_alive()
-            || front.generation[t as usize] != generation
-            || front.accepted[t as usize]
-        {
+        if !tr.is_alive() {
             continue;
         }
         // The front edge: a side towards an accepted triangle first (the
@@ -255,7 +283,7 @@ pub fn insert_frontal(
             .find(|&i| {
                 let nb = tr.n[i];
                 nb != NO_NEIGHBOR
-                    && front.accepted[nb as usize]
+                    && front.is_accepted(nb)
                     && tri.edge_flags(t, i) & CONSTRAINED == 0
             })
             .or_else(|| (0..3).find(|&i| front.is_front_edge(tri, t, i)));
@@ -264,7 +292,7 @@ pub fn insert_frontal(
         let spacings = tr.v.map(|v| tri.spacing(v));
         let (a, b) = (corners[(i + 1) % 3], corners[(i + 2) % 3]);
         let Some(center) = circumcenter(corners[0], corners[1], corners[2]) else {
-            front.accepted[t as usize] = true;
+            front.accept(t);
             continue;
         };
         let radius = center.distance(a);
@@ -307,7 +335,7 @@ pub fn insert_frontal(
                 break;
             }
             counts.rejected_too_close += 1;
-            front.accepted[t as usize] = true;
+            front.accept(t);
             for k in 0..3 {
                 let nb = tr.n[k];
                 if nb != NO_NEIGHBOR && tri.domain(nb) != 0 {
@@ -320,14 +348,14 @@ pub fn insert_frontal(
         tri.commit_cavity(v);
         counts.inserted += 1;
         front.grow(tri.triangle_slots());
-        let created: Vec<u32> = tri.new_triangles().to_vec();
-        for &n in &created {
-            front.generation[n as usize] = front.generation[n as usize].wrapping_add(1);
-            front.accepted[n as usize] = size_ratio(tri, n) < ACCEPT_RATIO;
+        created.clear();
+        created.extend(tri.new_triangles().iter().map(|&n| (n, size_ratio(tri, n))));
+        for &(n, ratio) in &created {
+            front.renew(n, ratio < ACCEPT_RATIO);
         }
-        for &n in &created {
-            front.push_if_active(tri, n);
-            if front.accepted[n as usize] {
+        for &(n, ratio) in &created {
+            front.push_if_active_with(tri, n, Some(ratio));
+            if front.is_accepted(n) {
                 let nt = tri.triangle(n);
                 for k in 0..3 {
                     let nb = nt.n[k];
