@@ -389,4 +389,40 @@ mod tests {
         let outside = interpolate_spacing(c, s, DVec2::new(5.0, 5.0));
         assert!((2.0..=3.0).contains(&outside));
     }
+
+    #[test]
+    fn queue_pops_in_the_order_of_one_heap() {
+        // Keys over many size classes with ties, pushes between pops.
+        let mut z = 0x1234_5678_9ABC_DEF0u64;
+        let mut next = || {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            z
+        };
+        let mut queue = Queue::default();
+        let mut heap = BinaryHeap::new();
+        for round in 0..2000u32 {
+            for _ in 0..(next() % 4) {
+                let r = next();
+                let key = match r % 4 {
+                    0 => 0,
+                    1 => r % 16,
+                    2 => 78_643 + r % 1000, // ratios near 1.2, tied often
+                    _ => (r >> 8) % (1 << 40),
+                };
+                let entry = (key, Reverse((next() % 50) as u32), round);
+                queue.push(entry);
+                heap.push(entry);
+            }
+            if next() % 3 != 0 {
+                assert_eq!(queue.pop(), heap.pop());
+            }
+        }
+        while let Some(entry) = heap.pop() {
+            assert_eq!(queue.pop(), Some(entry));
+        }
+        assert_eq!(queue.pop(), None);
+        assert_eq!(queue.len, 0);
+    }
 }
