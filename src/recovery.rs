@@ -7,14 +7,14 @@
 //! never cross a constrained segment, so a recovered segment is never lost
 //! again and the loop over segments is a single pass.
 
-use crate::boundary::Boundary;
+use crate::boundary::{curve_reaches, Boundary};
 use crate::error::MeshError;
 use crate::geometry::ValidGeometry;
 use crate::predicates::{orient2d, Orientation};
 use crate::shape::min_angle_deg;
 use crate::triangulation::{
-    ccw, cw, NewTriangle, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR, RECTANGLE_VERTICES,
-    TRANSPARENT,
+    ccw, cw, Location, NewTriangle, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR,
+    RECTANGLE_VERTICES, TRANSPARENT,
 };
 
 /// Counts of the boundary-integrity stage.
@@ -33,12 +33,39 @@ pub struct RecoveryCounts {
 /// Bound on recursive halving of one lost segment (III.E.1).
 const MAX_PSEUDO_DEPTH: u32 = 48;
 
+/// The graph edge whose chain has the table edge (a, b) as a segment.
+fn chain_with_segment(boundary: &Boundary, a: u32, b: u32) -> Option<u32> {
+    boundary.chains.iter().find_map(|chain| {
+        chain
+            .vertices
+            .windows(2)
+            .any(|w| (w[0] == a && w[1] == b) || (w[0] == b && w[1] == a))
+            .then_some(chain.edge)
+    })
+}
+
+/// The graph edge whose chain has vertex `v`.
+fn chain_with_vertex(boundary: &Boundary, v: u32) -> Option<u32> {
+    boundary
+        .chains
+        .iter()
+        .find_map(|chain| chain.vertices.contains(&v).then_some(chain.edge))
+}
+
 /// Finds every lost boundary segment and recovers it by recursive insertion
 /// of pseudo-points at midpoints (III.E.1). Present segments are marked
 /// constrained; each pseudo-point joins its segment's chain.
+///
+/// On a curved chain the pseudo-points go on the curve, which the boundary
+/// stage checked only through its chords: when the curve itself reaches
+/// another boundary between two boundary points, a pseudo-point lands on a
+/// node or a constrained segment, or beyond one (then the piece can never
+/// be recovered and the halvings run out). Each is the input's fault,
+/// reported as [`crate::geometry::GeometryError::CurveCrosses`].
 pub fn recover_lost_edges(
     tri: &mut Triangulation,
     boundary: &mut Boundary,
+    valid: &ValidGeometry,
     max_nodes: usize,
     counts: &mut RecoveryCounts,
 ) -> Result<(), MeshError> {
@@ -68,6 +95,9 @@ pub fn recover_lost_edges(
                 }
                 counts.lost_edges += 1;
                 if depth >= MAX_PSEUDO_DEPTH {
+                    if let Some((s, _)) = &curve {
+                        return Err(curve_reaches(valid, *s, None));
+                    }
                     return Err(MeshError::LimitReached {
                         stage: "boundary recovery",
                         detail: format!(
@@ -92,6 +122,36 @@ pub fn recover_lost_edges(
                     Some((s, _)) => boundary.curves[*s as usize].point(um),
                     None => 0.5 * (tri.point(a) + tri.point(b)),
                 };
+                if let Some((s, _)) = &curve {
+                    let other = match tri.locate(m) {
+                        // This chain's own vertices are out of `boundary`
+                        // while it is rebuilt.
+                        Location::OnVertex(u) => {
+                            Some(if old.contains(&u) || rebuilt.contains(&u) {
+                                Some(boundary.chains[c].edge)
+                            } else {
+                                chain_with_vertex(boundary, u)
+                            })
+                        }
+                        Location::OnEdge(t, i) if tri.edge_flags(t, i) & CONSTRAINED != 0 => {
+                            let tr = tri.triangle(t);
+                            let (p, q) = (tr.v[ccw(i)], tr.v[cw(i)]);
+                            let own = |list: &[u32]| {
+                                list.windows(2)
+                                    .any(|w| (w[0] == p && w[1] == q) || (w[0] == q && w[1] == p))
+                            };
+                            Some(if own(&old) || own(&rebuilt) {
+                                Some(boundary.chains[c].edge)
+                            } else {
+                                chain_with_segment(boundary, p, q)
+                            })
+                        }
+                        _ => None,
+                    };
+                    if let Some(other) = other {
+                        return Err(curve_reaches(valid, *s, other));
+                    }
+                }
                 let s = 0.5 * (tri.spacing(a) + tri.spacing(b));
                 let v = tri.push_vertex(m, s, VertexKind::Pseudo);
                 tri.insert_for_stage(v, "boundary recovery")?;

@@ -337,3 +337,72 @@ fn make_polygon_seeds() {
         println!("{}: {} bytes", kinds[k].0, bytes.len());
     }
 }
+
+/// `random_polygons/curve_reaches_a_boundary_between_its_points.bin`: the
+/// degree-4 spline through the left side of a 0.1 x 1.1 strip bulges right
+/// up to the straight right side between two of its boundary points. The
+/// chords the boundary stage checks stay clear of it, but a pseudo-point of
+/// boundary recovery, on the curve, landed on a segment of the right side
+/// and split it (`MeshError::Internal`, "segment 19-20 missing after
+/// recovery"). It is the input's fault, named as such.
+#[test]
+fn a_curve_reaching_a_boundary_between_its_points_is_refused() {
+    let mut geometry = psmesh::Geometry::new();
+    for [x, y, spacing] in [
+        [-1.9, 7.1, 0.17],
+        [-1.7999999999999998, 7.1, 0.30000000000000004],
+        [-1.7999999999999998, 7.3, 0.034999999999999996],
+        [-1.7999999999999998, 8.0, 0.05],
+        [-1.7999999999999998, 8.2, 0.17],
+        [-1.9, 8.2, 0.08000000000000002],
+        [-1.9, 8.1, 0.08000000000000002],
+        [-1.7999999999999998, 8.1, 0.30000000000000004],
+        [-1.7999999999999998, 7.2, 0.1],
+        [-1.9, 7.6, 0.08000000000000002],
+    ] {
+        geometry.add_point(x, y, spacing);
+    }
+    geometry.add_domain(1).unwrap();
+    let curved = [false, false, true, false, true, true, true];
+    geometry
+        .add_ring(1, &[0, 1, 2, 3, 4, 5, 6], Some(&curved))
+        .unwrap();
+    for p in [7, 8, 9] {
+        geometry.add_embedded_point(p).unwrap();
+    }
+    let options = psmesh::Options {
+        method: psmesh::InteriorMethod::Direct,
+        smoothing_iterations: 0,
+        spline_degree: 4,
+        min_points_per_turn: 8.0,
+        gradation: 1.0,
+        threads: 1,
+        max_nodes: fuzz_support::MAX_NODES,
+        ..psmesh::Options::default()
+    };
+    match psmesh::generate(&geometry, &options) {
+        Err(psmesh::MeshError::Geometry(psmesh::GeometryError::CurveCrosses {
+            points,
+            breaks,
+        })) => {
+            assert_eq!(points, vec![0, 9, 6, 5, 4], "{breaks}");
+            assert_eq!(
+                breaks,
+                "reaches the curve through points [2, 3] between its boundary points"
+            );
+        }
+        other => panic!("expected CurveCrosses, got {other:?}"),
+    }
+    // Without the curvature refinement the boundary stage's own check of
+    // the chords already sees the curves meet.
+    let plain = psmesh::Options {
+        min_points_per_turn: 0.0,
+        ..options
+    };
+    assert!(matches!(
+        psmesh::generate(&geometry, &plain),
+        Err(psmesh::MeshError::Geometry(
+            psmesh::GeometryError::CurveCrosses { .. }
+        ))
+    ));
+}

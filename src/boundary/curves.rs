@@ -159,6 +159,46 @@ pub(super) fn edge_parameters(curve: &BSpline, segment: &CurvedSegment, k: usize
     }
 }
 
+/// How an error names graph edge `e`: its curve, embedded line segment or
+/// ring edge.
+fn describe_edge(valid: &ValidGeometry, e: u32) -> String {
+    let edge = &valid.edges[e as usize];
+    if let Some((s, _)) = valid.segmentation.segment_of_edge[e as usize] {
+        return format!(
+            "the curve through points {:?}",
+            valid.segmentation.curved[s as usize].points
+        );
+    }
+    match (edge.kind, edge.uses.first()) {
+        (EdgeKind::Embedded { line, segment }, _) => {
+            format!("embedded line {line}, segment {segment}")
+        }
+        (EdgeKind::Ring, Some(u)) => format!(
+            "domain {}, ring {}, edge {} (points {} to {})",
+            u.domain, u.ring, u.edge, edge.a, edge.b
+        ),
+        (EdgeKind::Ring, None) => format!("the edge from point {} to {}", edge.a, edge.b),
+    }
+}
+
+/// The error for curved segment `curve` found, while its boundary is
+/// recovered, to reach graph edge `other` (None: not known) between its
+/// boundary points, where the chords the boundary stage checked do not go.
+pub(crate) fn curve_reaches(valid: &ValidGeometry, curve: u32, other: Option<u32>) -> MeshError {
+    let what = other.map_or_else(
+        || "another boundary".to_owned(),
+        |e| describe_edge(valid, e),
+    );
+    let same = other
+        .and_then(|e| valid.segmentation.segment_of_edge[e as usize])
+        .is_some_and(|(s, _)| s == curve);
+    let what = if same { "itself".to_owned() } else { what };
+    MeshError::Geometry(GeometryError::CurveCrosses {
+        points: valid.segmentation.curved[curve as usize].points.clone(),
+        breaks: format!("reaches {what} between its boundary points"),
+    })
+}
+
 /// Checks that the discretised boundary obeys the rules of the geometry
 /// format (no crossing, no touching, no overlap), exactly, in the local
 /// frame the mesh is made in: `chains[e]` holds the positions strictly
@@ -274,25 +314,7 @@ pub(super) fn check_discretised(
         e.and_then(|e| valid.segmentation.segment_of_edge[e as usize])
             .map(|(s, _)| s)
     };
-    let describe = |e: u32| -> String {
-        let edge = &valid.edges[e as usize];
-        if let Some((s, _)) = valid.segmentation.segment_of_edge[e as usize] {
-            return format!(
-                "the curve through points {:?}",
-                valid.segmentation.curved[s as usize].points
-            );
-        }
-        match (edge.kind, edge.uses.first()) {
-            (EdgeKind::Embedded { line, segment }, _) => {
-                format!("embedded line {line}, segment {segment}")
-            }
-            (EdgeKind::Ring, Some(u)) => format!(
-                "domain {}, ring {}, edge {} (points {} to {})",
-                u.domain, u.ring, u.edge, edge.a, edge.b
-            ),
-            (EdgeKind::Ring, None) => format!("the edge from point {} to {}", edge.a, edge.b),
-        }
-    };
+    let describe = |e: u32| describe_edge(valid, e);
     // How it meets: crosses, touches or overlaps (two chain points at one
     // place touch).
     let meets = error

@@ -24,6 +24,7 @@ use crate::triangulation::{
     Triangulation, VertexKind, CONSTRAINED, NO_VERTEX, RECTANGLE_VERTICES, TRANSPARENT,
 };
 use bspline::BSpline;
+pub(crate) use curves::curve_reaches;
 use curves::{build_curves, check_discretised, curvature_cap, edge_parameters, CurvePoint};
 use glam::DVec2;
 

@@ -94,7 +94,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
 
     // III.E: boundary integrity.
     let mut recovery = RecoveryCounts::default();
-    recover_lost_edges(&mut tri, &mut boundary, max_nodes, &mut recovery)?;
+    recover_lost_edges(&mut tri, &mut boundary, valid, max_nodes, &mut recovery)?;
     remove_exterior(&mut tri, &boundary, valid)?;
     remove_pseudo_points(&mut tri, &mut boundary, &mut recovery)?;
     report.flips += tri.legalize("boundary recovery")?;
