@@ -406,3 +406,51 @@ fn a_curve_reaching_a_boundary_between_its_points_is_refused() {
         ))
     ));
 }
+
+/// `random_polygons/well_outside_once_recovery_follows_the_curve.bin`: the
+/// planned boundary points of a quadratic spline keep a well inside their
+/// chords, and the boundary stage's check passes; boundary recovery then
+/// puts pseudo-points on the curve, the chain moves towards it and the well
+/// ends up outside, where it went with the exterior (the mesh came back
+/// without it). The boundary is checked again after such a recovery and the
+/// geometry refused.
+#[test]
+fn a_well_left_outside_by_recovery_on_a_curve_is_refused() {
+    let mut geometry = psmesh::Geometry::new();
+    for [x, y, spacing] in [
+        [513095.0, 4201250.0, 250.0],
+        [513095.0, 4201000.0, 200.0],
+        [513345.0, 4202000.0, 250.0],
+        [512345.0, 4201750.0, 750.0],
+        [512845.0, 4201500.0, 250.0],
+    ] {
+        geometry.add_point(x, y, spacing);
+    }
+    geometry.add_domain(1).unwrap();
+    geometry
+        .add_ring(1, &[0, 1, 2, 3], Some(&[true, false, true, true]))
+        .unwrap();
+    geometry.add_embedded_point(4).unwrap();
+    let options = psmesh::Options {
+        method: psmesh::InteriorMethod::Direct,
+        boundary_method: psmesh::BoundaryMethod::Halving,
+        spline_degree: 2,
+        gradation: 0.0,
+        threads: 1,
+        max_nodes: fuzz_support::MAX_NODES,
+        ..psmesh::Options::default()
+    };
+    match psmesh::generate(&geometry, &options) {
+        Err(psmesh::MeshError::Geometry(psmesh::GeometryError::CurveCrosses {
+            points,
+            breaks,
+        })) => {
+            assert_eq!(points, vec![1, 0, 3, 2], "{breaks}");
+            assert!(
+                breaks.contains("embedded point 0 (point 4) is not inside any domain"),
+                "{breaks}"
+            );
+        }
+        other => panic!("expected CurveCrosses, got {other:?}"),
+    }
+}

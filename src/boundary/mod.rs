@@ -91,6 +91,38 @@ pub struct Boundary {
     pub boundary_points: usize,
 }
 
+/// Checks the boundary again as boundary recovery left it, when recovery
+/// put pseudo-points on a curve: the boundary stage checked the chords of
+/// the planned points, and a pseudo-point on the curve moves the chain
+/// towards the curve, which may leave a well outside, or touch another
+/// boundary, where the chords did not. The same rules and errors as the
+/// boundary stage's check; nothing to do (and no cost) otherwise.
+pub fn check_recovered_curves(
+    valid: &ValidGeometry,
+    frame: &LocalFrame,
+    boundary: &Boundary,
+    tri: &Triangulation,
+) -> Result<(), MeshError> {
+    let moved = boundary.chains.iter().any(|c| {
+        c.curve.is_some()
+            && c.vertices
+                .iter()
+                .any(|&v| tri.kind(v) == VertexKind::Pseudo)
+    });
+    if !moved {
+        return Ok(());
+    }
+    // The positions strictly between the chain's ends.
+    let inner = |c: &Chain| -> Vec<DVec2> {
+        match c.vertices.len() {
+            0..=2 => Vec::new(),
+            n => c.vertices[1..n - 1].iter().map(|&v| tri.point(v)).collect(),
+        }
+    };
+    let positions: Vec<Vec<DVec2>> = boundary.chains.iter().map(inner).collect();
+    check_discretised(valid, frame, &positions)
+}
+
 /// Appends to `out` the points eq. (5) and eq. (6) places strictly between `a` and `b`,
 /// in order from `a` to `b`, each with its spacing.
 ///

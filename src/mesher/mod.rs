@@ -11,7 +11,7 @@ pub use options::{BoundaryMethod, InteriorMethod, Options};
 
 use std::time::Instant;
 
-use crate::boundary::{insert_boundary_points, BoundarySettings};
+use crate::boundary::{check_recovered_curves, insert_boundary_points, BoundarySettings};
 use crate::domains;
 use crate::error::MeshError;
 use crate::geometry::{Geometry, ValidGeometry};
@@ -95,6 +95,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     // III.E: boundary integrity.
     let mut recovery = RecoveryCounts::default();
     recover_lost_edges(&mut tri, &mut boundary, valid, max_nodes, &mut recovery)?;
+    check_recovered_curves(valid, &frame, &boundary, &tri)?;
     remove_exterior(&mut tri, &boundary, valid)?;
     remove_pseudo_points(&mut tri, &mut boundary, &mut recovery)?;
     report.flips += tri.legalize("boundary recovery")?;
