@@ -60,6 +60,22 @@ fn replay(target: &str, check: impl Fn(&[u8]) -> Result<(), String>) -> usize {
     count
 }
 
+/// A geometry of one domain (id 1): the points `points` ([x, y, spacing]),
+/// one ring through `ring` with its edges curved as `curved` says, and the
+/// wells `wells`.
+fn one_ring(points: &[[f64; 3]], ring: &[u32], curved: &[bool], wells: &[u32]) -> psmesh::Geometry {
+    let mut geometry = psmesh::Geometry::new();
+    for &[x, y, spacing] in points {
+        geometry.add_point(x, y, spacing);
+    }
+    geometry.add_domain(1).unwrap();
+    geometry.add_ring(1, ring, Some(curved)).unwrap();
+    for &p in wells {
+        geometry.add_embedded_point(p).unwrap();
+    }
+    geometry
+}
+
 #[test]
 fn json_reader_findings_and_seeds_give_a_typed_error_or_a_valid_mesh() {
     let count = replay("json_reader", json_case);
@@ -141,23 +157,20 @@ fn a_triangle_turned_by_rounding_to_the_user_frame_is_below_resolution() {
 /// rectangle"). The rectangle now encloses the planned boundary points.
 #[test]
 fn a_curve_bulging_beyond_the_rectangle_meshes() {
-    let mut geometry = psmesh::Geometry::new();
-    for [x, y, spacing] in [
-        [-1.9, 7.1, 0.1],
-        [-1.7999999999999998, 7.1, 0.05],
-        [-1.7999999999999998, 7.2, 0.30000000000000004],
-        [-1.7999999999999998, 8.2, 0.1],
-        [-1.9, 8.2, 0.17],
-        [-1.9, 8.0, 0.034999999999999996],
-        [-1.9, 7.8, 0.17],
-    ] {
-        geometry.add_point(x, y, spacing);
-    }
-    geometry.add_domain(1).unwrap();
-    let curved = [true, true, true, true, true, false, true];
-    geometry
-        .add_ring(1, &[0, 1, 2, 3, 4, 5, 6], Some(&curved))
-        .unwrap();
+    let geometry = one_ring(
+        &[
+            [-1.9, 7.1, 0.1],
+            [-1.7999999999999998, 7.1, 0.05],
+            [-1.7999999999999998, 7.2, 0.30000000000000004],
+            [-1.7999999999999998, 8.2, 0.1],
+            [-1.9, 8.2, 0.17],
+            [-1.9, 8.0, 0.034999999999999996],
+            [-1.9, 7.8, 0.17],
+        ],
+        &[0, 1, 2, 3, 4, 5, 6],
+        &[true, true, true, true, true, false, true],
+        &[],
+    );
     let options = psmesh::Options {
         method: psmesh::InteriorMethod::PreTest,
         alpha: 0.5,
@@ -347,29 +360,23 @@ fn make_polygon_seeds() {
 /// recovery"). It is the input's fault, named as such.
 #[test]
 fn a_curve_reaching_a_boundary_between_its_points_is_refused() {
-    let mut geometry = psmesh::Geometry::new();
-    for [x, y, spacing] in [
-        [-1.9, 7.1, 0.17],
-        [-1.7999999999999998, 7.1, 0.30000000000000004],
-        [-1.7999999999999998, 7.3, 0.034999999999999996],
-        [-1.7999999999999998, 8.0, 0.05],
-        [-1.7999999999999998, 8.2, 0.17],
-        [-1.9, 8.2, 0.08000000000000002],
-        [-1.9, 8.1, 0.08000000000000002],
-        [-1.7999999999999998, 8.1, 0.30000000000000004],
-        [-1.7999999999999998, 7.2, 0.1],
-        [-1.9, 7.6, 0.08000000000000002],
-    ] {
-        geometry.add_point(x, y, spacing);
-    }
-    geometry.add_domain(1).unwrap();
-    let curved = [false, false, true, false, true, true, true];
-    geometry
-        .add_ring(1, &[0, 1, 2, 3, 4, 5, 6], Some(&curved))
-        .unwrap();
-    for p in [7, 8, 9] {
-        geometry.add_embedded_point(p).unwrap();
-    }
+    let geometry = one_ring(
+        &[
+            [-1.9, 7.1, 0.17],
+            [-1.7999999999999998, 7.1, 0.30000000000000004],
+            [-1.7999999999999998, 7.3, 0.034999999999999996],
+            [-1.7999999999999998, 8.0, 0.05],
+            [-1.7999999999999998, 8.2, 0.17],
+            [-1.9, 8.2, 0.08000000000000002],
+            [-1.9, 8.1, 0.08000000000000002],
+            [-1.7999999999999998, 8.1, 0.30000000000000004],
+            [-1.7999999999999998, 7.2, 0.1],
+            [-1.9, 7.6, 0.08000000000000002],
+        ],
+        &[0, 1, 2, 3, 4, 5, 6],
+        &[false, false, true, false, true, true, true],
+        &[7, 8, 9],
+    );
     let options = psmesh::Options {
         method: psmesh::InteriorMethod::Direct,
         smoothing_iterations: 0,
@@ -416,21 +423,18 @@ fn a_curve_reaching_a_boundary_between_its_points_is_refused() {
 /// geometry refused.
 #[test]
 fn a_well_left_outside_by_recovery_on_a_curve_is_refused() {
-    let mut geometry = psmesh::Geometry::new();
-    for [x, y, spacing] in [
-        [513095.0, 4201250.0, 250.0],
-        [513095.0, 4201000.0, 200.0],
-        [513345.0, 4202000.0, 250.0],
-        [512345.0, 4201750.0, 750.0],
-        [512845.0, 4201500.0, 250.0],
-    ] {
-        geometry.add_point(x, y, spacing);
-    }
-    geometry.add_domain(1).unwrap();
-    geometry
-        .add_ring(1, &[0, 1, 2, 3], Some(&[true, false, true, true]))
-        .unwrap();
-    geometry.add_embedded_point(4).unwrap();
+    let geometry = one_ring(
+        &[
+            [513095.0, 4201250.0, 250.0],
+            [513095.0, 4201000.0, 200.0],
+            [513345.0, 4202000.0, 250.0],
+            [512345.0, 4201750.0, 750.0],
+            [512845.0, 4201500.0, 250.0],
+        ],
+        &[0, 1, 2, 3],
+        &[true, false, true, true],
+        &[4],
+    );
     let options = psmesh::Options {
         method: psmesh::InteriorMethod::Direct,
         boundary_method: psmesh::BoundaryMethod::Halving,
