@@ -33,23 +33,37 @@ pub struct RecoveryCounts {
 /// Bound on recursive halving of one lost segment (III.E.1).
 const MAX_PSEUDO_DEPTH: u32 = 48;
 
-/// The graph edge whose chain has the table edge (a, b) as a segment.
-fn chain_with_segment(boundary: &Boundary, a: u32, b: u32) -> Option<u32> {
-    boundary.chains.iter().find_map(|chain| {
-        chain
-            .vertices
-            .windows(2)
-            .any(|w| (w[0] == a && w[1] == b) || (w[0] == b && w[1] == a))
-            .then_some(chain.edge)
-    })
+/// A node or a constrained segment of the table, where a pseudo-point on a
+/// curve must not land.
+#[derive(Clone, Copy)]
+enum Landing {
+    Node(u32),
+    Segment(u32, u32),
 }
 
-/// The graph edge whose chain has vertex `v`.
-fn chain_with_vertex(boundary: &Boundary, v: u32) -> Option<u32> {
-    boundary
-        .chains
-        .iter()
-        .find_map(|chain| chain.vertices.contains(&v).then_some(chain.edge))
+impl Landing {
+    /// Where a point at `location` lies: on a node, on a constrained
+    /// segment, or neither.
+    fn of(tri: &Triangulation, location: Location) -> Option<Self> {
+        match location {
+            Location::OnVertex(u) => Some(Self::Node(u)),
+            Location::OnEdge(t, i) if tri.edge_flags(t, i) & CONSTRAINED != 0 => {
+                let tr = tri.triangle(t);
+                Some(Self::Segment(tr.v[ccw(i)], tr.v[cw(i)]))
+            }
+            _ => None,
+        }
+    }
+
+    /// True when the chain of vertices `chain` holds it.
+    fn on(self, chain: &[u32]) -> bool {
+        match self {
+            Self::Node(u) => chain.contains(&u),
+            Self::Segment(p, q) => chain
+                .windows(2)
+                .any(|w| (w[0] == p && w[1] == q) || (w[0] == q && w[1] == p)),
+        }
+    }
 }
 
 /// Finds every lost boundary segment and recovers it by recursive insertion
@@ -123,32 +137,19 @@ pub fn recover_lost_edges(
                     None => 0.5 * (tri.point(a) + tri.point(b)),
                 };
                 if let Some((s, _)) = &curve {
-                    let other = match tri.locate(m) {
+                    let location = tri.locate(m);
+                    if let Some(landing) = Landing::of(tri, location) {
                         // This chain's own vertices are out of `boundary`
                         // while it is rebuilt.
-                        Location::OnVertex(u) => {
-                            Some(if old.contains(&u) || rebuilt.contains(&u) {
-                                Some(boundary.chains[c].edge)
-                            } else {
-                                chain_with_vertex(boundary, u)
-                            })
-                        }
-                        Location::OnEdge(t, i) if tri.edge_flags(t, i) & CONSTRAINED != 0 => {
-                            let tr = tri.triangle(t);
-                            let (p, q) = (tr.v[ccw(i)], tr.v[cw(i)]);
-                            let own = |list: &[u32]| {
-                                list.windows(2)
-                                    .any(|w| (w[0] == p && w[1] == q) || (w[0] == q && w[1] == p))
-                            };
-                            Some(if own(&old) || own(&rebuilt) {
-                                Some(boundary.chains[c].edge)
-                            } else {
-                                chain_with_segment(boundary, p, q)
-                            })
-                        }
-                        _ => None,
-                    };
-                    if let Some(other) = other {
+                        let other = if landing.on(&old) || landing.on(&rebuilt) {
+                            Some(boundary.chains[c].edge)
+                        } else {
+                            boundary
+                                .chains
+                                .iter()
+                                .find(|chain| landing.on(&chain.vertices))
+                                .map(|chain| chain.edge)
+                        };
                         return Err(curve_reaches(valid, *s, other));
                     }
                 }

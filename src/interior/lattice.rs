@@ -197,7 +197,8 @@ pub fn insert_lattice(
     // box of more than four times the room the budget leaves is not laid
     // (frontal placement then meets the budget one point at a time).
     let room = max_nodes.saturating_sub(tri.vertex_count());
-    if columns.saturating_mul(rows) / 2 > room.saturating_mul(2) || room == 0 {
+    let cells = columns.saturating_mul(rows);
+    if cells / 2 > room.saturating_mul(2) || room == 0 {
         counts.budget_exhausted = room == 0;
         return Ok(counts);
     }
@@ -227,7 +228,7 @@ pub fn insert_lattice(
     // The points kept, as cell numbers j * columns + i (4 bytes a point; the
     // positions are recomputed when inserted). A lattice of more cells than
     // that numbering holds would have more points than vertex ids.
-    let Ok(cells) = u32::try_from(columns.saturating_mul(rows)) else {
+    let Ok(cells) = u32::try_from(cells) else {
         return Ok(counts);
     };
     let mut kept: Vec<u32> = Vec::new();

@@ -109,8 +109,9 @@ impl Triangulation {
             hi = hi.max(p);
         }
         for i in 0..count {
-            lo = lo.min(point_of(i));
-            hi = hi.max(point_of(i));
+            let p = point_of(i);
+            lo = lo.min(p);
+            hi = hi.max(p);
         }
         let grid = super::reorder::HilbertGrid::new(lo, hi);
         // BRIO rounds for one point in SPARSE_SHARE (chosen by hash), enough

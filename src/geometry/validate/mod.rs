@@ -349,8 +349,9 @@ fn check_resolution(
         .map(|ring| {
             let (mut min, mut max) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
             for &p in &ring.points {
-                min = min.min(checker.at(p));
-                max = max.max(checker.at(p));
+                let q = checker.at(p);
+                min = min.min(q);
+                max = max.max(q);
             }
             CcwRing {
                 points: ring.points.clone(),
