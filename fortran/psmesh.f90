@@ -153,6 +153,7 @@ module psmesh
   public :: psm_set_spline_degree, psm_get_spline_degree
   public :: psm_set_min_points_per_turn, psm_get_min_points_per_turn
   public :: psm_set_gradation, psm_get_gradation
+  public :: psm_set_min_angle, psm_get_min_angle, psm_mesh_spacing_at
   public :: psm_generate, psm_mesh_destroy
   public :: psm_mesh_nodes, psm_mesh_spacing, psm_mesh_triangles, psm_mesh_domains
   public :: psm_mesh_neighbors, psm_mesh_boundary_edges, psm_mesh_report, psm_mesh_index_base
@@ -313,6 +314,31 @@ module psmesh
        real(c_double), value :: value
        integer(c_int) :: status
      end function c_psm_options_set_alpha
+
+     function c_psm_options_set_min_angle(options, value) &
+          bind(C, name="psm_options_set_min_angle") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_min_angle
+
+     function c_psm_options_get_min_angle(options, value) &
+          bind(C, name="psm_options_get_min_angle") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: options
+       real(c_double), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_min_angle
+
+     function c_psm_mesh_spacing_at(mesh, x, y, value) &
+          bind(C, name="psm_mesh_spacing_at") result(status)
+       import :: c_ptr, c_int, c_double
+       type(c_ptr), value :: mesh
+       real(c_double), value :: x, y
+       real(c_double), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_mesh_spacing_at
 
      function c_psm_options_set_gradation(options, value) &
           bind(C, name="psm_options_set_gradation") result(status)
@@ -976,6 +1002,40 @@ contains
     ierr = int(c_psm_options_get_gradation(options%ptr, value))
     if (ierr == PSM_OK) gradation = value
   end subroutine psm_get_gradation
+
+  !> Smallest angle, degrees, the quality method guarantees (its last
+  !> refinement); 0 turns it off, otherwise in [20, 34]; the default is 30.
+  !> Out of range: PSM_INVALID_ARGUMENT.
+  subroutine psm_set_min_angle(options, degrees, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(in) :: degrees
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_min_angle(options%ptr, degrees))
+  end subroutine psm_set_min_angle
+
+  !> The guaranteed smallest angle, degrees (0: off).
+  subroutine psm_get_min_angle(options, degrees, ierr)
+    type(psm_options_t), intent(in) :: options
+    real(c_double), intent(out) :: degrees
+    integer, intent(out) :: ierr
+    real(c_double) :: value
+    degrees = 0.0_c_double
+    ierr = int(c_psm_options_get_min_angle(options%ptr, value))
+    if (ierr == PSM_OK) degrees = value
+  end subroutine psm_get_min_angle
+
+  !> The spacing field the mesh was made for at (x, y), in the user's
+  !> units (the nodes' spacings are its values at the nodes).
+  subroutine psm_mesh_spacing_at(mesh, x, y, spacing, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    real(c_double), intent(in) :: x, y
+    real(c_double), intent(out) :: spacing
+    integer, intent(out) :: ierr
+    real(c_double) :: value
+    spacing = 0.0_c_double
+    ierr = int(c_psm_mesh_spacing_at(mesh%ptr, x, y, value))
+    if (ierr == PSM_OK) spacing = value
+  end subroutine psm_mesh_spacing_at
 
   !> Degree of the interpolating B-splines of curved segments, in [1, 7];
   !> default 3 (cubic). Out of range: PSM_INVALID_ARGUMENT.

@@ -501,6 +501,25 @@ enum psm_status psm_options_set_gradation(struct psm_options *options, double gr
 enum psm_status psm_options_get_gradation(const struct psm_options *options, double *out_gradation);
 
 /**
+ * Sets the smallest angle, degrees, the quality method guarantees (its
+ * last refinement, see `Options::min_angle`): 0 turns the guarantee off;
+ * otherwise in [20, 34]; the default is 30. Out of range:
+ * `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
+enum psm_status psm_options_set_min_angle(struct psm_options *options, double degrees);
+
+/**
+ * Writes the guaranteed smallest angle, degrees (0: off), to `*out_degrees`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_degrees` must point to one `double`.
+ */
+enum psm_status psm_options_get_min_angle(const struct psm_options *options, double *out_degrees);
+
+/**
  * Sets the number of worker threads for the per-domain stages (interior
  * points, smoothing), in [0, 1024]; 0 (the default) uses one per core. The
  * mesh is bitwise the same for every thread count. Out of range (negative
@@ -943,6 +962,21 @@ enum psm_status psm_mesh_node_xy(const struct psm_mesh *mesh, double *out_xy, si
 enum psm_status psm_mesh_node_spacing(const struct psm_mesh *mesh,
                                       double *out_spacing,
                                       size_t capacity);
+
+/**
+ * Writes the spacing field the mesh was made for at `(x, y)` (the user's
+ * coordinates) to `*out_spacing`, in the user's units: the value a node
+ * there gets (`psm_mesh_node_spacing` is the field at the nodes). The
+ * field covers the domains; a point outside them gets the value at the
+ * nearest point of the field's triangles.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_spacing` must point to one `double`.
+ */
+enum psm_status psm_mesh_spacing_at(const struct psm_mesh *mesh,
+                                    double x,
+                                    double y,
+                                    double *out_spacing);
 
 /**
  * Copies the triangles, 3 node indices per triangle, counter-clockwise

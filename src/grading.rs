@@ -23,14 +23,6 @@ pub fn grade_spacing(tri: &mut Triangulation, gradation: f64) -> usize {
     grade(tri, gradation, false)
 }
 
-/// As [`grade_spacing`], but lowers only interior vertices' spacings: the
-/// boundary and input vertices are sources and keep theirs, so a domain's
-/// table can be graded on its own and its shared nodes stay those of every
-/// other domain.
-pub fn grade_interior_spacing(tri: &mut Triangulation, gradation: f64) -> usize {
-    grade(tri, gradation, true)
-}
-
 /// True when no edge of a live triangle lets a spacing be lowered: for
 /// every side (u, v) whose end u may change, h(u) <= h(v) + g |uv|. Then no
 /// path can lower h(u) either (sum the inequalities along it), so the

@@ -23,17 +23,20 @@
 
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
+use crate::spacing::FieldCursor;
 use crate::triangulation::{Triangulation, VertexKind, CONSTRAINED};
 use glam::DVec2;
 use std::collections::VecDeque;
 
 pub mod cleanup;
 pub mod frontal;
+pub mod guarantee;
 pub mod lattice;
 pub mod pretest;
 
 pub use cleanup::clean_up;
 pub use frontal::insert_frontal;
+pub use guarantee::guarantee;
 pub use lattice::insert_lattice;
 pub use pretest::insert_pretest;
 
@@ -91,13 +94,17 @@ pub fn centroid_spacings(p: [DVec2; 3], s: [f64; 3], m: DVec2, alpha: f64) -> (f
 /// its centroid or the vertex count reaches `max_nodes`.
 pub fn insert_direct(
     tri: &mut Triangulation,
+    field: &mut FieldCursor<'_>,
     alpha: f64,
     max_nodes: usize,
 ) -> Result<InteriorCounts, MeshError> {
     insert_centroids(tri, max_nodes, |tri, t, p, m| {
         let s = tri.triangle(t).v.map(|v| tri.spacing(v));
-        let (practical, spacing) = centroid_spacings(p, s, m, alpha);
-        (practical > s[0].min(s[1]).min(s[2])).then_some((spacing, None))
+        let (practical, _) = centroid_spacings(p, s, m, alpha);
+        // eq. (10) decides; the point gets the field's spacing where eq.
+        // (11) would interpolate the corners' (the same where the field is
+        // linear over the triangle).
+        (practical > s[0].min(s[1]).min(s[2])).then(|| (field.at(m), None))
     })
 }
 
@@ -242,7 +249,11 @@ mod tests {
         }
         let (t, _) = tri.find_edge(a, b).unwrap();
         tri.set_domain(t, 1);
-        let counts = insert_direct(&mut tri, 1.3, 1000).unwrap();
+        let field =
+            crate::spacing::build_field(&tri, &[], &std::collections::HashMap::new(), 0.0, 0)
+                .unwrap();
+        let mut cursor = FieldCursor::new(&field);
+        let counts = insert_direct(&mut tri, &mut cursor, 1.3, 1000).unwrap();
         assert!(!counts.budget_exhausted);
         assert!(counts.rejected_near_boundary >= 1, "{counts:?}");
         // No interior point sits closer to the long edge than half its spacing.

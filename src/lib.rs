@@ -46,6 +46,7 @@ mod recovery;
 pub mod report;
 mod shape;
 mod smooth;
+pub mod spacing;
 mod triangulation;
 
 pub use boundary::bspline;

@@ -2,7 +2,10 @@
 //! written beside it. Everything downstream (quality, export, the C ABI)
 //! reads a `Mesh` and never changes it.
 
+use std::sync::Arc;
+
 use crate::report::Report;
+use crate::spacing::SpacingField;
 
 /// One boundary edge of the mesh and where it comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -36,6 +39,10 @@ pub struct Mesh {
     pub boundary_edges: Vec<BoundaryEdge>,
     /// What each stage did and how long it took.
     pub report: Report,
+    /// The spacing field the mesh was made for ([`SpacingField::at_user`]
+    /// gives it at any point, in the user's units; `node_spacing` is its
+    /// value at the nodes). `None` for a mesh not made by the mesher.
+    pub spacing_field: Option<Arc<SpacingField>>,
 }
 
 /// One domain's own mesh, with its own node numbering (see

@@ -409,6 +409,7 @@ fn domain_part(mesh: &Mesh, domain: i32) -> Mesh {
         neighbors: Vec::new(),
         boundary_edges: mesh.boundary_edges.clone(),
         report: Default::default(),
+        spacing_field: None,
     }
 }
 

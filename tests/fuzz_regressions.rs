@@ -146,7 +146,14 @@ fn a_triangle_turned_by_rounding_to_the_user_frame_is_below_resolution() {
             assert!(points.contains(&6), "the well is named: {points:?}");
             assert!(detail.contains("user's coordinates"), "{detail}");
         }
-        other => panic!("expected BelowResolution, got {other:?}"),
+        // The feature size places boundary points there again, finer, and
+        // the turned triangle no longer forms: a valid mesh is the other
+        // right answer.
+        Ok(mesh) => {
+            fuzz_support::check_outcome(&geometry, &psmesh::Options::default(), Ok(mesh))
+                .unwrap_or_else(|e| panic!("{e}"));
+        }
+        Err(other) => panic!("expected BelowResolution or a valid mesh, got {other}"),
     }
 }
 
@@ -395,7 +402,10 @@ fn a_curve_reaching_a_boundary_between_its_points_is_refused() {
             assert_eq!(points, vec![0, 9, 6, 5, 4], "{breaks}");
             assert_eq!(
                 breaks,
-                "reaches the curve through points [2, 3] between its boundary points"
+                // The feature size of the thin strip places the curve's
+                // boundary points again, closer together; the curve's piece
+                // beyond the straight side then stays lost.
+                "reaches another boundary between its boundary points"
             );
         }
         other => panic!("expected CurveCrosses, got {other:?}"),

@@ -28,7 +28,7 @@ fn mesh_and_verify(geometry: &Geometry) -> Mesh {
         geometry.name,
         min_angle_histogram(&mesh, 6)
     );
-    if let Err(text) = verify_mesh(&mesh, geometry) {
+    if let Err(text) = common::verify_mesh_at_corners(&mesh, geometry) {
         panic!("{text}");
     }
     assert_eq!(quality.degenerate_triangles, 0);
@@ -216,7 +216,9 @@ fn every_shared_case_meets_every_invariant() {
         let mesh = mesh_and_verify(&geometry);
         let quality = mesh_quality(&mesh);
         assert!(quality.spacing_efficiency >= 0.8, "{name}: {quality}");
-        assert!(quality.min_angle_deg >= 15.0, "{name}: {quality}");
+        // (At an input corner sharper than 15 degrees, that corner's angle.)
+        let floor = 15f64.min(common::sharpest_corner_deg(&geometry) * 0.999);
+        assert!(quality.min_angle_deg >= floor, "{name}: {quality}");
     }
 }
 

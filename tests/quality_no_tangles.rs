@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{shared_case, verify_mesh};
+use common::{shared_case, verify_mesh_at_corners};
 use psmesh::quality::mesh_quality;
 use psmesh::{InteriorMethod, Options};
 
@@ -39,7 +39,7 @@ fn no_method_and_no_sweep_count_inverts_or_flattens_a_triangle() {
                 };
                 let mesh = psmesh::generate(&geometry, &options)
                     .unwrap_or_else(|e| panic!("{name} {method:?} {sweeps}: {e}"));
-                verify_mesh(&mesh, &geometry)
+                verify_mesh_at_corners(&mesh, &geometry)
                     .unwrap_or_else(|e| panic!("{name} {method:?} {sweeps} sweeps: {e}"));
                 let q = mesh_quality(&mesh);
                 assert_eq!(q.inverted_triangles, 0, "{name} {method:?} {sweeps}: {q}");

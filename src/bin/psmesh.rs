@@ -94,6 +94,16 @@ struct MeshArgs {
     #[arg(long, value_name = "G", default_value_t = Options::default().gradation, allow_negative_numbers = true)]
     gradation: f64,
 
+    /// Smallest angle, degrees, the quality method guarantees (its last
+    /// refinement); 0 is off, otherwise in [20, 34].
+    #[arg(long, value_name = "DEG", default_value_t = Options::default().min_angle, allow_negative_numbers = true)]
+    min_angle: f64,
+
+    /// Print the spacing field at the point X,Y (user coordinates and
+    /// units) after meshing; may be repeated.
+    #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_negative_numbers = true)]
+    spacing_at: Vec<[f64; 2]>,
+
     /// Worker threads for the per-domain stages (0: one per core); the mesh
     /// is bitwise the same for any number.
     #[arg(
@@ -318,6 +328,7 @@ impl MeshArgs {
             smoothing_iterations: self.smooth as u32,
             spacing_factor: self.spacing_factor,
             gradation: self.gradation,
+            min_angle: self.min_angle,
             boundary_method: match self.boundary {
                 BoundaryArg::Equidistributed => BoundaryMethod::Equidistributed,
                 BoundaryArg::Halving => BoundaryMethod::Halving,
@@ -548,6 +559,18 @@ fn read_geometry(path: &Path) -> Result<Geometry, Failure> {
         .map_err(|e| Failure::InvalidInput(format!("invalid geometry {shown}: {e}")))
 }
 
+/// A point `X,Y` of `--spacing-at`.
+fn parse_point(text: &str) -> Result<[f64; 2], String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    match parts.as_slice() {
+        [x, y] => match (x.parse::<f64>(), y.parse::<f64>()) {
+            (Ok(x), Ok(y)) if x.is_finite() && y.is_finite() => Ok([x, y]),
+            _ => Err(format!("{text:?}: X and Y must be finite numbers")),
+        },
+        _ => Err(format!("{text:?}: expected X,Y")),
+    }
+}
+
 fn run_mesh(args: &MeshArgs, signals: &Signals) -> Result<(), Failure> {
     let geometry_path = args.geometry.display();
     let options = args.options()?;
@@ -625,13 +648,29 @@ fn run_mesh(args: &MeshArgs, signals: &Signals) -> Result<(), Failure> {
         seconds_reading,
         seconds_writing,
     };
+    let spacing_at: Vec<[f64; 3]> = match run.mesh.spacing_field.as_ref() {
+        Some(field) => args
+            .spacing_at
+            .iter()
+            .map(|&[x, y]| [x, y, field.at_user(x, y)])
+            .collect(),
+        None => Vec::new(),
+    };
     if args.json {
         let summary = JsonSummary::new(&run);
-        let text = serde_json::to_string_pretty(&summary)
+        let mut value = serde_json::to_value(&summary)
+            .map_err(|e| Failure::Io(format!("cannot format the JSON summary: {e}")))?;
+        if let (Some(object), false) = (value.as_object_mut(), spacing_at.is_empty()) {
+            object.insert("spacing_at".into(), serde_json::json!(spacing_at));
+        }
+        let text = serde_json::to_string_pretty(&value)
             .map_err(|e| Failure::Io(format!("cannot format the JSON summary: {e}")))?;
         println!("{text}");
     } else {
         print_human_summary(&run);
+        for [x, y, h] in spacing_at {
+            println!("  spacing at ({x}, {y}): {h}");
+        }
     }
     Ok(())
 }

@@ -116,6 +116,7 @@ pub(super) fn equidistribute_curved(
     a: CurvePoint,
     b: CurvePoint,
     points_per_turn: f64,
+    field: Option<&dyn Fn(DVec2) -> f64>,
     max_points: usize,
     out: &mut Vec<(DVec2, f64, f64)>,
 ) -> bool {
@@ -129,8 +130,16 @@ pub(super) fn equidistribute_curved(
             curve.parameter_at_arc_length(b.u, length - s)
         }
     };
-    let cap = |s: f64| curvature_cap(curve, at(s), points_per_turn);
-    let capped: Option<&dyn Fn(f64) -> f64> = if points_per_turn > 0.0 {
+    let cap = |s: f64| {
+        let u = at(s);
+        let curvature = if points_per_turn > 0.0 {
+            curvature_cap(curve, u, points_per_turn)
+        } else {
+            f64::INFINITY
+        };
+        curvature.min(field.map_or(f64::INFINITY, |f| f(curve.point(u))))
+    };
+    let capped: Option<&dyn Fn(f64) -> f64> = if points_per_turn > 0.0 || field.is_some() {
         Some(&cap)
     } else {
         None

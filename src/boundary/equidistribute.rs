@@ -66,28 +66,36 @@ pub(super) fn equidistribute(
             )
         }
         Some(cap) => {
-            let h = |s: f64| linear(s).min(cap(s));
-            // Enough samples that each is a fraction of the smallest spacing
-            // met at the sample points (bounded either way).
-            let coarse = (0..=MIN_SAMPLES)
-                .map(|k| h(length * k as f64 / MIN_SAMPLES as f64))
-                .fold(f64::INFINITY, f64::min);
-            let wanted = (8.0 * length / coarse).ceil();
-            let samples = if wanted.is_finite() {
-                (wanted as usize).clamp(MIN_SAMPLES, MAX_SAMPLES)
-            } else {
-                MAX_SAMPLES
+            // Where the cap binds at no sample the closed form is used, so
+            // that an edge the cap does not reach keeps exactly the points
+            // it has without one.
+            let binds = std::cell::Cell::new(false);
+            let h = |s: f64| {
+                let (l, c) = (linear(s), cap(s));
+                if c < l {
+                    binds.set(true);
+                }
+                l.min(c)
             };
-            // Cumulative integral by the trapezoidal rule.
-            let step = length / samples as f64;
-            let mut cumulative = Vec::with_capacity(samples + 1);
-            cumulative.push(0.0);
+            // Samples a fraction of the local spacing apart (bounded either
+            // way): the cumulative integral of 1 / h by the trapezoidal rule.
+            let (min_step, max_step) = (length / MAX_SAMPLES as f64, length / MIN_SAMPLES as f64);
+            let mut at_s = vec![0.0];
             let mut previous = 1.0 / h(0.0);
-            for k in 1..=samples {
-                let here = 1.0 / h(step * k as f64);
-                let last = cumulative[k - 1];
-                cumulative.push(last + 0.5 * (previous + here) * step);
+            let mut cumulative = vec![0.0];
+            let mut s = 0.0;
+            while s < length && at_s.len() <= MAX_SAMPLES {
+                let step = (0.125 / previous).clamp(min_step, max_step);
+                s = (s + step).min(length);
+                let here = 1.0 / h(s);
+                let last = *cumulative.last().unwrap_or(&0.0);
+                cumulative.push(last + 0.5 * (previous + here) * (s - at_s[at_s.len() - 1]));
+                at_s.push(s);
                 previous = here;
+            }
+            let samples = at_s.len() - 1;
+            if !binds.get() {
+                return equidistribute(length, h0, h1, None, max_points);
             }
             let total = cumulative[samples];
             let pieces = pieces_for(total, max_points)?;
@@ -100,7 +108,7 @@ pub(super) fn equidistribute(
                 }
                 let (c0, c1) = (cumulative[at], cumulative[at + 1]);
                 let fraction = if c1 > c0 { (t - c0) / (c1 - c0) } else { 0.0 };
-                let s = (step * (at as f64 + fraction)).clamp(0.0, length);
+                let s = (at_s[at] + fraction * (at_s[at + 1] - at_s[at])).clamp(0.0, length);
                 out.push((s, h(s)));
             }
             Some(out)

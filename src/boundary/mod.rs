@@ -17,9 +17,12 @@ pub mod bspline;
 mod curves;
 mod equidistribute;
 
+use std::cell::Cell;
+
 use crate::error::MeshError;
 use crate::geometry::{EdgeKind, ValidGeometry};
 use crate::predicates::LocalFrame;
+use crate::spacing::SpacingField;
 use crate::triangulation::{
     Triangulation, VertexKind, CONSTRAINED, NO_VERTEX, RECTANGLE_VERTICES, TRANSPARENT,
 };
@@ -176,7 +179,19 @@ pub fn insert_boundary_points(
     frame: &LocalFrame,
     settings: &BoundarySettings,
     tri: &mut Triangulation,
+    field: Option<&SpacingField>,
 ) -> Result<Boundary, MeshError> {
+    // The field's cap at a point (infinite without a field); one walk hint
+    // for the whole stage.
+    let hint = Cell::new(u32::MAX);
+    let field_at = |p: DVec2| -> f64 {
+        field.map_or(f64::INFINITY, |f| {
+            let mut h = hint.get();
+            let value = f.at(p, &mut h);
+            hint.set(h);
+            value
+        })
+    };
     let curves = build_curves(valid, frame, settings.spline_degree)?;
     let segmentation = &valid.segmentation;
     let per_turn = settings.min_points_per_turn;
@@ -185,7 +200,10 @@ pub fn insert_boundary_points(
     let mut input_spacing: Vec<f64> = valid
         .points
         .iter()
-        .map(|p| frame.length_to_local(p.spacing * settings.spacing_factor))
+        .map(|p| {
+            let own = frame.length_to_local(p.spacing * settings.spacing_factor);
+            own.min(field_at(frame.to_local(p.x, p.y)))
+        })
         .collect();
     if per_turn > 0.0 {
         for (segment, curve) in segmentation.curved.iter().zip(&curves) {
@@ -242,9 +260,15 @@ pub fn insert_boundary_points(
                         room,
                         &mut points,
                     ),
-                    BoundaryMethod::Equidistributed => {
-                        curves::equidistribute_curved(curve, a, b, per_turn, room, &mut points)
-                    }
+                    BoundaryMethod::Equidistributed => curves::equidistribute_curved(
+                        curve,
+                        a,
+                        b,
+                        per_turn,
+                        field.map(|_| &field_at as &dyn Fn(DVec2) -> f64),
+                        room,
+                        &mut points,
+                    ),
                 }
             }
             (None, BoundaryMethod::Halving) => {
@@ -264,7 +288,10 @@ pub fn insert_boundary_points(
             (None, BoundaryMethod::Equidistributed) => {
                 let (pa, pb) = (local(edge.a), local(edge.b));
                 let length = pa.distance(pb);
-                match equidistribute::equidistribute(length, sa, sb, None, room) {
+                let cap = |s: f64| field_at(pa + (pb - pa) * (s / length));
+                let capped: Option<&dyn Fn(f64) -> f64> =
+                    field.map(|_| &cap as &dyn Fn(f64) -> f64);
+                match equidistribute::equidistribute(length, sa, sb, capped, room) {
                     Some(along) => {
                         points.extend(
                             along

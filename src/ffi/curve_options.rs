@@ -121,3 +121,36 @@ pub unsafe extern "C" fn psm_options_get_gradation(
         unsafe { read(options, out_gradation, |o| o.inner.gradation) }
     })
 }
+
+/// Sets the smallest angle, degrees, the quality method guarantees (its
+/// last refinement, see `Options::min_angle`): 0 turns the guarantee off;
+/// otherwise in [20, 34]; the default is 30. Out of range:
+/// `PSM_INVALID_ARGUMENT`.
+///
+/// # Safety
+/// `options` must be a live handle not used by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_set_min_angle(
+    options: *mut psm_options,
+    degrees: f64,
+) -> psm_status {
+    ffi_boundary!("psm_options_set_min_angle", [options], {
+        // SAFETY: checked non-NULL by the boundary.
+        unsafe { update(options, |o| o.min_angle = degrees) }
+    })
+}
+
+/// Writes the guaranteed smallest angle, degrees (0: off), to `*out_degrees`.
+///
+/// # Safety
+/// `options` must be a live handle; `out_degrees` must point to one `double`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_get_min_angle(
+    options: *const psm_options,
+    out_degrees: *mut f64,
+) -> psm_status {
+    ffi_boundary!("psm_options_get_min_angle", [options, out_degrees], {
+        // SAFETY: both checked non-NULL; the caller guarantees the rest.
+        unsafe { read(options, out_degrees, |o| o.inner.min_angle) }
+    })
+}

@@ -342,6 +342,42 @@ pub unsafe extern "C" fn psm_mesh_node_spacing(
     })
 }
 
+/// Writes the spacing field the mesh was made for at `(x, y)` (the user's
+/// coordinates) to `*out_spacing`, in the user's units: the value a node
+/// there gets (`psm_mesh_node_spacing` is the field at the nodes). The
+/// field covers the domains; a point outside them gets the value at the
+/// nearest point of the field's triangles.
+///
+/// # Safety
+/// `mesh` must be a live handle; `out_spacing` must point to one `double`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_mesh_spacing_at(
+    mesh: *const psm_mesh,
+    x: f64,
+    y: f64,
+    out_spacing: *mut f64,
+) -> psm_status {
+    ffi_boundary!("psm_mesh_spacing_at", [mesh, out_spacing], {
+        // SAFETY: checked non-NULL; the caller guarantees a live handle.
+        let mesh = unsafe { &(*mesh).inner };
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(Failure::new(
+                psm_status::PSM_INVALID_ARGUMENT,
+                format!("the point ({x}, {y}) is not finite"),
+            ));
+        }
+        let Some(field) = mesh.spacing_field.as_ref() else {
+            return Err(Failure::new(
+                psm_status::PSM_INVALID_ARGUMENT,
+                "the mesh has no spacing field".to_string(),
+            ));
+        };
+        // SAFETY: checked non-NULL; the caller guarantees writable storage.
+        unsafe { *out_spacing = field.at_user(x, y) };
+        Ok(())
+    })
+}
+
 /// Copies the triangles, 3 node indices per triangle, counter-clockwise
 /// (positive area), with the options' index base added, into `out_triangles`,
 /// which holds `capacity` `int32_t` (>= 3 * triangle count, else

@@ -20,10 +20,11 @@
 //! a bad triangle whose every candidate is refused stays, and the work is
 //! bounded by a budget of new points and of visits.
 
-use super::frontal::{circumcenter, creates_sliver, interpolate_spacing, NEAR_BOUNDARY_FACTOR};
+use super::frontal::{circumcenter, creates_sliver, NEAR_BOUNDARY_FACTOR};
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
 use crate::shape::{min_angle_deg, sine_min_angle_and_radius_ratio};
+use crate::spacing::FieldCursor;
 use crate::triangulation::{Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR};
 
 /// A boundary corner whose angle (inside its domain, between two
@@ -97,6 +98,7 @@ pub fn smallest_sector_deg(tri: &Triangulation, v: u32) -> f64 {
 /// `max_new` points, or the vertex count reaches `max_nodes`.
 pub fn clean_up(
     tri: &mut Triangulation,
+    field: &mut FieldCursor<'_>,
     bar_deg: f64,
     max_new: usize,
     max_nodes: usize,
@@ -148,7 +150,6 @@ pub fn clean_up(
             continue;
         }
         let corners = tri.corners(t);
-        let spacings = tr.v.map(|v| tri.spacing(v));
         let centroid = (corners[0] + corners[1] + corners[2]) / 3.0;
         let Some(center) = circumcenter(corners[0], corners[1], corners[2]) else {
             continue;
@@ -161,7 +162,7 @@ pub fn clean_up(
             if !p.is_finite() || !tri.prepare_cavity(p, t) || tri.cavity_splits_constrained() {
                 continue;
             }
-            let spacing = interpolate_spacing(corners, spacings, p);
+            let spacing = field.at(p);
             let encroaches = tri.cavity_edges().any(|(a, b, flags)| {
                 flags & CONSTRAINED != 0 && {
                     let (pa, pb) = (tri.point(a), tri.point(b));
@@ -191,7 +192,7 @@ pub fn clean_up(
             counts.refused += 1;
             continue;
         };
-        let spacing = interpolate_spacing(corners, spacings, p);
+        let spacing = field.at(p);
         let v = tri.push_vertex(p, spacing, VertexKind::Interior);
         tri.commit_cavity(v);
         counts.inserted += 1;

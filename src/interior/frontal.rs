@@ -34,6 +34,7 @@ use super::InteriorCounts;
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
 use crate::shape::min_angle_deg;
+use crate::spacing::FieldCursor;
 use crate::triangulation::{Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR};
 use glam::DVec2;
 use std::cmp::Reverse;
@@ -65,27 +66,6 @@ pub(crate) fn circumcenter(a: DVec2, b: DVec2, c: DVec2) -> Option<DVec2> {
     let (lb, lc) = (ab.length_squared(), ac.length_squared());
     let offset = DVec2::new(ac.y * lb - ab.y * lc, ab.x * lc - ac.x * lb) / d;
     offset.is_finite().then_some(a + offset)
-}
-
-/// Spacing at `p` interpolated linearly in the triangle with corners
-/// `corners` and corner spacings `s`, with the barycentric weights clamped to
-/// [0, 1] so that a point outside gets a spacing between the corners'.
-pub(crate) fn interpolate_spacing(corners: [DVec2; 3], s: [f64; 3], p: DVec2) -> f64 {
-    let [a, b, c] = corners;
-    let total = (b - a).perp_dot(c - a);
-    if total == 0.0 || !total.is_finite() {
-        return (s[0] + s[1] + s[2]) / 3.0;
-    }
-    let w = [
-        ((b - p).perp_dot(c - p) / total).max(0.0),
-        ((c - p).perp_dot(a - p) / total).max(0.0),
-        ((a - p).perp_dot(b - p) / total).max(0.0),
-    ];
-    let sum = w[0] + w[1] + w[2];
-    if sum <= 0.0 {
-        return (s[0] + s[1] + s[2]) / 3.0;
-    }
-    (w[0] * s[0] + w[1] * s[1] + w[2] * s[2]) / sum
 }
 
 /// True when one of the triangles (p, a, b) that committing the cavity last
@@ -234,9 +214,11 @@ fn size_ratio(tri: &Triangulation, t: u32) -> f64 {
 }
 
 /// Inserts interior points by frontal-Delaunay placement until every
-/// triangle is accepted or the vertex count reaches `max_nodes`.
+/// triangle is accepted or the vertex count reaches `max_nodes`; each new
+/// point gets the spacing `field` gives at its position.
 pub fn insert_frontal(
     tri: &mut Triangulation,
+    field: &mut FieldCursor<'_>,
     max_nodes: usize,
 ) -> Result<FrontalCounts, MeshError> {
     let mut counts = FrontalCounts::default();
@@ -310,7 +292,7 @@ pub fn insert_frontal(
         // Stay inside the circumcircle, so the point is in t's cavity.
         let height = ideal.min(0.95 * (q + radius));
         let p = mid + height * inward;
-        let spacing = interpolate_spacing(corners, spacings, p);
+        let spacing = field.at(p);
         let placed = height > 0.0
             && p.is_finite()
             && orient2d(a, b, p) == Orientation::CounterClockwise
@@ -378,16 +360,6 @@ mod tests {
         let c = circumcenter(DVec2::ZERO, DVec2::new(2.0, 0.0), DVec2::new(0.0, 2.0)).unwrap();
         assert!((c - DVec2::new(1.0, 1.0)).length() < 1e-15);
         assert!(circumcenter(DVec2::ZERO, DVec2::X, DVec2::new(2.0, 0.0)).is_none());
-    }
-
-    #[test]
-    fn interpolated_spacing_stays_between_corner_values() {
-        let c = [DVec2::ZERO, DVec2::X, DVec2::Y];
-        let s = [1.0, 2.0, 3.0];
-        let inside = interpolate_spacing(c, s, DVec2::new(0.25, 0.25));
-        assert!((inside - 1.75).abs() < 1e-12);
-        let outside = interpolate_spacing(c, s, DVec2::new(5.0, 5.0));
-        assert!((2.0..=3.0).contains(&outside));
     }
 
     #[test]

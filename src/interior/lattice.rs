@@ -22,6 +22,7 @@
 
 use super::InteriorCounts;
 use crate::error::MeshError;
+use crate::spacing::FieldCursor;
 use crate::triangulation::{Triangulation, VertexKind, CONSTRAINED, RECTANGLE_VERTICES};
 use glam::DVec2;
 
@@ -165,9 +166,19 @@ impl ClearanceGrid {
 /// Stops at `max_nodes` vertices.
 pub fn insert_lattice(
     tri: &mut Triangulation,
+    field: &FieldCursor<'_>,
     max_nodes: usize,
 ) -> Result<InteriorCounts, MeshError> {
     let mut counts = InteriorCounts::default();
+    // The field inside must be as uniform as the nodes (a feature-size or
+    // gradation limit inside the domain asks for more than one lattice).
+    let domain = tri.live_triangles().next().map(|t| tri.domain(t));
+    let uniform_inside = domain
+        .and_then(|d| field.field().range_in_domain(d))
+        .is_some_and(|(lo, hi)| lo > 0.0 && hi <= UNIFORMITY * lo);
+    if !uniform_inside {
+        return Ok(counts);
+    }
     let n = tri.vertex_count() as u32;
     let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
     let (mut smallest, mut largest, mut sum) = (f64::INFINITY, 0.0f64, 0.0);

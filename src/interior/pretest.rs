@@ -16,6 +16,7 @@
 
 use super::{insert_centroids, InteriorCounts};
 use crate::error::MeshError;
+use crate::spacing::FieldCursor;
 use crate::triangulation::Triangulation;
 
 /// The practical spacing ps'(Pm) of eq. (12), the assigned spacing ps(Pm) of
@@ -39,6 +40,7 @@ pub fn cavity_spacings(
 /// its centroid or the vertex count reaches `max_nodes`.
 pub fn insert_pretest(
     tri: &mut Triangulation,
+    field: &mut FieldCursor<'_>,
     max_nodes: usize,
 ) -> Result<InteriorCounts, MeshError> {
     insert_centroids(tri, max_nodes, |tri, t, _, m| {
@@ -54,9 +56,10 @@ pub fn insert_pretest(
             let corners = tri.triangle(t).v;
             cavity_spacings(m, corners.iter().map(|&u| (tri.point(u), tri.spacing(u))))
         };
-        let (practical, spacing, smallest) = spacings?;
-        // eq. (12) against ps(min): accepted above it.
-        (practical > smallest).then_some((spacing, Some(star)))
+        let (practical, _, smallest) = spacings?;
+        // eq. (12) against ps(min): accepted above it, with the field's
+        // spacing (eq. (13)'s mean of the cavity's spacings follows it).
+        (practical > smallest).then(|| (field.at(m), Some(star)))
     })
 }
 

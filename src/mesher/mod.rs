@@ -3,6 +3,7 @@
 //! and returns the triangle table; this module calls them in the paper's
 //! order (Fig. 1) and fills the report.
 
+mod field;
 mod options;
 mod output;
 mod per_domain;
@@ -11,14 +12,14 @@ pub use options::{BoundaryMethod, InteriorMethod, Options};
 
 use std::time::Instant;
 
-use crate::boundary::{check_recovered_curves, insert_boundary_points, BoundarySettings};
+use crate::boundary::{check_recovered_curves, insert_boundary_points, Boundary, BoundarySettings};
 use crate::domains;
 use crate::error::MeshError;
 use crate::geometry::{Geometry, ValidGeometry};
-use crate::grading::grade_spacing;
 use crate::mesh::Mesh;
 use crate::recovery::{recover_lost_edges, remove_exterior, remove_pseudo_points, RecoveryCounts};
 use crate::report::Report;
+use crate::spacing::SpacingField;
 use crate::triangulation::{Triangulation, VertexKind, RECTANGLE_VERTICES};
 
 /// Meshes `geometry` with `options`: validation, boundary points (III.C-D),
@@ -61,13 +62,8 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         clipped_pieces: valid.clipped_pieces.len(),
         ..Report::default()
     };
-    let mut clock = Instant::now();
-
     // III.B: the bounding rectangle, in the local frame.
     let frame = output::frame_of(valid);
-    let lo = frame.to_local(valid.min[0], valid.min[1]);
-    let hi = frame.to_local(valid.max[0], valid.max[1]);
-    let mut tri = Triangulation::with_bounds(lo, hi);
     let max_nodes = options
         .max_nodes
         .saturating_add(RECTANGLE_VERTICES as usize);
@@ -79,7 +75,10 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         "boundary points",
     )?;
 
-    // III.C-D: boundary points.
+    // III.C-E: boundary points and boundary integrity, then the spacing
+    // field on the recovered table (`crate::spacing`); where the field is
+    // finer than the spacing the boundary points were placed with, the
+    // boundary stage runs again with the field as a cap on every edge.
     let settings = BoundarySettings {
         method: options.boundary_method,
         spacing_factor: options.spacing_factor,
@@ -87,45 +86,71 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         min_points_per_turn: options.min_points_per_turn,
         max_vertices: max_nodes,
     };
-    let mut boundary = insert_boundary_points(valid, &frame, &settings, &mut tri)?;
+    // The placed boundary shows features the first one was too coarse to
+    // see (two rings closer than its spacing): the field is built again on
+    // it, and the boundary placed again, a bounded number of times. Lost
+    // edges and pseudo-points of every run are counted; the ones left are
+    // those of the run that stays.
+    let mut stage = boundary_stage(valid, &frame, &settings, max_nodes, None, &mut report)?;
+    // The node budget, before the field is built (it only lowers spacings).
+    output::check_node_budget(
+        output::expected_nodes_of_table(&stage.tri),
+        options.max_nodes,
+        "interior points",
+    )?;
+    let mut field = field::build(&stage.tri, &stage.boundary, valid, &frame, options)?;
+    let mut earlier = RecoveryCounts::default();
+    for _ in 1..field::BOUNDARY_PASSES {
+        if !field::caps_boundary(&stage.tri, &stage.boundary, &field, &settings) {
+            break;
+        }
+        earlier.lost_edges += stage.recovery.lost_edges;
+        earlier.pseudo_points_added += stage.recovery.pseudo_points_added;
+        earlier.pseudo_points_removed += stage.recovery.pseudo_points_removed;
+        drop(stage);
+        stage = boundary_stage(
+            valid,
+            &frame,
+            &settings,
+            max_nodes,
+            Some(&field),
+            &mut report,
+        )?;
+        field = field::build(&stage.tri, &stage.boundary, valid, &frame, options)?;
+    }
+    let BoundaryStage {
+        mut tri,
+        boundary,
+        mut recovery,
+    } = stage;
+    recovery.lost_edges += earlier.lost_edges;
+    recovery.pseudo_points_added += earlier.pseudo_points_added;
+    recovery.pseudo_points_removed += earlier.pseudo_points_removed;
+    field::limit_spacings(&mut tri, &field);
     report.input_points = tri.count_kind(VertexKind::Input);
     report.boundary_points = boundary.boundary_points;
-    report.times.boundary = lap(&mut clock);
-
-    // III.E: boundary integrity.
-    let mut recovery = RecoveryCounts::default();
-    recover_lost_edges(&mut tri, &mut boundary, valid, max_nodes, &mut recovery)?;
-    check_recovered_curves(valid, &frame, &boundary, &tri)?;
-    remove_exterior(&mut tri, &boundary, valid)?;
-    remove_pseudo_points(&mut tri, &mut boundary, &mut recovery)?;
-    report.flips += tri.legalize("boundary recovery")?;
-    tri.compact();
     report.lost_edges = recovery.lost_edges;
     report.pseudo_points_added = recovery.pseudo_points_added;
     report.pseudo_points_removed = recovery.pseudo_points_removed;
     report.pseudo_points_left = recovery.pseudo_points_left;
-    report.times.recovery = lap(&mut clock);
-
-    // Spacing gradation on the whole model's table, so that every domain,
-    // and a run over some of them, sees the same spacings on shared nodes.
-    grade_spacing(&mut tri, options.gradation);
+    let mut clock = Instant::now();
 
     // III.G: from here on every domain has a table of its own, refined,
     // smoothed and flipped independently on the worker threads.
     // The node budget, before any large allocation (`output::expected_*`).
     output::check_node_budget(
-        output::expected_nodes(&tri),
+        output::expected_nodes(&tri, &field),
         options.max_nodes,
         "interior points",
     )?;
     let ids = options.domain_ids(valid)?;
-    let budgets = output::interior_budgets(&tri, valid, max_nodes);
+    let budgets = output::interior_budgets(&tri, &field, valid, max_nodes);
     let chain_domains = domains::embedded_chain_domains(&tri, &boundary, valid)?;
     let mut tables = domains::split(&tri, &ids, &budgets);
 
     // III.F.1-3: interior points.
     let counts = domains::for_each(options.threads, &mut tables, |d| {
-        per_domain::interior_points(d, options)
+        per_domain::interior_points(d, options, &field)
     })?;
     for c in &counts {
         report.interior_points += c.inserted;
@@ -137,7 +162,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
 
     // III.F.4: smoothing and flips (and the quality method's clean-up).
     let smoothed = domains::for_each(options.threads, &mut tables, |d| {
-        per_domain::smoothing(d, options)
+        per_domain::smoothing(d, options, &field)
     })?;
     for (s, cleaned) in &smoothed {
         report.smoothing_moves += s.moves;
@@ -153,14 +178,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     let boundary_vertices = tri.vertex_count();
     let flips = domains::for_each(options.threads, &mut tables, |d| {
         let local = d.local_of_global(boundary_vertices);
-        output::to_user_frame(
-            &mut d.tri,
-            &local,
-            &boundary,
-            valid,
-            &frame,
-            options.spacing_factor,
-        )?;
+        output::to_user_frame(&mut d.tri, &local, &boundary, valid, &frame, &field)?;
         let flips = d.tri.legalize("output")?;
         if cfg!(any(test, debug_assertions)) {
             // Every invariant of ARCHITECTURE.md, checked in the unit tests
@@ -189,7 +207,48 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     report.times.output = lap(&mut clock);
     report.times.total = started.elapsed().as_secs_f64();
     mesh.report = report;
+    mesh.spacing_field = Some(std::sync::Arc::new(field));
     Ok(mesh)
+}
+
+/// What the boundary stage leaves.
+struct BoundaryStage {
+    tri: Triangulation,
+    boundary: Boundary,
+    recovery: RecoveryCounts,
+}
+
+/// III.C-E on a new table: boundary points (capped by `field` when given),
+/// lost edges, the curve check, exterior removal, pseudo-point removal and
+/// the flips; their times and flips are added to `report` (a second run
+/// adds its own).
+fn boundary_stage(
+    valid: &ValidGeometry,
+    frame: &crate::predicates::LocalFrame,
+    settings: &BoundarySettings,
+    max_nodes: usize,
+    field: Option<&SpacingField>,
+    report: &mut Report,
+) -> Result<BoundaryStage, MeshError> {
+    let mut clock = Instant::now();
+    let lo = frame.to_local(valid.min[0], valid.min[1]);
+    let hi = frame.to_local(valid.max[0], valid.max[1]);
+    let mut tri = Triangulation::with_bounds(lo, hi);
+    let mut boundary = insert_boundary_points(valid, frame, settings, &mut tri, field)?;
+    report.times.boundary += lap(&mut clock);
+    let mut recovery = RecoveryCounts::default();
+    recover_lost_edges(&mut tri, &mut boundary, valid, max_nodes, &mut recovery)?;
+    check_recovered_curves(valid, frame, &boundary, &tri)?;
+    remove_exterior(&mut tri, &boundary, valid)?;
+    remove_pseudo_points(&mut tri, &mut boundary, &mut recovery)?;
+    report.flips += tri.legalize("boundary recovery")?;
+    tri.compact();
+    report.times.recovery += lap(&mut clock);
+    Ok(BoundaryStage {
+        tri,
+        boundary,
+        recovery,
+    })
 }
 
 #[cfg(test)]

@@ -110,33 +110,31 @@ pub struct Options {
     /// exactly the triangles of those domains, that the whole-model run
     /// gives: MPI ranks can mesh their own domains without communicating.
     pub domains: Vec<i32>,
-    /// Spacing gradation g: after the boundary stage every node's spacing
-    /// is lowered to the smallest `h_j + g * d` over the nodes j, `d` the
-    /// distance along the edges, so the spacing grows by at most g per
-    /// unit length (|grad h| <= g, as JIGSAW's and Gmsh's size-field
-    /// smoothing) and a fine well spacing beside a coarse one grows in
-    /// steps. Only spacings are lowered (input points' too); no node moves.
-    /// The boundary stage's table is graded exactly; interior points get
-    /// interpolated spacings, so the interior spacings are graded again and
-    /// refined, up to 8 rounds, while boundary nodes keep theirs (shared
-    /// nodes stay the same in every domain); edges from a boundary node,
-    /// and nodes moved by smoothing, may still exceed g (up to about 2 g).
-    /// 0 turns it off; otherwise in (0, 10]. Default: 0.2.
+    /// Spacing gradation g, a limit of the spacing field
+    /// (`crate::spacing`, ARCHITECTURE.md "The spacing field"): the
+    /// background's node spacings are lowered to the smallest
+    /// `h_j + g * d` over the nodes j, `d` the distance along its edges,
+    /// and the background is refined until its linear interpolant carries
+    /// that limit, so the spacing grows by about g per unit length
+    /// (|grad h| <= g, as JIGSAW's and Gmsh's size-field smoothing) and a
+    /// fine well spacing beside a coarse one grows in steps. Only spacings
+    /// are lowered; the boundary is placed again where the limit reaches
+    /// it. 0 turns it off; otherwise in (0, 10]. Default: 0.2.
     ///
-    /// 0.2 because it is what brings every shared case to the quality bar
-    /// (30 degrees) with the default method, at no cost where the spacing
-    /// already grows slowly (`cargo run --release --example gradation_study`;
-    /// g: nodes, smallest angle, mean radius ratio, tau; quality method):
-    /// `aquifer_utm` (wells of 10 m and a river end of 60 m 600 m from a
-    /// 400 m boundary) 0: 9730, 29.04, 0.981, 0.933; 0.2: 12553, 31.10, 0.982,
-    /// 0.935; 0.3: 10677, 29.71; 0.5: 9731, 27.86. `nine_domains` 0: 2482,
-    /// 35.55, 0.9718; 0.2: 2487, 35.55, 0.9715. The square, the slots, the
-    /// flange, the nested domains and the curved domains change by at most
-    /// 0.4 % of their nodes, and a uniform spacing (the disk) not at all
-    /// (the grading is skipped when every edge is already graded). With the
-    /// direct method g = 0.2 gives aquifer_utm 9577 nodes and 24.0 degrees
-    /// against 8921 and 22.7.
+    /// 0.2 because it is what brought every shared case to the quality bar
+    /// (30 degrees) with the default method when the limit was applied on
+    /// the boundary stage's table alone (`cargo run --release --example
+    /// gradation_study` prints the figures of the current field).
     pub gradation: f64,
+    /// The smallest angle, degrees, the quality method guarantees
+    /// (`interior::guarantee`, the quality method only): every triangle
+    /// below it that does not touch an input corner sharper than 60
+    /// degrees gets a Steiner point (an off-centre, else the circumcentre
+    /// or the centroid, none encroaching a constrained segment), refining
+    /// below the spacing field where the geometry needs it. 0 turns the
+    /// guarantee off;
+    /// otherwise in [20, 34]. Default: 30.
+    pub min_angle: f64,
 }
 
 impl Default for Options {
@@ -154,6 +152,7 @@ impl Default for Options {
             threads: 0,
             domains: Vec::new(),
             gradation: 0.2,
+            min_angle: 30.0,
         }
     }
 }
@@ -210,6 +209,10 @@ impl Options {
         let g = self.gradation;
         if !(g == 0.0 || (g > 0.0 && g <= 10.0)) {
             return bad("gradation", g, "must be 0 (off) or in (0, 10]");
+        }
+        let a = self.min_angle;
+        if !(a == 0.0 || (20.0..=34.0).contains(&a)) {
+            return bad("min_angle", a, "must be 0 (off) or in [20, 34] degrees");
         }
         Ok(())
     }

@@ -9,46 +9,9 @@ use crate::boundary::Boundary;
 use crate::error::MeshError;
 use crate::geometry::ValidGeometry;
 use crate::predicates::{orient2d, LocalFrame, Orientation};
+use crate::spacing::SpacingField;
 use crate::triangulation::{Triangulation, NO_VERTEX, RECTANGLE_VERTICES};
 use std::collections::BTreeMap;
-
-/// Nodes per unit of the integral of 1/h^2 over a domain: an equilateral
-/// mesh of edge h has 2 / (sqrt(3) h^2) nodes per unit area (each node
-/// carries two triangles of area sqrt(3) h^2 / 4). psmesh's direct method
-/// with the default alpha comes within a few per cent of it (on the unit
-/// square with spacing 0.01: 11,5xx nodes predicted, see the tests).
-pub const NODES_PER_INVERSE_SQUARE_SPACING: f64 = 1.154_700_538_379_251_5;
-
-/// The integral of 1/h^2 over a triangle of area `area` on which h is linear
-/// between the corner values `h`: by the Hermite-Genocchi formula it is
-/// 2 `area` times the second divided difference of -ln at the corner
-/// values (finite and only logarithmic when a corner value goes to 0, as
-/// for a spacing graded to a point). Infinite when a spacing is not positive.
-pub fn inverse_square_integral(area: f64, h: [f64; 3]) -> f64 {
-    let mut h = h;
-    if !h.iter().all(|&x| x > 0.0) {
-        return f64::INFINITY;
-    }
-    h.sort_by(f64::total_cmp);
-    let [a, b, c] = h;
-    // First divided difference of -ln: -ln(y / x) / (y - x), computed with
-    // ln_1p so that close values do not cancel.
-    let first = |x: f64, y: f64| {
-        let d = y - x;
-        if d <= 0.0 {
-            -1.0 / x
-        } else {
-            -(d / x).ln_1p() / d
-        }
-    };
-    let second = if c - a <= 1e-6 * a {
-        // Nearly constant: -ln'' = 1 / h^2, halved by the divided difference.
-        0.5 / (a * c)
-    } else {
-        (first(b, c) - first(a, b)) / (c - a)
-    };
-    (2.0 * area.abs() * second).max(0.0)
-}
 
 /// The expected number of nodes on the boundary, before any point is placed:
 /// for every edge of the global edge graph the integral of 1/h along its
@@ -88,12 +51,11 @@ pub(super) fn expected_boundary_nodes(
     along + valid.points.len() as f64
 }
 
-/// The expected number of nodes of the finished mesh, from the recovered
-/// table: its vertices, plus for every triangle of a domain the integral of
-/// 1/h^2 over it (h linear between its corners' spacings, which is how eq.
-/// (11) spreads the spacing inside) times
-/// [`NODES_PER_INVERSE_SQUARE_SPACING`].
-pub(super) fn expected_nodes(tri: &Triangulation) -> f64 {
+/// A lower bound of the nodes of the finished mesh, from the recovered
+/// table alone (before the field, which only lowers spacings): its
+/// vertices plus the integral of 1/h^2 over its triangles, h linear
+/// between their corners, times 2 / sqrt(3).
+pub(super) fn expected_nodes_of_table(tri: &Triangulation) -> f64 {
     let interior: f64 = tri
         .live_triangles()
         .filter(|&t| tri.domain(t) != 0)
@@ -101,32 +63,37 @@ pub(super) fn expected_nodes(tri: &Triangulation) -> f64 {
             let [a, b, c] = tri.corners(t);
             let v = tri.triangle(t).v;
             let area = 0.5 * (b - a).perp_dot(c - a);
-            inverse_square_integral(area, v.map(|v| tri.spacing(v)))
+            crate::spacing::inverse_square_integral(area, v.map(|v| tri.spacing(v)))
         })
         .sum();
     let present = tri.vertex_count() - RECTANGLE_VERTICES as usize;
-    present as f64 + NODES_PER_INVERSE_SQUARE_SPACING * interior
+    present as f64 + 2.0 / 3f64.sqrt() * interior
+}
+
+/// The expected number of nodes of the finished mesh: the recovered
+/// table's vertices plus half the field's ideal triangle count over every
+/// domain (an ideal mesh has two triangles per node).
+pub(super) fn expected_nodes(tri: &Triangulation, field: &SpacingField) -> f64 {
+    let present = tri.vertex_count() - RECTANGLE_VERTICES as usize;
+    present as f64 + 0.5 * field.ideal_triangles(&[])
 }
 
 /// The interior node budget of every domain: the nodes the budget leaves
 /// after the boundary stage, shared out in proportion to the nodes each
-/// domain is expected to need (the integral of 1/h^2 over it), so that a
+/// domain is expected to need (the field's ideal count in it), so that a
 /// domain's budget depends only on the whole model and not on which
 /// domains a run meshes.
 pub(super) fn interior_budgets(
     tri: &Triangulation,
+    field: &SpacingField,
     valid: &ValidGeometry,
     max_vertices: usize,
 ) -> BTreeMap<i32, usize> {
-    let mut expected: BTreeMap<i32, f64> = valid.domains.iter().map(|d| (d.id, 0.0)).collect();
-    for t in tri.live_triangles() {
-        if let Some(e) = expected.get_mut(&tri.domain(t)) {
-            let [a, b, c] = tri.corners(t);
-            let v = tri.triangle(t).v;
-            let area = 0.5 * (b - a).perp_dot(c - a);
-            *e += inverse_square_integral(area, v.map(|v| tri.spacing(v)));
-        }
-    }
+    let expected: BTreeMap<i32, f64> = valid
+        .domains
+        .iter()
+        .map(|d| (d.id, field.ideal_triangles(&[d.id])))
+        .collect();
     let total: f64 = expected.values().sum();
     let room = max_vertices.saturating_sub(tri.vertex_count()) as f64;
     expected
@@ -178,24 +145,8 @@ pub(super) fn to_user_frame(
     boundary: &Boundary,
     valid: &ValidGeometry,
     frame: &LocalFrame,
-    spacing_factor: f64,
+    field: &SpacingField,
 ) -> Result<(), MeshError> {
-    // An input point whose spacing no stage changed gets the user's value
-    // back exactly (the frame keeps a spacing to SPACING_BITS bits).
-    let mut exact_spacing: Vec<(u32, f64)> = Vec::new();
-    for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
-        let local = local_of_global
-            .get(v as usize)
-            .copied()
-            .unwrap_or(NO_VERTEX);
-        if v == NO_VERTEX || local == NO_VERTEX {
-            continue;
-        }
-        let user = valid.points[i].spacing * spacing_factor;
-        if tri.spacing(local) == frame.length_to_local(user) {
-            exact_spacing.push((local, user));
-        }
-    }
     for v in 0..tri.vertex_count() as u32 {
         let [x, y] = frame.to_user(tri.point(v));
         tri.set_position(v, DVec2::new(x, y) * frame.user_scale);
@@ -210,8 +161,11 @@ pub(super) fn to_user_frame(
             tri.set_position(local, DVec2::new(p.x, p.y) * frame.user_scale);
         }
     }
-    tri.scale_spacing(frame.length);
-    for (v, user) in exact_spacing {
+    // A spacing equal to an input's local spacing (an input point whose
+    // spacing no limit lowered, a constant field) gets the user's value back
+    // exactly (the frame keeps a spacing to SPACING_BITS bits).
+    for v in 0..tri.vertex_count() as u32 {
+        let user = field.to_user_spacing(tri.spacing(v));
         tri.set_spacing(v, user);
     }
     for t in tri.live_triangles() {

@@ -282,13 +282,13 @@ fn catches_wrong_euler_characteristic() {
 fn catches_close_nodes_along_an_edge_and_off_the_edges() {
     let (m, _) = square();
     let m = Mesh {
-        node_spacing: vec![2.5; 4],
+        node_spacing: vec![5.0; 4],
         ..m
     };
     expect_err(check_min_node_distance(&m), "edge 0-1");
     // Kite nodes 2 and 3 are 1 apart and not joined by an edge: only the
-    // grid search can find them (edges are >= 1.118 long, 0.5 x 2.2 = 1.1).
-    let (m, _) = kite(true, 2.2);
+    // grid search can find them (edges are >= 1.118 long, 0.25 x 4.4 = 1.1).
+    let (m, _) = kite(true, 4.4);
     expect_err(
         check_min_node_distance(&m),
         "nodes 2 [1.0, 0.5] and 3 [1.0, -0.5]",
@@ -301,7 +301,7 @@ fn catches_close_nodes_along_an_edge_and_off_the_edges() {
 fn grid_search_handles_graded_spacing() {
     // A row of nodes with spacing growing 1.5x per node; gaps equal to the
     // left node's spacing, so the pair rule holds everywhere, except one pair
-    // squeezed to 0.4 x the smaller spacing.
+    // squeezed to 0.2 x the smaller spacing.
     let mut nodes = Vec::new();
     let mut spacing = Vec::new();
     let (mut x, mut s) = (0.0, 0.01);
@@ -330,7 +330,7 @@ fn grid_search_handles_graded_spacing() {
     };
     check_min_node_distance(&far(m.clone())).unwrap();
     let mut squeezed = m;
-    squeezed.nodes[11][0] = squeezed.nodes[10][0] + 0.4 * squeezed.node_spacing[10];
+    squeezed.nodes[11][0] = squeezed.nodes[10][0] + 0.2 * squeezed.node_spacing[10];
     expect_err(check_min_node_distance(&far(squeezed)), "nodes 10");
 }
 

@@ -10,6 +10,8 @@
 //! reads as a bug report.
 #![allow(dead_code)] // each test binary uses a different subset
 
+pub mod awkward;
+
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
@@ -768,7 +770,7 @@ pub fn check_delaunay(mesh: &Mesh) -> Result<(), String> {
     p.finish()
 }
 
-/// No two nodes are closer than 0.5 x the smaller of their spacings: first
+/// No two nodes are closer than 0.25 x the smaller of their spacings: first
 /// along every mesh edge, then over all pairs with a grid per spacing level
 /// (not O(n^2)). Node i only has to look within r_i = 0.5 s_i, and only for
 /// nodes with r_j >= r_i; nodes are bucketed by level L = floor(log2(s / s_min))
@@ -776,11 +778,15 @@ pub fn check_delaunay(mesh: &Mesh) -> Result<(), String> {
 /// node i looks at 3 x 3 cells of each level >= its own.
 pub fn check_min_node_distance(mesh: &Mesh) -> Result<(), String> {
     check_arrays(mesh)?;
-    let mut p = Problems::new("no two nodes closer than 0.5 x the smaller spacing");
+    // The interior methods keep 0.55-0.6 x the spacing and smoothing 0.5 x
+    // (of the spacing when the node moved; a node's spacing is the field at
+    // its final position); the quality guarantee may refine to 0.3 x the
+    // field where the geometry needs it.
+    let mut p = Problems::new("no two nodes closer than 0.25 x the smaller spacing");
     let s = &mesh.node_spacing;
     let close = |i: usize, j: usize| {
         let d = dist(mesh.nodes[i], mesh.nodes[j]);
-        (d < 0.5 * s[i].min(s[j])).then_some(d)
+        (d < 0.25 * s[i].min(s[j])).then_some(d)
     };
     let mut reported: HashSet<(u32, u32)> = HashSet::new();
     for (a, b) in triangle_edges(mesh) {
@@ -882,6 +888,35 @@ pub fn check_embedded_points_are_nodes(mesh: &Mesh, geometry: &Geometry) -> Resu
 /// Runs every checker and reports all failures together.
 pub fn verify_mesh(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
     verify_mesh_with(mesh, geometry, true)
+}
+
+/// [`verify_mesh`], with the minimum-node-distance invariant left out when
+/// the geometry has a corner sharper than 30 degrees (inside or outside a
+/// domain: the two edges of a narrow notch are close across it too).
+#[allow(dead_code)]
+pub fn verify_mesh_at_corners(mesh: &Mesh, geometry: &Geometry) -> Result<(), String> {
+    verify_mesh_with(mesh, geometry, sharpest_corner_deg(geometry) >= 30.0)
+}
+
+/// The smallest angle, degrees, between the two edges at a ring corner of
+/// the geometry (the same for a 2-degree wedge and a 2-degree notch).
+pub fn sharpest_corner_deg(geometry: &Geometry) -> f64 {
+    let mut sharpest = 180.0f64;
+    for domain in &geometry.domains {
+        for ring in &domain.rings {
+            let n = ring.points.len();
+            for k in 0..n {
+                let p = |i: usize| geometry.points[ring.points[i % n] as usize];
+                let (a, b, c) = (p(k + n - 1), p(k), p(k + 1));
+                let (u, v) = ([a.x - b.x, a.y - b.y], [c.x - b.x, c.y - b.y]);
+                let angle = (u[0] * v[1] - u[1] * v[0])
+                    .abs()
+                    .atan2(u[0] * v[0] + u[1] * v[1]);
+                sharpest = sharpest.min(angle.to_degrees());
+            }
+        }
+    }
+    sharpest
 }
 
 /// [`verify_mesh`], with the minimum-node-distance invariant left out when

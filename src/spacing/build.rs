@@ -1,0 +1,403 @@
+//! Building the spacing field from the boundary stage's table: the local
+//! feature size at its nodes, the gradation on its edges, and the
+//! refinement that lets the linear interpolant carry the gradation.
+//!
+//! ```text
+//!   recovered table          feature size          graded, refined
+//!   (boundary nodes,    ->   h_i <- min(h_i,   ->  centroids of triangles
+//!    wells, domains)         dist to the           larger than h / g, then
+//!                            nearest feature       h_i <- min_j h_j + g d(i, j)
+//!                            not incident)         again, until none is
+//! ```
+
+use std::collections::HashMap;
+
+use glam::DVec2;
+
+use super::{SpacingField, StartGrid, NONE};
+use crate::error::MeshError;
+use crate::grading::grade_spacing;
+use crate::triangulation::{Location, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR};
+
+/// What boundary feature a vertex of the boundary stage's table lies on,
+/// for the local feature size: two features limit each other's spacing
+/// unless they are incident (the same, or a point and an edge that ends
+/// there, or two edges that share an end).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Feature {
+    /// Not a boundary feature (a rectangle corner, a removed vertex).
+    None,
+    /// An input point (a data point of a ring or a line, or a well).
+    Point(u32),
+    /// A point inside a graph edge.
+    Edge {
+        /// The edge, an index into `ValidGeometry::edges`.
+        edge: u32,
+        /// The input points it runs between.
+        ends: [u32; 2],
+    },
+}
+
+impl Feature {
+    /// True when the two features do not limit each other.
+    fn incident(self, other: Feature) -> bool {
+        match (self, other) {
+            (Feature::None, _) | (_, Feature::None) => true,
+            (Feature::Point(i), Feature::Point(j)) => i == j,
+            (Feature::Point(i), Feature::Edge { ends, .. })
+            | (Feature::Edge { ends, .. }, Feature::Point(i)) => ends.contains(&i),
+            (Feature::Edge { edge: e, ends: a }, Feature::Edge { edge: f, ends: b }) => {
+                e == f || a.iter().any(|x| b.contains(x))
+            }
+        }
+    }
+}
+
+/// The feature size lowers a node's spacing by at most this factor: a
+/// feature far below the spacing (a sliver of a domain, two points an
+/// ulp apart) is meshed at 1/64 of the spacing, not resolved.
+const MAX_FEATURE_REFINEMENT: f64 = 64.0;
+
+/// A background triangle is refined when its longest side is above this
+/// times h_min / g (h_min its smallest corner spacing): the cone
+/// h_j + g |x - x_j| then differs from its linear interpolant by at most
+/// about an eighth of h over the triangle.
+const REFINE_SIZE_OVER_GRADED: f64 = 1.0;
+
+/// ... and above this times h_min: smaller triangles are the mesh's own
+/// business (the interior methods resolve the field there).
+const REFINE_SIZE_OVER_SPACING: f64 = 3.0;
+
+/// The cones bend the field in a triangle when they fall below this
+/// times its linear interpolant at the centroid.
+const BENDS: f64 = 0.98;
+
+/// Most refinement rounds of the background between two gradings.
+const MAX_ROUNDS: usize = 64;
+
+/// Most gradings of the background (each followed by refinement rounds).
+const MAX_GRADINGS: usize = 6;
+
+/// Builds the field from `tri`, the boundary stage's table after recovery
+/// (every live triangle tagged with its domain), whose vertex spacings are
+/// the boundary's (eq. (6)) and the wells'. `features[v]` is the feature of
+/// vertex v and `segment_features` the feature of every constrained
+/// segment (by its end vertices, lower id first); `gradation` is g (0: no
+/// gradation limit); at most `max_new` background nodes are added by the
+/// refinement (the field is then coarser where the budget stopped it, still
+/// well defined). The field has no frame for user-unit queries until
+/// [`SpacingField::set_frame`].
+pub fn build_field(
+    tri: &Triangulation,
+    features: &[Feature],
+    segment_features: &HashMap<(u32, u32), Feature>,
+    gradation: f64,
+    max_new: usize,
+) -> Result<SpacingField, MeshError> {
+    let mut background = tri.clone();
+    limit_by_feature_size(&mut background, features, segment_features);
+    grade_spacing(&mut background, gradation);
+    if gradation > 0.0 {
+        refine(&mut background, gradation, max_new)?;
+    }
+    Ok(flatten(&background))
+}
+
+/// Lowers every node's spacing to the local feature size there, measured
+/// on the table: the length of each side between nodes of features that
+/// are not incident, and the distance from a node to each constrained side
+/// of its triangles whose feature is not incident to the node's. (The
+/// nearest feature of a node is seen from it in the constrained Delaunay
+/// triangulation of the features, up to the triangles around it.)
+fn limit_by_feature_size(
+    tri: &mut Triangulation,
+    features: &[Feature],
+    segment_features: &HashMap<(u32, u32), Feature>,
+) {
+    let feature = |v: u32| features.get(v as usize).copied().unwrap_or(Feature::None);
+    let mut size = vec![f64::INFINITY; tri.vertex_count()];
+    for t in tri.live_triangles() {
+        if tri.domain(t) == 0 {
+            continue;
+        }
+        let v = tri.triangle(t).v;
+        let p = v.map(|u| tri.point(u));
+        for i in 0..3 {
+            let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
+            let (pa, pb) = (p[(i + 1) % 3], p[(i + 2) % 3]);
+            if !feature(a).incident(feature(b)) {
+                let d = pa.distance(pb);
+                size[a as usize] = size[a as usize].min(d);
+                size[b as usize] = size[b as usize].min(d);
+            }
+            if tri.edge_flags(t, i) & CONSTRAINED != 0 {
+                let key = (a.min(b), a.max(b));
+                let side = segment_features.get(&key).copied().unwrap_or(Feature::None);
+                let apex = v[i];
+                if !feature(apex).incident(side) {
+                    let d = super::segment_distance(p[i], pa, pb);
+                    size[apex as usize] = size[apex as usize].min(d);
+                }
+            }
+        }
+    }
+    for (v, &s) in size.iter().enumerate() {
+        let own = tri.spacing(v as u32);
+        let limited = s.max(own / MAX_FEATURE_REFINEMENT);
+        if limited.is_finite() && limited > 0.0 && limited < own {
+            tri.set_spacing(v as u32, limited);
+        }
+    }
+}
+
+/// Refines the background in rounds: every triangle larger than the
+/// graded spacing allows (see [`REFINE_SIZE_OVER_GRADED`]) gets its
+/// centroid, with the spacing min(linear, the corners' cones), and the
+/// gradation is applied again. Each round's points are chosen on the
+/// round's table and inserted in the order of their coordinates.
+fn refine(tri: &mut Triangulation, gradation: f64, max_new: usize) -> Result<(), MeshError> {
+    let mut added = 0usize;
+    for _ in 0..MAX_GRADINGS {
+        refine_rounds(tri, gradation, max_new, &mut added)?;
+        if grade_spacing(tri, gradation) == 0 || added >= max_new {
+            break;
+        }
+    }
+    Ok(())
+}
+
+/// Rounds of [`refine`] on the spacings as they stand (each new point gets
+/// min(linear, the corners' cones): the gradation within its triangle).
+fn refine_rounds(
+    tri: &mut Triangulation,
+    gradation: f64,
+    max_new: usize,
+    added: &mut usize,
+) -> Result<(), MeshError> {
+    for _ in 0..MAX_ROUNDS {
+        let mut candidates: Vec<(DVec2, f64, u32)> = Vec::new();
+        for t in tri.live_triangles() {
+            if tri.domain(t) == 0 {
+                continue;
+            }
+            let v = tri.triangle(t).v;
+            let p = v.map(|u| tri.point(u));
+            let h = v.map(|u| tri.spacing(u));
+            let h_min = h[0].min(h[1]).min(h[2]);
+            let longest = p[0]
+                .distance(p[1])
+                .max(p[1].distance(p[2]))
+                .max(p[2].distance(p[0]));
+            let limit =
+                (REFINE_SIZE_OVER_GRADED * h_min / gradation).max(REFINE_SIZE_OVER_SPACING * h_min);
+            if longest <= limit {
+                continue;
+            }
+            // Only where the limit bends the field: the corners' cones
+            // below the linear interpolant at the centroid.
+            let m = (p[0] + p[1] + p[2]) / 3.0;
+            let linear = (h[0] + h[1] + h[2]) / 3.0;
+            let cone = (0..3)
+                .map(|k| h[k] + gradation * m.distance(p[k]))
+                .fold(f64::INFINITY, f64::min);
+            if cone >= BENDS * linear {
+                continue;
+            }
+            candidates.push((m, cone, t));
+        }
+        if candidates.is_empty() || *added >= max_new {
+            break;
+        }
+        candidates.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
+        candidates.truncate(max_new - *added);
+        for (m, h, t) in candidates {
+            if !m.is_finite() {
+                continue;
+            }
+            // The centroid lies in its triangle unless an earlier point of
+            // the round changed it: walk from there.
+            let location = if tri.triangle(t).is_alive() {
+                tri.locate_from(m, t)
+            } else {
+                tri.locate(m)
+            };
+            let found = match location {
+                Location::Inside(u) | Location::OnEdge(u, _) => u,
+                Location::OnVertex(_) | Location::Outside => continue,
+            };
+            if tri.domain(found) == 0 {
+                continue;
+            }
+            let v = tri.push_vertex(m, h, VertexKind::Interior);
+            tri.insert_vertex_in(v, found)
+                .map_err(|_| MeshError::Internal {
+                    stage: "spacing field",
+                    detail: format!(
+                        "a background point at ({}, {}) could not be inserted",
+                        m.x, m.y
+                    ),
+                })?;
+            *added += 1;
+        }
+    }
+    Ok(())
+}
+
+/// The compact, read-only form of a refined background.
+fn flatten(tri: &Triangulation) -> SpacingField {
+    let mut local_of_vertex = vec![NONE; tri.vertex_count()];
+    let mut local_of_triangle = vec![NONE; tri.triangle_slots()];
+    let mut points = Vec::new();
+    let mut values = Vec::new();
+    let mut kept = Vec::new();
+    for t in tri.live_triangles() {
+        if tri.domain(t) == 0 {
+            continue;
+        }
+        local_of_triangle[t as usize] = kept.len() as u32;
+        kept.push(t);
+        for &v in &tri.triangle(t).v {
+            if local_of_vertex[v as usize] == NONE {
+                local_of_vertex[v as usize] = points.len() as u32;
+                points.push(tri.point(v));
+                values.push(tri.spacing(v));
+            }
+        }
+    }
+    let triangles: Vec<[u32; 3]> = kept
+        .iter()
+        .map(|&t| tri.triangle(t).v.map(|v| local_of_vertex[v as usize]))
+        .collect();
+    let neighbors: Vec<[u32; 3]> = kept
+        .iter()
+        .map(|&t| {
+            tri.triangle(t).n.map(|n| {
+                if n == NO_NEIGHBOR {
+                    NONE
+                } else {
+                    local_of_triangle[n as usize]
+                }
+            })
+        })
+        .collect();
+    let domain: Vec<i32> = kept.iter().map(|&t| tri.domain(t)).collect();
+    let constant = match values.first() {
+        Some(&first) if values.iter().all(|v| v.to_bits() == first.to_bits()) => Some(first),
+        _ => None,
+    };
+    let mut field = SpacingField {
+        constant,
+        points,
+        values,
+        triangles,
+        neighbors,
+        domain,
+        grid: StartGrid::default(),
+        frame: None,
+        exact: Vec::new(),
+    };
+    field.grid = start_grid(&field);
+    field
+}
+
+/// Most cells of the grid.
+const MAX_GRID_CELLS: usize = 1 << 20;
+
+/// The grid of `field`'s triangles: about one cell per two triangles, each
+/// triangle listed in every cell its bounding box meets.
+fn start_grid(field: &SpacingField) -> StartGrid {
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for &p in &field.points {
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    if field.triangles.is_empty() || !(lo.is_finite() && hi.is_finite()) {
+        return StartGrid {
+            lo: DVec2::ZERO,
+            cell: 1.0,
+            nx: 1,
+            ny: 1,
+            start: vec![0, 0],
+            items: Vec::new(),
+        };
+    }
+    let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
+    let cells = (field.triangles.len() / 2).clamp(1, MAX_GRID_CELLS) as f64;
+    let cell = (size.x * size.y / cells)
+        .sqrt()
+        .max(size.max_element() / 1024.0);
+    let nx = ((size.x / cell).ceil() as usize).clamp(1, 1024);
+    let ny = ((size.y / cell).ceil() as usize).clamp(1, 1024);
+    let mut grid = StartGrid {
+        lo,
+        cell,
+        nx,
+        ny,
+        start: vec![0; nx * ny + 1],
+        items: Vec::new(),
+    };
+    // The cells a triangle meets, row by row: its x extent within each
+    // row's band (vertices inside the band, edges crossing its lines), so
+    // that a long thin triangle is listed along itself, not over its box.
+    let rows_of = |grid: &StartGrid, t: &[u32; 3], visit: &mut dyn FnMut(usize)| {
+        let p = t.map(|v| field.points[v as usize]);
+        let (_, j0) = grid.cell_coords(p[0].min(p[1]).min(p[2]));
+        let (_, j1) = grid.cell_coords(p[0].max(p[1]).max(p[2]));
+        for j in j0..=j1 {
+            let y0 = grid.lo.y + j as f64 * grid.cell;
+            let y1 = y0 + grid.cell;
+            let (mut x_lo, mut x_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            let mut take = |x: f64| {
+                x_lo = x_lo.min(x);
+                x_hi = x_hi.max(x);
+            };
+            for k in 0..3 {
+                let (a, b) = (p[k], p[(k + 1) % 3]);
+                if a.y >= y0 && a.y <= y1 {
+                    take(a.x);
+                }
+                for y in [y0, y1] {
+                    if (a.y - y) * (b.y - y) < 0.0 {
+                        take(a.x + (b.x - a.x) * ((y - a.y) / (b.y - a.y)));
+                    }
+                }
+            }
+            if j == j0 || j == j1 {
+                // The rows at the ends also take the vertices clamped into them.
+                for q in p {
+                    let (_, jq) = grid.cell_coords(q);
+                    if jq == j {
+                        take(q.x);
+                    }
+                }
+            }
+            if x_lo > x_hi {
+                continue;
+            }
+            let (i0, _) = grid.cell_coords(DVec2::new(x_lo, y0));
+            let (i1, _) = grid.cell_coords(DVec2::new(x_hi, y0));
+            for i in i0.saturating_sub(1)..=(i1 + 1).min(grid.nx - 1) {
+                visit(j * grid.nx + i);
+            }
+        }
+    };
+    let mut counts = vec![0u32; nx * ny + 1];
+    for t in &field.triangles {
+        rows_of(&grid, t, &mut |c| counts[c + 1] += 1);
+    }
+    for c in 0..nx * ny {
+        counts[c + 1] += counts[c];
+    }
+    let mut fill: Vec<u32> = counts[..nx * ny].to_vec();
+    let mut items = vec![0u32; counts[nx * ny] as usize];
+    for (k, t) in field.triangles.iter().enumerate() {
+        rows_of(&grid, t, &mut |c| {
+            items[fill[c] as usize] = k as u32;
+            fill[c] += 1;
+        });
+    }
+    grid.start = counts;
+    grid.items = items;
+    grid
+}

@@ -1,0 +1,415 @@
+//! The spacing field h(x): one definition, built once per run from the
+//! boundary stage's table and queried by every later stage (boundary
+//! re-discretisation, every interior method, the clean-up and the
+//! guarantee refinement, the output), written by none of them.
+//!
+//! Its definition (ARCHITECTURE.md, "The spacing field"):
+//!
+//! 1. the boundary nodes carry the spacing eq. (6) gives along each edge
+//!    (linear in the data points' spacings, equidistributed), the wells
+//!    their own;
+//! 2. a node's spacing is limited by the local feature size: the distance
+//!    to the nearest boundary feature (a data point, or an edge) that is not
+//!    incident to the node's own (`build::feature_size`);
+//! 3. inside, h is the linear interpolation of the node spacings over the
+//!    constrained Delaunay triangulation of the boundary nodes and the wells
+//!    (the table after boundary recovery, frozen as the *background*);
+//! 4. then limited by the gradation g: the node spacings are lowered to
+//!    `min_j (h_j + g d(i, j))` along the background's edges, and the
+//!    background is refined (centroids of the triangles larger than
+//!    h / g) until that limit is carried by its nodes, so the linear
+//!    interpolant grows by about g per unit length away from a fine
+//!    feature and never jumps.
+//!
+//! The background depends on the geometry alone, not on any insertion
+//! order: the same point gets the same spacing whatever the interior
+//! method, the thread count or the domains a run meshes. Where every node
+//! has the same spacing the field is that constant, exactly.
+//!
+//! Queries test the triangle of the last query ([`FieldCursor`]), then the
+//! triangles a uniform grid lists for the point's cell; a point outside
+//! the background (a curve bulging past its chord) gets the value at the
+//! nearest point of the nearest triangle.
+
+mod build;
+
+pub use build::{build_field, Feature};
+
+use glam::DVec2;
+
+use crate::predicates::{orient2d, LocalFrame, Orientation};
+
+/// No triangle (a link on the background's boundary).
+const NONE: u32 = u32::MAX;
+
+/// The spacing field of one run, in the local frame (see
+/// [`crate::predicates::LocalFrame`]), with the change to the user's frame
+/// for queries in user coordinates.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SpacingField {
+    /// The value everywhere, when every background node has the same one.
+    constant: Option<f64>,
+    /// Background node positions (local frame).
+    points: Vec<DVec2>,
+    /// Background node spacings (local units), after every limit.
+    values: Vec<f64>,
+    /// Background triangles, counter-clockwise.
+    triangles: Vec<[u32; 3]>,
+    /// `neighbors[t][i]`: the triangle across the side opposite corner i.
+    neighbors: Vec<[u32; 3]>,
+    /// Domain id of every background triangle.
+    domain: Vec<i32>,
+    /// Start triangles of the walks, one per grid cell.
+    grid: StartGrid,
+    /// The frame the field is made in (queries in user coordinates go
+    /// through it).
+    frame: Option<LocalFrame>,
+    /// (local spacing bits, user spacing) of the input spacings, sorted: a
+    /// value equal to an input's local spacing is that input's spacing in
+    /// user units, exactly (the frame keeps 40 bits of a spacing).
+    exact: Vec<(u64, f64)>,
+}
+
+/// A uniform grid over the background's box listing, per cell, the
+/// triangles whose bounding box meets it (compressed rows:
+/// `start[c]..start[c + 1]` into `items`): where a walk from a hint is
+/// blocked by a hole or a concave boundary, the cell's list is searched.
+#[derive(Debug, Clone, PartialEq, Default)]
+struct StartGrid {
+    lo: DVec2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl StartGrid {
+    fn cell_coords(&self, p: DVec2) -> (usize, usize) {
+        let fx = ((p.x - self.lo.x) / self.cell).floor();
+        let fy = ((p.y - self.lo.y) / self.cell).floor();
+        let i = if fx.is_finite() {
+            fx.clamp(0.0, (self.nx - 1) as f64) as usize
+        } else {
+            0
+        };
+        let j = if fy.is_finite() {
+            fy.clamp(0.0, (self.ny - 1) as f64) as usize
+        } else {
+            0
+        };
+        (i, j)
+    }
+
+    fn items(&self, i: usize, j: usize) -> &[u32] {
+        let c = j * self.nx + i;
+        &self.items[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+}
+
+/// Where a point was found.
+enum Walk {
+    /// `p` is in (or on the boundary of) this triangle.
+    Inside(u32),
+    /// `p` is outside the background; this is the last triangle reached.
+    Outside(u32),
+}
+
+impl SpacingField {
+    /// The value everywhere, local units, when the field is constant.
+    pub fn constant_value(&self) -> Option<f64> {
+        self.constant
+    }
+
+    /// The spacing at `p` (local frame and units), starting the walk at
+    /// `hint` and leaving there the triangle found.
+    pub fn at(&self, p: DVec2, hint: &mut u32) -> f64 {
+        if let Some(c) = self.constant {
+            return c;
+        }
+        if self.triangles.is_empty() || !p.is_finite() {
+            return self.values.iter().copied().fold(f64::INFINITY, f64::min);
+        }
+        let t = match self.locate(p, *hint) {
+            Walk::Inside(t) => t,
+            Walk::Outside(t) => t,
+        };
+        *hint = t;
+        self.interpolate(t, p)
+    }
+
+    /// The spacing at `(x, y)` in the user's coordinates, in user units:
+    /// the value a node there is given (the VTU's `spacing` array).
+    pub fn at_user(&self, x: f64, y: f64) -> f64 {
+        let Some(frame) = self.frame else {
+            return f64::NAN;
+        };
+        let mut hint = NONE;
+        self.to_user_spacing(self.at(frame.to_local(x, y), &mut hint))
+    }
+
+    /// A local spacing of this field in user units: an input spacing's
+    /// exact user value where it is one, else scaled by the frame.
+    pub fn to_user_spacing(&self, local: f64) -> f64 {
+        let bits = local.to_bits();
+        match self.exact.binary_search_by_key(&bits, |&(b, _)| b) {
+            Ok(k) => self.exact[k].1,
+            Err(_) => self.frame.map_or(local, |f| f.length_to_user(local)),
+        }
+    }
+
+    /// Sets the frame and the input spacings (user units) whose exact
+    /// values the user-unit queries give back.
+    pub fn set_frame(&mut self, frame: LocalFrame, input_spacings: impl Iterator<Item = f64>) {
+        let mut exact: Vec<(u64, f64)> = input_spacings
+            .filter(|s| s.is_finite() && *s > 0.0)
+            .map(|s| (frame.length_to_local(s).to_bits(), s))
+            .collect();
+        // Two user values with one local value: the smaller, deterministically.
+        exact.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        exact.dedup_by_key(|e| e.0);
+        self.frame = Some(frame);
+        self.exact = exact;
+    }
+
+    /// Smallest and largest node spacing of the background triangles of
+    /// `domain` (local units); `None` when it has none.
+    pub fn range_in_domain(&self, domain: i32) -> Option<(f64, f64)> {
+        if let Some(c) = self.constant {
+            return Some((c, c));
+        }
+        let mut range: Option<(f64, f64)> = None;
+        for (t, tri) in self.triangles.iter().enumerate() {
+            if self.domain[t] != domain {
+                continue;
+            }
+            for &v in tri {
+                let h = self.values[v as usize];
+                range = Some(match range {
+                    None => (h, h),
+                    Some((lo, hi)) => (lo.min(h), hi.max(h)),
+                });
+            }
+        }
+        range
+    }
+
+    /// The number of triangles an ideal mesh of the field has in the
+    /// domains `domains` (all when empty): the integral of
+    /// 4 / (sqrt(3) h^2) over the background triangles, h linear in each
+    /// (the same number in any frame). The background covers the domains
+    /// as the boundary stage found them, curves by their chords.
+    pub fn ideal_triangles(&self, domains: &[i32]) -> f64 {
+        let mut total = 0.0;
+        for (t, tri) in self.triangles.iter().enumerate() {
+            if !domains.is_empty() && !domains.contains(&self.domain[t]) {
+                continue;
+            }
+            let [a, b, c] = tri.map(|v| self.points[v as usize]);
+            let area = 0.5 * (b - a).perp_dot(c - a);
+            total += inverse_square_integral(area, tri.map(|v| self.values[v as usize]));
+        }
+        total * 4.0 / 3f64.sqrt()
+    }
+
+    /// Number of background nodes.
+    pub fn background_nodes(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Number of background triangles.
+    pub fn background_triangles(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// Linear interpolation in triangle `t`, the corners taken in the
+    /// order of their coordinates so that the arithmetic does not depend on
+    /// how the triangle is numbered. A point outside `t` (a boundary point a
+    /// rounding error outside, a curve bulging past its chord) or in a
+    /// triangle too flat for its barycentric weights takes the value at the
+    /// nearest point of `t`'s sides, linear along that side.
+    fn interpolate(&self, t: u32, p: DVec2) -> f64 {
+        let mut corners = self.triangles[t as usize];
+        corners.sort_by(|&u, &v| {
+            let (a, b) = (self.points[u as usize], self.points[v as usize]);
+            a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y))
+        });
+        let q = corners.map(|v| self.points[v as usize]);
+        let h = corners.map(|v| self.values[v as usize]);
+        if h[0].to_bits() == h[1].to_bits() && h[1].to_bits() == h[2].to_bits() {
+            return h[0]; // constant over the triangle: exactly that value
+        }
+        if let Some(k) = q.iter().position(|&c| c == p) {
+            return h[k]; // at a node: its value exactly
+        }
+        let [a, b, c] = q;
+        let total = (b - a).perp_dot(c - a);
+        let longest = a
+            .distance_squared(b)
+            .max(b.distance_squared(c))
+            .max(c.distance_squared(a));
+        if total.abs() > 1e-9 * longest && self.contains(t, p) {
+            let w = [
+                (b - p).perp_dot(c - p) / total,
+                (c - p).perp_dot(a - p) / total,
+                (a - p).perp_dot(b - p) / total,
+            ];
+            let value = w[0] * h[0] + w[1] * h[1] + w[2] * h[2];
+            let lo = h[0].min(h[1]).min(h[2]);
+            let hi = h[0].max(h[1]).max(h[2]);
+            return value.clamp(lo, hi);
+        }
+        // The nearest point of the sides (ties to the first side).
+        let mut best = (f64::INFINITY, h[0]);
+        for (i, j) in [(0, 1), (1, 2), (0, 2)] {
+            let (u, w) = (q[i], q[j]);
+            let uw = w - u;
+            let l2 = uw.length_squared();
+            let s = if l2 > 0.0 {
+                ((p - u).dot(uw) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let d = p.distance_squared(u + s * uw);
+            if d < best.0 {
+                let value = if h[i].to_bits() == h[j].to_bits() {
+                    h[i]
+                } else {
+                    h[i] + s * (h[j] - h[i])
+                };
+                best = (d, value);
+            }
+        }
+        best.1
+    }
+
+    /// The triangle holding `p`: the hint when it holds it, else the one of
+    /// the grid cell of `p` that does; a point in no triangle gets the
+    /// nearest one of the nearest cells that list any.
+    fn locate(&self, p: DVec2, hint: u32) -> Walk {
+        if (hint as usize) < self.triangles.len() && self.contains(hint, p) {
+            return Walk::Inside(hint);
+        }
+        let (ci, cj) = self.grid.cell_coords(p);
+        for &t in self.grid.items(ci, cj) {
+            if self.contains(t, p) {
+                return Walk::Inside(t);
+            }
+        }
+        // Outside the background: the nearest triangle of the nearest ring
+        // of cells that lists one.
+        let rings = self.grid.nx.max(self.grid.ny);
+        for r in 0..=rings {
+            let mut best: Option<(f64, u32)> = None;
+            let (lo_i, hi_i) = (ci.saturating_sub(r), (ci + r).min(self.grid.nx - 1));
+            let (lo_j, hi_j) = (cj.saturating_sub(r), (cj + r).min(self.grid.ny - 1));
+            for j in lo_j..=hi_j {
+                for i in lo_i..=hi_i {
+                    if i.abs_diff(ci) != r && j.abs_diff(cj) != r {
+                        continue; // inside the ring: searched already
+                    }
+                    for &t in self.grid.items(i, j) {
+                        let d = self.distance_to(t, p);
+                        if best.is_none_or(|(bd, bt)| d < bd || (d == bd && t < bt)) {
+                            best = Some((d, t));
+                        }
+                    }
+                }
+            }
+            if let Some((_, t)) = best {
+                return Walk::Outside(t);
+            }
+        }
+        Walk::Outside(0)
+    }
+
+    /// True when `p` lies in the closed triangle `t`.
+    fn contains(&self, t: u32, p: DVec2) -> bool {
+        let [a, b, c] = self.triangles[t as usize].map(|v| self.points[v as usize]);
+        orient2d(a, b, p) != Orientation::Clockwise
+            && orient2d(b, c, p) != Orientation::Clockwise
+            && orient2d(c, a, p) != Orientation::Clockwise
+    }
+
+    /// Distance from `p` to the closed triangle `t` (0 inside).
+    fn distance_to(&self, t: u32, p: DVec2) -> f64 {
+        if self.contains(t, p) {
+            return 0.0;
+        }
+        let [a, b, c] = self.triangles[t as usize].map(|v| self.points[v as usize]);
+        segment_distance(p, a, b)
+            .min(segment_distance(p, b, c))
+            .min(segment_distance(p, c, a))
+    }
+}
+
+/// A query point's walk state: the triangle the last query ended in. One
+/// per thread and domain; queries near each other then walk a few steps.
+#[derive(Debug, Clone, Copy)]
+pub struct FieldCursor<'a> {
+    field: &'a SpacingField,
+    hint: u32,
+}
+
+impl<'a> FieldCursor<'a> {
+    /// A cursor with no hint yet.
+    pub fn new(field: &'a SpacingField) -> Self {
+        Self { field, hint: NONE }
+    }
+
+    /// The spacing at `p` (local frame and units).
+    pub fn at(&mut self, p: DVec2) -> f64 {
+        self.field.at(p, &mut self.hint)
+    }
+
+    /// The field this cursor reads.
+    pub fn field(&self) -> &'a SpacingField {
+        self.field
+    }
+}
+
+/// Distance from `p` to the segment `ab`.
+fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let l2 = ab.length_squared();
+    let s = if l2 > 0.0 {
+        ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + s * ab)
+}
+
+/// The integral of 1/h^2 over a triangle of area `area` on which h is
+/// linear between the corner values `h`: by the Hermite-Genocchi formula it
+/// is 2 `area` times the second divided difference of -ln at the corner
+/// values (finite and only logarithmic when a corner value goes to 0, as
+/// for a spacing graded to a point). Infinite when a spacing is not positive.
+pub fn inverse_square_integral(area: f64, h: [f64; 3]) -> f64 {
+    let mut h = h;
+    if !h.iter().all(|&x| x > 0.0) {
+        return f64::INFINITY;
+    }
+    h.sort_by(f64::total_cmp);
+    let [a, b, c] = h;
+    // First divided difference of -ln: -ln(y / x) / (y - x), computed with
+    // ln_1p so that close values do not cancel.
+    let first = |x: f64, y: f64| {
+        let d = y - x;
+        if d <= 0.0 {
+            -1.0 / x
+        } else {
+            -(d / x).ln_1p() / d
+        }
+    };
+    let second = if c - a <= 1e-6 * a {
+        // Nearly constant: -ln'' = 1 / h^2, halved by the divided difference.
+        0.5 / (a * c)
+    } else {
+        (first(b, c) - first(a, b)) / (c - a)
+    };
+    (2.0 * area.abs() * second).max(0.0)
+}
+
+#[cfg(test)]
+mod tests;
