@@ -63,6 +63,14 @@ pub struct DualGrid {
     /// outside it and was replaced by the midpoint of its longest edge).
     /// Every other cell is the node's Voronoi cell, and convex.
     pub clipped: Vec<bool>,
+    /// Faces between two cells that stay bent at the midpoint of their mesh
+    /// edge: the straight segment between the two dual points would leave
+    /// the two triangles of the edge (it would pass beyond one of the edge's
+    /// ends), and moving the clamped dual point did not help. Such a face is
+    /// two edges of each cell, and MODFLOW 6 counts only the first of them
+    /// (see [`voronoi_dual`]). 0 on the default method's meshes of the
+    /// project's shared cases; a few on slivers of 165 degrees and more.
+    pub bent_faces: usize,
 }
 
 /// The Voronoi dual of `mesh`, clipped to the mesh: one cell per node.
@@ -80,6 +88,35 @@ pub struct DualGrid {
 /// them keeps its cell inside its domain), and it contains its node (inside,
 /// or on the boundary for a boundary node, where the node is a vertex of its
 /// cell, as in FloPy's `VoronoiGrid`).
+///
+/// One straight edge per face: MODFLOW 6 connects two cells through the
+/// first vertex pair both list (in reverse order) and takes that one edge as
+/// the whole face, so a face written as two segments (dual point, edge
+/// midpoint, dual point) would count half its width. The midpoint of an
+/// interior mesh edge is therefore a vertex only where it is the dual point
+/// of a triangle (a clamped obtuse triangle, or a right triangle's
+/// circumcentre). Elsewhere the face is the segment between the two dual
+/// points: exactly the Voronoi face where both are circumcentres (both lie
+/// on the edge's perpendicular bisector), and where a clamped dual point
+/// made the face bend, the straight segment moves a small triangle between
+/// the edge's two cells. That is done only when the segment crosses the
+/// edge strictly between its ends, so the moved triangle lies in the edge's
+/// two triangles and in the two cells, away from both nodes: the tiling,
+/// the cells' validity and their nodes are kept. Other bent faces are kept
+/// and counted in [`DualGrid::bent_faces`], unless moving the clamped dual
+/// point onto the bent edge's bisector, halfway between the edge and the
+/// triangle's far side, makes every face of that triangle one segment (any
+/// point inside a triangle splits it into three valid pieces). Dual points
+/// at the same coordinates (cocircular nodes) are one vertex, so no face has
+/// zero length.
+///
+/// An obtuse triangle keeps its circumcentre, though it lies outside, when
+/// it lies inside the neighbour across the long edge, that edge is no
+/// constraint, and the neighbour's circumcentre is inside the neighbour and
+/// further from the edge: the cells there are the Voronoi cells (the
+/// Voronoi diagram of a Delaunay triangulation needs no clamping away from
+/// its constraints), which halves the drawdown error of the Thiem test
+/// against clamping every obtuse triangle.
 ///
 /// Fails with [`ExportError::InconsistentMesh`] for a node used by no
 /// triangle or whose triangles do not form one fan (a pinch point).
@@ -118,11 +155,20 @@ pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
             (grid.vertices.len() - 1) as u32
         })
     };
+    // Circumcentres by their exact coordinates: cocircular nodes share one.
+    let mut centre_vertex: HashMap<[u64; 2], u32> = HashMap::with_capacity(mesh.triangles.len());
 
-    // Dual point of each triangle, and whether it was clamped to an edge midpoint.
-    let mut dual = Vec::with_capacity(mesh.triangles.len());
-    let mut clamped = vec![false; mesh.triangles.len()];
-    for (t, &[a, b, c]) in mesh.triangles.iter().enumerate() {
+    // Each triangle's circumcentre and the edge it lies on or beyond (the
+    // exact side of each edge decides), if any.
+    let mut constrained_edge: std::collections::HashSet<(u32, u32)> =
+        std::collections::HashSet::with_capacity(mesh.boundary_edges.len());
+    for e in &mesh.boundary_edges {
+        let [x, y] = e.nodes;
+        constrained_edge.insert((x.min(y), x.max(y)));
+    }
+    let mut centres = Vec::with_capacity(mesh.triangles.len());
+    let mut outside = Vec::with_capacity(mesh.triangles.len());
+    for &[a, b, c] in &mesh.triangles {
         let (pa, pb, pc) = (p(a), p(b), p(c));
         let (u, w) = (pb - pa, pc - pa);
         let d = 2.0 * u.perp_dot(w);
@@ -131,18 +177,54 @@ pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
                 w.y * u.length_squared() - u.y * w.length_squared(),
                 u.x * w.length_squared() - w.x * u.length_squared(),
             ) / d;
-        // The exact side of each edge decides; on or beyond an edge -> its midpoint.
-        let beyond = [(a, b), (b, c), (c, a)].into_iter().find(|&(x, y)| {
+        centres.push(centre);
+        outside.push([(a, b), (b, c), (c, a)].into_iter().find(|&(x, y)| {
             !centre.is_finite() || orient2d(p(x), p(y), centre) != Orientation::CounterClockwise
-        });
-        let vertex = match beyond {
-            Some((x, y)) if centre.is_finite() => {
-                clamped[t] = true;
+        }));
+    }
+    let strictly_inside = |t: u32, q: DVec2| {
+        let [a, b, c] = mesh.triangles[t as usize];
+        [(a, b), (b, c), (c, a)]
+            .into_iter()
+            .all(|(x, y)| orient2d(p(x), p(y), q) == Orientation::CounterClockwise)
+    };
+    // An obtuse triangle keeps its circumcentre (the Voronoi vertex) when it
+    // lies inside the neighbour across the long edge, that edge is no
+    // constraint, and the neighbour's own circumcentre lies inside it,
+    // further from the edge: the face of the edge is then the Voronoi face,
+    // on the edge's bisector between the two circumcentres.
+    let keeps_centre = |t: usize, x: u32, y: u32| -> bool {
+        if constrained_edge.contains(&(x.min(y), x.max(y))) {
+            return false;
+        }
+        let Some(&neighbour) = edge_triangle.get(&(y, x)) else {
+            return false;
+        };
+        if outside[neighbour as usize].is_some() || !strictly_inside(neighbour, centres[t]) {
+            return false;
+        }
+        let (px, py) = (p(x), p(y));
+        let inward = -(py - px).perp(); // points to the right of x -> y, into the neighbour
+        let m = px + 0.5 * (py - px);
+        let (near, far) = (
+            (centres[t] - m).dot(inward),
+            (centres[neighbour as usize] - m).dot(inward),
+        );
+        near > 0.0 && near < far
+    };
+
+    // Dual point of each triangle, and the edge whose midpoint it was clamped to.
+    let mut dual = Vec::with_capacity(mesh.triangles.len());
+    let mut clamped: Vec<Option<(u32, u32)>> = vec![None; mesh.triangles.len()];
+    for (t, &[a, b, c]) in mesh.triangles.iter().enumerate() {
+        let centre = centres[t];
+        let vertex = match outside[t] {
+            Some((x, y)) if centre.is_finite() && !keeps_centre(t, x, y) => {
+                clamped[t] = Some((x.min(y), x.max(y)));
                 midpoint_vertex(&mut grid, x, y)
             }
-            Some(_) => {
+            Some(_) if !centre.is_finite() => {
                 // Zero area: psmesh meshes have none; take the longest edge.
-                clamped[t] = true;
                 let edges = [(a, b), (b, c), (c, a)];
                 let (x, y) = edges
                     .into_iter()
@@ -152,15 +234,130 @@ pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
                             .total_cmp(&(p(f.0) - p(f.1)).length_squared())
                     })
                     .unwrap_or((a, b));
+                clamped[t] = Some((x.min(y), x.max(y)));
                 midpoint_vertex(&mut grid, x, y)
             }
-            None => {
-                grid.vertices.push(centre.to_array());
-                (grid.vertices.len() - 1) as u32
-            }
+            _ => *centre_vertex
+                .entry(centre.to_array().map(f64::to_bits))
+                .or_insert_with(|| {
+                    grid.vertices.push(centre.to_array());
+                    (grid.vertices.len() - 1) as u32
+                }),
         };
         dual.push(vertex);
     }
+
+    // Interior edges whose midpoint is no vertex: the face is the straight
+    // segment between the dual points of the edge's two triangles. A face
+    // left bent by a clamped dual point gets a second chance: that
+    // triangle's dual point moves to its edge's bisector, halfway between
+    // the edge and the triangle's far side, when every face of the triangle
+    // is then one segment.
+    let mut is_centre: Vec<bool> = clamped.iter().map(Option::is_none).collect();
+    let mut moved = vec![false; mesh.triangles.len()];
+    let mut interior_edges: Vec<(u32, u32, u32, u32)> = edge_triangle
+        .iter()
+        .filter(|(&(a, b), _)| a < b)
+        .filter_map(|(&(a, b), &t1)| edge_triangle.get(&(b, a)).map(|&t2| (a, b, t1, t2)))
+        .collect();
+    interior_edges.sort_unstable();
+    let state = |dual: &[u32],
+                 clamped: &[Option<(u32, u32)>],
+                 is_centre: &[bool],
+                 vertices: &[[f64; 2]],
+                 a: u32,
+                 b: u32| {
+        let (Some(&t1), Some(&t2)) = (edge_triangle.get(&(a, b)), edge_triangle.get(&(b, a)))
+        else {
+            return Face::Boundary;
+        };
+        let (t1, t2) = (t1 as usize, t2 as usize);
+        if clamped[t1] == Some((a.min(b), a.max(b))) || clamped[t2] == Some((a.min(b), a.max(b))) {
+            return Face::MidpointIsDual;
+        }
+        let (d1, d2) = (dual[t1], dual[t2]);
+        let (q1, q2) = (
+            DVec2::from(vertices[d1 as usize]),
+            DVec2::from(vertices[d2 as usize]),
+        );
+        let (pa, pb) = (p(a), p(b));
+        let straddles = d1 == d2
+            || (is_centre[t1] && is_centre[t2])
+            || (orient2d(pa, pb, q1) != Orientation::Clockwise
+                && orient2d(pa, pb, q2) != Orientation::CounterClockwise
+                && matches!(
+                    (orient2d(q1, q2, pa), orient2d(q1, q2, pb)),
+                    (Orientation::CounterClockwise, Orientation::Clockwise)
+                        | (Orientation::Clockwise, Orientation::CounterClockwise)
+                ));
+        if straddles {
+            Face::Straight
+        } else {
+            Face::Bent
+        }
+    };
+    for &(a, b, t1, t2) in &interior_edges {
+        if state(&dual, &clamped, &is_centre, &grid.vertices, a, b) != Face::Bent {
+            continue;
+        }
+        for (t, x, y) in [(t1, a, b), (t2, b, a)] {
+            let t = t as usize;
+            if clamped[t].is_none() {
+                continue;
+            }
+            // x -> y runs counter-clockwise around t: its inside is on the left.
+            let (px, py) = (p(x), p(y));
+            let m = px + 0.5 * (py - px);
+            let inward = (py - px).perp();
+            let [u, v, w] = mesh.triangles[t];
+            let exit = [(u, v), (v, w), (w, u)]
+                .into_iter()
+                .filter(|&(e, f)| (e, f) != (x, y))
+                .filter_map(|(e, f)| {
+                    // m + s inward on the line e f: s = cross(e - m, f - e) / cross(inward, f - e).
+                    let (pe, pf) = (p(e), p(f));
+                    let denominator = inward.perp_dot(pf - pe);
+                    let s = (pe - m).perp_dot(pf - pe) / denominator;
+                    (denominator != 0.0 && s > 0.0 && s.is_finite()).then_some(s)
+                })
+                .fold(f64::INFINITY, f64::min);
+            if !exit.is_finite() {
+                continue;
+            }
+            let candidate = m + 0.5 * exit * inward;
+            if !strictly_inside(t as u32, candidate) {
+                continue;
+            }
+            let (old_dual, old_clamped) = (dual[t], clamped[t]);
+            grid.vertices.push(candidate.to_array());
+            dual[t] = (grid.vertices.len() - 1) as u32;
+            clamped[t] = None;
+            is_centre[t] = false;
+            let all_straight = [(u, v), (v, w), (w, u)].into_iter().all(|(e, f)| {
+                state(&dual, &clamped, &is_centre, &grid.vertices, e, f) != Face::Bent
+            });
+            if all_straight {
+                moved[t] = true;
+                break;
+            }
+            grid.vertices.pop();
+            dual[t] = old_dual;
+            clamped[t] = old_clamped;
+            is_centre[t] = !moved[t] && old_clamped.is_none();
+        }
+    }
+    let mut straight: std::collections::HashSet<(u32, u32)> =
+        std::collections::HashSet::with_capacity(interior_edges.len());
+    for &(a, b, _, _) in &interior_edges {
+        match state(&dual, &clamped, &is_centre, &grid.vertices, a, b) {
+            Face::Straight => {
+                straight.insert((a, b));
+            }
+            Face::Bent => grid.bent_faces += 1,
+            Face::Boundary | Face::MidpointIsDual => {}
+        }
+    }
+    let is_straight = |a: u32, b: u32| straight.contains(&(a.min(b), a.max(b)));
 
     // One triangle of each node's fan, preferring one that starts the fan
     // (no triangle before it, clockwise): then the node is on the boundary.
@@ -209,9 +406,11 @@ pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
         loop {
             let i = corner(t);
             let (next, previous) = (tri(t)[(i + 1) % 3], tri(t)[(i + 2) % 3]);
-            ring.push(midpoint_vertex(&mut grid, v, next));
+            if !is_straight(v, next) {
+                ring.push(midpoint_vertex(&mut grid, v, next));
+            }
             ring.push(dual[t as usize]);
-            is_clipped |= clamped[t as usize];
+            is_clipped |= !is_centre[t as usize];
             visited += 1;
             match edge_triangle.get(&(v, previous)) {
                 Some(&u) if u == first => break,
@@ -230,9 +429,10 @@ pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
             )));
         }
         // Counter-clockwise so far: drop repeats (a clamped dual point equals a
-        // midpoint), then reverse to MODFLOW's clockwise order.
+        // midpoint, cocircular triangles share their dual point), then reverse
+        // to MODFLOW's clockwise order.
         ring.dedup();
-        if ring.len() > 1 && ring.first() == ring.last() {
+        while ring.len() > 1 && ring.first() == ring.last() {
             ring.pop();
         }
         ring.reverse();
@@ -241,6 +441,19 @@ pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
         grid.clipped.push(is_clipped);
     }
     Ok(grid)
+}
+
+/// What the face of one mesh edge is in the dual.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Face {
+    /// A boundary edge: no face between two cells.
+    Boundary,
+    /// The edge's midpoint is a triangle's dual point: one segment already.
+    MidpointIsDual,
+    /// The straight segment between the two dual points.
+    Straight,
+    /// Bent at the edge's midpoint.
+    Bent,
 }
 
 fn write_header<W: Write>(

@@ -1,0 +1,487 @@
+//! What MODFLOW 6 makes of a DISV file, rebuilt for the tests: the file read
+//! back from its text, the cell connections built by MODFLOW 6's own rule,
+//! and a steady confined flow solve on them, compared with the analytic
+//! drawdown of a well at the centre of a disk (Thiem; Hunt and Scott's
+//! two-aquifer form for the layered model).
+//!
+//! MODFLOW 6's rule for a DISV grid (its `DisvGeom` and `Connections`
+//! modules): each cell's vertex list is closed (the first vertex appended
+//! when the list does not repeat it); two cells in the same layer are
+//! connected when some consecutive pair (a, b) of the first list appears
+//! reversed, (b, a), in the second, and the *first* such pair is the face:
+//! its length is the face width `hwva`, and `cl1`, `cl2` are the distances
+//! from the two cell centres to the line through it. A cell is connected to
+//! the cell under it through its area, with half of each cell's thickness as
+//! `cl1`, `cl2`. The conductance of a horizontal face is
+//! `K b hwva / (cl1 + cl2)` (equal K and thickness everywhere here, so the
+//! harmonic means of MODFLOW 6's formula are the values themselves), of a
+//! vertical one `area / (cl1 / K33_1 + cl2 / K33_2)`.
+#![allow(dead_code)] // each test binary uses a different subset
+
+use std::collections::HashMap;
+
+use psmesh::Geometry;
+
+/// Radius of the Thiem disk (m).
+pub const RADIUS: f64 = 1000.0;
+/// Pumping rate of the well (m^3/d).
+pub const PUMPING: f64 = 1000.0;
+/// Transmissivity of one aquifer (m^2/d): K 10 m/d over 10 m.
+pub const TRANSMISSIVITY: f64 = 100.0;
+
+/// The Thiem disk: one closed curved ring of radius [`RADIUS`] through 64
+/// data points (spacing 60 m), a well at the centre (spacing 10 m).
+pub fn thiem_disk() -> Geometry {
+    let mut geometry = Geometry::new();
+    let count = 64;
+    let ring: Vec<u32> = (0..count)
+        .map(|k| {
+            let angle = 2.0 * std::f64::consts::PI * f64::from(k) / f64::from(count);
+            geometry.add_point(RADIUS * angle.cos(), RADIUS * angle.sin(), 60.0)
+        })
+        .collect();
+    let well = geometry.add_point(0.0, 0.0, 10.0);
+    geometry.add_domain(1).expect("domain");
+    let curved = vec![true; ring.len()];
+    geometry.add_ring(1, &ring, Some(&curved)).expect("ring");
+    geometry.add_embedded_point(well).expect("well");
+    geometry
+}
+
+/// A DISV file read back: what MODFLOW 6 reads of it.
+#[derive(Debug, Clone)]
+pub struct Disv {
+    pub nlay: usize,
+    pub vertices: Vec<[f64; 2]>,
+    /// Cell centres.
+    pub centres: Vec<[f64; 2]>,
+    /// Vertex lists, 0-based, as written (clockwise).
+    pub cells: Vec<Vec<usize>>,
+    /// Top of layer 1, one value per cell.
+    pub top: Vec<f64>,
+    /// Bottom of each layer, one value per cell.
+    pub botm: Vec<Vec<f64>>,
+    /// IDOMAIN per layer and cell (1 where the file has none).
+    pub idomain: Vec<Vec<i32>>,
+}
+
+fn block<'a>(text: &'a str, name: &str) -> &'a str {
+    let begin = format!("BEGIN {name}");
+    let start = text
+        .find(&begin)
+        .unwrap_or_else(|| panic!("no {begin} block"));
+    let rest = &text[start + begin.len()..];
+    let end = rest
+        .find(&format!("END {name}"))
+        .unwrap_or_else(|| panic!("{begin} not closed"));
+    &rest[..end]
+}
+
+/// Reads the arrays of a GRIDDATA block: `NAME [LAYERED]` followed by
+/// `CONSTANT v` or `INTERNAL` and values, per layer when LAYERED.
+fn grid_arrays(text: &str, nlay: usize, ncpl: usize) -> HashMap<String, Vec<Vec<f64>>> {
+    let mut tokens = text.split_whitespace().peekable();
+    let mut arrays = HashMap::new();
+    while let Some(name) = tokens.next() {
+        let layered = tokens.peek() == Some(&"LAYERED");
+        if layered {
+            tokens.next();
+        }
+        let count = if layered { nlay } else { 1 };
+        let mut layers = Vec::new();
+        for _ in 0..count {
+            match tokens.next() {
+                Some("CONSTANT") => {
+                    let v: f64 = tokens.next().expect("constant").parse().expect("number");
+                    layers.push(vec![v; ncpl]);
+                }
+                Some("INTERNAL") => {
+                    let values: Vec<f64> = (0..ncpl)
+                        .map(|_| tokens.next().expect("value").parse().expect("number"))
+                        .collect();
+                    layers.push(values);
+                }
+                other => panic!("{name}: CONSTANT or INTERNAL expected, found {other:?}"),
+            }
+        }
+        arrays.insert(name.to_ascii_uppercase(), layers);
+    }
+    arrays
+}
+
+/// Parses a DISV file as psmesh writes it (comments start with `#`).
+pub fn parse_disv(text: &str) -> Disv {
+    let text: String = text
+        .lines()
+        .map(|l| l.split('#').next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let dimension = |key: &str| -> usize {
+        let dims = block(&text, "DIMENSIONS");
+        let mut words = dims.split_whitespace();
+        while let Some(w) = words.next() {
+            if w == key {
+                return words.next().expect("value").parse().expect("integer");
+            }
+        }
+        panic!("no {key}")
+    };
+    let (nlay, ncpl, nvert) = (dimension("NLAY"), dimension("NCPL"), dimension("NVERT"));
+    let mut vertices = Vec::with_capacity(nvert);
+    for (i, line) in block(&text, "VERTICES")
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .enumerate()
+    {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(
+            words[0].parse::<usize>().unwrap(),
+            i + 1,
+            "vertex numbering"
+        );
+        vertices.push([words[1].parse().unwrap(), words[2].parse().unwrap()]);
+    }
+    assert_eq!(vertices.len(), nvert, "NVERT");
+    let (mut centres, mut cells) = (Vec::new(), Vec::new());
+    for (i, line) in block(&text, "CELL2D")
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .enumerate()
+    {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(words[0].parse::<usize>().unwrap(), i + 1, "cell numbering");
+        centres.push([words[1].parse().unwrap(), words[2].parse().unwrap()]);
+        let count: usize = words[3].parse().unwrap();
+        assert_eq!(words.len(), 4 + count, "cell {}: NCVERT", i + 1);
+        cells.push(
+            words[4..]
+                .iter()
+                .map(|w| w.parse::<usize>().unwrap() - 1)
+                .collect(),
+        );
+    }
+    assert_eq!(cells.len(), ncpl, "NCPL");
+    let arrays = grid_arrays(block(&text, "GRIDDATA"), nlay, ncpl);
+    let top = arrays["TOP"][0].clone();
+    let botm = arrays["BOTM"].clone();
+    assert_eq!(botm.len(), nlay, "BOTM per layer");
+    let idomain = arrays.get("IDOMAIN").map_or_else(
+        || vec![vec![1; ncpl]; nlay],
+        |layers| {
+            let per_layer: Vec<Vec<i32>> = layers
+                .iter()
+                .map(|l| l.iter().map(|&v| v as i32).collect())
+                .collect();
+            if per_layer.len() == nlay {
+                per_layer
+            } else {
+                vec![per_layer[0].clone(); nlay]
+            }
+        },
+    );
+    Disv {
+        nlay,
+        vertices,
+        centres,
+        cells,
+        top,
+        botm,
+        idomain,
+    }
+}
+
+/// One horizontal connection as MODFLOW 6 builds it.
+#[derive(Debug, Clone, Copy)]
+pub struct Face {
+    pub n: usize,
+    pub m: usize,
+    pub hwva: f64,
+    pub cl1: f64,
+    pub cl2: f64,
+    /// How many consecutive vertex pairs of `n` appear reversed in `m`.
+    pub shared_edges: usize,
+}
+
+fn closed(list: &[usize]) -> Vec<usize> {
+    let mut l = list.to_vec();
+    if l.first() != l.last() {
+        l.push(l[0]);
+    }
+    l
+}
+
+/// Distance from `p` to the line through `a` and `b`, as MODFLOW 6's
+/// `distance_normal` computes it.
+fn distance_normal(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    ((b[0] - a[0]) * (a[1] - p[1]) - (a[0] - p[0]) * (b[1] - a[1])).abs()
+        / (b[0] - a[0]).hypot(b[1] - a[1])
+}
+
+impl Disv {
+    /// Signed area by MODFLOW 6's rule (clockwise positive).
+    pub fn area(&self, c: usize) -> f64 {
+        let list = &self.cells[c];
+        let o = self.vertices[list[0]];
+        let mut twice = 0.0;
+        for k in 1..list.len() - 1 {
+            let a = self.vertices[list[k]];
+            let b = self.vertices[list[k + 1]];
+            twice += (a[0] - o[0]) * (b[1] - o[1]) - (b[0] - o[0]) * (a[1] - o[1]);
+        }
+        -0.5 * twice
+    }
+
+    /// The horizontal connections of one layer: every pair of cells that
+    /// share a vertex and an edge (MODFLOW 6's `vertexconnect`), with the
+    /// face of the first reversed pair (`shared_edge`, `cprops`), `n < m`.
+    pub fn faces(&self) -> Vec<Face> {
+        let lists: Vec<Vec<usize>> = self.cells.iter().map(|c| closed(c)).collect();
+        let mut vertex_cells: Vec<Vec<usize>> = vec![Vec::new(); self.vertices.len()];
+        for (c, list) in self.cells.iter().enumerate() {
+            for &v in list {
+                if vertex_cells[v].last() != Some(&c) {
+                    vertex_cells[v].push(c);
+                }
+            }
+        }
+        let mut pairs: Vec<(usize, usize)> = Vec::new();
+        for cells in &vertex_cells {
+            for &n in cells {
+                for &m in cells {
+                    if n < m {
+                        pairs.push((n, m));
+                    }
+                }
+            }
+        }
+        pairs.sort_unstable();
+        pairs.dedup();
+        let mut faces = Vec::new();
+        for (n, m) in pairs {
+            let (l1, l2) = (&lists[n], &lists[m]);
+            let mut first = None;
+            let mut shared = 0;
+            for i in 0..l1.len() - 1 {
+                for j in (1..l2.len()).rev() {
+                    if l1[i] == l2[j] && l1[i + 1] == l2[j - 1] {
+                        shared += 1;
+                        first.get_or_insert((l1[i], l1[i + 1]));
+                    }
+                }
+            }
+            let Some((a, b)) = first else { continue };
+            let (pa, pb) = (self.vertices[a], self.vertices[b]);
+            faces.push(Face {
+                n,
+                m,
+                hwva: (pb[0] - pa[0]).hypot(pb[1] - pa[1]),
+                cl1: distance_normal(self.centres[n], pa, pb),
+                cl2: distance_normal(self.centres[m], pa, pb),
+                shared_edges: shared,
+            });
+        }
+        faces
+    }
+
+    /// Cells with an edge that no other cell lists reversed: the boundary cells.
+    pub fn boundary_cells(&self) -> Vec<bool> {
+        let mut directed: HashMap<(usize, usize), usize> = HashMap::new();
+        for (c, list) in self.cells.iter().enumerate() {
+            let l = closed(list);
+            for k in 0..l.len() - 1 {
+                directed.insert((l[k], l[k + 1]), c);
+            }
+        }
+        let mut boundary = vec![false; self.cells.len()];
+        for (&(a, b), &c) in &directed {
+            if !directed.contains_key(&(b, a)) {
+                boundary[c] = true;
+            }
+        }
+        boundary
+    }
+
+    /// Total length of the cell edges that no other cell lists reversed.
+    pub fn unpaired_length(&self) -> f64 {
+        let mut directed = std::collections::HashSet::new();
+        for list in &self.cells {
+            let l = closed(list);
+            for k in 0..l.len() - 1 {
+                directed.insert((l[k], l[k + 1]));
+            }
+        }
+        directed
+            .iter()
+            .filter(|(a, b)| !directed.contains(&(*b, *a)))
+            .map(|&(a, b)| {
+                let (p, q) = (self.vertices[a], self.vertices[b]);
+                (q[0] - p[0]).hypot(q[1] - p[1])
+            })
+            .sum()
+    }
+}
+
+/// A symmetric positive definite system in coordinate form, solved by
+/// conjugate gradients with a diagonal preconditioner.
+#[derive(Debug, Default)]
+pub struct System {
+    pub diagonal: Vec<f64>,
+    /// Off-diagonal entries (i, j, value), each pair once.
+    pub off: Vec<(usize, usize, f64)>,
+    pub rhs: Vec<f64>,
+}
+
+impl System {
+    pub fn new(n: usize) -> Self {
+        System {
+            diagonal: vec![0.0; n],
+            off: Vec::new(),
+            rhs: vec![0.0; n],
+        }
+    }
+
+    /// Adds a conductance between unknowns `i` and `j`.
+    pub fn connect(&mut self, i: usize, j: usize, conductance: f64) {
+        self.diagonal[i] += conductance;
+        self.diagonal[j] += conductance;
+        self.off.push((i, j, -conductance));
+    }
+
+    fn apply(&self, x: &[f64], y: &mut [f64]) {
+        for (yi, (d, xi)) in y.iter_mut().zip(self.diagonal.iter().zip(x)) {
+            *yi = d * xi;
+        }
+        for &(i, j, a) in &self.off {
+            y[i] += a * x[j];
+            y[j] += a * x[i];
+        }
+    }
+
+    /// Preconditioned conjugate gradients to a relative residual of 1e-13,
+    /// at most 20,000 iterations (panics beyond: the system is SPD).
+    pub fn solve(&self) -> Vec<f64> {
+        let n = self.rhs.len();
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let mut x = vec![0.0; n];
+        let mut r = self.rhs.clone();
+        let mut z: Vec<f64> = r.iter().zip(&self.diagonal).map(|(r, d)| r / d).collect();
+        let mut p = z.clone();
+        let mut q = vec![0.0; n];
+        let mut rz = dot(&r, &z);
+        let norm = dot(&self.rhs, &self.rhs).sqrt();
+        for _ in 0..20_000 {
+            if dot(&r, &r).sqrt() <= 1e-13 * norm {
+                return x;
+            }
+            self.apply(&p, &mut q);
+            let alpha = rz / dot(&p, &q);
+            for i in 0..n {
+                x[i] += alpha * p[i];
+                r[i] -= alpha * q[i];
+            }
+            for i in 0..n {
+                z[i] = r[i] / self.diagonal[i];
+            }
+            let rz_next = dot(&r, &z);
+            let beta = rz_next / rz;
+            rz = rz_next;
+            for i in 0..n {
+                p[i] = z[i] + beta * p[i];
+            }
+        }
+        panic!("conjugate gradients did not converge in 20,000 iterations");
+    }
+}
+
+/// Thiem's steady drawdown at distance `r` from the well, for the rim held at 0.
+pub fn thiem(r: f64) -> f64 {
+    PUMPING / (2.0 * std::f64::consts::PI * TRANSMISSIVITY) * (RADIUS / r).ln()
+}
+
+/// The cells that take the well's pumping: the cell whose centre is the
+/// well, or else the cells having the well as a vertex (shared equally).
+pub fn well_cells(disv: &Disv) -> Vec<usize> {
+    let at_centre: Vec<usize> = (0..disv.cells.len())
+        .filter(|&c| disv.centres[c] == [0.0, 0.0])
+        .collect();
+    if !at_centre.is_empty() {
+        return at_centre;
+    }
+    let well = disv
+        .vertices
+        .iter()
+        .position(|&v| v == [0.0, 0.0])
+        .expect("the well is a vertex");
+    (0..disv.cells.len())
+        .filter(|&c| disv.cells[c].contains(&well))
+        .collect()
+}
+
+/// Drawdown errors relative to the analytic drawdown, over the cells whose
+/// centre is between 0.05 R and 0.9 R: (maximum, mean, cells counted).
+pub fn relative_errors(
+    centres: &[[f64; 2]],
+    drawdown: &[f64],
+    exact: impl Fn(f64) -> f64,
+) -> (f64, f64, usize) {
+    let (mut max, mut sum, mut count) = (0.0f64, 0.0, 0);
+    for (c, &s) in drawdown.iter().enumerate() {
+        let r = centres[c][0].hypot(centres[c][1]);
+        if (0.05 * RADIUS..=0.9 * RADIUS).contains(&r) {
+            let e = exact(r);
+            let error = (s - e).abs() / e;
+            max = max.max(error);
+            sum += error;
+            count += 1;
+        }
+    }
+    (max, sum / count.max(1) as f64, count)
+}
+
+/// The one-layer steady confined solve by MODFLOW 6's connections: every
+/// boundary cell held at Thiem's drawdown at its centre, the well's rate
+/// taken from [`well_cells`]. Returns each cell's drawdown.
+pub fn thiem_drawdown(disv: &Disv) -> Vec<f64> {
+    let boundary = disv.boundary_cells();
+    let cells = disv.cells.len();
+    let fixed = |c: usize| thiem(disv.centres[c][0].hypot(disv.centres[c][1]));
+    let mut index = vec![usize::MAX; cells];
+    let mut unknowns = 0;
+    for c in 0..cells {
+        if !boundary[c] {
+            index[c] = unknowns;
+            unknowns += 1;
+        }
+    }
+    let mut system = System::new(unknowns);
+    for face in disv.faces() {
+        let conductance = TRANSMISSIVITY * face.hwva / (face.cl1 + face.cl2);
+        match (index[face.n], index[face.m]) {
+            (usize::MAX, usize::MAX) => {}
+            (usize::MAX, j) => {
+                system.diagonal[j] += conductance;
+                system.rhs[j] += conductance * fixed(face.n);
+            }
+            (i, usize::MAX) => {
+                system.diagonal[i] += conductance;
+                system.rhs[i] += conductance * fixed(face.m);
+            }
+            (i, j) => system.connect(i, j, conductance),
+        }
+    }
+    let wells = well_cells(disv);
+    for &c in &wells {
+        // Drawdown is the unknown: pumping raises it.
+        system.rhs[index[c]] += PUMPING / wells.len() as f64;
+    }
+    let solution = system.solve();
+    (0..cells)
+        .map(|c| {
+            if boundary[c] {
+                fixed(c)
+            } else {
+                solution[index[c]]
+            }
+        })
+        .collect()
+}
