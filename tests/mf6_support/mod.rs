@@ -398,23 +398,33 @@ pub fn thiem(r: f64) -> f64 {
     PUMPING / (2.0 * std::f64::consts::PI * TRANSMISSIVITY) * (RADIUS / r).ln()
 }
 
-/// The cells that take the well's pumping: the cell whose centre is the
-/// well, or else the cells having the well as a vertex (shared equally).
-pub fn well_cells(disv: &Disv) -> Vec<usize> {
-    let at_centre: Vec<usize> = (0..disv.cells.len())
-        .filter(|&c| disv.centres[c] == [0.0, 0.0])
-        .collect();
-    if !at_centre.is_empty() {
-        return at_centre;
+/// The cells that take the well's pumping, with their share of it: the
+/// cell whose centre is the well, or else the cells having the well as a
+/// vertex, each its angle there over 2 pi (so the source stays centred).
+pub fn well_cells(disv: &Disv) -> Vec<(usize, f64)> {
+    if let Some(c) = (0..disv.cells.len()).find(|&c| disv.centres[c] == [0.0, 0.0]) {
+        return vec![(c, 1.0)];
     }
     let well = disv
         .vertices
         .iter()
         .position(|&v| v == [0.0, 0.0])
         .expect("the well is a vertex");
-    (0..disv.cells.len())
-        .filter(|&c| disv.cells[c].contains(&well))
-        .collect()
+    let mut shares = Vec::new();
+    for (c, list) in disv.cells.iter().enumerate() {
+        if let Some(k) = list.iter().position(|&v| v == well) {
+            let n = list.len();
+            let (a, b) = (
+                disv.vertices[list[(k + n - 1) % n]],
+                disv.vertices[list[(k + 1) % n]],
+            );
+            let angle = (a[0] * b[1] - a[1] * b[0])
+                .abs()
+                .atan2(a[0] * b[0] + a[1] * b[1]);
+            shares.push((c, angle / (2.0 * std::f64::consts::PI)));
+        }
+    }
+    shares
 }
 
 /// Drawdown errors relative to the analytic drawdown, over the cells whose
@@ -469,10 +479,9 @@ pub fn thiem_drawdown(disv: &Disv) -> Vec<f64> {
             (i, j) => system.connect(i, j, conductance),
         }
     }
-    let wells = well_cells(disv);
-    for &c in &wells {
+    for (c, share) in well_cells(disv) {
         // Drawdown is the unknown: pumping raises it.
-        system.rhs[index[c]] += PUMPING / wells.len() as f64;
+        system.rhs[index[c]] += PUMPING * share;
     }
     let solution = system.solve();
     (0..cells)
@@ -484,4 +493,115 @@ pub fn thiem_drawdown(disv: &Disv) -> Vec<f64> {
             }
         })
         .collect()
+}
+
+/// The files of a steady one-layer MODFLOW 6 simulation of the Thiem test
+/// on `disv_text` (a DISV file with top 10 and bottom 0: K = 10 m/d gives
+/// [`TRANSMISSIVITY`]), written into `dir`: every boundary cell held at
+/// Thiem's head at its centre (the head is minus the drawdown), the well's
+/// rate shared by [`well_cells`], heads saved to `model.hds`.
+pub fn write_mf6_thiem(dir: &std::path::Path, disv_text: &str, xt3d: bool) {
+    let disv = parse_disv(disv_text);
+    let write = |name: &str, text: String| {
+        std::fs::write(dir.join(name), text).unwrap_or_else(|e| panic!("{name}: {e}"))
+    };
+    write("model.disv", disv_text.to_owned());
+    write(
+        "mfsim.nam",
+        "BEGIN OPTIONS\nEND OPTIONS\nBEGIN TIMING\n  TDIS6 sim.tdis\nEND TIMING\n\
+         BEGIN MODELS\n  GWF6 model.nam model\nEND MODELS\nBEGIN EXCHANGES\nEND EXCHANGES\n\
+         BEGIN SOLUTIONGROUP 1\n  IMS6 model.ims model\nEND SOLUTIONGROUP\n"
+            .to_owned(),
+    );
+    write(
+        "sim.tdis",
+        "BEGIN OPTIONS\nEND OPTIONS\nBEGIN DIMENSIONS\n  NPER 1\nEND DIMENSIONS\n\
+         BEGIN PERIODDATA\n  1.0 1 1.0\nEND PERIODDATA\n"
+            .to_owned(),
+    );
+    write(
+        "model.nam",
+        "BEGIN OPTIONS\nEND OPTIONS\nBEGIN PACKAGES\n  DISV6 model.disv disv\n  NPF6 model.npf npf\n\
+         IC6 model.ic ic\n  CHD6 model.chd chd\n  WEL6 model.wel wel\n  OC6 model.oc oc\nEND PACKAGES\n"
+            .to_owned(),
+    );
+    // XT3D needs BICGSTAB; ILUT converges where ILU0 struggles.
+    write(
+        "model.ims",
+        "BEGIN OPTIONS\n  COMPLEXITY SIMPLE\nEND OPTIONS\nBEGIN NONLINEAR\n  OUTER_DVCLOSE 1e-9\n  OUTER_MAXIMUM 50\nEND NONLINEAR\n\
+         BEGIN LINEAR\n  INNER_MAXIMUM 2000\n  INNER_DVCLOSE 1e-11\n  INNER_RCLOSE 1e-9\n  LINEAR_ACCELERATION BICGSTAB\n\
+         PRECONDITIONER_LEVELS 7\n  PRECONDITIONER_DROP_TOLERANCE 1e-5\nEND LINEAR\n"
+            .to_owned(),
+    );
+    let k = TRANSMISSIVITY / (disv.top[0] - disv.botm[0][0]);
+    write(
+        "model.npf",
+        format!(
+            "BEGIN OPTIONS\n{}END OPTIONS\nBEGIN GRIDDATA\n  ICELLTYPE\n    CONSTANT 0\n  K\n    CONSTANT {k}\nEND GRIDDATA\n",
+            if xt3d { "  XT3D\n" } else { "" }
+        ),
+    );
+    write(
+        "model.ic",
+        "BEGIN OPTIONS\nEND OPTIONS\nBEGIN GRIDDATA\n  STRT\n    CONSTANT 0.0\nEND GRIDDATA\n"
+            .to_owned(),
+    );
+    let boundary = disv.boundary_cells();
+    let mut chd = String::new();
+    let mut count = 0;
+    for (c, centre) in disv.centres.iter().enumerate() {
+        if boundary[c] {
+            let r = centre[0].hypot(centre[1]);
+            chd.push_str(&format!("  1 {} {:e}\n", c + 1, -thiem(r)));
+            count += 1;
+        }
+    }
+    write(
+        "model.chd",
+        format!("BEGIN OPTIONS\nEND OPTIONS\nBEGIN DIMENSIONS\n  MAXBOUND {count}\nEND DIMENSIONS\nBEGIN PERIOD 1\n{chd}END PERIOD\n"),
+    );
+    let wells = well_cells(&disv);
+    let wel: String = wells
+        .iter()
+        .map(|&(c, share)| format!("  1 {} {:e}\n", c + 1, -PUMPING * share))
+        .collect();
+    write(
+        "model.wel",
+        format!(
+            "BEGIN OPTIONS\nEND OPTIONS\nBEGIN DIMENSIONS\n  MAXBOUND {}\nEND DIMENSIONS\nBEGIN PERIOD 1\n{wel}END PERIOD\n",
+            wells.len()
+        ),
+    );
+    write(
+        "model.oc",
+        "BEGIN OPTIONS\n  HEAD FILEOUT model.hds\nEND OPTIONS\nBEGIN PERIOD 1\n  SAVE HEAD ALL\nEND PERIOD\n".to_owned(),
+    );
+}
+
+/// The heads of the last time step in a MODFLOW 6 binary head file: one
+/// vector per layer (records: kstp, kper, pertim, totim, text of 16 bytes,
+/// ncol, nrow, ilay, then ncol x nrow doubles).
+pub fn read_heads(path: &std::path::Path) -> Vec<Vec<f64>> {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let i32_at = |o: usize| i32::from_le_bytes(bytes[o..o + 4].try_into().expect("4 bytes"));
+    let f64_at = |o: usize| f64::from_le_bytes(bytes[o..o + 8].try_into().expect("8 bytes"));
+    let mut layers: Vec<Vec<f64>> = Vec::new();
+    let mut offset = 0;
+    while offset + 52 <= bytes.len() {
+        let (ncol, nrow, ilay) = (
+            i32_at(offset + 40),
+            i32_at(offset + 44),
+            i32_at(offset + 48),
+        );
+        let values = (ncol * nrow) as usize;
+        let data = offset + 52;
+        assert!(data + 8 * values <= bytes.len(), "truncated head file");
+        let layer = (ilay - 1) as usize;
+        if layers.len() <= layer {
+            layers.resize(layer + 1, Vec::new());
+        }
+        layers[layer] = (0..values).map(|k| f64_at(data + 8 * k)).collect();
+        offset = data + 8 * values;
+    }
+    layers
 }
