@@ -135,7 +135,23 @@ int main(int argc, char **argv) {
     CHECK_STATUS(psm_mesh_write(mesh, path, PSM_FORMAT_DISV, write_options), PSM_OK);
     snprintf(path, sizeof path, "%s/quality.svg", dir);
     CHECK_STATUS(psm_mesh_write(mesh, path, PSM_FORMAT_SVG, write_options), PSM_OK);
-    CHECK(entries(dir) == 10 + 1 + 4 + 1 + 1);
+    {
+        const double bottoms[3] = {-10.0, -15.0, -25.0};
+        const int32_t active[1] = {1};
+        CHECK_STATUS(psm_write_options_set_layers(write_options, 0.0, bottoms, 3), PSM_OK);
+        CHECK_STATUS(psm_write_options_set_active_domains(write_options, active, 1), PSM_OK);
+        snprintf(path, sizeof path, "%s/layers.disv", dir);
+        CHECK_STATUS(psm_mesh_write(mesh, path, PSM_FORMAT_DISV_VORONOI, write_options), PSM_OK);
+        CHECK(starts_with(dir, "layers.disv", "# MODFLOW 6 DISV"));
+        const double rising[2] = {-10.0, -5.0};
+        CHECK_STATUS(psm_write_options_set_layers(write_options, 0.0, rising, 2), PSM_INVALID_ARGUMENT);
+        CHECK_MESSAGE_HAS("layer 2");
+        CHECK_STATUS(psm_write_options_set_layers(write_options, 0.0, NULL, 2), PSM_NULL_ARGUMENT);
+        CHECK_STATUS(psm_write_options_set_active_domains(write_options, NULL, 1), PSM_NULL_ARGUMENT);
+        CHECK_STATUS(psm_write_options_set_active_domains(write_options, NULL, 0), PSM_OK);
+        CHECK_STATUS(psm_write_options_set_layers(write_options, 12.5, NULL, 0), PSM_OK);
+    }
+    CHECK(entries(dir) == 10 + 1 + 4 + 1 + 1 + 1);
 
     /* Refused option values leave the options as they were. */
     CHECK_STATUS(psm_write_options_set_vtu_encoding(write_options, 9), PSM_INVALID_ARGUMENT);
@@ -163,7 +179,7 @@ int main(int argc, char **argv) {
     CHECK_STATUS(psm_mesh_write(mesh, path, PSM_FORMAT_VTU, write_options), PSM_IO);
     CHECK_MESSAGE_HAS("missing/mesh.vtu");
     CHECK_MESSAGE_HAS("No such file or directory");
-    CHECK(entries(dir) == 17); /* nothing new: no partial or temporary file */
+    CHECK(entries(dir) == 18); /* nothing new: no partial or temporary file */
     CHECK_STATUS(psm_write_options_new(NULL), PSM_NULL_ARGUMENT);
     CHECK_STATUS(psm_write_options_set_vtu_quality(NULL, 1), PSM_NULL_ARGUMENT);
 

@@ -1406,10 +1406,13 @@ contains
   !> quality cell arrays to a VTU), boundary_lines (.false.: no line cells in
   !> a VTU), index_base (0 or 1, of Triangle files), svg_coloring
   !> (PSM_SVG_COLOR_*).
+  !> DISV layers: layer_botm(k), the bottom of layer k top down, with top
+  !> and without botm (NLAY = size(layer_botm)); active_domains, the domain
+  !> ids whose cells get IDOMAIN 1 (the others 0).
   !> The file appears complete or not at all. An unwritable path gives
   !> ierr = PSM_IO and psm_last_error() names the path and the reason.
   subroutine psm_mesh_write(mesh, path, format, ierr, top, botm, vtu_encoding, quality, &
-       boundary_lines, index_base, svg_coloring)
+       boundary_lines, index_base, svg_coloring, layer_botm, active_domains)
     type(psm_mesh_t), intent(in) :: mesh
     character(len=*), intent(in) :: path
     integer, intent(in) :: format
@@ -1417,7 +1420,26 @@ contains
     real(c_double), intent(in), optional :: top, botm
     integer, intent(in), optional :: vtu_encoding, index_base, svg_coloring
     logical, intent(in), optional :: quality, boundary_lines
+    real(c_double), intent(in), optional :: layer_botm(:)
+    integer, intent(in), optional :: active_domains(:)
     interface
+       function c_psm_write_options_set_layers(options, top, botm, count) &
+            bind(C, name="psm_write_options_set_layers") result(status)
+         import :: c_ptr, c_int, c_double, c_size_t
+         type(c_ptr), value :: options
+         real(c_double), value :: top
+         real(c_double), intent(in) :: botm(*)
+         integer(c_size_t), value :: count
+         integer(c_int) :: status
+       end function c_psm_write_options_set_layers
+       function c_psm_write_options_set_active_domains(options, ids, count) &
+            bind(C, name="psm_write_options_set_active_domains") result(status)
+         import :: c_ptr, c_int, c_int32_t, c_size_t
+         type(c_ptr), value :: options
+         integer(c_int32_t), intent(in) :: ids(*)
+         integer(c_size_t), value :: count
+         integer(c_int) :: status
+       end function c_psm_write_options_set_active_domains
        function c_psm_mesh_write(mesh, path, format, options) &
             bind(C, name="psm_mesh_write") result(status)
          import :: c_ptr, c_int, c_int32_t, c_char
@@ -1481,15 +1503,29 @@ contains
     end interface
     type(c_ptr) :: options
     options = c_null_ptr
-    if (present(top) .neqv. present(botm)) then
+    if (present(layer_botm)) then
+       if (.not. present(top) .or. present(botm)) then
+          ierr = PSM_INVALID_ARGUMENT
+          return
+       end if
+    else if (present(top) .neqv. present(botm)) then
        ierr = PSM_INVALID_ARGUMENT
        return
     end if
     ierr = PSM_OK
     if (present(top) .or. present(vtu_encoding) .or. present(quality) .or. present(index_base) &
-         .or. present(boundary_lines) .or. present(svg_coloring)) then
+         .or. present(boundary_lines) .or. present(svg_coloring) .or. present(active_domains)) then
        ierr = int(c_psm_write_options_new(options))
-       if (ierr == PSM_OK .and. present(top)) ierr = int(c_psm_write_options_set_layer(options, top, botm))
+       if (ierr == PSM_OK .and. present(layer_botm)) then
+          ierr = int(c_psm_write_options_set_layers(options, top, layer_botm, &
+               int(size(layer_botm), c_size_t)))
+       else if (ierr == PSM_OK .and. present(top)) then
+          ierr = int(c_psm_write_options_set_layer(options, top, botm))
+       end if
+       if (ierr == PSM_OK .and. present(active_domains)) then
+          ierr = int(c_psm_write_options_set_active_domains(options, &
+               int(active_domains, c_int32_t), int(size(active_domains), c_size_t)))
+       end if
        if (ierr == PSM_OK .and. present(vtu_encoding)) &
             ierr = int(c_psm_write_options_set_vtu_encoding(options, int(vtu_encoding, c_int32_t)))
        if (ierr == PSM_OK .and. present(quality)) &

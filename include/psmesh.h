@@ -1317,6 +1317,37 @@ enum psm_status psm_write_options_set_layer(struct psm_write_options *options,
                                             double botm);
 
 /**
+ * Sets the DISV layers: the top elevation and the bottom of each of
+ * `count` layers, top down (finite, each below the one above, the first
+ * below `top`); NLAY is `count`. `count` 0 goes back to the single layer of
+ * `psm_write_options_set_layer`. A broken rule gives `PSM_INVALID_ARGUMENT`
+ * naming the layer; the options are then unchanged.
+ *
+ * # Safety
+ * `options` must be a live handle; `botm` must be NULL (with `count` 0) or
+ * point to `count` doubles, read during the call only.
+ */
+enum psm_status psm_write_options_set_layers(struct psm_write_options *options,
+                                             double top,
+                                             const double *botm,
+                                             size_t count);
+
+/**
+ * Sets the domains whose DISV cells are active (IDOMAIN 1 in every layer;
+ * the other cells get 0; a Voronoi cell is active when one of its node's
+ * triangles is). `count` 0: no IDOMAIN, every cell active (the default).
+ * An id that is no domain of the mesh makes `psm_mesh_write` fail with
+ * `PSM_INVALID_ARGUMENT` naming it.
+ *
+ * # Safety
+ * `options` must be a live handle; `ids` must be NULL (with `count` 0) or
+ * point to `count` `int32_t`, read during the call only.
+ */
+enum psm_status psm_write_options_set_active_domains(struct psm_write_options *options,
+                                                     const int32_t *ids,
+                                                     size_t count);
+
+/**
  * Sets what the SVG colours show: `PSM_SVG_COLOR_DOMAIN` (the default) or
  * `PSM_SVG_COLOR_QUALITY`; another value gives `PSM_INVALID_ARGUMENT`.
  *

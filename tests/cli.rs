@@ -534,6 +534,62 @@ fn format_flag_overrides_the_extension() {
 }
 
 #[test]
+fn disv_layers_and_idomain_reach_the_file() {
+    let dir = TempDir::new("disv-layers");
+    let nested = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/geometries/nested_three.json"
+    );
+    let path = dir.file("layers.disv");
+    let run = psmesh(&[
+        "mesh",
+        nested,
+        "-o",
+        path_str(&path),
+        "--voronoi",
+        "--layers",
+        "3",
+        "--top",
+        "0",
+        "--botm",
+        "-10,-15,-25.5",
+        "--idomain",
+        "2,3",
+    ]);
+    assert!(run.status.success(), "stderr: {}", text(&run.stderr));
+    let disv = std::fs::read_to_string(&path).unwrap();
+    assert!(disv.contains("NLAY 3\n"), "{disv:.400}");
+    assert!(disv.contains("BOTM LAYERED\n    CONSTANT -10\n    CONSTANT -15\n    CONSTANT -25.5\n"));
+    assert_eq!(
+        disv.matches("    INTERNAL\n").count(),
+        3,
+        "IDOMAIN per layer"
+    );
+    let idomain = &disv[disv.find("IDOMAIN LAYERED").unwrap()..disv.find("END GRIDDATA").unwrap()];
+    assert!(
+        idomain.contains(" 0") && idomain.contains(" 1"),
+        "domain 1 inactive, 2 and 3 active"
+    );
+
+    // One --botm per layer; an unknown domain; rising bottoms: exit 2, naming the option.
+    for (args, named) in [
+        (vec!["--layers", "2", "--botm", "-1"], "--layers 2"),
+        (vec!["--idomain", "9"], "active domain 9"),
+        (vec!["--botm", "-1,0"], "layer 2"),
+    ] {
+        let mut all = vec!["mesh", nested, "-o", path_str(&path)];
+        all.extend(args);
+        let run = psmesh(&all);
+        assert_eq!(run.status.code(), Some(2), "{all:?}: {}", text(&run.stderr));
+        assert!(
+            text(&run.stderr).contains(named),
+            "{all:?}: {}",
+            text(&run.stderr)
+        );
+    }
+}
+
+#[test]
 fn check_prints_what_each_shared_case_holds() {
     for case in shared_cases() {
         let run = psmesh(&["check", path_str(&case), "--json"]);

@@ -4,6 +4,7 @@
 
 mod common;
 mod export_support;
+mod mf6_support;
 
 use std::collections::HashMap;
 
@@ -240,4 +241,52 @@ fn disv_top_must_be_above_bottom() {
     };
     let error = write_to(mesh, &mut Vec::new(), Format::Disv, &options).unwrap_err();
     assert!(error.to_string().contains("bottom"), "{error}");
+}
+
+#[test]
+fn disv_layers_and_idomain_follow_the_domains() {
+    let mesh = mesh("nested_three.json");
+    let options = WriteOptions {
+        top: 5.0,
+        layer_botm: vec![-1.0, -2.5],
+        active_domains: vec![2],
+        ..WriteOptions::default()
+    };
+    for format in [Format::Disv, Format::DisvVoronoi] {
+        let mut bytes = Vec::new();
+        write_to(mesh, &mut bytes, format, &options).unwrap();
+        let disv = mf6_support::parse_disv(&String::from_utf8(bytes).unwrap());
+        assert_eq!(disv.nlay, 2);
+        assert!(disv.top.iter().all(|&t| t == 5.0));
+        assert!(disv.botm[0].iter().all(|&b| b == -1.0) && disv.botm[1].iter().all(|&b| b == -2.5));
+        let expected: Vec<i32> = if format == Format::Disv {
+            mesh.triangle_domain
+                .iter()
+                .map(|&d| i32::from(d == 2))
+                .collect()
+        } else {
+            let mut active = vec![0; mesh.nodes.len()];
+            for (t, &d) in mesh.triangles.iter().zip(&mesh.triangle_domain) {
+                for &v in t {
+                    if d == 2 {
+                        active[v as usize] = 1;
+                    }
+                }
+            }
+            active
+        };
+        assert_eq!(disv.idomain, vec![expected.clone(), expected], "{format:?}");
+    }
+    let unknown = WriteOptions {
+        active_domains: vec![42],
+        ..WriteOptions::default()
+    };
+    let error = write_to(mesh, &mut Vec::new(), Format::Disv, &unknown).unwrap_err();
+    assert!(error.to_string().contains("active domain 42"), "{error}");
+    let rising = WriteOptions {
+        layer_botm: vec![-1.0, 0.0],
+        ..WriteOptions::default()
+    };
+    let error = write_to(mesh, &mut Vec::new(), Format::Disv, &rising).unwrap_err();
+    assert!(error.to_string().contains("layer 2"), "{error}");
 }

@@ -161,3 +161,40 @@ fn thiem_disk_on_the_dual_within_0_3_percent() {
     );
     assert!(RADIUS > 0.0 && max.is_finite());
 }
+
+#[test]
+fn layered_thiem_disk_on_the_dual() {
+    use mf6_support::{layered_drawdown, layered_exact, LAYER_BOTM};
+    let mesh = common::mesh_default(&thiem_disk());
+    let options = WriteOptions {
+        top: 0.0,
+        layer_botm: LAYER_BOTM.to_vec(),
+        ..WriteOptions::default()
+    };
+    let mut bytes = Vec::new();
+    write_to(&mesh, &mut bytes, Format::DisvVoronoi, &options).expect("write");
+    let disv = parse_disv(&String::from_utf8(bytes).expect("UTF-8"));
+    assert_eq!(disv.nlay, 3);
+    assert_eq!(disv.botm.len(), 3);
+    let drawdown = layered_drawdown(&disv);
+    for (layer, name) in [(0, "upper aquifer"), (2, "lower aquifer (pumped)")] {
+        let (max, mean, count) =
+            relative_errors(&disv.centres, &drawdown[layer], |r| layered_exact(layer, r));
+        println!(
+            "three layers, Voronoi dual, MODFLOW 6's rule, {name}: {} cells, max relative drawdown error {:.3} %, mean {:.3} %",
+            disv.cells.len(),
+            100.0 * max,
+            100.0 * mean
+        );
+        assert!(count > 1000);
+        assert!(max <= 0.005, "{name}: max relative error {max}");
+    }
+    // The leaky layer's drawdown lies between the aquifers'.
+    for (c, &m) in drawdown[1].iter().enumerate() {
+        let (a, b) = (drawdown[0][c], drawdown[2][c]);
+        assert!(
+            m >= a.min(b) - 1e-6 && m <= a.max(b) + 1e-6,
+            "cell {c}: {a} {m} {b}"
+        );
+    }
+}

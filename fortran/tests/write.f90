@@ -59,6 +59,33 @@ program write_mesh
   close (unit)
   call expect(found, 'f.disv has BOTM CONSTANT -40.5')
 
+  ! Three layers, domain 1 active only: NLAY 3 and an IDOMAIN array.
+  call psm_mesh_write(mesh, trim(dir) // '/layers.disv', PSM_FORMAT_DISV_VORONOI, ierr, &
+       top=0.0_c_double, layer_botm=[-10.0_c_double, -15.0_c_double, -25.0_c_double], &
+       active_domains=[1])
+  call expect(ierr == PSM_OK .and. file_exists('layers.disv'), 'write layers.disv')
+  found = .false.
+  exists = .false.
+  open (newunit=unit, file=trim(dir) // '/layers.disv', status='old', action='read', iostat=status)
+  call expect(status == 0, 'open layers.disv')
+  do
+     read (unit, '(a)', iostat=status) line
+     if (status /= 0) exit
+     if (index(line, 'NLAY 3') > 0) found = .true.
+     if (index(line, 'IDOMAIN LAYERED') > 0) exists = .true.
+  end do
+  close (unit)
+  call expect(found .and. exists, 'layers.disv has NLAY 3 and IDOMAIN LAYERED')
+  call psm_mesh_write(mesh, trim(dir) // '/h.disv', PSM_FORMAT_DISV, ierr, &
+       top=0.0_c_double, layer_botm=[-10.0_c_double, -5.0_c_double])
+  call expect(ierr == PSM_INVALID_ARGUMENT, 'a layer bottom above the one over it is refused')
+  call psm_mesh_write(mesh, trim(dir) // '/h.disv', PSM_FORMAT_DISV, ierr, &
+       top=0.0_c_double, active_domains=[77])
+  call expect(ierr == PSM_INVALID_ARGUMENT, 'top without botm or layers is refused')
+  call psm_mesh_write(mesh, trim(dir) // '/h.disv', PSM_FORMAT_DISV, ierr, active_domains=[77])
+  call expect(ierr == PSM_INVALID_ARGUMENT, 'an active domain that is no domain is refused')
+  call expect(.not. file_exists('h.disv'), 'nothing written for refused layers')
+
   ! Errors.
   call psm_mesh_write(mesh, trim(dir) // '/missing/f.vtu', PSM_FORMAT_VTU, ierr)
   message = psm_last_error()

@@ -160,9 +160,23 @@ struct MeshArgs {
     #[arg(long, value_name = "Z", default_value_t = WriteOptions::default().top, allow_negative_numbers = true)]
     top: f64,
 
-    /// Bottom elevation of the DISV layer (below --top).
-    #[arg(long, value_name = "Z", default_value_t = WriteOptions::default().botm, allow_negative_numbers = true)]
-    botm: f64,
+    /// Bottom elevation of each DISV layer, top down (below --top, each below the one above).
+    #[arg(
+        long,
+        value_name = "Z,...",
+        value_delimiter = ',',
+        default_value = "0",
+        allow_hyphen_values = true
+    )]
+    botm: Vec<f64>,
+
+    /// Number of DISV layers (as many --botm values; default: their count).
+    #[arg(long, value_name = "N")]
+    layers: Option<usize>,
+
+    /// Domains whose DISV cells are active (IDOMAIN 1, the rest 0; default: every cell active).
+    #[arg(long, value_name = "ID,...", value_delimiter = ',')]
+    idomain: Vec<i32>,
 
     /// Write .disv outputs as the Voronoi dual (one cell per node) instead of one cell per triangle.
     #[arg(long)]
@@ -348,6 +362,14 @@ impl MeshArgs {
                 self.index_base
             )));
         }
+        if let Some(layers) = self.layers {
+            if layers != self.botm.len() {
+                return Err(Failure::InvalidInput(format!(
+                    "invalid option --layers {layers}: --botm gives {} bottom elevation(s), one per layer is needed",
+                    self.botm.len()
+                )));
+            }
+        }
         let options = WriteOptions {
             vtu_encoding: match self.vtu_encoding {
                 EncodingArg::Auto => VtuEncoding::Auto,
@@ -359,7 +381,13 @@ impl MeshArgs {
             boundary_lines: !self.no_boundary_lines,
             index_base: self.index_base as u32,
             top: self.top,
-            botm: self.botm,
+            botm: self.botm.first().copied().unwrap_or(0.0),
+            layer_botm: if self.botm.len() > 1 {
+                self.botm.clone()
+            } else {
+                Vec::new()
+            },
+            active_domains: self.idomain.clone(),
             svg_coloring: match self.svg_color {
                 ColorArg::Domain => SvgColoring::Domain,
                 ColorArg::Quality => SvgColoring::Quality,

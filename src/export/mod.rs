@@ -122,6 +122,15 @@ pub struct WriteOptions {
     pub top: f64,
     /// Elevation of the bottom of the single DISV layer (< `top`). Default: 0.0.
     pub botm: f64,
+    /// Bottom elevations of the DISV layers, top down, each below the one
+    /// above and the first below `top` (NLAY is their count; `botm` is then
+    /// unused). Empty: one layer from `top` to `botm`. Default: empty.
+    pub layer_botm: Vec<f64>,
+    /// Domain ids whose cells are active in every DISV layer (IDOMAIN 1);
+    /// every other cell gets IDOMAIN 0. A Voronoi cell is active when one of
+    /// its node's triangles is. Empty: no IDOMAIN array, every cell active.
+    /// Default: empty.
+    pub active_domains: Vec<i32>,
     /// What the SVG picture's colours show. Default: [`SvgColoring::Domain`].
     pub svg_coloring: SvgColoring,
 }
@@ -135,6 +144,8 @@ impl Default for WriteOptions {
             index_base: 1,
             top: 1.0,
             botm: 0.0,
+            layer_botm: Vec::new(),
+            active_domains: Vec::new(),
             svg_coloring: SvgColoring::Domain,
         }
     }
@@ -149,12 +160,26 @@ impl WriteOptions {
                 self.index_base
             )));
         }
-        if !(self.top.is_finite() && self.botm.is_finite() && self.botm < self.top) {
+        let single_bottom = self.layer_botm.is_empty().then_some(self.botm);
+        if !(self.top.is_finite() && single_bottom.is_none_or(|b| b.is_finite() && b < self.top)) {
             return Err(ExportError::InvalidOption(format!(
                 "DISV top {} and bottom {} must be finite with bottom < top",
                 ShortFloat(self.top),
                 ShortFloat(self.botm)
             )));
+        }
+        let mut above = self.top;
+        for (k, &bottom) in self.layer_botm.iter().enumerate() {
+            if !(bottom.is_finite() && bottom < above) {
+                return Err(ExportError::InvalidOption(format!(
+                    "DISV layer {} bottom {} must be finite and below {} (the {} above it)",
+                    k + 1,
+                    ShortFloat(bottom),
+                    ShortFloat(above),
+                    if k == 0 { "top" } else { "bottom of the layer" }
+                )));
+            }
+            above = bottom;
         }
         Ok(())
     }

@@ -1,10 +1,10 @@
-//! MODFLOW 6 DISV (discretization by vertices) files, one layer.
+//! MODFLOW 6 DISV (discretization by vertices) files, one layer or more.
 //!
 //! ```text
 //! BEGIN OPTIONS
 //! END OPTIONS
 //! BEGIN DIMENSIONS
-//!   NLAY 1
+//!   NLAY <1, or WriteOptions::layer_botm's count>
 //!   NCPL <cells>
 //!   NVERT <vertices>
 //! END DIMENSIONS
@@ -12,7 +12,10 @@
 //!   TOP
 //!     CONSTANT <WriteOptions::top>
 //!   BOTM LAYERED
-//!     CONSTANT <WriteOptions::botm>
+//!     CONSTANT <WriteOptions::botm, or each of layer_botm>
+//!   IDOMAIN LAYERED                (with WriteOptions::active_domains)
+//!     INTERNAL
+//!       1 0 1 ...                  (per layer, one value per cell)
 //! END GRIDDATA
 //! BEGIN VERTICES
 //!   iv xv yv                       (1, 2, 3, ... one record per line)
@@ -71,6 +74,10 @@ pub struct DualGrid {
     /// (see [`voronoi_dual`]). 0 on the default method's meshes of the
     /// project's shared cases; a few on slivers of 165 degrees and more.
     pub bent_faces: usize,
+    /// Each cell's domains: the ids of its node's triangles, ascending (what
+    /// [`WriteOptions::active_domains`] is matched against). May be empty for
+    /// a grid built by hand, which then takes no IDOMAIN.
+    pub cell_domains: Vec<Vec<i32>>,
 }
 
 /// The Voronoi dual of `mesh`, clipped to the mesh: one cell per node.
@@ -379,9 +386,14 @@ pub fn voronoi_dual(mesh: &Mesh) -> Result<DualGrid, ExportError> {
         }
     }
     let mut fan_size = vec![0u32; n];
-    for tri in &mesh.triangles {
+    grid.cell_domains = vec![Vec::new(); n];
+    for (tri, &domain) in mesh.triangles.iter().zip(&mesh.triangle_domain) {
         for &v in tri {
             fan_size[v as usize] += 1;
+            let domains = &mut grid.cell_domains[v as usize];
+            if let Err(at) = domains.binary_search(&domain) {
+                domains.insert(at, domain);
+            }
         }
     }
     for v in 0..n as u32 {
@@ -462,6 +474,7 @@ fn write_header<W: Write>(
     cells: usize,
     vertices: usize,
     options: &WriteOptions,
+    active: Option<&[bool]>,
 ) -> std::io::Result<()> {
     writeln!(
         w,
@@ -469,16 +482,66 @@ fn write_header<W: Write>(
         env!("CARGO_PKG_VERSION")
     )?;
     writeln!(w, "BEGIN OPTIONS\nEND OPTIONS\n")?;
+    let bottoms: &[f64] = if options.layer_botm.is_empty() {
+        std::slice::from_ref(&options.botm)
+    } else {
+        &options.layer_botm
+    };
     writeln!(
         w,
-        "BEGIN DIMENSIONS\n  NLAY 1\n  NCPL {cells}\n  NVERT {vertices}\nEND DIMENSIONS\n"
+        "BEGIN DIMENSIONS\n  NLAY {}\n  NCPL {cells}\n  NVERT {vertices}\nEND DIMENSIONS\n",
+        bottoms.len()
     )?;
     writeln!(
         w,
-        "BEGIN GRIDDATA\n  TOP\n    CONSTANT {}\n  BOTM LAYERED\n    CONSTANT {}\nEND GRIDDATA\n",
-        Float(options.top),
-        Float(options.botm)
-    )
+        "BEGIN GRIDDATA\n  TOP\n    CONSTANT {}\n  BOTM LAYERED",
+        Float(options.top)
+    )?;
+    for &bottom in bottoms {
+        writeln!(w, "    CONSTANT {}", Float(bottom))?;
+    }
+    if let Some(active) = active {
+        writeln!(w, "  IDOMAIN LAYERED")?;
+        for _ in bottoms {
+            writeln!(w, "    INTERNAL")?;
+            for chunk in active.chunks(40) {
+                write!(w, "     ")?;
+                for &a in chunk {
+                    write!(w, " {}", u8::from(a))?;
+                }
+                writeln!(w)?;
+            }
+        }
+    }
+    writeln!(w, "END GRIDDATA\n")
+}
+
+/// Which cells are active, one flag per cell, when
+/// [`WriteOptions::active_domains`] is set: a cell is active when one of its
+/// domains is listed. Every listed id must be a domain of some cell.
+fn active_cells(
+    cell_domains: impl Iterator<Item = impl AsRef<[i32]>> + Clone,
+    options: &WriteOptions,
+) -> Result<Option<Vec<bool>>, ExportError> {
+    if options.active_domains.is_empty() {
+        return Ok(None);
+    }
+    for &id in &options.active_domains {
+        if !cell_domains.clone().any(|d| d.as_ref().contains(&id)) {
+            return Err(ExportError::InvalidOption(format!(
+                "active domain {id} (IDOMAIN) is no domain of the grid"
+            )));
+        }
+    }
+    Ok(Some(
+        cell_domains
+            .map(|d| {
+                d.as_ref()
+                    .iter()
+                    .any(|id| options.active_domains.contains(id))
+            })
+            .collect(),
+    ))
 }
 
 /// Writes the one-cell-per-triangle grid.
@@ -487,12 +550,17 @@ pub(crate) fn write_triangle_cells<W: Write>(
     w: &mut W,
     options: &WriteOptions,
 ) -> Result<(), ExportError> {
+    let active = active_cells(
+        mesh.triangle_domain.iter().map(std::slice::from_ref),
+        options,
+    )?;
     write_header(
         w,
         "one cell per triangle, centre = centroid",
         mesh.triangles.len(),
         mesh.nodes.len(),
         options,
+        active.as_deref(),
     )?;
     writeln!(w, "BEGIN VERTICES")?;
     for (i, &[x, y]) in mesh.nodes.iter().enumerate() {
@@ -547,12 +615,24 @@ fn write_disv_grid<W: Write>(
     w: &mut W,
     options: &WriteOptions,
 ) -> Result<(), ExportError> {
+    let active = if options.active_domains.is_empty() {
+        None
+    } else if grid.cell_domains.len() != grid.cells.len() {
+        return Err(ExportError::InvalidOption(format!(
+            "active domains (IDOMAIN) need the cells' domains: the grid has {} for {} cells",
+            grid.cell_domains.len(),
+            grid.cells.len()
+        )));
+    } else {
+        active_cells(grid.cell_domains.iter(), options)?
+    };
     write_header(
         w,
         "one cell per node (Voronoi dual), centre = node",
         grid.cells.len(),
         grid.vertices.len(),
         options,
+        active.as_deref(),
     )?;
     writeln!(w, "BEGIN VERTICES")?;
     for (i, &[x, y]) in grid.vertices.iter().enumerate() {

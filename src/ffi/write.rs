@@ -232,6 +232,82 @@ pub unsafe extern "C" fn psm_write_options_set_layer(
     })
 }
 
+/// Sets the DISV layers: the top elevation and the bottom of each of
+/// `count` layers, top down (finite, each below the one above, the first
+/// below `top`); NLAY is `count`. `count` 0 goes back to the single layer of
+/// `psm_write_options_set_layer`. A broken rule gives `PSM_INVALID_ARGUMENT`
+/// naming the layer; the options are then unchanged.
+///
+/// # Safety
+/// `options` must be a live handle; `botm` must be NULL (with `count` 0) or
+/// point to `count` doubles, read during the call only.
+#[no_mangle]
+pub unsafe extern "C" fn psm_write_options_set_layers(
+    options: *mut psm_write_options,
+    top: f64,
+    botm: *const f64,
+    count: usize,
+) -> psm_status {
+    ffi_boundary!("psm_write_options_set_layers", [options], {
+        let bottoms = if count == 0 {
+            Vec::new()
+        } else if botm.is_null() {
+            return Err(Failure::new(
+                psm_status::PSM_NULL_ARGUMENT,
+                format!("argument `botm` is NULL with count {count}"),
+            ));
+        } else {
+            // SAFETY: non-NULL; the caller guarantees `count` readable elements.
+            unsafe { std::slice::from_raw_parts(botm, count) }.to_vec()
+        };
+        // SAFETY: checked non-NULL; the caller guarantees a live handle.
+        unsafe {
+            update(options, |o| {
+                o.top = top;
+                o.layer_botm = bottoms;
+                Ok(())
+            })
+        }
+    })
+}
+
+/// Sets the domains whose DISV cells are active (IDOMAIN 1 in every layer;
+/// the other cells get 0; a Voronoi cell is active when one of its node's
+/// triangles is). `count` 0: no IDOMAIN, every cell active (the default).
+/// An id that is no domain of the mesh makes `psm_mesh_write` fail with
+/// `PSM_INVALID_ARGUMENT` naming it.
+///
+/// # Safety
+/// `options` must be a live handle; `ids` must be NULL (with `count` 0) or
+/// point to `count` `int32_t`, read during the call only.
+#[no_mangle]
+pub unsafe extern "C" fn psm_write_options_set_active_domains(
+    options: *mut psm_write_options,
+    ids: *const i32,
+    count: usize,
+) -> psm_status {
+    ffi_boundary!("psm_write_options_set_active_domains", [options], {
+        let list = if count == 0 {
+            Vec::new()
+        } else if ids.is_null() {
+            return Err(Failure::new(
+                psm_status::PSM_NULL_ARGUMENT,
+                format!("argument `ids` is NULL with count {count}"),
+            ));
+        } else {
+            // SAFETY: non-NULL; the caller guarantees `count` readable elements.
+            unsafe { std::slice::from_raw_parts(ids, count) }.to_vec()
+        };
+        // SAFETY: checked non-NULL; the caller guarantees a live handle.
+        unsafe {
+            update(options, |o| {
+                o.active_domains = list;
+                Ok(())
+            })
+        }
+    })
+}
+
 /// Sets what the SVG colours show: `PSM_SVG_COLOR_DOMAIN` (the default) or
 /// `PSM_SVG_COLOR_QUALITY`; another value gives `PSM_INVALID_ARGUMENT`.
 ///

@@ -605,3 +605,156 @@ pub fn read_heads(path: &std::path::Path) -> Vec<Vec<f64>> {
     }
     layers
 }
+
+/// The layered Thiem test: two aquifers (layers 1 and 3, 10 m thick, K 10
+/// m/d) with a leaky layer between (layer 2, 5 m, K33 [`AQUITARD_K33`],
+/// horizontal K 1e-6 m/d), the well in layer 3.
+pub const LAYER_BOTM: [f64; 3] = [-10.0, -15.0, -25.0];
+/// Vertical K of the leaky layer (m/d).
+pub const AQUITARD_K33: f64 = 0.003;
+/// Horizontal K of each layer (m/d).
+pub const LAYER_K: [f64; 3] = [10.0, 1e-6, 10.0];
+/// Vertical K of each layer (m/d).
+pub const LAYER_K33: [f64; 3] = [10.0, AQUITARD_K33, 10.0];
+
+/// I0(x) by its power series (x <= 10 here: 60 terms are plenty).
+fn bessel_i0(x: f64) -> f64 {
+    let q = 0.25 * x * x;
+    let (mut term, mut sum) = (1.0, 1.0);
+    for k in 1..60 {
+        term *= q / f64::from(k * k);
+        sum += term;
+    }
+    sum
+}
+
+/// K0(x) by its power series, -(ln(x/2) + gamma) I0(x) + sum (x/2)^2k / k!^2 H_k
+/// (accurate to 1e-12 relative for 0 < x <= 5).
+fn bessel_k0(x: f64) -> f64 {
+    const EULER_GAMMA: f64 = 0.577_215_664_901_532_9;
+    let q = 0.25 * x * x;
+    let (mut term, mut harmonic, mut sum) = (1.0, 0.0, 0.0);
+    for k in 1..60 {
+        term *= q / f64::from(k * k);
+        harmonic += 1.0 / f64::from(k);
+        sum += term * harmonic;
+    }
+    -((0.5 * x).ln() + EULER_GAMMA) * bessel_i0(x) + sum
+}
+
+/// The steady drawdown of the two-aquifer system, well in the lower aquifer,
+/// both held at 0 at the rim (Hunt and Scott's decomposition): the sum
+/// T1 s1 + T2 s2 is Thiem's for T1 + T2, the difference s2 - s1 decays with
+/// the leakage factor. The leakance is the vertical resistance MODFLOW 6
+/// puts between the aquifers' centres: half of each aquifer and the whole
+/// leaky layer. Returns (upper, lower) drawdown at `r`.
+pub fn two_aquifer_drawdown(r: f64) -> (f64, f64) {
+    let (t1, t2) = (LAYER_K[0] * 10.0, LAYER_K[2] * 10.0);
+    let resistance = 0.5 * 10.0 / LAYER_K33[0] + 5.0 / LAYER_K33[1] + 0.5 * 10.0 / LAYER_K33[2];
+    let leakance = 1.0 / resistance;
+    let lambda = 1.0 / (leakance * (1.0 / t1 + 1.0 / t2)).sqrt();
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let sum = PUMPING / two_pi * (RADIUS / r).ln();
+    let difference = PUMPING / (two_pi * t2)
+        * (bessel_k0(r / lambda)
+            - bessel_k0(RADIUS / lambda) / bessel_i0(RADIUS / lambda) * bessel_i0(r / lambda));
+    (
+        (sum - t2 * difference) / (t1 + t2),
+        (sum + t1 * difference) / (t1 + t2),
+    )
+}
+
+/// The analytic drawdown of layer `layer` (0-based; the leaky layer has none).
+pub fn layered_exact(layer: usize, r: f64) -> f64 {
+    let (upper, lower) = two_aquifer_drawdown(r);
+    match layer {
+        0 => upper,
+        2 => lower,
+        _ => f64::NAN,
+    }
+}
+
+/// The layered solve by MODFLOW 6's connections (horizontal faces within
+/// each layer, vertical ones through the cell areas, IDOMAIN 0 cells left
+/// out): the aquifers' boundary cells held at the analytic drawdown at
+/// their centres, the well in layer 3. Returns drawdown per layer and cell.
+pub fn layered_drawdown(disv: &Disv) -> Vec<Vec<f64>> {
+    assert_eq!(disv.nlay, 3, "the layered test has three layers");
+    let cells = disv.cells.len();
+    let boundary = disv.boundary_cells();
+    let thickness = |layer: usize, c: usize| {
+        let above = if layer == 0 {
+            disv.top[c]
+        } else {
+            disv.botm[layer - 1][c]
+        };
+        above - disv.botm[layer][c]
+    };
+    let r = |c: usize| disv.centres[c][0].hypot(disv.centres[c][1]);
+    let fixed = |layer: usize, c: usize| layer != 1 && boundary[c];
+    let node = |layer: usize, c: usize| layer * cells + c;
+    let mut index = vec![usize::MAX; 3 * cells];
+    let mut unknowns = 0;
+    for layer in 0..3 {
+        for c in 0..cells {
+            if disv.idomain[layer][c] > 0 && !fixed(layer, c) {
+                index[node(layer, c)] = unknowns;
+                unknowns += 1;
+            }
+        }
+    }
+    let mut system = System::new(unknowns);
+    let connect = |system: &mut System,
+                   (la, a): (usize, usize),
+                   (lb, b): (usize, usize),
+                   g: f64| match (index[node(la, a)], index[node(lb, b)]) {
+        (usize::MAX, usize::MAX) => {}
+        (usize::MAX, j) => {
+            system.diagonal[j] += g;
+            system.rhs[j] += g * layered_exact(la, r(a));
+        }
+        (i, usize::MAX) => {
+            system.diagonal[i] += g;
+            system.rhs[i] += g * layered_exact(lb, r(b));
+        }
+        (i, j) => system.connect(i, j, g),
+    };
+    let faces = disv.faces();
+    for (layer, k) in LAYER_K.iter().enumerate() {
+        for face in &faces {
+            if disv.idomain[layer][face.n] > 0 && disv.idomain[layer][face.m] > 0 {
+                let g = k * thickness(layer, face.n) * face.hwva / (face.cl1 + face.cl2);
+                connect(&mut system, (layer, face.n), (layer, face.m), g);
+            }
+        }
+    }
+    for layer in 0..2 {
+        for c in 0..cells {
+            if disv.idomain[layer][c] > 0 && disv.idomain[layer + 1][c] > 0 {
+                let resistance = 0.5 * thickness(layer, c) / LAYER_K33[layer]
+                    + 0.5 * thickness(layer + 1, c) / LAYER_K33[layer + 1];
+                connect(
+                    &mut system,
+                    (layer, c),
+                    (layer + 1, c),
+                    disv.area(c) / resistance,
+                );
+            }
+        }
+    }
+    for (c, share) in well_cells(disv) {
+        system.rhs[index[node(2, c)]] += PUMPING * share;
+    }
+    let solution = system.solve();
+    (0..3)
+        .map(|layer| {
+            (0..cells)
+                .map(|c| match index[node(layer, c)] {
+                    usize::MAX if fixed(layer, c) => layered_exact(layer, r(c)),
+                    usize::MAX => f64::NAN,
+                    i => solution[i],
+                })
+                .collect()
+        })
+        .collect()
+}
