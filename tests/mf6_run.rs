@@ -8,8 +8,32 @@
 mod common;
 mod mf6_support;
 
-use mf6_support::{parse_disv, read_heads, relative_errors, thiem, thiem_disk, write_mf6_thiem};
+use mf6_support::{
+    layered_exact, parse_disv, read_heads, relative_errors, thiem, thiem_disk, write_mf6_layered,
+    write_mf6_thiem, LAYER_BOTM,
+};
 use psmesh::export::{write_to, Format, WriteOptions};
+
+/// Runs `mf6` in `dir`; panics with its listing when it does not end normally.
+fn run_mf6(mf6: &str, dir: &std::path::Path) {
+    let output = std::process::Command::new(mf6)
+        .current_dir(dir)
+        .output()
+        .unwrap_or_else(|e| panic!("running {mf6}: {e}"));
+    let listing = std::fs::read_to_string(dir.join("mfsim.lst")).unwrap_or_default();
+    assert!(
+        output.status.success() && listing.contains("Normal termination"),
+        "{mf6} failed ({:?}):\n{}\n{}",
+        output.status,
+        String::from_utf8_lossy(&output.stdout),
+        listing
+            .lines()
+            .rev()
+            .take(30)
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+}
 
 /// Runs MODFLOW 6 on the Thiem test; returns (cells, max, mean) relative drawdown error.
 fn run(mf6: &str, mesh: &psmesh::Mesh, format: Format, xt3d: bool) -> (usize, f64, f64) {
@@ -23,23 +47,7 @@ fn run(mf6: &str, mesh: &psmesh::Mesh, format: Format, xt3d: bool) -> (usize, f6
     let text = String::from_utf8(bytes).expect("UTF-8");
     let dir = tempfile::tempdir().expect("temp dir");
     write_mf6_thiem(dir.path(), &text, xt3d);
-    let output = std::process::Command::new(mf6)
-        .current_dir(dir.path())
-        .output()
-        .unwrap_or_else(|e| panic!("running {mf6}: {e}"));
-    let listing = std::fs::read_to_string(dir.path().join("mfsim.lst")).unwrap_or_default();
-    assert!(
-        output.status.success() && listing.contains("Normal termination"),
-        "{mf6} failed ({:?}):\n{}\n{}",
-        output.status,
-        String::from_utf8_lossy(&output.stdout),
-        listing
-            .lines()
-            .rev()
-            .take(30)
-            .collect::<Vec<_>>()
-            .join("\n")
-    );
+    run_mf6(mf6, dir.path());
     let disv = parse_disv(&text);
     let heads = read_heads(&dir.path().join("model.hds"));
     assert_eq!(heads[0].len(), disv.cells.len(), "one head per cell");
@@ -83,4 +91,40 @@ fn modflow_6_on_the_thiem_disk() {
         }
     }
     assert!(failures.is_empty(), "{failures:?}");
+}
+
+#[test]
+fn modflow_6_on_the_layered_thiem_disk() {
+    let Ok(mf6) = std::env::var("MF6") else {
+        eprintln!(
+            "\n*** mf6_run: MF6 is not set, so MODFLOW 6 was NOT run on the layered Thiem test. ***\n"
+        );
+        return;
+    };
+    let mesh = common::mesh_default(&thiem_disk());
+    let options = WriteOptions {
+        top: 0.0,
+        layer_botm: LAYER_BOTM.to_vec(),
+        ..WriteOptions::default()
+    };
+    let mut bytes = Vec::new();
+    write_to(&mesh, &mut bytes, Format::DisvVoronoi, &options).expect("write");
+    let text = String::from_utf8(bytes).expect("UTF-8");
+    let dir = tempfile::tempdir().expect("temp dir");
+    write_mf6_layered(dir.path(), &text);
+    run_mf6(&mf6, dir.path());
+    let disv = parse_disv(&text);
+    let heads = read_heads(&dir.path().join("model.hds"));
+    assert_eq!(heads.len(), 3, "three layers of heads");
+    for (layer, name) in [(0, "upper aquifer"), (2, "lower aquifer (pumped)")] {
+        let drawdown: Vec<f64> = heads[layer].iter().map(|h| -h).collect();
+        let (max, mean, _) = relative_errors(&disv.centres, &drawdown, |r| layered_exact(layer, r));
+        println!(
+            "MODFLOW 6, three layers, Voronoi dual, {name}: {} cells, max relative drawdown error {:.3} %, mean {:.3} %",
+            disv.cells.len(),
+            100.0 * max,
+            100.0 * mean
+        );
+        assert!(max <= 0.005, "{name}: {max}");
+    }
 }

@@ -501,6 +501,17 @@ pub fn thiem_drawdown(disv: &Disv) -> Vec<f64> {
 /// Thiem's head at its centre (the head is minus the drawdown), the well's
 /// rate shared by [`well_cells`], heads saved to `model.hds`.
 pub fn write_mf6_thiem(dir: &std::path::Path, disv_text: &str, xt3d: bool) {
+    write_mf6_model(dir, disv_text, xt3d, false);
+}
+
+/// The files of the layered Thiem test ([`LAYER_BOTM`], [`LAYER_K`],
+/// [`LAYER_K33`]) for MODFLOW 6: the aquifers' boundary cells held at
+/// [`layered_exact`], the well in layer 3.
+pub fn write_mf6_layered(dir: &std::path::Path, disv_text: &str) {
+    write_mf6_model(dir, disv_text, false, true);
+}
+
+fn write_mf6_model(dir: &std::path::Path, disv_text: &str, xt3d: bool, layered: bool) {
     let disv = parse_disv(disv_text);
     let write = |name: &str, text: String| {
         std::fs::write(dir.join(name), text).unwrap_or_else(|e| panic!("{name}: {e}"))
@@ -533,11 +544,26 @@ pub fn write_mf6_thiem(dir: &std::path::Path, disv_text: &str, xt3d: bool) {
          PRECONDITIONER_LEVELS 7\n  PRECONDITIONER_DROP_TOLERANCE 1e-5\nEND LINEAR\n"
             .to_owned(),
     );
-    let k = TRANSMISSIVITY / (disv.top[0] - disv.botm[0][0]);
+    let conductivity = if layered {
+        let layers = |values: &[f64]| -> String {
+            values
+                .iter()
+                .map(|v| format!("    CONSTANT {v:e}\n"))
+                .collect()
+        };
+        format!(
+            "  K LAYERED\n{}  K33 LAYERED\n{}",
+            layers(&LAYER_K),
+            layers(&LAYER_K33)
+        )
+    } else {
+        let k = TRANSMISSIVITY / (disv.top[0] - disv.botm[0][0]);
+        format!("  K\n    CONSTANT {k}\n")
+    };
     write(
         "model.npf",
         format!(
-            "BEGIN OPTIONS\n{}END OPTIONS\nBEGIN GRIDDATA\n  ICELLTYPE\n    CONSTANT 0\n  K\n    CONSTANT {k}\nEND GRIDDATA\n",
+            "BEGIN OPTIONS\n{}END OPTIONS\nBEGIN GRIDDATA\n  ICELLTYPE\n    CONSTANT 0\n{conductivity}END GRIDDATA\n",
             if xt3d { "  XT3D\n" } else { "" }
         ),
     );
@@ -549,11 +575,19 @@ pub fn write_mf6_thiem(dir: &std::path::Path, disv_text: &str, xt3d: bool) {
     let boundary = disv.boundary_cells();
     let mut chd = String::new();
     let mut count = 0;
-    for (c, centre) in disv.centres.iter().enumerate() {
-        if boundary[c] {
-            let r = centre[0].hypot(centre[1]);
-            chd.push_str(&format!("  1 {} {:e}\n", c + 1, -thiem(r)));
-            count += 1;
+    let fixed_layers: &[usize] = if layered { &[0, 2] } else { &[0] };
+    for &layer in fixed_layers {
+        for (c, centre) in disv.centres.iter().enumerate() {
+            if boundary[c] {
+                let r = centre[0].hypot(centre[1]);
+                let drawdown = if layered {
+                    layered_exact(layer, r)
+                } else {
+                    thiem(r)
+                };
+                chd.push_str(&format!("  {} {} {:e}\n", layer + 1, c + 1, -drawdown));
+                count += 1;
+            }
         }
     }
     write(
@@ -561,9 +595,10 @@ pub fn write_mf6_thiem(dir: &std::path::Path, disv_text: &str, xt3d: bool) {
         format!("BEGIN OPTIONS\nEND OPTIONS\nBEGIN DIMENSIONS\n  MAXBOUND {count}\nEND DIMENSIONS\nBEGIN PERIOD 1\n{chd}END PERIOD\n"),
     );
     let wells = well_cells(&disv);
+    let well_layer = if layered { 3 } else { 1 };
     let wel: String = wells
         .iter()
-        .map(|&(c, share)| format!("  1 {} {:e}\n", c + 1, -PUMPING * share))
+        .map(|&(c, share)| format!("  {well_layer} {} {:e}\n", c + 1, -PUMPING * share))
         .collect();
     write(
         "model.wel",
