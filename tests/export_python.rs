@@ -1,6 +1,6 @@
 //! Other programs read psmesh's files: meshio (VTU, MSH 4.1, MSH 2.2), the
 //! gmsh Python API (MSH 4.1, 2.2) and FloPy (MODFLOW 6 DISV, per triangle and
-//! Voronoi dual), on three shared cases, aquifer_utm at UTM coordinates
+//! Voronoi dual, one layer and three with IDOMAIN), on three shared cases, aquifer_utm at UTM coordinates
 //! among them. The checks are the Python scripts in tests/python; a missing
 //! Python package fails these tests (./run-tests.sh installs them).
 
@@ -8,7 +8,7 @@ mod common;
 mod export_support;
 
 use export_support::{boundary_area, domain_counts, mesh, python, CASES};
-use psmesh::export::{write_file, Format, VtuEncoding, WriteOptions};
+use psmesh::export::{voronoi_dual, write_file, Format, VtuEncoding, WriteOptions};
 
 fn written(
     case: &str,
@@ -78,47 +78,120 @@ fn meshio_and_gmsh_read_msh_41_and_22() {
     }
 }
 
-#[test]
-fn flopy_loads_disv_one_cell_per_triangle() {
-    for case in CASES {
-        let mesh = mesh(case);
-        let dir = tempfile::tempdir().unwrap();
-        let options = WriteOptions {
-            top: 10.0,
-            botm: -25.5,
-            ..WriteOptions::default()
-        };
-        let path = written(case, dir.path(), "t.disv", Format::Disv, &options);
-        python(
-            "check_disv.py",
-            &[
-                &path,
-                &mesh.triangles.len().to_string(),
-                &format!("{:e}", boundary_area(mesh)),
-            ],
-        );
+/// psmesh's own cells for the FloPy check: `nlay N active K`, then each
+/// cell's area and centre (shortest round-trip form).
+fn expected_cells(
+    mesh: &psmesh::Mesh,
+    format: Format,
+    options: &WriteOptions,
+    path: &std::path::Path,
+) -> String {
+    let polygon_area = |ring: &[[f64; 2]]| {
+        let o = ring[0];
+        let mut twice = 0.0;
+        for k in 1..ring.len() - 1 {
+            let (a, b) = (ring[k], ring[k + 1]);
+            twice += (a[0] - o[0]) * (b[1] - o[1]) - (b[0] - o[0]) * (a[1] - o[1]);
+        }
+        0.5 * twice.abs()
+    };
+    let (cells, active): (Vec<(f64, [f64; 2])>, Vec<bool>) = if format == Format::DisvVoronoi {
+        let grid = voronoi_dual(mesh).expect("dual");
+        grid.cells
+            .iter()
+            .zip(&grid.centres)
+            .zip(&grid.cell_domains)
+            .map(|((cell, &centre), domains)| {
+                let ring: Vec<[f64; 2]> = cell.iter().map(|&v| grid.vertices[v as usize]).collect();
+                (
+                    (polygon_area(&ring), centre),
+                    domains.iter().any(|d| options.active_domains.contains(d)),
+                )
+            })
+            .unzip()
+    } else {
+        mesh.triangles
+            .iter()
+            .zip(&mesh.triangle_domain)
+            .map(|(&[a, b, c], d)| {
+                let [pa, pb, pc] = [a, b, c].map(|v| mesh.nodes[v as usize]);
+                let centre = [
+                    pa[0] + ((pb[0] - pa[0]) + (pc[0] - pa[0])) / 3.0,
+                    pa[1] + ((pb[1] - pa[1]) + (pc[1] - pa[1])) / 3.0,
+                ];
+                (
+                    (polygon_area(&[pa, pb, pc]), centre),
+                    options.active_domains.contains(d),
+                )
+            })
+            .unzip()
+    };
+    let nlay = options.layer_botm.len().max(1);
+    let active = if options.active_domains.is_empty() {
+        -1
+    } else {
+        active.iter().filter(|&&a| a).count() as i64
+    };
+    let mut text = format!("nlay {nlay} active {active}\n");
+    for (area, [x, y]) in cells {
+        text.push_str(&format!("{area:?} {x:?} {y:?}\n"));
     }
+    std::fs::write(path, text).expect("expected cells");
+    path.to_str().expect("UTF-8 temp path").to_owned()
 }
 
+/// FloPy loads every DISV variant psmesh writes (one cell per triangle and
+/// the Voronoi dual; one layer, and three layers with an IDOMAIN) into a
+/// VertexGrid whose layers, IDOMAIN, cell areas and centres are psmesh's.
 #[test]
-fn flopy_loads_disv_voronoi_dual() {
+fn flopy_cells_agree_with_psmesh_in_every_disv_variant() {
     for case in CASES {
         let mesh = mesh(case);
+        let domain = mesh.triangle_domain[0];
         let dir = tempfile::tempdir().unwrap();
-        let path = written(
-            case,
-            dir.path(),
-            "v.disv",
-            Format::DisvVoronoi,
-            &WriteOptions::default(),
-        );
-        python(
-            "check_disv.py",
-            &[
-                &path,
-                &mesh.nodes.len().to_string(),
-                &format!("{:e}", boundary_area(mesh)),
-            ],
-        );
+        let mut arguments: Vec<String> = Vec::new();
+        let variants = [
+            WriteOptions {
+                top: 10.0,
+                botm: -25.5,
+                ..WriteOptions::default()
+            },
+            WriteOptions {
+                top: 0.0,
+                layer_botm: vec![-10.0, -15.0, -25.0],
+                active_domains: vec![domain],
+                ..WriteOptions::default()
+            },
+        ];
+        for (k, options) in variants.iter().enumerate() {
+            for format in [Format::Disv, Format::DisvVoronoi] {
+                let path = written(
+                    case,
+                    dir.path(),
+                    &format!("{k}-{format:?}.disv"),
+                    format,
+                    options,
+                );
+                let expected = expected_cells(
+                    mesh,
+                    format,
+                    options,
+                    &dir.path().join(format!("{k}-{format:?}.expected")),
+                );
+                let cells = if format == Format::Disv {
+                    mesh.triangles.len()
+                } else {
+                    mesh.nodes.len()
+                };
+                arguments.extend([
+                    path,
+                    cells.to_string(),
+                    format!("{:e}", boundary_area(mesh)),
+                    expected,
+                ]);
+            }
+        }
+        let arguments: Vec<&str> = arguments.iter().map(String::as_str).collect();
+        python("check_disv.py", &arguments);
     }
 }
