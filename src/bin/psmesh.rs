@@ -631,6 +631,15 @@ fn run_mesh(args: &MeshArgs, signals: &Signals) -> Result<(), Failure> {
                 progress.finish();
                 return Err(signal_failure(signals, output));
             }
+            if *format == Format::DisvVoronoi {
+                let bent = psmesh::export::voronoi_dual(&mesh).map_or(0, |grid| grid.bent_faces);
+                if bent > 0 {
+                    eprintln!(
+                        "psmesh: warning: {}: {bent} face(s) of the Voronoi dual stay bent at an edge midpoint (slivers); MODFLOW 6 counts the first of the two edges only",
+                        output.display()
+                    );
+                }
+            }
         }
         Some(started.elapsed().as_secs_f64())
     };
