@@ -53,12 +53,17 @@ pub struct GuaranteeCounts {
 /// every node it connects to.
 pub const MIN_EDGE_OVER_FIELD: f64 = 0.3;
 
+/// ... and at least this times the shortest side of the triangle it
+/// refines (an off-centre or a circumcentre is that far by construction; a
+/// centroid of a sliver is not, and would start a cascade).
+pub const MIN_EDGE_OVER_SHORTEST: f64 = 0.5;
+
 /// New points the guarantee may add, per vertex the table has when it
 /// starts, on top of [`EXTRA_POINTS`].
-const POINTS_PER_VERTEX: usize = 2;
+const POINTS_PER_VERTEX: usize = 1;
 
 /// New points the guarantee may add in any case.
-const EXTRA_POINTS: usize = 4096;
+const EXTRA_POINTS: usize = 1024;
 
 /// Refines the triangles of `tri` below `bar_deg` (see the module docs);
 /// new points take their spacing from `field`. `max_nodes` bounds the
@@ -141,6 +146,7 @@ pub fn guarantee(
             })
             .unwrap_or(0);
         let (a, b) = (corners[(side + 1) % 3], corners[(side + 2) % 3]);
+        let shortest = a.distance(b);
         let mid = 0.5 * (a + b);
         let towards = center - mid;
         let reach = towards.length();
@@ -176,7 +182,7 @@ pub fn guarantee(
             // Below this fraction of the field (which the feature size has
             // already limited) a point would start a cascade towards a
             // segment it may not split.
-            let limit = MIN_EDGE_OVER_FIELD * field.at(p);
+            let limit = (MIN_EDGE_OVER_FIELD * field.at(p)).max(MIN_EDGE_OVER_SHORTEST * shortest);
             let too_close = tri
                 .cavity_vertices()
                 .any(|u| p.distance_squared(tri.point(u)) < limit * limit);
