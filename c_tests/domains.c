@@ -4,7 +4,10 @@
  * meshes each domain alone (psm_options_set_domains with its one id) and
  * checks that its own mesh (psm_mesh_domain_*) is bitwise the whole-model
  * run's mesh of that domain, and that the nodes along its ring edges
- * (interfaces included) are the same, in the same order. Exit status 0 when
+ * (interfaces included) are the same, in the same order. Each domain's own
+ * mesh is built once however many getters read it (psm_mesh_domain_builds),
+ * or all at psm_generate when the options ask (eager); the geometry's
+ * domain ids (psm_geometry_domain_ids) are the mesh's. Exit status 0 when
  * all passed. */
 #include "domain_checks.h"
 
@@ -38,13 +41,15 @@ static void domain_data_fetch(const psm_mesh *mesh, int32_t domain, domain_data 
 }
 
 /* Meshes `geometry` with `threads` workers and the domain list `ids`
- * (`count` 0: all); NULL on failure (counted). */
+ * (`count` 0: all), every domain's own mesh built at once if `eager`; NULL
+ * on failure (counted). */
 static psm_mesh *mesh_with(const psm_geometry *geometry, int32_t threads, const int32_t *ids,
-                           size_t count) {
+                           size_t count, int32_t eager) {
     psm_options *options = NULL;
     psm_mesh *mesh = NULL;
     int32_t threads_back = -1;
     size_t count_back = 99;
+    int32_t eager_back = -1;
     CHECK_STATUS(psm_options_new(&options), PSM_OK);
     if (options == NULL) return NULL;
     CHECK_STATUS(psm_options_set_threads(options, threads), PSM_OK);
@@ -53,9 +58,21 @@ static psm_mesh *mesh_with(const psm_geometry *geometry, int32_t threads, const 
     CHECK_STATUS(psm_options_set_domains(options, ids, count), PSM_OK);
     CHECK_STATUS(psm_options_domain_count(options, &count_back), PSM_OK);
     CHECK(count_back == count);
+    CHECK_STATUS(psm_options_get_domain_meshes_eager(options, &eager_back), PSM_OK);
+    CHECK(eager_back == 0);
+    CHECK_STATUS(psm_options_set_domain_meshes_eager(options, eager), PSM_OK);
+    CHECK_STATUS(psm_options_get_domain_meshes_eager(options, &eager_back), PSM_OK);
+    CHECK(eager_back == eager);
     CHECK_STATUS(psm_generate(geometry, options, &mesh), PSM_OK);
     psm_options_free(options);
     return mesh;
+}
+
+/* The number of per-domain meshes `mesh` has built so far. */
+static size_t builds_of(const psm_mesh *mesh) {
+    size_t builds = 12345;
+    CHECK_STATUS(psm_mesh_domain_builds(mesh, &builds), PSM_OK);
+    return builds;
 }
 
 /* The two meshes' arrays are bitwise the same. */
@@ -75,7 +92,8 @@ int main(int argc, char **argv) {
     psm_mesh *one = NULL, *two = NULL;
     mesh_data whole, whole2;
     int32_t ids[MAX_DOMAINS];
-    size_t domains, k, interface_edges = 0;
+    size_t domains, k, interface_edges = 0, geometry_domains = 0;
+    int32_t geometry_ids[MAX_DOMAINS];
 
     if (argc != 2) {
         fprintf(stderr, "usage: %s path/to/nine_domains.json\n", argv[0]);
@@ -83,8 +101,8 @@ int main(int argc, char **argv) {
     }
     CHECK_STATUS(psm_geometry_read_json(argv[1], &geometry), PSM_OK);
     if (geometry == NULL) return 1;
-    one = mesh_with(geometry, 1, NULL, 0);
-    two = mesh_with(geometry, 2, NULL, 0);
+    one = mesh_with(geometry, 1, NULL, 0, 0);
+    two = mesh_with(geometry, 2, NULL, 0, 1);
     if (one == NULL || two == NULL) {
         psm_mesh_free(one);
         psm_mesh_free(two);
@@ -95,6 +113,28 @@ int main(int argc, char **argv) {
     check_bitwise_equal(&whole, &whole2);
     domains = mesh_domain_ids(&whole, ids, MAX_DOMAINS);
     CHECK(domains == 9);
+    /* Built on first use (one), or all at psm_generate (two, eager). */
+    CHECK(builds_of(one) == 0);
+    CHECK(builds_of(two) == domains);
+
+    /* The geometry's own domain ids: the mesh's (ascending there), in file order. */
+    {
+        int32_t small[2] = {-7, -7};
+        size_t i, j;
+        CHECK_STATUS(psm_geometry_domain_count(geometry, &geometry_domains), PSM_OK);
+        CHECK(geometry_domains == domains);
+        CHECK_STATUS(psm_geometry_domain_ids(geometry, small, 2), PSM_BUFFER_TOO_SMALL);
+        CHECK_MESSAGE_HAS("geometry domain ids");
+        CHECK(small[0] == -7 && small[1] == -7);
+        if (geometry_domains == domains) {
+            CHECK_STATUS(psm_geometry_domain_ids(geometry, geometry_ids, MAX_DOMAINS), PSM_OK);
+            for (i = 0; i < domains; i++) {
+                int found = 0;
+                for (j = 0; j < domains; j++) found += geometry_ids[j] == ids[i];
+                CHECK(found == 1);
+            }
+        }
+    }
 
     /* Errors: an unknown domain, in a query and in the domain list. */
     {
@@ -108,6 +148,8 @@ int main(int argc, char **argv) {
         CHECK(count == 123);
         CHECK_STATUS(psm_mesh_domain_node_xy(one, ids[0], small, 2), PSM_BUFFER_TOO_SMALL);
         CHECK(small[0] == -1.0 && small[1] == -1.0);
+        /* the unknown id built nothing; the too-small copy built domain ids[0] */
+        CHECK(builds_of(one) == 1);
         CHECK_STATUS(psm_options_new(&options), PSM_OK);
         CHECK_STATUS(psm_options_set_domains(options, &unknown, 1), PSM_OK);
         CHECK_STATUS(psm_generate(geometry, options, &none), PSM_INVALID_ARGUMENT);
@@ -118,7 +160,7 @@ int main(int argc, char **argv) {
 
     for (k = 0; k < domains; k++) {
         const int32_t id = ids[k];
-        psm_mesh *alone = mesh_with(geometry, 2, &id, 1);
+        psm_mesh *alone = mesh_with(geometry, 2, &id, 1, 0);
         mesh_data part;
         domain_data mine, theirs;
         double *a_records, *w_records;
@@ -129,6 +171,10 @@ int main(int argc, char **argv) {
             /* Its own mesh, bitwise the whole-model run's mesh of the domain. */
             domain_data_fetch(alone, id, &mine);
             domain_data_fetch(one, id, &theirs);
+            /* five getters, one build (the first domain's was built by the
+               PSM_BUFFER_TOO_SMALL query above) */
+            CHECK(builds_of(alone) == 1);
+            CHECK(builds_of(one) == k + 1);
             CHECK(mine.nodes == theirs.nodes && mine.triangles == theirs.triangles);
             if (mine.nodes == theirs.nodes && mine.triangles == theirs.triangles) {
                 CHECK(memcmp(mine.xy, theirs.xy, 2 * mine.nodes * sizeof(double)) == 0);
@@ -162,6 +208,26 @@ int main(int argc, char **argv) {
         psm_mesh_free(alone);
     }
     CHECK(interface_edges > 0);
+    /* Every domain read again through all five getters, from both meshes:
+       no rebuild, and the eager mesh's copies are the lazy one's. */
+    for (k = 0; k < domains; k++) {
+        domain_data again, eager;
+        domain_data_fetch(one, ids[k], &again);
+        domain_data_fetch(two, ids[k], &eager);
+        CHECK(again.nodes == eager.nodes && again.triangles == eager.triangles);
+        if (again.nodes == eager.nodes && again.triangles == eager.triangles) {
+            CHECK(memcmp(again.xy, eager.xy, 2 * again.nodes * sizeof(double)) == 0);
+            CHECK(memcmp(again.tri, eager.tri, 3 * again.triangles * sizeof(int32_t)) == 0);
+            CHECK(memcmp(again.map, eager.map, again.nodes * sizeof(int32_t)) == 0);
+        }
+        domain_data_free(&again);
+        domain_data_free(&eager);
+    }
+    CHECK(builds_of(one) == domains);
+    CHECK(builds_of(two) == domains);
+    printf("domains: %zu domains, each read through the five getters twice: %zu builds "
+           "(lazy), %zu (eager)\n",
+           domains, builds_of(one), builds_of(two));
     printf("domains: whole model %zu nodes, %zu triangles; %zu interface edge uses\n", whole.nodes,
            whole.triangles, interface_edges);
     mesh_data_free(&whole);

@@ -160,6 +160,7 @@ module psmesh
   public :: psm_last_error, psm_status_text, psm_library_version, psm_library_abi_version
   public :: psm_mesh_write
   public :: psm_mesh_quality_summary, psm_mesh_element_quality
+  public :: psm_geometry_domains, psm_mesh_domain_builds
 
   !> Sets the node budget; takes a default (c_int32_t) or a c_int64_t integer.
   interface psm_set_max_nodes
@@ -693,6 +694,31 @@ module psmesh
        integer(c_size_t), value :: capacity
        integer(c_int) :: status
      end function c_psm_mesh_domain_node_map
+
+     function c_psm_mesh_domain_builds(mesh, builds) &
+          bind(C, name="psm_mesh_domain_builds") result(status)
+       import :: c_ptr, c_int, c_size_t
+       type(c_ptr), value :: mesh
+       integer(c_size_t), intent(out) :: builds
+       integer(c_int) :: status
+     end function c_psm_mesh_domain_builds
+
+     function c_psm_geometry_domain_count(geometry, count) &
+          bind(C, name="psm_geometry_domain_count") result(status)
+       import :: c_ptr, c_int, c_size_t
+       type(c_ptr), value :: geometry
+       integer(c_size_t), intent(out) :: count
+       integer(c_int) :: status
+     end function c_psm_geometry_domain_count
+
+     function c_psm_geometry_domain_ids(geometry, ids, capacity) &
+          bind(C, name="psm_geometry_domain_ids") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_size_t
+       type(c_ptr), value :: geometry
+       integer(c_int32_t), intent(inout) :: ids(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_geometry_domain_ids
   end interface
 
 contains
@@ -1398,6 +1424,35 @@ contains
     if (ierr == PSM_OK) ierr = int(c_psm_mesh_domain_node_map(mesh%ptr, id, node_map, nodes))
     if (ierr /= PSM_OK) deallocate (xy, triangles, node_map)
   end subroutine psm_mesh_domain
+
+  !> The geometry's domain ids, in the order the domains were added (the
+  !> file's order): the ids psm_set_domains takes, so that MPI ranks can
+  !> share them out before meshing.
+  subroutine psm_geometry_domains(geometry, ids, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    integer, allocatable, intent(out) :: ids(:)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    integer(c_int32_t), allocatable :: values(:)
+    ierr = int(c_psm_geometry_domain_count(geometry%ptr, count))
+    if (ierr /= PSM_OK) return
+    allocate (values(max(1_c_size_t, count)))
+    ierr = int(c_psm_geometry_domain_ids(geometry%ptr, values, count))
+    if (ierr == PSM_OK) ids = int(values(1:count))
+  end subroutine psm_geometry_domains
+
+  !> A diagnostic: how many per-domain meshes the mesh handle has built so
+  !> far (psm_mesh_domain builds a domain's on its first query and keeps it,
+  !> so this is at most the number of domains).
+  subroutine psm_mesh_domain_builds(mesh, builds, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer, intent(out) :: builds
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    builds = 0
+    ierr = int(c_psm_mesh_domain_builds(mesh%ptr, count))
+    if (ierr == PSM_OK) builds = int(count)
+  end subroutine psm_mesh_domain_builds
 
   !> Writes the mesh to the file path in format (PSM_FORMAT_*;
   !> PSM_FORMAT_BY_EXTENSION takes it from the name: .vtu, .msh, .node, .disv,

@@ -566,8 +566,12 @@ enum psm_status psm_options_get_domains(const struct psm_options *options,
  * Writes the number of nodes of domain `domain`'s own mesh (the nodes its
  * triangles use, shared nodes included) to `*out_count`. A domain id with
  * no triangles in the mesh (not in the geometry, or not meshed in a subset
- * run) gives `PSM_INVALID_INDEX`. Each `psm_mesh_domain_*` call takes time
- * linear in the size of the whole mesh.
+ * run) gives `PSM_INVALID_INDEX`. The first `psm_mesh_domain_*` query of a
+ * domain builds its mesh (time linear in the size of the whole mesh) and
+ * the handle keeps it, so the other queries of that domain only copy it
+ * out; `psm_options_set_domain_meshes_eager` builds every domain's at
+ * `psm_generate` instead. Several threads may query one mesh handle at
+ * the same time.
  *
  * # Safety
  * `mesh` must be a live handle; `out_count` must point to one `size_t`.
@@ -635,6 +639,63 @@ enum psm_status psm_mesh_domain_node_map(const struct psm_mesh *mesh,
                                          int32_t domain,
                                          int32_t *out_map,
                                          size_t capacity);
+
+/**
+ * Writes to `*out_builds` how many per-domain meshes this handle has built
+ * so far (each domain's at most once: by its first `psm_mesh_domain_*`
+ * query, or all at `psm_generate` with
+ * `psm_options_set_domain_meshes_eager`). A diagnostic, for checking that
+ * a host's queries do not rebuild; meshing never depends on it.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_builds` must point to one `size_t`.
+ */
+enum psm_status psm_mesh_domain_builds(const struct psm_mesh *mesh, size_t *out_builds);
+
+/**
+ * Asks `psm_generate` to build every domain's own mesh at once (`eager`
+ * 1) rather than on each domain's first `psm_mesh_domain_*` query (`eager`
+ * 0, the default, which holds memory only for the domains queried). Any
+ * other value: `PSM_INVALID_ARGUMENT`, and the options are unchanged.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
+enum psm_status psm_options_set_domain_meshes_eager(struct psm_options *options, int32_t eager);
+
+/**
+ * Writes 1 to `*out_eager` when `psm_generate` builds every domain's own
+ * mesh at once, 0 when each is built on its first query (the default).
+ *
+ * # Safety
+ * `options` must be a live handle; `out_eager` must point to one `int32_t`.
+ */
+enum psm_status psm_options_get_domain_meshes_eager(const struct psm_options *options,
+                                                    int32_t *out_eager);
+
+/**
+ * Writes the number of domains of the geometry (those added with
+ * `psm_geometry_add_domain` or read from a file) to `*out_count`.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `out_count` must point to one `size_t`.
+ */
+enum psm_status psm_geometry_domain_count(const struct psm_geometry *geometry, size_t *out_count);
+
+/**
+ * Copies the geometry's domain ids, in the order the domains were added
+ * (the file's order for a geometry read from JSON), into `out_ids`, which
+ * holds `capacity` `int32_t` (>= `psm_geometry_domain_count`, else
+ * `PSM_BUFFER_TOO_SMALL` and nothing is written). These are the ids
+ * `psm_options_set_domains` takes: MPI ranks can share them out without
+ * meshing first. The caller owns `out_ids`.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `out_ids` must point to `capacity` `int32_t`.
+ */
+enum psm_status psm_geometry_domain_ids(const struct psm_geometry *geometry,
+                                        int32_t *out_ids,
+                                        size_t capacity);
 
 /**
  * Creates an empty geometry.

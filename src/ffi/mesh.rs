@@ -1,6 +1,7 @@
 //! Meshing and the mesh handle: counts, copies into caller arrays, the report.
 
 use super::boundary::{ffi_boundary, psm_status, Failure};
+use super::domains::DomainCache;
 use super::geometry::psm_geometry;
 use super::options::psm_options;
 use crate::mesh::Mesh;
@@ -16,6 +17,8 @@ pub struct psm_mesh {
     pub(crate) inner: Mesh,
     /// Index base (0 or 1) taken from the options at `psm_generate`.
     pub(crate) index_base: u32,
+    /// Each domain's own mesh, built on its first query (ffi/domains.rs).
+    pub(crate) domains: DomainCache,
 }
 
 /// What `psm_mesh_neighbors` writes across a mesh-boundary edge, whatever the
@@ -170,9 +173,15 @@ pub unsafe extern "C" fn psm_generate(
                 ),
             ));
         }
+        let domains = if options.domain_meshes_eager {
+            DomainCache::built(&mesh)
+        } else {
+            DomainCache::new(&mesh)
+        };
         let handle = Box::new(psm_mesh {
             inner: mesh,
             index_base: options.index_base,
+            domains,
         });
         // SAFETY: checked non-NULL; the caller guarantees it is writable.
         unsafe { *out_mesh = Box::into_raw(handle) };

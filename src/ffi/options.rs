@@ -13,6 +13,8 @@ pub struct psm_options {
     pub(crate) inner: Options,
     /// 0 or 1: added to every index a mesh query writes.
     pub(crate) index_base: u32,
+    /// Build every domain's own mesh at `psm_generate` (ffi/domains.rs).
+    pub(crate) domain_meshes_eager: bool,
 }
 
 /// `psm_options_set_method` value for the direct interior-point method
@@ -43,6 +45,7 @@ pub unsafe extern "C" fn psm_options_new(out_options: *mut *mut psm_options) -> 
         let handle = Box::new(psm_options {
             inner: Options::default(),
             index_base: 0,
+            domain_meshes_eager: false,
         });
         // SAFETY: checked non-NULL; the caller guarantees it is writable.
         unsafe { *out_options = Box::into_raw(handle) };
