@@ -1,46 +1,56 @@
-!> Fortran MPI driver: three ranks mesh the nine domains of nine_domains.json
-!> (first argument) between them, rank r the domains with mod(id - 1, 3) == r
-!> (psm_set_domains), and send rank 0 each domain's own mesh (psm_mesh_domain:
-!> node coordinates and local triangles). Rank 0 meshes the whole model and
-!> checks every domain arrived once and equals its part of the whole-model
-!> run, coordinates bitwise. Rank 0 prints "mpi_domains: all checks passed";
-!> any failure on any rank stops with code 1.
+!> Fortran MPI driver: the ranks mesh the domains of a multi-domain geometry
+!> (its JSON file is the first argument) between them. The domain ids come
+!> from the geometry (psm_geometry_domains), shared out round-robin over its
+!> domain list: the k-th domain (from 1) goes to rank mod(k - 1, ranks).
+!> Each rank meshes its own domains (psm_set_domains) and sends rank 0 each
+!> domain's own mesh (psm_mesh_domain: node coordinates and local
+!> triangles). Rank 0 meshes the whole model and checks every domain arrived
+!> once and equals its part of the whole-model run, coordinates bitwise, and
+!> that reading each domain of its whole-model mesh built each one once
+!> (psm_mesh_domain_builds). Runs on any number of ranks; a rank left
+!> without a domain meshes nothing. Rank 0 prints "mpi_domains: all checks
+!> passed"; any failure on any rank stops with code 1.
 program mpi_domains
   use, intrinsic :: iso_c_binding, only: c_double, c_int32_t, c_int64_t
   use mpi_f08
   use psmesh
   implicit none
-  integer, parameter :: ranks = 3, domains = 9
   type(psm_geometry_t) :: geometry
   type(psm_mesh_t) :: whole, mine
   type(psm_options_t) :: options
   character(len=4096) :: json
   real(c_double), allocatable :: xy(:, :), wxy(:, :)
   integer(c_int32_t), allocatable :: triangles(:, :), wtri(:, :), map(:)
-  integer, allocatable :: my_ids(:)
-  integer :: rank, nranks, ierr, failures, total, id, k, source, counts(2), arrived(domains)
+  integer, allocatable :: all_ids(:), my_ids(:), arrived(:)
+  integer :: rank, nranks, ierr, failures, total, id, k, source, counts(2), builds
 
   failures = 0
   call MPI_Init()
   call MPI_Comm_rank(MPI_COMM_WORLD, rank)
   call MPI_Comm_size(MPI_COMM_WORLD, nranks)
-  if (nranks /= ranks) then
-     if (rank == 0) write (*, '(a)') 'mpi_domains: run with mpirun -np 3'
+  if (command_argument_count() /= 1) then
+     if (rank == 0) write (*, '(a)') 'usage: mpirun -np N mpi_domains path/to/geometry.json'
      call MPI_Abort(MPI_COMM_WORLD, 2)
   end if
   call get_command_argument(1, json)
   call psm_read_json(trim(json), geometry, ierr)
   call expect(ierr == PSM_OK, 'psm_read_json')
+  call psm_geometry_domains(geometry, all_ids, ierr)
+  call expect(ierr == PSM_OK, 'psm_geometry_domains')
+  if (ierr /= PSM_OK) call MPI_Abort(MPI_COMM_WORLD, 1)
+  call expect(size(all_ids) > 1, 'a multi-domain geometry')
 
-  my_ids = pack([(id, id = 1, domains)], [(mod(id - 1, ranks) == rank, id = 1, domains)])
+  my_ids = pack(all_ids, [(mod(k - 1, nranks) == rank, k = 1, size(all_ids))])
   call psm_options_create(options, ierr)
   call expect(ierr == PSM_OK, 'psm_options_create')
   call psm_set_threads(options, 1, ierr)
   call expect(ierr == PSM_OK, 'psm_set_threads')
-  call psm_set_domains(options, my_ids, ierr)
-  call expect(ierr == PSM_OK, 'psm_set_domains')
-  call psm_generate(geometry, options, mine, ierr)
-  call expect(ierr == PSM_OK, 'psm_generate (own domains)')
+  if (size(my_ids) > 0) then
+     call psm_set_domains(options, my_ids, ierr)
+     call expect(ierr == PSM_OK, 'psm_set_domains')
+     call psm_generate(geometry, options, mine, ierr)
+     call expect(ierr == PSM_OK, 'psm_generate (own domains)')
+  end if
 
   if (rank /= 0) then
      do k = 1, size(my_ids)
@@ -57,9 +67,11 @@ program mpi_domains
      call expect(ierr == PSM_OK, 'psm_set_domains (all)')
      call psm_generate(geometry, options, whole, ierr)
      call expect(ierr == PSM_OK, 'psm_generate (whole model)')
+     allocate (arrived(size(all_ids)))
      arrived = 0
-     do id = 1, domains
-        source = mod(id - 1, ranks)
+     do k = 1, size(all_ids)
+        id = all_ids(k)
+        source = mod(k - 1, nranks)
         if (source == 0) then
            call psm_mesh_domain(mine, id, xy, triangles, map, ierr)
            call expect(ierr == PSM_OK, 'psm_mesh_domain (rank 0)')
@@ -73,7 +85,7 @@ program mpi_domains
            call MPI_Recv(triangles, 3 * counts(2), MPI_INTEGER4, source, id, MPI_COMM_WORLD, &
                 MPI_STATUS_IGNORE)
         end if
-        arrived(id) = arrived(id) + 1
+        arrived(k) = arrived(k) + 1
         call psm_mesh_domain(whole, id, wxy, wtri, map, ierr)
         call expect(ierr == PSM_OK, 'psm_mesh_domain (whole model)')
         call expect(same_bits(xy, wxy), 'domain nodes bitwise the whole-model run''s')
@@ -81,6 +93,10 @@ program mpi_domains
         if (all(shape(triangles) == shape(wtri))) call expect(all(triangles == wtri), 'domain triangles')
      end do
      call expect(all(arrived == 1), 'every domain once')
+     call psm_mesh_domain_builds(whole, builds, ierr)
+     call expect(ierr == PSM_OK .and. builds == size(all_ids), 'one build per domain')
+     write (*, '(a, i0, a, i0, a)') 'mpi_domains: rank 0 read ', size(all_ids), &
+          ' domains of the whole model: ', builds, ' builds'
      call psm_mesh_destroy(whole)
   end if
   write (*, '(a, i0, a, i0, a)') 'mpi_domains: rank ', rank, ' meshed ', size(my_ids), ' domains'
