@@ -303,27 +303,52 @@ fn valgrind_available() -> bool {
     found
 }
 
+/// valgrind's options for a host program, as README.md gives them (before
+/// the `--suppressions` file): any leak report but "still reachable" is an
+/// error.
+const VALGRIND_FLAGS: &[&str] = &[
+    "--error-exitcode=1",
+    "--leak-check=full",
+    "--errors-for-leak-kinds=definite,indirect,possible",
+];
+
+/// Whether valgrind runs with c_tests/valgrind.supp.
+#[derive(Clone, Copy, PartialEq)]
+enum Suppressions {
+    Psmesh,
+    None,
+}
+
 fn run_c_driver_under_valgrind(driver: &str) {
+    run_under_valgrind(driver, &driver_args(driver), Suppressions::Psmesh);
+}
+
+/// c_tests/<driver>.c against libpsmesh.so, run with `args` under valgrind
+/// (VALGRIND_FLAGS, and the suppression file if asked): it must pass its
+/// checks with no error and no leak report.
+fn run_under_valgrind(driver: &str, args: &[String], suppressions: Suppressions) {
     if !valgrind_available() {
         return;
     }
-    let executable = build_c_driver(driver, Linkage::Shared, "valgrind");
+    // Each test its own executable: tests run in parallel.
+    let tag = match suppressions {
+        Suppressions::Psmesh => "valgrind",
+        Suppressions::None => "valgrind-unsuppressed",
+    };
+    let executable = build_c_driver(driver, Linkage::Shared, tag);
     let mut command = Command::new("valgrind");
-    command
-        .args([
-            "--error-exitcode=1",
-            "--leak-check=full",
-            "--errors-for-leak-kinds=definite,indirect,possible",
-        ])
-        .arg(format!(
+    command.args(VALGRIND_FLAGS);
+    if suppressions == Suppressions::Psmesh {
+        command.arg(format!(
             "--suppressions={MANIFEST_DIR}/c_tests/valgrind.supp"
-        ))
-        .arg(&executable)
-        .args(driver_args(driver));
+        ));
+    }
+    command.arg(&executable).args(args);
     let output = run_checked(command, &format!("valgrind c_tests/{driver} (shared)"));
     assert!(output.contains("all checks passed"), "{driver}: {output}");
     assert!(
-        output.contains("ERROR SUMMARY: 0 errors"),
+        output.contains("ERROR SUMMARY: 0 errors from 0 contexts (suppressed: 0 from 0)")
+            || suppressions == Suppressions::Psmesh && output.contains("ERROR SUMMARY: 0 errors"),
         "{driver} under valgrind:\n{output}"
     );
 }
@@ -648,6 +673,53 @@ fn valgrind_c_threads_shared() {
     run_c_driver_under_valgrind("threads");
 }
 
+/// With one worker thread psmesh meshes every domain on the calling thread
+/// (no `std::thread::scope`, so no thread handle of Rust's standard library
+/// is made): valgrind reports nothing without the suppression file, eight
+/// host threads and the four-domain case included.
+#[test]
+fn valgrind_c_threads_one_worker() {
+    run_under_valgrind("threads", &["1".to_owned()], Suppressions::None);
+}
+
+/// The valgrind line README.md gives hosts is the one these tests run, and
+/// it names the suppression file; the README's C example, built as the
+/// README says, passes under it.
+#[test]
+fn valgrind_docs_c_example() {
+    let docs = include_str!("../README.md");
+    let line = format!(
+        "valgrind {} --suppressions=c_tests/valgrind.supp ./app",
+        VALGRIND_FLAGS.join(" ")
+    );
+    assert!(docs.contains(&line), "README.md lacks `{line}`");
+    for part in [
+        "c_tests/valgrind.supp",
+        "init_current",
+        "std::thread::scope",
+    ] {
+        assert!(
+            docs.contains(part),
+            "README.md's valgrind section lacks {part}"
+        );
+    }
+    if !valgrind_available() {
+        return;
+    }
+    let source = docs_example("c", "c");
+    let out = build_c_program(&source, "docs-example-valgrind", Linkage::Shared);
+    let mut command = Command::new("valgrind");
+    command
+        .args(VALGRIND_FLAGS)
+        .arg(format!(
+            "--suppressions={MANIFEST_DIR}/c_tests/valgrind.supp"
+        ))
+        .arg(&out);
+    let output = run_checked(command, "valgrind, the C example of README.md");
+    assert!(output.contains("triangles; the first is"), "{output}");
+    assert!(output.contains("ERROR SUMMARY: 0 errors"), "{output}");
+}
+
 #[test]
 fn asan_c_square_hole_static() {
     run_c_driver_under_asan("square_hole");
@@ -837,11 +909,14 @@ fn mpi_domains_three_ranks() {
 }
 
 /// fortran/tests/mpi_domains.f90 (mpi_f08), built with mpif90 with
-/// fortran/psmesh.f90 against libpsmesh.so, run on three ranks: each sends
-/// its domains' own meshes (psm_mesh_domain), rank 0 checks them bitwise
-/// against its whole-model run.
+/// fortran/psmesh.f90 against libpsmesh.so, run on two shared multi-domain
+/// cases: nine_domains.json on three ranks, nested_three.json on two (one
+/// rank gets two domains, the other one). The ranks take the geometry's
+/// domains round-robin, each sends its domains' own meshes
+/// (psm_mesh_domain), rank 0 checks them bitwise against its whole-model
+/// run and counts one build per domain.
 #[test]
-fn mpi_fortran_domains_three_ranks() {
+fn mpi_fortran_domains_from_the_geometry() {
     let dir = scratch_dir("mpi-fortran");
     let out = dir.join("mpi_domains");
     let mut command = Command::new(mpi_tool("mpif90"));
@@ -859,13 +934,34 @@ fn mpi_fortran_domains_three_ranks() {
         "compiling fortran/tests/mpi_domains.f90 with mpif90",
     );
     check_linkage(&out, Linkage::Shared);
-    let mut run = mpirun(3);
-    run.arg(&out).arg(nine_domains());
-    let output = run_checked_within(run, "mpirun -np 3 fortran/tests/mpi_domains", MPI_RUN_LIMIT);
-    assert!(
-        output.contains("mpi_domains: all checks passed"),
-        "{output}"
-    );
+    for (geometry, ranks, domains, shares) in [
+        (nine_domains(), 3, 9, &[3, 3, 3][..]),
+        (nested_three(), 2, 3, &[2, 1][..]),
+    ] {
+        let mut run = mpirun(ranks);
+        run.arg(&out).arg(&geometry);
+        let output = run_checked_within(
+            run,
+            &format!("mpirun -np {ranks} fortran/tests/mpi_domains {geometry}"),
+            MPI_RUN_LIMIT,
+        );
+        assert!(
+            output.contains("mpi_domains: all checks passed"),
+            "{output}"
+        );
+        for (rank, share) in shares.iter().enumerate() {
+            assert!(
+                output.contains(&format!("rank {rank} meshed {share} domains")),
+                "{geometry}: {output}"
+            );
+        }
+        assert!(
+            output.contains(&format!(
+                "rank 0 read {domains} domains of the whole model: {domains} builds"
+            )),
+            "{geometry}: {output}"
+        );
+    }
 }
 
 /// `nm -D libpsmesh.so`: every defined function is a `psm_` one, and every
