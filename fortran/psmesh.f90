@@ -161,6 +161,7 @@ module psmesh
   public :: psm_mesh_write
   public :: psm_mesh_quality_summary, psm_mesh_element_quality
   public :: psm_geometry_domains, psm_mesh_domain_builds
+  public :: psm_set_domain_meshes_eager, psm_get_domain_meshes_eager
 
   !> Sets the node budget; takes a default (c_int32_t) or a c_int64_t integer.
   interface psm_set_max_nodes
@@ -719,6 +720,22 @@ module psmesh
        integer(c_size_t), value :: capacity
        integer(c_int) :: status
      end function c_psm_geometry_domain_ids
+
+     function c_psm_options_set_domain_meshes_eager(options, eager) &
+          bind(C, name="psm_options_set_domain_meshes_eager") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), value :: eager
+       integer(c_int) :: status
+     end function c_psm_options_set_domain_meshes_eager
+
+     function c_psm_options_get_domain_meshes_eager(options, eager) &
+          bind(C, name="psm_options_get_domain_meshes_eager") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(out) :: eager
+       integer(c_int) :: status
+     end function c_psm_options_get_domain_meshes_eager
   end interface
 
 contains
@@ -1453,6 +1470,29 @@ contains
     ierr = int(c_psm_mesh_domain_builds(mesh%ptr, count))
     if (ierr == PSM_OK) builds = int(count)
   end subroutine psm_mesh_domain_builds
+
+  !> eager = .true.: psm_generate builds every domain's own mesh at once;
+  !> .false. (the default): each on its first psm_mesh_domain query.
+  subroutine psm_set_domain_meshes_eager(options, eager, ierr)
+    type(psm_options_t), intent(in) :: options
+    logical, intent(in) :: eager
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    value = 0
+    if (eager) value = 1
+    ierr = int(c_psm_options_set_domain_meshes_eager(options%ptr, value))
+  end subroutine psm_set_domain_meshes_eager
+
+  !> Whether psm_generate builds every domain's own mesh at once.
+  subroutine psm_get_domain_meshes_eager(options, eager, ierr)
+    type(psm_options_t), intent(in) :: options
+    logical, intent(out) :: eager
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    eager = .false.
+    ierr = int(c_psm_options_get_domain_meshes_eager(options%ptr, value))
+    if (ierr == PSM_OK) eager = value == 1
+  end subroutine psm_get_domain_meshes_eager
 
   !> Writes the mesh to the file path in format (PSM_FORMAT_*;
   !> PSM_FORMAT_BY_EXTENSION takes it from the name: .vtu, .msh, .node, .disv,

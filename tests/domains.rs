@@ -76,6 +76,32 @@ fn one_two_four_and_eight_threads_give_bitwise_identical_meshes() {
     }
 }
 
+/// The cases where the worker threads have work to share: every
+/// multi-domain case with 2, 4 and 8 worker threads, bitwise the one-thread
+/// mesh (the part of the test above that tsan/run.sh runs under
+/// ThreadSanitizer, where meshing every shared case four times takes too
+/// long).
+#[test]
+fn two_four_and_eight_worker_threads_on_every_multi_domain_case() {
+    let mut cases = 0;
+    for file in MULTI_DOMAIN {
+        let geometry = shared_case(file);
+        if geometry.domains.len() < 2 {
+            continue;
+        }
+        cases += 1;
+        let one = mesh_with(&geometry, &threads(1));
+        for n in [2, 4, 8] {
+            let many = mesh_with(&geometry, &threads(n));
+            assert!(
+                bitwise_equal(&one, &many),
+                "{file}: {n} threads differ from 1"
+            );
+        }
+    }
+    assert!(cases >= 3, "only {cases} multi-domain cases");
+}
+
 /// The bits of the node coordinates along one ring edge, keyed by (ring, edge).
 type RingEdgeNodes = ((u32, u32), Vec<[u64; 2]>);
 

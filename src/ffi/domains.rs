@@ -404,10 +404,11 @@ pub unsafe extern "C" fn psm_mesh_domain_builds(
     })
 }
 
-/// Asks `psm_generate` to build every domain's own mesh at once (`eager`
-/// 1) rather than on each domain's first `psm_mesh_domain_*` query (`eager`
-/// 0, the default, which holds memory only for the domains queried). Any
-/// other value: `PSM_INVALID_ARGUMENT`, and the options are unchanged.
+/// With `eager` = 1, asks `psm_generate` to build every domain's own mesh
+/// at once, rather than on each domain's first `psm_mesh_domain_*` query
+/// (`eager` = 0, the default, which holds memory only for the domains
+/// queried). Any other value: `PSM_INVALID_ARGUMENT`, and the options are
+/// unchanged.
 ///
 /// # Safety
 /// `options` must be a live handle not used by another thread during the call.

@@ -1178,3 +1178,60 @@ fn quality_queries_refuse_null_unknown_domains_and_short_arrays_untouched() {
         psm_geometry_free(geometry);
     }
 }
+
+/// Four threads query one mesh handle's per-domain meshes at once: each
+/// domain is built once, and every thread reads the same coordinates.
+#[test]
+fn per_domain_meshes_are_built_once_when_threads_query_one_mesh() {
+    use super::domains::{
+        psm_mesh_domain_builds, psm_mesh_domain_node_count, psm_mesh_domain_node_xy,
+    };
+    let geometry = two_squares();
+    let mesh = mesh_domains(geometry, 0, &[]).expect("two squares mesh");
+    // The handle's address: raw pointers are not Send, the queries only read.
+    let address = mesh as usize;
+    let read = move || -> Vec<Vec<u64>> {
+        let mesh = address as *const psm_mesh;
+        [1, 2]
+            .iter()
+            .map(|&domain| {
+                let mut n = 0usize;
+                // SAFETY: a live mesh, freed only after every thread has ended;
+                // the array is sized from the count.
+                unsafe {
+                    assert_eq!(
+                        psm_mesh_domain_node_count(mesh, domain, &mut n),
+                        psm_status::PSM_OK
+                    );
+                    let mut xy = vec![0.0; 2 * n];
+                    assert_eq!(
+                        psm_mesh_domain_node_xy(mesh, domain, xy.as_mut_ptr(), xy.len()),
+                        psm_status::PSM_OK
+                    );
+                    xy.iter().map(|v| v.to_bits()).collect()
+                }
+            })
+            .collect()
+    };
+    let copies: Vec<Vec<Vec<u64>>> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..4).map(|_| scope.spawn(read)).collect();
+        workers
+            .into_iter()
+            .map(|w| w.join().expect("query thread"))
+            .collect()
+    });
+    let mut builds = 99usize;
+    // SAFETY: a live mesh and a valid out-pointer; both handles freed once.
+    unsafe {
+        assert_eq!(
+            psm_mesh_domain_builds(mesh, &mut builds),
+            psm_status::PSM_OK
+        );
+        psm_mesh_free(mesh);
+        psm_geometry_free(geometry);
+    }
+    assert_eq!(builds, 2);
+    assert!(copies
+        .iter()
+        .all(|c| c == &copies[0] && c.iter().all(|d| !d.is_empty())));
+}
