@@ -17,6 +17,11 @@
 # included). After the tests, the fuzz targets run for FUZZ_SECONDS (45) each
 # (fuzz/run.sh) when the nightly toolchain is there, cargo-fuzz installed if
 # missing; without nightly the script says loudly that they did not run.
+# Last, the ThreadSanitizer check (tsan/run.sh: psmesh and the standard
+# library built with -Zsanitizer=thread -Zbuild-std, the multi-threaded C
+# driver and the Rust domain tests run under it) when the nightly toolchain
+# and its rust-src component are there (rust-src is added with rustup when
+# missing); without them the script says loudly that it did not run.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
@@ -134,5 +139,24 @@ else
     echo "!!! their stored findings still ran above (tests/fuzz_regressions.rs)." >&2
     echo "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!" >&2
 fi
-echo "run-tests: ${passed} passed, ${failed} failed${fuzz_note}"
+# The ThreadSanitizer check: needs nightly with rust-src (added here when
+# nightly is there without it). tsan/run.sh exits 77, after saying so
+# loudly, when either is missing; that does not fail the run.
+if cargo +nightly --version >/dev/null 2>&1 &&
+    [ ! -f "$(rustc +nightly --print sysroot)/lib/rustlib/src/rust/library/Cargo.lock" ]; then
+    echo "== adding rust-src to nightly (rustup component add rust-src --toolchain nightly)"
+    rustup component add rust-src --toolchain nightly ||
+        echo "run-tests.sh: cannot add rust-src to the nightly toolchain (see above)" >&2
+fi
+tsan_status=0
+tsan/run.sh || tsan_status=$?
+case "$tsan_status" in
+    0) tsan_note="; ThreadSanitizer: no report (tsan/run.sh)" ;;
+    77) tsan_note="; THREADSANITIZER CHECK NOT RUN (no nightly toolchain with rust-src)" ;;
+    *)
+        tsan_note="; THREADSANITIZER REPORT or failure (tsan/run.sh exit ${tsan_status})"
+        [ "$status" -eq 0 ] && status=$tsan_status
+        ;;
+esac
+echo "run-tests: ${passed} passed, ${failed} failed${fuzz_note}${tsan_note}"
 exit "$status"
