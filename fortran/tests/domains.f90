@@ -5,7 +5,10 @@
 !> alone (psm_set_domains with its one id) and checks psm_mesh_domain gives
 !> bitwise the whole-model run's mesh of that domain, that the node map of
 !> the whole-model run leads back to its nodes, and that an unknown domain
-!> is refused. Stops with code 1 on any failure.
+!> is refused. The two-thread runs build every domain's own mesh at once
+!> (psm_set_domain_meshes_eager), the one-thread run on first use: one
+!> build per domain either way (psm_mesh_domain_builds). Stops with code 1
+!> on any failure.
 program domains
   use, intrinsic :: iso_c_binding, only: c_double, c_int32_t, c_int64_t
   use psmesh
@@ -16,7 +19,7 @@ program domains
   real(c_double), allocatable :: xy1(:, :), xy2(:, :), wxy(:, :), axy(:, :)
   integer(c_int32_t), allocatable :: tri1(:, :), tri2(:, :), wtri(:, :), atri(:, :)
   integer(c_int32_t), allocatable :: wmap(:), amap(:), tdomains(:)
-  integer :: ierr, failures, id, l
+  integer :: ierr, failures, id, l, builds
 
   failures = 0
   call get_command_argument(1, json)
@@ -62,6 +65,10 @@ program domains
      end if
      call psm_mesh_destroy(alone)
   end do
+  ! each domain of the one-thread mesh read once through psm_mesh_domain's
+  ! five getters: one build each
+  call psm_mesh_domain_builds(one, builds, ierr)
+  call expect(ierr == PSM_OK .and. builds == 9, 'one build per domain (lazy)')
 
   call psm_mesh_destroy(one)
   call psm_mesh_destroy(two)
@@ -79,8 +86,9 @@ contains
     integer, intent(in) :: threads, ids(:)
     type(psm_mesh_t), intent(out) :: mesh
     type(psm_options_t) :: options
-    integer :: back
+    integer :: back, builds
     integer, allocatable :: ids_back(:)
+    logical :: eager
     call psm_options_create(options, ierr)
     call expect(ierr == PSM_OK, 'psm_options_create')
     call psm_set_threads(options, threads, ierr)
@@ -97,8 +105,20 @@ contains
        call expect(size(ids_back) == size(ids), 'domain count read back')
        if (size(ids_back) == size(ids)) call expect(all(ids_back == ids), 'domains read back')
     end if
+    call psm_set_domain_meshes_eager(options, threads == 2, ierr)
+    call expect(ierr == PSM_OK, 'psm_set_domain_meshes_eager')
+    call psm_get_domain_meshes_eager(options, eager, ierr)
+    call expect(ierr == PSM_OK .and. (eager .eqv. threads == 2), 'psm_get_domain_meshes_eager')
     call psm_generate(geometry, options, mesh, ierr)
     call expect(ierr == PSM_OK, 'psm_generate')
+    call psm_mesh_domain_builds(mesh, builds, ierr)
+    if (eager) then
+       ! every domain of the mesh: all nine, or the one meshed alone
+       call expect(ierr == PSM_OK .and. builds == merge(9, size(ids), size(ids) == 0), &
+            'eager: every domain built at psm_generate')
+    else
+       call expect(ierr == PSM_OK .and. builds == 0, 'lazy: nothing built before a query')
+    end if
     call psm_options_destroy(options)
   end subroutine mesh_with
 
