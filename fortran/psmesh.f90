@@ -53,6 +53,10 @@ module psmesh
   integer, parameter, public :: PSM_METHOD_PRETEST = 1
   !> psmesh's quality method (frontal-Delaunay placement, worst-element smoothing, clean-up).
   integer, parameter, public :: PSM_METHOD_QUALITY = 2
+  !> Node numberings for psm_set_renumber (psmesh.h PSM_RENUMBER_*).
+  integer, parameter, public :: PSM_RENUMBER_HILBERT = 0
+  integer, parameter, public :: PSM_RENUMBER_RCM = 1
+  integer, parameter, public :: PSM_RENUMBER_NONE = 2
   !> psm_mesh_write formats (PSM_FORMAT_* in psmesh.h; the numbers never change).
   integer, parameter, public :: PSM_FORMAT_BY_EXTENSION = 0, PSM_FORMAT_VTU = 1, &
        PSM_FORMAT_MSH41 = 2, PSM_FORMAT_MSH22 = 3, PSM_FORMAT_TRIANGLE = 4, &
@@ -100,6 +104,10 @@ module psmesh
      integer(c_int64_t) :: clipped_pieces
      integer(c_int64_t) :: nodes
      integer(c_int64_t) :: triangles
+     integer(c_int64_t) :: bandwidth_before       !< matrix pattern, before renumbering
+     integer(c_int64_t) :: profile_before
+     integer(c_int64_t) :: bandwidth              !< in the final numbering
+     integer(c_int64_t) :: profile
      integer(c_int32_t) :: budget_exhausted
      integer(c_int32_t) :: reserved
      real(c_double) :: time_validation
@@ -160,6 +168,7 @@ module psmesh
   public :: psm_last_error, psm_status_text, psm_library_version, psm_library_abi_version
   public :: psm_mesh_write
   public :: psm_mesh_quality_summary, psm_mesh_element_quality
+  public :: psm_set_renumber, psm_get_renumber, psm_mesh_adjacency
 
   !> Sets the node budget; takes a default (c_int32_t) or a c_int64_t integer.
   interface psm_set_max_nodes
@@ -693,6 +702,45 @@ module psmesh
        integer(c_size_t), value :: capacity
        integer(c_int) :: status
      end function c_psm_mesh_domain_node_map
+  end interface
+
+  ! The finite-element outputs (psmesh.h: psm_options_set_renumber,
+  ! psm_mesh_node_adjacency_count, psm_mesh_node_adjacency_csr).
+  interface
+     function c_psm_options_set_renumber(options, value) &
+          bind(C, name="psm_options_set_renumber") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_renumber
+
+     function c_psm_options_get_renumber(options, value) &
+          bind(C, name="psm_options_get_renumber") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_renumber
+
+     function c_psm_mesh_node_adjacency_count(mesh, count) &
+          bind(C, name="psm_mesh_node_adjacency_count") result(status)
+       import :: c_ptr, c_int, c_size_t
+       type(c_ptr), value :: mesh
+       integer(c_size_t), intent(out) :: count
+       integer(c_int) :: status
+     end function c_psm_mesh_node_adjacency_count
+
+     function c_psm_mesh_node_adjacency_csr(mesh, row_start, row_capacity, columns, column_capacity) &
+          bind(C, name="psm_mesh_node_adjacency_csr") result(status)
+       import :: c_ptr, c_int, c_size_t, c_int32_t, c_int64_t
+       type(c_ptr), value :: mesh
+       integer(c_int64_t), intent(inout) :: row_start(*)
+       integer(c_size_t), value :: row_capacity
+       integer(c_int32_t), intent(inout) :: columns(*)
+       integer(c_size_t), value :: column_capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_node_adjacency_csr
   end interface
 
 contains
@@ -1506,5 +1554,46 @@ contains
          int(format, c_int32_t), options))
     call c_psm_write_options_free(options)
   end subroutine psm_mesh_write
+
+  !> Node numbering once the mesh is made: PSM_RENUMBER_HILBERT (the
+  !> default, the stages' order), PSM_RENUMBER_RCM (reverse Cuthill-McKee,
+  !> small bandwidth for banded and skyline solvers) or PSM_RENUMBER_NONE.
+  !> Other values: PSM_INVALID_ARGUMENT.
+  subroutine psm_set_renumber(options, renumber, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(in) :: renumber
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_renumber(options%ptr, int(renumber, c_int32_t)))
+  end subroutine psm_set_renumber
+
+  !> The node numbering (PSM_RENUMBER_*).
+  subroutine psm_get_renumber(options, renumber, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(out) :: renumber
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    ierr = int(c_psm_options_get_renumber(options%ptr, value))
+    renumber = int(value)
+  end subroutine psm_get_renumber
+
+  !> The matrix pattern in CSR form, in the options' index base (1 unless
+  !> changed): row k holds the columns ja(ia(k):ia(k+1)-1) (1-based; with
+  !> base 0 shift by one), ascending, the diagonal among them; two nodes are
+  !> adjacent when a triangle holds both (its six nodes at order 2).
+  !> ia has node count + 1 entries.
+  subroutine psm_mesh_adjacency(mesh, ia, ja, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer(c_int64_t), allocatable, intent(out) :: ia(:)
+    integer(c_int32_t), allocatable, intent(out) :: ja(:)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: nodes, nonzeros
+    ierr = int(c_psm_mesh_node_count(mesh%ptr, nodes))
+    if (ierr /= PSM_OK) return
+    ierr = int(c_psm_mesh_node_adjacency_count(mesh%ptr, nonzeros))
+    if (ierr /= PSM_OK) return
+    allocate (ia(nodes + 1), ja(nonzeros))
+    ierr = int(c_psm_mesh_node_adjacency_csr(mesh%ptr, ia, nodes + 1, ja, nonzeros))
+    if (ierr /= PSM_OK) deallocate (ia, ja)
+  end subroutine psm_mesh_adjacency
 
 end module psmesh

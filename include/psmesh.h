@@ -10,6 +10,23 @@
 #include <stdint.h>
 
 /**
+ * `psm_options_set_renumber` value for the stages' own numbering, along
+ * the Hilbert curve (the default).
+ */
+#define PSM_RENUMBER_HILBERT 0
+
+/**
+ * `psm_options_set_renumber` value for reverse Cuthill-McKee (small
+ * bandwidth and profile, for banded and skyline solvers).
+ */
+#define PSM_RENUMBER_RCM 1
+
+/**
+ * `psm_options_set_renumber` value for no renumbering pass.
+ */
+#define PSM_RENUMBER_NONE 2
+
+/**
  * The ABI version returned by `psm_abi_version`: raised whenever a function,
  * struct or status of this header changes meaning or layout.
  */
@@ -285,6 +302,24 @@ typedef struct psm_report {
    * Triangles in the mesh.
    */
   int64_t triangles;
+  /**
+   * Bandwidth of the matrix pattern (max |i - j| over adjacent nodes)
+   * before the renumbering of `psm_options_set_renumber`.
+   */
+  int64_t bandwidth_before;
+  /**
+   * Profile of the pattern (sum over rows i of i - smallest adjacent j)
+   * before the renumbering.
+   */
+  int64_t profile_before;
+  /**
+   * Bandwidth in the mesh's final numbering.
+   */
+  int64_t bandwidth;
+  /**
+   * Profile in the mesh's final numbering.
+   */
+  int64_t profile;
   /**
    * 1 when the node budget (max nodes) stopped interior-point insertion,
    * else 0 (a budget too small for the boundary fails `psm_generate` instead).
@@ -635,6 +670,62 @@ enum psm_status psm_mesh_domain_node_map(const struct psm_mesh *mesh,
                                          int32_t domain,
                                          int32_t *out_map,
                                          size_t capacity);
+
+/**
+ * Sets how the nodes are numbered once the mesh is made:
+ * `PSM_RENUMBER_HILBERT` (0, the default: the stages' order along the
+ * Hilbert curve, good for cache), `PSM_RENUMBER_RCM` (1: reverse
+ * Cuthill-McKee, triangles sorted by their lowest node) or
+ * `PSM_RENUMBER_NONE` (2). The mesh is the same in every case; the report
+ * gives the bandwidth and profile before and after. Any other value gives
+ * `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
+enum psm_status psm_options_set_renumber(struct psm_options *options, int32_t renumber);
+
+/**
+ * Writes the numbering (`PSM_RENUMBER_HILBERT`, `PSM_RENUMBER_RCM` or
+ * `PSM_RENUMBER_NONE`) to `*out_renumber`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_renumber` must point to one `int32_t`.
+ */
+enum psm_status psm_options_get_renumber(const struct psm_options *options, int32_t *out_renumber);
+
+/**
+ * Writes the number of entries of the mesh's matrix pattern (the length
+ * of the column array `psm_mesh_node_adjacency_csr` fills) to
+ * `*out_nonzeros`; the row array has node count + 1 entries.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_nonzeros` must point to one `size_t`.
+ */
+enum psm_status psm_mesh_node_adjacency_count(const struct psm_mesh *mesh, size_t *out_nonzeros);
+
+/**
+ * Copies the mesh's matrix pattern in compressed sparse row form: two
+ * nodes are adjacent when a triangle holds both (its six nodes at order 2),
+ * and every node is adjacent to itself. Row i (node i + base) holds the
+ * columns `out_columns[out_row_start[i] - base .. out_row_start[i + 1] - base]`,
+ * ascending, without repeats, the diagonal among them. Both arrays get the
+ * mesh's index base added (1-based: `out_row_start[0]` = 1, as Fortran and
+ * MKL's one-based CSR expect).
+ *
+ * `out_row_start` holds `row_capacity` `int64_t` (>= node count + 1),
+ * `out_columns` `column_capacity` `int32_t` (>= the count of
+ * `psm_mesh_node_adjacency_count`); a smaller array gives
+ * `PSM_BUFFER_TOO_SMALL` and nothing is written. The caller owns both.
+ *
+ * # Safety
+ * `mesh` must be a live handle; the arrays must hold their capacities.
+ */
+enum psm_status psm_mesh_node_adjacency_csr(const struct psm_mesh *mesh,
+                                            int64_t *out_row_start,
+                                            size_t row_capacity,
+                                            int32_t *out_columns,
+                                            size_t column_capacity);
 
 /**
  * Creates an empty geometry.

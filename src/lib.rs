@@ -33,6 +33,7 @@ mod boundary;
 mod domains;
 pub mod error;
 pub mod export;
+pub mod fe;
 #[allow(unsafe_code)]
 pub mod ffi;
 pub mod geometry;
@@ -50,6 +51,7 @@ mod triangulation;
 
 pub use boundary::bspline;
 pub use error::MeshError;
+pub use fe::{Adjacency, PatternMeasures, Renumber};
 pub use geometry::{
     ClippedPiece, CrossingPlace, Geometry, GeometryError, GeometryErrorKind, LineCrossing,
     LineSplit, Meeting, RingSplit, ValidGeometry,

@@ -31,6 +31,11 @@ pub struct Mesh {
     /// `neighbors[t][i]` is the triangle across the edge opposite `triangles[t][i]`,
     /// or [`crate::NO_NEIGHBOR`] on the mesh boundary. Links are symmetric.
     pub neighbors: Vec<[u32; 3]>,
+    /// Quadratic (6-node) triangles, empty for a mesh of order 1. Triangle
+    /// `t`'s corners are `triangles[t]` (counter-clockwise), then the
+    /// mid-edge nodes of its edges 0-1, 1-2 and 2-0 (VTK's and Gmsh's
+    /// order); the two triangles of an edge share its mid-edge node.
+    pub triangles6: Vec<[u32; 6]>,
     /// Boundary edges, one per ring use (an edge shared by two domains appears
     /// once for each, in opposite directions), then the embedded line segments.
     pub boundary_edges: Vec<BoundaryEdge>,

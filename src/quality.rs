@@ -407,6 +407,10 @@ fn domain_part(mesh: &Mesh, domain: i32) -> Mesh {
             .map(|&t| mesh.triangle_domain.get(t).copied().unwrap_or(0))
             .collect(),
         neighbors: Vec::new(),
+        triangles6: keep
+            .iter()
+            .filter_map(|&t| mesh.triangles6.get(t).copied())
+            .collect(),
         boundary_edges: mesh.boundary_edges.clone(),
         report: Default::default(),
     }

@@ -77,6 +77,17 @@ pub struct Report {
     pub nodes: usize,
     /// Triangles in the mesh.
     pub triangles: usize,
+    /// Bandwidth of the mesh's matrix pattern (max |i - j| over adjacent
+    /// nodes i, j; quadratic pattern at order 2) in the stages' numbering,
+    /// before [`crate::Options::renumber`].
+    pub bandwidth_before: usize,
+    /// Profile of that pattern (the sum over rows i of i - the smallest
+    /// adjacent j), before [`crate::Options::renumber`].
+    pub profile_before: usize,
+    /// Bandwidth in the mesh's final numbering.
+    pub bandwidth: usize,
+    /// Profile in the mesh's final numbering.
+    pub profile: usize,
     /// Time of each stage (serialised as `seconds_stages`).
     #[cfg_attr(feature = "serde", serde(rename = "seconds_stages"))]
     pub times: StageTimes,

@@ -3,7 +3,7 @@
 //! ```text
 //! psmesh mesh GEOMETRY.json [-o OUT.{vtu,msh,node,disv,svg}]... [--format F]
 //!             [--method quality] [--alpha A] [--smooth N] [--spacing-factor F]
-//!             [--gradation G] [--json] [--quiet] [writer options]
+//!             [--gradation G] [--renumber rcm] [--json] [--quiet] [writer options]
 //! psmesh check GEOMETRY.json [--json]
 //! psmesh info MESH.{vtu,msh,node} [--json]
 //! psmesh --version
@@ -35,7 +35,9 @@ use psmesh::export::{
 };
 use psmesh::geometry::EdgeKind;
 use psmesh::quality::{mesh_quality, quality_summaries, MeshQuality, QualitySummary};
-use psmesh::{BoundaryMethod, Geometry, InteriorMethod, Mesh, MeshError, Options, Report};
+use psmesh::{
+    BoundaryMethod, Geometry, InteriorMethod, Mesh, MeshError, Options, Renumber, Report,
+};
 use serde::Serialize;
 
 /// Spacing-controlled Delaunay triangular mesh generator (Sun, Yeh, Lin & Zhao 2013).
@@ -127,6 +129,12 @@ struct MeshArgs {
     #[arg(long, value_name = "N", default_value_t = Options::default().min_points_per_turn, allow_negative_numbers = true)]
     min_points_per_turn: f64,
 
+    /// Node numbering once the mesh is made: hilbert (the stages' order,
+    /// the default), rcm (reverse Cuthill-McKee: small bandwidth for banded
+    /// and skyline solvers) or none.
+    #[arg(long, value_enum, default_value_t = RenumberArg::Hilbert)]
+    renumber: RenumberArg,
+
     /// Print one JSON object on stdout instead of the human summary.
     #[arg(long)]
     json: bool,
@@ -217,6 +225,17 @@ enum Method {
     /// spacing is uniform, frontal-Delaunay placement elsewhere,
     /// worst-element smoothing and clean-up.
     Quality,
+}
+
+/// `--renumber` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum RenumberArg {
+    /// The stages' numbering, along the Hilbert curve (the default).
+    Hilbert,
+    /// Reverse Cuthill-McKee.
+    Rcm,
+    /// No renumbering pass.
+    None,
 }
 
 /// Boundary point methods selectable on the command line.
@@ -328,6 +347,11 @@ impl MeshArgs {
             // Out of usize's range becomes a value validation refuses.
             threads: usize::try_from(self.threads).unwrap_or(usize::MAX),
             domains: self.domains.clone(),
+            renumber: match self.renumber {
+                RenumberArg::Hilbert => Renumber::Hilbert,
+                RenumberArg::Rcm => Renumber::Rcm,
+                RenumberArg::None => Renumber::None,
+            },
             ..Options::default()
         };
         if let Err(MeshError::InvalidOption { name, value, rule }) = options.validate() {
@@ -735,6 +759,14 @@ fn print_human_summary(run: &Run<'_>) {
     println!(
         "  smoothing        {} moves, {} refused; {} flips",
         report.smoothing_moves, report.smoothing_refused, report.flips
+    );
+    println!(
+        "  numbering        {}: bandwidth {} (was {}), profile {} (was {})",
+        run.options.renumber.name(),
+        report.bandwidth,
+        report.bandwidth_before,
+        report.profile,
+        report.profile_before
     );
     if report.curved_segments > 0 {
         println!(

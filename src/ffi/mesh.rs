@@ -73,6 +73,16 @@ pub struct psm_report {
     pub nodes: i64,
     /// Triangles in the mesh.
     pub triangles: i64,
+    /// Bandwidth of the matrix pattern (max |i - j| over adjacent nodes)
+    /// before the renumbering of `psm_options_set_renumber`.
+    pub bandwidth_before: i64,
+    /// Profile of the pattern (sum over rows i of i - smallest adjacent j)
+    /// before the renumbering.
+    pub profile_before: i64,
+    /// Bandwidth in the mesh's final numbering.
+    pub bandwidth: i64,
+    /// Profile in the mesh's final numbering.
+    pub profile: i64,
     /// 1 when the node budget (max nodes) stopped interior-point insertion,
     /// else 0 (a budget too small for the boundary fails `psm_generate` instead).
     pub budget_exhausted: i32,
@@ -117,6 +127,10 @@ impl From<&Report> for psm_report {
             clipped_pieces: count(report.clipped_pieces),
             nodes: count(report.nodes),
             triangles: count(report.triangles),
+            bandwidth_before: count(report.bandwidth_before),
+            profile_before: count(report.profile_before),
+            bandwidth: count(report.bandwidth),
+            profile: count(report.profile),
             budget_exhausted: i32::from(report.budget_exhausted),
             reserved: 0,
             time_validation: report.times.validation,

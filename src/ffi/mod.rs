@@ -26,6 +26,7 @@
 mod boundary;
 pub mod curve_options;
 pub mod domains;
+pub mod fe;
 pub mod geometry;
 pub mod info;
 pub mod mesh;

@@ -181,8 +181,8 @@ fn version_strings() {
 
 #[test]
 fn report_layout_has_no_hidden_padding() {
-    // 19 int64 counts, 2 int32, 7 doubles: the C and Fortran drivers check the same size.
-    assert_eq!(std::mem::size_of::<psm_report>(), 19 * 8 + 2 * 4 + 7 * 8);
+    // 23 int64 counts, 2 int32, 7 doubles: the C and Fortran drivers check the same size.
+    assert_eq!(std::mem::size_of::<psm_report>(), 23 * 8 + 2 * 4 + 7 * 8);
     assert_eq!(std::mem::align_of::<psm_report>(), 8);
 }
 
@@ -1175,6 +1175,93 @@ fn quality_queries_refuse_null_unknown_domains_and_short_arrays_untouched() {
             );
         }
         psm_mesh_free(mesh);
+        psm_geometry_free(geometry);
+    }
+}
+
+#[test]
+fn the_csr_pattern_through_the_abi_is_the_core_one_in_the_index_base() {
+    use super::fe::{
+        psm_mesh_node_adjacency_count, psm_mesh_node_adjacency_csr, psm_options_get_renumber,
+        psm_options_set_renumber, PSM_RENUMBER_RCM,
+    };
+    let geometry = two_squares();
+    for base in [0, 1] {
+        let mesh = mesh_domains(geometry, base, &[]).expect("two squares mesh");
+        // SAFETY: a live mesh handle and arrays of the sizes passed.
+        unsafe {
+            let pattern = (*mesh).inner.node_adjacency();
+            let mut nonzeros = 0usize;
+            assert_eq!(
+                psm_mesh_node_adjacency_count(mesh, &mut nonzeros),
+                psm_status::PSM_OK
+            );
+            assert_eq!(nonzeros, pattern.columns.len());
+            let rows = pattern.row_start.len();
+            let mut starts = vec![-7i64; rows];
+            let mut columns = vec![-7i32; nonzeros];
+            // One entry short: refused, nothing written.
+            assert_eq!(
+                psm_mesh_node_adjacency_csr(
+                    mesh,
+                    starts.as_mut_ptr(),
+                    rows,
+                    columns.as_mut_ptr(),
+                    nonzeros - 1
+                ),
+                psm_status::PSM_BUFFER_TOO_SMALL
+            );
+            assert!(starts.iter().all(|&s| s == -7) && columns.iter().all(|&c| c == -7));
+            assert_eq!(
+                psm_mesh_node_adjacency_csr(
+                    mesh,
+                    starts.as_mut_ptr(),
+                    rows,
+                    columns.as_mut_ptr(),
+                    nonzeros
+                ),
+                psm_status::PSM_OK
+            );
+            assert_eq!(starts[0], i64::from(base));
+            for (s, &r) in starts.iter().zip(&pattern.row_start) {
+                assert_eq!(*s, r as i64 + i64::from(base));
+            }
+            for (c, &p) in columns.iter().zip(&pattern.columns) {
+                assert_eq!(*c, p as i32 + base);
+            }
+            psm_mesh_free(mesh);
+        }
+    }
+    let mut options: *mut psm_options = ptr::null_mut();
+    // SAFETY: valid out-pointers; the handles are freed here.
+    unsafe {
+        assert_eq!(psm_options_new(&mut options), psm_status::PSM_OK);
+        let mut value = -1;
+        assert_eq!(
+            psm_options_get_renumber(options, &mut value),
+            psm_status::PSM_OK
+        );
+        assert_eq!(value, 0, "Hilbert by default");
+        assert_eq!(
+            psm_options_set_renumber(options, PSM_RENUMBER_RCM),
+            psm_status::PSM_OK
+        );
+        assert_eq!(
+            psm_options_get_renumber(options, &mut value),
+            psm_status::PSM_OK
+        );
+        assert_eq!(value, PSM_RENUMBER_RCM);
+        assert_eq!(
+            psm_options_set_renumber(options, 3),
+            psm_status::PSM_INVALID_ARGUMENT
+        );
+        assert!(last_error().contains("renumber = 3"), "{}", last_error());
+        assert_eq!(
+            psm_options_get_renumber(options, &mut value),
+            psm_status::PSM_OK
+        );
+        assert_eq!(value, PSM_RENUMBER_RCM, "a refused value changes nothing");
+        psm_options_free(options);
         psm_geometry_free(geometry);
     }
 }

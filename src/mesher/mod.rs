@@ -7,13 +7,14 @@ mod options;
 mod output;
 mod per_domain;
 
-pub use options::{BoundaryMethod, InteriorMethod, Options};
+pub use options::{BoundaryMethod, InteriorMethod, Options, Renumber};
 
 use std::time::Instant;
 
 use crate::boundary::{check_recovered_curves, insert_boundary_points, BoundarySettings};
 use crate::domains;
 use crate::error::MeshError;
+use crate::fe::{renumber::renumber_mesh, PatternMeasures};
 use crate::geometry::{Geometry, ValidGeometry};
 use crate::grading::grade_spacing;
 use crate::mesh::Mesh;
@@ -184,6 +185,14 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         valid,
         &chain_domains,
     )?;
+    // The solver's numbering, with the pattern's measures before and after.
+    let before = PatternMeasures::of_mesh(&mesh);
+    renumber_mesh(&mut mesh, options.renumber);
+    let after = PatternMeasures::of_mesh(&mesh);
+    report.bandwidth_before = before.bandwidth as usize;
+    report.profile_before = before.profile as usize;
+    report.bandwidth = after.bandwidth as usize;
+    report.profile = after.profile as usize;
     report.nodes = mesh.nodes.len();
     report.triangles = mesh.triangles.len();
     report.times.output = lap(&mut clock);

@@ -3,6 +3,7 @@
 
 pub use crate::boundary::BoundaryMethod;
 use crate::error::MeshError;
+pub use crate::fe::Renumber;
 use crate::geometry::ValidGeometry;
 
 /// How interior points are generated (paper III.F).
@@ -137,6 +138,12 @@ pub struct Options {
     /// direct method g = 0.2 gives aquifer_utm 9577 nodes and 24.0 degrees
     /// against 8921 and 22.7.
     pub gradation: f64,
+    /// How the nodes are numbered once the mesh is made (the same mesh in
+    /// any case): [`Renumber::Hilbert`] (the default, the stages' order,
+    /// good for cache), [`Renumber::Rcm`] (reverse Cuthill-McKee, for
+    /// banded and skyline solvers) or [`Renumber::None`]. The report gives
+    /// the bandwidth and profile before and after.
+    pub renumber: Renumber,
 }
 
 impl Default for Options {
@@ -154,6 +161,7 @@ impl Default for Options {
             threads: 0,
             domains: Vec::new(),
             gradation: 0.2,
+            renumber: Renumber::Hilbert,
         }
     }
 }
