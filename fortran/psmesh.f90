@@ -108,6 +108,8 @@ module psmesh
      integer(c_int64_t) :: profile_before
      integer(c_int64_t) :: bandwidth              !< in the final numbering
      integer(c_int64_t) :: profile
+     integer(c_int64_t) :: mid_edge_nodes         !< order 2
+     integer(c_int64_t) :: mid_edge_nodes_pulled  !< towards the chord, for valid elements
      integer(c_int32_t) :: budget_exhausted
      integer(c_int32_t) :: reserved
      real(c_double) :: time_validation
@@ -169,6 +171,8 @@ module psmesh
   public :: psm_mesh_write
   public :: psm_mesh_quality_summary, psm_mesh_element_quality
   public :: psm_set_renumber, psm_get_renumber, psm_mesh_adjacency
+  public :: psm_set_element_order, psm_get_element_order, psm_mesh_triangles6
+  public :: psm_mesh_min_scaled_jacobian
 
   !> Sets the node budget; takes a default (c_int32_t) or a c_int64_t integer.
   interface psm_set_max_nodes
@@ -741,6 +745,40 @@ module psmesh
        integer(c_size_t), value :: column_capacity
        integer(c_int) :: status
      end function c_psm_mesh_node_adjacency_csr
+
+     function c_psm_options_set_element_order(options, value) &
+          bind(C, name="psm_options_set_element_order") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_element_order
+
+     function c_psm_options_get_element_order(options, value) &
+          bind(C, name="psm_options_get_element_order") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_element_order
+
+     function c_psm_mesh_triangles6(mesh, values, capacity) &
+          bind(C, name="psm_mesh_triangles6") result(status)
+       import :: c_ptr, c_int, c_size_t, c_int32_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_triangles6
+
+     function c_psm_mesh_min_scaled_jacobian(mesh, domain, value) &
+          bind(C, name="psm_mesh_min_scaled_jacobian") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_double
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), value :: domain
+       real(c_double), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_mesh_min_scaled_jacobian
   end interface
 
 contains
@@ -1595,5 +1633,51 @@ contains
     ierr = int(c_psm_mesh_node_adjacency_csr(mesh%ptr, ia, nodes + 1, ja, nonzeros))
     if (ierr /= PSM_OK) deallocate (ia, ja)
   end subroutine psm_mesh_adjacency
+
+  !> Element order: 1 (linear triangles, the default) or 2 (6-node
+  !> triangles, mid-edge nodes on the curves). Other values: PSM_INVALID_ARGUMENT.
+  subroutine psm_set_element_order(options, order, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(in) :: order
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_element_order(options%ptr, int(order, c_int32_t)))
+  end subroutine psm_set_element_order
+
+  !> The element order (1 or 2).
+  subroutine psm_get_element_order(options, order, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(out) :: order
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    ierr = int(c_psm_options_get_element_order(options%ptr, value))
+    order = int(value)
+  end subroutine psm_get_element_order
+
+  !> 6-node triangles of an order-2 mesh: tri(1:3, t) the corners
+  !> counter-clockwise, tri(4:6, t) the mid-edge nodes of the edges 1-2,
+  !> 2-3 and 3-1, in the options' index base (1 unless changed). A mesh of
+  !> order 1: PSM_INVALID_ARGUMENT.
+  subroutine psm_mesh_triangles6(mesh, tri, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: tri(:, :)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    ierr = int(c_psm_mesh_triangle_count(mesh%ptr, count))
+    if (ierr /= PSM_OK) return
+    allocate (tri(6, count))
+    ierr = int(c_psm_mesh_triangles6(mesh%ptr, tri, 6 * count))
+    if (ierr /= PSM_OK) deallocate (tri)
+  end subroutine psm_mesh_triangles6
+
+  !> Smallest scaled Jacobian (Bezier bound of min det J / max det J) of the
+  !> 6-node triangles of a domain (0: the whole mesh); order 1 or an empty
+  !> domain: PSM_INVALID_ARGUMENT.
+  subroutine psm_mesh_min_scaled_jacobian(mesh, domain, value, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer, intent(in) :: domain
+    real(c_double), intent(out) :: value
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_mesh_min_scaled_jacobian(mesh%ptr, int(domain, c_int32_t), value))
+  end subroutine psm_mesh_min_scaled_jacobian
 
 end module psmesh

@@ -321,6 +321,15 @@ typedef struct psm_report {
    */
   int64_t profile;
   /**
+   * Mid-edge nodes of an order-2 mesh (0 at order 1).
+   */
+  int64_t mid_edge_nodes;
+  /**
+   * Curved mid-edge nodes pulled towards their chord so that no
+   * triangle's scaled Jacobian falls below 0.2.
+   */
+  int64_t mid_edge_nodes_pulled;
+  /**
    * 1 when the node budget (max nodes) stopped interior-point insertion,
    * else 0 (a budget too small for the boundary fails `psm_generate` instead).
    */
@@ -726,6 +735,60 @@ enum psm_status psm_mesh_node_adjacency_csr(const struct psm_mesh *mesh,
                                             size_t row_capacity,
                                             int32_t *out_columns,
                                             size_t column_capacity);
+
+/**
+ * Sets the element order: 1 (linear triangles, the default) or 2 (one
+ * mid-edge node per edge, on the B-spline at the arc-length midpoint for a
+ * curved boundary or interface edge, at the chord midpoint elsewhere;
+ * numbered after the corners unless `PSM_RENUMBER_RCM` interleaves them;
+ * the 6-node triangles from `psm_mesh_triangles6`). Other values:
+ * `PSM_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `options` must be a live handle not used by another thread during the call.
+ */
+enum psm_status psm_options_set_element_order(struct psm_options *options, int32_t order);
+
+/**
+ * Writes the element order (1 or 2) to `*out_order`.
+ *
+ * # Safety
+ * `options` must be a live handle; `out_order` must point to one `int32_t`.
+ */
+enum psm_status psm_options_get_element_order(const struct psm_options *options,
+                                              int32_t *out_order);
+
+/**
+ * Copies the 6-node triangles of an order-2 mesh, 6 node indices per
+ * triangle with the index base added: the corners counter-clockwise (as
+ * `psm_mesh_triangles` gives them), then the mid-edge nodes of the edges
+ * 0-1, 1-2 and 2-0 (VTK's and Gmsh's order), into `out_triangles`, which
+ * holds `capacity` `int32_t` (>= 6 * triangle count, else
+ * `PSM_BUFFER_TOO_SMALL` and nothing is written). A mesh of order 1 has
+ * no 6-node triangles: `PSM_INVALID_ARGUMENT`, naming the option. The
+ * caller owns the array.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_triangles` must point to `capacity` `int32_t`.
+ */
+enum psm_status psm_mesh_triangles6(const struct psm_mesh *mesh,
+                                    int32_t *out_triangles,
+                                    size_t capacity);
+
+/**
+ * Writes the smallest scaled Jacobian of the 6-node triangles of domain
+ * `domain` (0: the whole mesh) to `*out_min`: the smallest Bezier
+ * coefficient of det J over the largest, per triangle (1 for a
+ * straight-sided triangle; psmesh keeps every triangle at 0.2 or above by
+ * pulling curved mid-edge nodes towards their chord). A mesh of order 1,
+ * or a domain without triangles: `PSM_INVALID_ARGUMENT`, nothing written.
+ *
+ * # Safety
+ * `mesh` must be a live handle; `out_min` must point to one `double`.
+ */
+enum psm_status psm_mesh_min_scaled_jacobian(const struct psm_mesh *mesh,
+                                             int32_t domain,
+                                             double *out_min);
 
 /**
  * Creates an empty geometry.

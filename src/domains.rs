@@ -195,7 +195,9 @@ pub fn embedded_chain_domains(
 /// the order of their ids there (so the nodes along every shared edge come
 /// in the same order in any run), then each domain's own vertices, domain
 /// by domain, in its table's order. Triangles domain by domain; neighbour
-/// links across the domains' shared edges are restored.
+/// links across the domains' shared edges are restored. Also returns the
+/// node of each boundary-stage vertex (`NO_VERTEX` for those no domain
+/// meshed uses), so that the boundary's curves can be followed on the mesh.
 ///
 /// The tables hold the user's coordinates times `user_scale` (a power of
 /// two, see `predicates::LocalFrame`); the nodes get them divided back, and
@@ -207,7 +209,7 @@ pub fn join(
     boundary: &Boundary,
     valid: &ValidGeometry,
     chain_domains: &[Option<i32>],
-) -> Result<Mesh, MeshError> {
+) -> Result<(Mesh, Vec<u32>), MeshError> {
     // Node ids of the boundary stage's vertices.
     let mut node_of_global = vec![NO_VERTEX; boundary_vertices];
     for domain in &domains {
@@ -323,7 +325,7 @@ pub fn join(
         &selected,
         chain_domains,
     );
-    Ok(mesh)
+    Ok((mesh, node_of_global))
 }
 
 /// Restores the neighbour links across the edges two domains share: a side

@@ -88,6 +88,11 @@ pub struct Report {
     pub bandwidth: usize,
     /// Profile in the mesh's final numbering.
     pub profile: usize,
+    /// Mid-edge nodes of an order-2 mesh (0 at order 1).
+    pub mid_edge_nodes: usize,
+    /// Curved mid-edge nodes pulled towards their chord so that no
+    /// triangle's scaled Jacobian falls below 0.2.
+    pub mid_edge_nodes_pulled: usize,
     /// Time of each stage (serialised as `seconds_stages`).
     #[cfg_attr(feature = "serde", serde(rename = "seconds_stages"))]
     pub times: StageTimes,

@@ -3,7 +3,7 @@
 //! ```text
 //! psmesh mesh GEOMETRY.json [-o OUT.{vtu,msh,node,disv,svg}]... [--format F]
 //!             [--method quality] [--alpha A] [--smooth N] [--spacing-factor F]
-//!             [--gradation G] [--renumber rcm] [--json] [--quiet] [writer options]
+//!             [--gradation G] [--renumber rcm] [--order 2] [--json] [--quiet] [writer options]
 //! psmesh check GEOMETRY.json [--json]
 //! psmesh info MESH.{vtu,msh,node} [--json]
 //! psmesh --version
@@ -134,6 +134,11 @@ struct MeshArgs {
     /// and skyline solvers) or none.
     #[arg(long, value_enum, default_value_t = RenumberArg::Hilbert)]
     renumber: RenumberArg,
+
+    /// Element order: 1 (linear triangles) or 2 (6-node triangles, the
+    /// mid-edge nodes of curved edges on their B-splines).
+    #[arg(long, value_name = "K", default_value_t = i64::from(Options::default().element_order), allow_negative_numbers = true)]
+    order: i64,
 
     /// Print one JSON object on stdout instead of the human summary.
     #[arg(long)]
@@ -347,6 +352,8 @@ impl MeshArgs {
             // Out of usize's range becomes a value validation refuses.
             threads: usize::try_from(self.threads).unwrap_or(usize::MAX),
             domains: self.domains.clone(),
+            // Out of u32's range becomes 0, which validation refuses with the rule.
+            element_order: u32::try_from(self.order).unwrap_or(0),
             renumber: match self.renumber {
                 RenumberArg::Hilbert => Renumber::Hilbert,
                 RenumberArg::Rcm => Renumber::Rcm,
@@ -358,6 +365,7 @@ impl MeshArgs {
             let flag = match name {
                 "spacing_factor" => "--spacing-factor".to_owned(),
                 "smoothing_iterations" => "--smooth".to_owned(),
+                "element_order" => "--order".to_owned(),
                 other => format!("--{}", other.replace('_', "-")),
             };
             return bad(&flag, ShortFloat(value).to_string(), rule);
@@ -768,6 +776,23 @@ fn print_human_summary(run: &Run<'_>) {
         report.profile,
         report.profile_before
     );
+    if report.mid_edge_nodes > 0 {
+        println!(
+            "  order 2          {} mid-edge nodes, {} pulled towards their chord, min scaled Jacobian {:.4}",
+            report.mid_edge_nodes,
+            report.mid_edge_nodes_pulled,
+            psmesh::fe::order2::min_scaled_jacobian(&run.mesh, 0).unwrap_or(f64::NAN)
+        );
+        for summary in run.summaries.iter().filter(|s| s.domain != 0) {
+            if let Some(worst) = psmesh::fe::order2::min_scaled_jacobian(&run.mesh, summary.domain)
+            {
+                println!(
+                    "  domain {:<9} min scaled Jacobian {worst:.4}",
+                    summary.domain
+                );
+            }
+        }
+    }
     if report.curved_segments > 0 {
         println!(
             "  curves           {} curved segments on B-splines",

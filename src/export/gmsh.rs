@@ -8,8 +8,10 @@
 //! $Entities        (4.1) one surface per domain, one curve per ring, each
 //!                  with its bounding box and its physical tag
 //! $Nodes           tags 1..n, z = 0; (4.1) one block on the first surface
-//! $Elements        triangles (type 2) tags 1..m in mesh order, in one block per
-//!                  domain; boundary edges (type 1) tags m+1..m+b in
+//! $Elements        triangles (type 2; order 2: type 9, the six nodes of
+//!                  Mesh::triangles6) tags 1..m in mesh order, in one block per
+//!                  domain; boundary edges (type 1; order 2: type 8, the ends
+//!                  then the mid-edge node) tags m+1..m+b in
 //!                  Mesh::boundary_edges order, one block per ring; (2.2) the
 //!                  tags are physical, elementary
 //! $NodeData        view "spacing": Mesh::node_spacing per node
@@ -87,6 +89,27 @@ pub(crate) fn write_checked<W: Write>(
     let m = mesh.triangles.len();
     let n = mesh.nodes.len();
     let b = mesh.boundary_edges.len();
+    // Order 2: 6-node triangles (type 9) and 3-node lines (type 8, ends then middle).
+    let mids = super::boundary_mid_nodes(mesh);
+    let (triangle_type, line_type) = if mids.is_some() { (9, 8) } else { (2, 1) };
+    let triangle_nodes = |t: usize| -> String {
+        let nodes: &[u32] = match mesh.triangles6.get(t) {
+            Some(six) => six,
+            None => &mesh.triangles[t],
+        };
+        nodes
+            .iter()
+            .map(|v| (v + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let line_nodes = |e: usize| -> String {
+        let [p, q] = mesh.boundary_edges[e].nodes;
+        match &mids {
+            Some(mid) => format!("{} {} {}", p + 1, q + 1, mid[e].wrapping_add(1)),
+            None => format!("{} {}", p + 1, q + 1),
+        }
+    };
 
     let version_line = match version {
         MshVersion::V41 => "4.1 0 8",
@@ -169,17 +192,15 @@ pub(crate) fn write_checked<W: Write>(
             let (min_tag, max_tag) = if m + b == 0 { (0, 0) } else { (1, m + b) };
             writeln!(w, "{blocks} {} {min_tag} {max_tag}", m + b)?;
             for (i, triangles) in triangles_of.iter().enumerate() {
-                writeln!(w, "2 {} 2 {}", i + 1, triangles.len())?;
+                writeln!(w, "2 {} {triangle_type} {}", i + 1, triangles.len())?;
                 for &t in triangles {
-                    let [p, q, r] = mesh.triangles[t];
-                    writeln!(w, "{} {} {} {}", t + 1, p + 1, q + 1, r + 1)?;
+                    writeln!(w, "{} {}", t + 1, triangle_nodes(t))?;
                 }
             }
             for (i, lines) in lines_of.iter().enumerate() {
-                writeln!(w, "1 {} 1 {}", i + 1, lines.len())?;
+                writeln!(w, "1 {} {line_type} {}", i + 1, lines.len())?;
                 for &e in lines {
-                    let [p, q] = mesh.boundary_edges[e].nodes;
-                    writeln!(w, "{} {} {}", m + e + 1, p + 1, q + 1)?;
+                    writeln!(w, "{} {}", m + e + 1, line_nodes(e))?;
                 }
             }
             writeln!(w, "$EndElements")?;
@@ -191,22 +212,23 @@ pub(crate) fn write_checked<W: Write>(
             }
             writeln!(w, "$EndNodes")?;
             writeln!(w, "$Elements\n{}", m + b)?;
-            for (t, &[p, q, r]) in mesh.triangles.iter().enumerate() {
+            for t in 0..m {
                 let domain = mesh.triangle_domain[t];
                 let entity = surface_of[&domain] + 1;
                 writeln!(
                     w,
-                    "{} 2 2 {domain} {entity} {} {} {}",
+                    "{} {triangle_type} 2 {domain} {entity} {}",
                     t + 1,
-                    p + 1,
-                    q + 1,
-                    r + 1
+                    triangle_nodes(t)
                 )?;
             }
-            for (e, edge) in mesh.boundary_edges.iter().enumerate() {
-                let tag = edge_tags[e];
-                let [p, q] = edge.nodes;
-                writeln!(w, "{} 1 2 {tag} {tag} {} {}", m + e + 1, p + 1, q + 1)?;
+            for (e, &tag) in edge_tags.iter().enumerate() {
+                writeln!(
+                    w,
+                    "{} {line_type} 2 {tag} {tag} {}",
+                    m + e + 1,
+                    line_nodes(e)
+                )?;
             }
             writeln!(w, "$EndElements")?;
         }

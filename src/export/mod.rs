@@ -18,6 +18,7 @@
 //! leaves a partial file. Readers report a malformed file as an error value,
 //! never a panic. Nothing here prints.
 
+use std::collections::HashMap;
 use std::fmt;
 use std::fs;
 use std::io::{self, BufWriter, Write};
@@ -182,6 +183,14 @@ pub enum ExportError {
     /// A write option is out of range.
     #[error("invalid write option: {0}")]
     InvalidOption(String),
+    /// The format cannot hold the mesh's element order.
+    #[error("{format} cannot hold a mesh of element order 2: {reason}")]
+    ElementOrder {
+        /// The format.
+        format: &'static str,
+        /// Why not.
+        reason: &'static str,
+    },
     /// The file is not well formed as its format requires.
     #[error("malformed {format} file: {detail}")]
     Malformed {
@@ -304,6 +313,7 @@ pub fn write_file_cancellable(
 ) -> Result<(), ExportError> {
     options.validate()?;
     check_mesh(mesh)?;
+    check_element_order(mesh, format)?;
     match format {
         Format::Triangle => triangle::write_files_atomic(mesh, path, options, cancel),
         _ => write_atomic(path, cancel, |w| write_to(mesh, w, format, options)),
@@ -320,6 +330,7 @@ pub fn write_to<W: Write>(
 ) -> Result<(), ExportError> {
     options.validate()?;
     check_mesh(mesh)?;
+    check_element_order(mesh, format)?;
     let mut w = BufWriter::with_capacity(1 << 16, out);
     match format {
         Format::Vtu => vtu::write_checked(mesh, &mut w, options)?,
@@ -470,6 +481,54 @@ impl<W: Write> Write for CancelWriter<'_, W> {
 }
 
 /// Checks the arrays every writer relies on; nothing is written when one fails.
+/// For an order-2 mesh, the mid-edge node of every boundary edge (in
+/// [`Mesh::boundary_edges`] order; `u32::MAX` for an edge no triangle has);
+/// `None` at order 1.
+pub(crate) fn boundary_mid_nodes(mesh: &Mesh) -> Option<Vec<u32>> {
+    if mesh.triangles6.is_empty() {
+        return None;
+    }
+    let mut mid: HashMap<(u32, u32), u32> = HashMap::with_capacity(mesh.boundary_edges.len());
+    let wanted: std::collections::HashSet<(u32, u32)> = mesh
+        .boundary_edges
+        .iter()
+        .map(|e| (e.nodes[0].min(e.nodes[1]), e.nodes[0].max(e.nodes[1])))
+        .collect();
+    for t in &mesh.triangles6 {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let key = (a.min(b), a.max(b));
+            if wanted.contains(&key) {
+                mid.insert(key, t[3 + k]);
+            }
+        }
+    }
+    Some(
+        mesh.boundary_edges
+            .iter()
+            .map(|e| {
+                let key = (e.nodes[0].min(e.nodes[1]), e.nodes[0].max(e.nodes[1]));
+                mid.get(&key).copied().unwrap_or(u32::MAX)
+            })
+            .collect(),
+    )
+}
+
+/// Refuses an order-2 mesh for a format that cannot hold 6-node triangles.
+fn check_element_order(mesh: &Mesh, format: Format) -> Result<(), ExportError> {
+    if mesh.triangles6.is_empty() {
+        return Ok(());
+    }
+    match format {
+        Format::Disv | Format::DisvVoronoi => Err(ExportError::ElementOrder {
+            format: "MODFLOW 6 DISV",
+            reason: "DISV cells are straight-sided polygons through their vertices and MODFLOW's \
+                     control-volume flow has no quadratic elements; write the mesh of element order 1",
+        }),
+        _ => Ok(()),
+    }
+}
+
 pub(crate) fn check_mesh(mesh: &Mesh) -> Result<(), ExportError> {
     let inconsistent = |s: String| Err(ExportError::InconsistentMesh(s));
     let node_count = mesh.nodes.len();
@@ -510,6 +569,22 @@ pub(crate) fn check_mesh(mesh: &Mesh) -> Result<(), ExportError> {
             return inconsistent(format!(
                 "boundary edge {e} refers to node {v}, but there are {node_count} nodes"
             ));
+        }
+    }
+    if !mesh.triangles6.is_empty() {
+        if mesh.triangles6.len() != mesh.triangles.len() {
+            return inconsistent(format!(
+                "{} triangles but {} 6-node triangles",
+                mesh.triangles.len(),
+                mesh.triangles6.len()
+            ));
+        }
+        for (t, (six, three)) in mesh.triangles6.iter().zip(&mesh.triangles).enumerate() {
+            if six[..3] != three[..] || six.iter().any(|&v| v as usize >= node_count) {
+                return inconsistent(format!(
+                    "6-node triangle {t} {six:?} does not start with triangle {t}'s corners {three:?} or refers to a node past {node_count}"
+                ));
+            }
         }
     }
     Ok(())

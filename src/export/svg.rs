@@ -6,7 +6,9 @@
 //! <svg viewBox="0 0 W H" width=.. height=..>
 //!   <g id="triangles">     one <path> per domain (or quality class); every
 //!                          triangle is one closed subpath "Mx y l dx dy dx dy z"
-//!                          of the path of its domain (class), in mesh order
+//!                          of the path of its domain (class), in mesh order;
+//!                          at order 2 a curved edge is a quadratic Bezier
+//!                          "q cx cy dx dy" through its mid-edge node
 //!   <path id="interfaces"> edges with triangles on both sides that are
 //!                          boundary edges (shared ring edges, embedded lines)
 //!   <path id="boundary">   edges with a triangle on one side only
@@ -78,6 +80,48 @@ fn push_triangle(d: &mut String, corners: [[i64; 2]; 3]) {
         a[1],
         pairs(&[b[0] - a[0], b[1] - a[1], c[0] - b[0], c[1] - b[1]])
     );
+    d.push('z');
+}
+
+/// The control point of the quadratic Bezier from `a` to `b` through
+/// `mid` at its middle (2 mid - (a + b) / 2, in picture units), or `None`
+/// when the edge is straight in the picture.
+fn control_point(a: [i64; 2], b: [i64; 2], mid: [i64; 2]) -> Option<[i64; 2]> {
+    let bulge = [2 * mid[0] - a[0] - b[0], 2 * mid[1] - a[1] - b[1]];
+    if bulge[0].abs() <= 1 && bulge[1].abs() <= 1 {
+        return None;
+    }
+    // The picture's grid is integer: the control point within a unit.
+    Some([
+        2 * mid[0] - (a[0] + b[0]) / 2,
+        2 * mid[1] - (a[1] + b[1]) / 2,
+    ])
+}
+
+/// Appends a relative move or line from `a` to `b`, as a quadratic Bezier
+/// through `mid` when the edge is curved.
+fn push_edge(d: &mut String, a: [i64; 2], b: [i64; 2], mid: Option<[i64; 2]>) {
+    match mid.and_then(|m| control_point(a, b, m)) {
+        Some(c) => {
+            let _ = write!(
+                d,
+                "q{}",
+                pairs(&[c[0] - a[0], c[1] - a[1], b[0] - a[0], b[1] - a[1]])
+            );
+        }
+        None => {
+            let _ = write!(d, "l{}", pairs(&[b[0] - a[0], b[1] - a[1]]));
+        }
+    }
+}
+
+/// Appends the subpath of one 6-node triangle: curved edges as quadratic
+/// Beziers through their mid-edge nodes.
+fn push_triangle6(d: &mut String, nodes: [[i64; 2]; 6]) {
+    let _ = write!(d, "M{} {}", nodes[0][0], nodes[0][1]);
+    for k in 0..3 {
+        push_edge(d, nodes[k], nodes[(k + 1) % 3], Some(nodes[3 + k]));
+    }
     d.push('z');
 }
 
@@ -218,7 +262,10 @@ pub(crate) fn write_checked<W: Write>(
         )?;
         for &t in triangles {
             d.clear();
-            push_triangle(&mut d, mesh.triangles[t].map(|v| grid[v as usize]));
+            match mesh.triangles6.get(t) {
+                Some(six) => push_triangle6(&mut d, six.map(|v| grid[v as usize])),
+                None => push_triangle(&mut d, mesh.triangles[t].map(|v| grid[v as usize])),
+            }
             w.write_all(d.as_bytes())?;
         }
         writeln!(w, "\"><title>{title}</title></path>")?;
@@ -234,7 +281,8 @@ pub(crate) fn write_checked<W: Write>(
     }
     let mut seen = HashSet::new();
     let (mut boundary, mut interfaces) = (String::new(), String::new());
-    for e in &mesh.boundary_edges {
+    let mids = super::boundary_mid_nodes(mesh);
+    for (k, e) in mesh.boundary_edges.iter().enumerate() {
         let [a, b] = e.nodes;
         if !seen.insert((a.min(b), a.max(b))) {
             continue;
@@ -242,13 +290,9 @@ pub(crate) fn write_checked<W: Write>(
         let both = directed.contains(&(a, b)) && directed.contains(&(b, a));
         let target = if both { &mut interfaces } else { &mut boundary };
         let (p, q) = (grid[a as usize], grid[b as usize]);
-        let _ = write!(
-            target,
-            "M{} {}l{}",
-            p[0],
-            p[1],
-            pairs(&[q[0] - p[0], q[1] - p[1]])
-        );
+        let mid = mids.as_ref().and_then(|m| grid.get(m[k] as usize).copied());
+        let _ = write!(target, "M{} {}", p[0], p[1]);
+        push_edge(target, p, q, mid);
     }
     for (id, path, width) in [
         ("interfaces", &interfaces, "1"),

@@ -3,6 +3,7 @@
 //! ```text
 //! NAME.node   n 2 1 1       vertex x y spacing marker      (marker: ring tag, 0 inside)
 //! NAME.ele    m 3 1         triangle a b c domain           (CCW, as Triangle writes)
+//!             m 6 1         (order 2) a b c, then the mid-edge nodes opposite a, b, c (Triangle's -o2)
 //! NAME.neigh  m 3           triangle n0 n1 n2               (n_i opposite corner i, -1: none)
 //! NAME.poly   0 2 1 1       (the vertices are those of NAME.node)
 //!             s 1           segment a b marker             (each boundary edge once)
@@ -140,15 +141,37 @@ pub fn write_node(mesh: &Mesh, w: &mut dyn Write, base: u32) -> Result<(), Expor
     Ok(())
 }
 
-/// Writes `NAME.ele`.
+/// Writes `NAME.ele`: 3 corners per triangle, or at order 2 the 6 nodes in
+/// Triangle's own `-o2` order (the corners, then the mid-edge nodes
+/// opposite corners 1, 2 and 3, that is of the edges 2-3, 3-1 and 1-2).
 pub fn write_ele(mesh: &Mesh, w: &mut dyn Write, base: u32) -> Result<(), ExportError> {
+    let b = u64::from(base);
+    if !mesh.triangles6.is_empty() {
+        writeln!(
+            w,
+            "# psmesh {}: counter-clockwise corners, then the mid-edge nodes opposite them, domain id",
+            env!("CARGO_PKG_VERSION")
+        )?;
+        writeln!(w, "{} 6 1", mesh.triangles6.len())?;
+        for (t, (six, &d)) in mesh
+            .triangles6
+            .iter()
+            .zip(&mesh.triangle_domain)
+            .enumerate()
+        {
+            // VTK order (mid-edge nodes of 0-1, 1-2, 2-0) to Triangle's.
+            let nodes = [six[0], six[1], six[2], six[4], six[5], six[3]].map(|v| u64::from(v) + b);
+            let [c0, c1, c2, m0, m1, m2] = nodes;
+            writeln!(w, "{} {c0} {c1} {c2} {m0} {m1} {m2} {d}", t as u64 + b)?;
+        }
+        return Ok(());
+    }
     writeln!(
         w,
         "# psmesh {}: counter-clockwise corners, domain id",
         env!("CARGO_PKG_VERSION")
     )?;
     writeln!(w, "{} 3 1", mesh.triangles.len())?;
-    let b = u64::from(base);
     for (t, (&[p, q, r], &d)) in mesh.triangles.iter().zip(&mesh.triangle_domain).enumerate() {
         let [p, q, r] = [p, q, r].map(|v| u64::from(v) + b);
         writeln!(w, "{} {p} {q} {r} {d}", t as u64 + b)?;

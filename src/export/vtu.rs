@@ -20,6 +20,10 @@
 //!                types          UInt8    5 (VTK_TRIANGLE) x m, 3 (VTK_LINE) x b
 //! ```
 //!
+//! An order-2 mesh is written with its 6-node triangles, 22
+//! (VTK_QUADRATIC_TRIANGLE: corners, then the mid-edge nodes of 0-1, 1-2,
+//! 2-0, [`Mesh::triangles6`]); the boundary lines stay 2-node lines.
+//!
 //! The b boundary lines are [`Mesh::boundary_edges`] in order (an edge shared
 //! by two domains appears once per domain); [`super::WriteOptions::boundary_lines`]
 //! = false leaves them out, as an OpenGeoSys bulk mesh wants.
@@ -48,6 +52,9 @@ use crate::quality::element_quality;
 
 /// VTK cell type number of a linear triangle.
 const VTK_TRIANGLE: u8 = 5;
+/// VTK_QUADRATIC_TRIANGLE: corners, then the mid-edge nodes of 0-1, 1-2, 2-0
+/// (the order of [`Mesh::triangles6`]).
+const VTK_QUADRATIC_TRIANGLE: u8 = 22;
 /// VTK cell type number of a line segment.
 const VTK_LINE: u8 = 3;
 /// Values of `types` written per ASCII line.
@@ -203,12 +210,23 @@ impl Plan<'_> {
         self.mesh.triangles.len() + self.lines
     }
 
+    /// 6 for an order-2 mesh (its 6-node triangles are written), else 3.
+    fn nodes_per_triangle(&self) -> usize {
+        if self.mesh.triangles6.is_empty() {
+            3
+        } else {
+            6
+        }
+    }
+
     /// Number of scalar values in `array`.
     fn value_count(&self, array: Array) -> usize {
         let (_, _, components) = array.layout();
         match array {
             Array::Spacing | Array::Points => components * self.mesh.nodes.len(),
-            Array::Connectivity => 3 * self.mesh.triangles.len() + 2 * self.lines,
+            Array::Connectivity => {
+                self.nodes_per_triangle() * self.mesh.triangles.len() + 2 * self.lines
+            }
             _ => self.cells(),
         }
     }
@@ -300,7 +318,14 @@ impl Plan<'_> {
                 }
             }
             Array::Connectivity => {
-                for t in &mesh.triangles {
+                let quadratic = mesh.triangles6.iter().map(|t| &t[..]);
+                let linear = mesh.triangles.iter().map(|t| &t[..]);
+                let triangles: Box<dyn Iterator<Item = &[u32]>> = if mesh.triangles6.is_empty() {
+                    Box::new(linear)
+                } else {
+                    Box::new(quadratic)
+                };
+                for t in triangles {
                     for &v in t {
                         f(Value::I64(i64::from(v)))?;
                     }
@@ -315,8 +340,9 @@ impl Plan<'_> {
             }
             Array::Offsets => {
                 let mut offset = 0i64;
+                let per_triangle = self.nodes_per_triangle() as i64;
                 for _ in &mesh.triangles {
-                    offset += 3;
+                    offset += per_triangle;
                     f(Value::I64(offset))?;
                     f(Value::RowEnd)?;
                 }
@@ -327,7 +353,12 @@ impl Plan<'_> {
                 }
             }
             Array::Types => {
-                let kinds = std::iter::repeat_n(VTK_TRIANGLE, mesh.triangles.len())
+                let triangle = if mesh.triangles6.is_empty() {
+                    VTK_TRIANGLE
+                } else {
+                    VTK_QUADRATIC_TRIANGLE
+                };
+                let kinds = std::iter::repeat_n(triangle, mesh.triangles.len())
                     .chain(std::iter::repeat_n(VTK_LINE, self.lines));
                 for (i, kind) in kinds.enumerate() {
                     f(Value::U8(kind))?;

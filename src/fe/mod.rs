@@ -4,13 +4,16 @@
 //!
 //! - [`adjacency`]: the node-to-node sparsity pattern in CSR form, and the
 //!   bandwidth and profile a numbering gives it;
+//! - [`order2`]: quadratic (6-node) triangles with their mid-edge nodes on
+//!   the boundary's curves, and the Jacobian bounds that keep them valid;
 //! - [`renumber`]: the node numbering for banded and skyline solvers
 //!   (reverse Cuthill-McKee) beside the Hilbert order the stages give.
 //!
-//! Nothing here changes a triangle: the same mesh comes out with other node
-//! numbers.
+//! Nothing here moves a corner or changes a triangle's corners: renumbering
+//! gives the same mesh other node numbers, order 2 adds nodes on its edges.
 
 pub mod adjacency;
+pub mod order2;
 pub mod renumber;
 
 pub use adjacency::{Adjacency, PatternMeasures};

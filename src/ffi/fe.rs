@@ -163,3 +163,119 @@ pub unsafe extern "C" fn psm_mesh_node_adjacency_csr(
         }
     )
 }
+
+/// Sets the element order: 1 (linear triangles, the default) or 2 (one
+/// mid-edge node per edge, on the B-spline at the arc-length midpoint for a
+/// curved boundary or interface edge, at the chord midpoint elsewhere;
+/// numbered after the corners unless `PSM_RENUMBER_RCM` interleaves them;
+/// the 6-node triangles from `psm_mesh_triangles6`). Other values:
+/// `PSM_INVALID_ARGUMENT`.
+///
+/// # Safety
+/// `options` must be a live handle not used by another thread during the call.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_set_element_order(
+    options: *mut psm_options,
+    order: i32,
+) -> psm_status {
+    ffi_boundary!("psm_options_set_element_order", [options], {
+        // A negative order becomes 0, which validation refuses with the rule.
+        let order = u32::try_from(order).unwrap_or(0);
+        // SAFETY: checked non-NULL by the boundary.
+        unsafe { update(options, |o| o.element_order = order) }
+    })
+}
+
+/// Writes the element order (1 or 2) to `*out_order`.
+///
+/// # Safety
+/// `options` must be a live handle; `out_order` must point to one `int32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_options_get_element_order(
+    options: *const psm_options,
+    out_order: *mut i32,
+) -> psm_status {
+    ffi_boundary!("psm_options_get_element_order", [options, out_order], {
+        // SAFETY: both checked non-NULL; the caller guarantees the rest.
+        unsafe {
+            read(options, out_order, |o| {
+                // Options::validate keeps it 1 or 2.
+                i32::try_from(o.inner.element_order).unwrap_or(i32::MAX)
+            })
+        }
+    })
+}
+
+/// Copies the 6-node triangles of an order-2 mesh, 6 node indices per
+/// triangle with the index base added: the corners counter-clockwise (as
+/// `psm_mesh_triangles` gives them), then the mid-edge nodes of the edges
+/// 0-1, 1-2 and 2-0 (VTK's and Gmsh's order), into `out_triangles`, which
+/// holds `capacity` `int32_t` (>= 6 * triangle count, else
+/// `PSM_BUFFER_TOO_SMALL` and nothing is written). A mesh of order 1 has
+/// no 6-node triangles: `PSM_INVALID_ARGUMENT`, naming the option. The
+/// caller owns the array.
+///
+/// # Safety
+/// `mesh` must be a live handle; `out_triangles` must point to `capacity` `int32_t`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_mesh_triangles6(
+    mesh: *const psm_mesh,
+    out_triangles: *mut i32,
+    capacity: usize,
+) -> psm_status {
+    ffi_boundary!("psm_mesh_triangles6", [mesh, out_triangles], {
+        // SAFETY: checked non-NULL; the caller guarantees a live handle.
+        let handle = unsafe { &*mesh };
+        let triangles6 = &handle.inner.triangles6;
+        if triangles6.is_empty() && !handle.inner.triangles.is_empty() {
+            return Err(Failure::new(
+                psm_status::PSM_INVALID_ARGUMENT,
+                "the mesh has element order 1 and no 6-node triangles: set psm_options_set_element_order(options, 2) before psm_generate",
+            ));
+        }
+        let base = handle.index_base as i32;
+        let values = triangles6
+            .iter()
+            .flat_map(|nodes| nodes.map(|node| node as i32 + base));
+        // SAFETY: checked non-NULL; the caller guarantees `capacity` elements.
+        unsafe {
+            copy_out(
+                "triangles6",
+                6 * triangles6.len(),
+                values,
+                out_triangles,
+                capacity,
+            )
+        }
+    })
+}
+
+/// Writes the smallest scaled Jacobian of the 6-node triangles of domain
+/// `domain` (0: the whole mesh) to `*out_min`: the smallest Bezier
+/// coefficient of det J over the largest, per triangle (1 for a
+/// straight-sided triangle; psmesh keeps every triangle at 0.2 or above by
+/// pulling curved mid-edge nodes towards their chord). A mesh of order 1,
+/// or a domain without triangles: `PSM_INVALID_ARGUMENT`, nothing written.
+///
+/// # Safety
+/// `mesh` must be a live handle; `out_min` must point to one `double`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_mesh_min_scaled_jacobian(
+    mesh: *const psm_mesh,
+    domain: i32,
+    out_min: *mut f64,
+) -> psm_status {
+    ffi_boundary!("psm_mesh_min_scaled_jacobian", [mesh, out_min], {
+        // SAFETY: checked non-NULL; the caller guarantees a live handle.
+        let inner = unsafe { &(*mesh).inner };
+        let Some(value) = crate::fe::order2::min_scaled_jacobian(inner, domain) else {
+            return Err(Failure::new(
+                psm_status::PSM_INVALID_ARGUMENT,
+                format!("no 6-node triangles in domain {domain} (0: the whole mesh): the mesh has element order 1 or the domain no triangles"),
+            ));
+        };
+        // SAFETY: checked non-NULL; the caller guarantees writable storage.
+        unsafe { *out_min = value };
+        Ok(())
+    })
+}

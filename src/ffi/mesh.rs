@@ -83,6 +83,11 @@ pub struct psm_report {
     pub bandwidth: i64,
     /// Profile in the mesh's final numbering.
     pub profile: i64,
+    /// Mid-edge nodes of an order-2 mesh (0 at order 1).
+    pub mid_edge_nodes: i64,
+    /// Curved mid-edge nodes pulled towards their chord so that no
+    /// triangle's scaled Jacobian falls below 0.2.
+    pub mid_edge_nodes_pulled: i64,
     /// 1 when the node budget (max nodes) stopped interior-point insertion,
     /// else 0 (a budget too small for the boundary fails `psm_generate` instead).
     pub budget_exhausted: i32,
@@ -131,6 +136,8 @@ impl From<&Report> for psm_report {
             profile_before: count(report.profile_before),
             bandwidth: count(report.bandwidth),
             profile: count(report.profile),
+            mid_edge_nodes: count(report.mid_edge_nodes),
+            mid_edge_nodes_pulled: count(report.mid_edge_nodes_pulled),
             budget_exhausted: i32::from(report.budget_exhausted),
             reserved: 0,
             time_validation: report.times.validation,

@@ -14,6 +14,7 @@ use std::time::Instant;
 use crate::boundary::{check_recovered_curves, insert_boundary_points, BoundarySettings};
 use crate::domains;
 use crate::error::MeshError;
+use crate::fe::order2::{make_quadratic, Curves};
 use crate::fe::{renumber::renumber_mesh, PatternMeasures};
 use crate::geometry::{Geometry, ValidGeometry};
 use crate::grading::grade_spacing;
@@ -177,7 +178,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     })?;
     report.flips += flips.iter().sum::<usize>();
     drop(tri);
-    let mut mesh = domains::join(
+    let (mut mesh, node_of_vertex) = domains::join(
         tables,
         boundary_vertices,
         frame.user_scale,
@@ -185,6 +186,16 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         valid,
         &chain_domains,
     )?;
+    if options.element_order == 2 {
+        let curved = output::curved_edges(&boundary, &node_of_vertex);
+        let curves = Curves {
+            splines: &boundary.curves,
+            frame: &frame,
+        };
+        let counts = make_quadratic(&mut mesh, &curved, &curves);
+        report.mid_edge_nodes = counts.mid_nodes;
+        report.mid_edge_nodes_pulled = counts.pulled;
+    }
     // The solver's numbering, with the pattern's measures before and after.
     let before = PatternMeasures::of_mesh(&mesh);
     renumber_mesh(&mut mesh, options.renumber);

@@ -144,6 +144,14 @@ pub struct Options {
     /// banded and skyline solvers) or [`Renumber::None`]. The report gives
     /// the bandwidth and profile before and after.
     pub renumber: Renumber,
+    /// Element order, 1 (linear triangles, the default) or 2: one mid-edge
+    /// node per edge (on the B-spline at the arc-length midpoint for an
+    /// edge of a curved boundary or interface, at the chord midpoint
+    /// elsewhere), numbered after the corners, and the 6-node triangles in
+    /// [`crate::Mesh::triangles6`]. A curved mid-edge node that would give a
+    /// triangle a scaled Jacobian below 0.2 is pulled towards the chord
+    /// (counted in the report).
+    pub element_order: u32,
 }
 
 impl Default for Options {
@@ -162,6 +170,7 @@ impl Default for Options {
             domains: Vec::new(),
             gradation: 0.2,
             renumber: Renumber::Hilbert,
+            element_order: 1,
         }
     }
 }
@@ -199,6 +208,13 @@ impl Options {
                 "smoothing_iterations",
                 self.smoothing_iterations as f64,
                 "must be at most 1000",
+            );
+        }
+        if !(1..=2).contains(&self.element_order) {
+            return bad(
+                "element_order",
+                f64::from(self.element_order),
+                "must be 1 or 2",
             );
         }
         if !(1..=7).contains(&self.spline_degree) {

@@ -1,7 +1,8 @@
 //! Around the per-domain stages: the expected node count (checked against
 //! the budget before any large allocation, shared out as each domain's
 //! interior budget, and the size each table is reserved for), the frame the
-//! mesh is made in, and the change back to the user's frame.
+//! mesh is made in, the change back to the user's frame, and the mesh
+//! edges along the boundary's curves (for element order 2).
 
 use glam::DVec2;
 
@@ -295,4 +296,30 @@ fn turned_by_rounding(
             shown.join(", ")
         ),
     })
+}
+
+/// The mesh edges along the boundary's curves, with their ends' parameters
+/// (edges whose nodes no domain meshed uses are left out).
+pub(super) fn curved_edges(
+    boundary: &Boundary,
+    node_of_vertex: &[u32],
+) -> Vec<crate::fe::order2::CurvedEdge> {
+    let node = |v: u32| node_of_vertex.get(v as usize).copied().unwrap_or(NO_VERTEX);
+    let mut edges = Vec::new();
+    for chain in &boundary.chains {
+        let Some((curve, parameters)) = &chain.curve else {
+            continue;
+        };
+        for (w, u) in chain.vertices.windows(2).zip(parameters.windows(2)) {
+            let nodes = [node(w[0]), node(w[1])];
+            if !nodes.contains(&NO_VERTEX) {
+                edges.push(crate::fe::order2::CurvedEdge {
+                    nodes,
+                    curve: *curve,
+                    parameters: [u[0], u[1]],
+                });
+            }
+        }
+    }
+    edges
 }
