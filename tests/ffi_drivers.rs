@@ -255,8 +255,74 @@ fn driver_args(driver: &str) -> Vec<String> {
                 .display()
                 .to_string(),
         ],
+        "order2" => order2_args(),
         _ => Vec::new(),
     }
+}
+
+/// The annulus of the order-2 drivers and the area its two B-splines
+/// enclose (psmesh's curves are SciPy's, tests/data/bspline): the outer
+/// curve's area less the hole's, by 8-point Gauss-Legendre on 16 pieces of
+/// every span between data points.
+fn order2_args() -> Vec<String> {
+    use glam::DVec2;
+    use psmesh::bspline::BSpline;
+    let path = format!("{MANIFEST_DIR}/tests/data/annulus.json");
+    let geometry = psmesh::Geometry::from_json_file(path.as_ref()).expect("annulus.json");
+    let (x, w) = gauss_legendre_8();
+    let mut area = 0.0;
+    for ring in &geometry.domains[0].rings {
+        let points: Vec<DVec2> = ring
+            .points
+            .iter()
+            .map(|&i| DVec2::new(geometry.points[i as usize].x, geometry.points[i as usize].y))
+            .collect();
+        let curve = BSpline::interpolate_closed(&points, 3).expect("closed spline");
+        let mut ends = curve.parameters().to_vec();
+        let (_, end) = curve.domain();
+        if ends.last() < Some(&end) {
+            ends.push(end);
+        }
+        let mut twice = 0.0;
+        for span in ends.windows(2) {
+            for piece in 0..16 {
+                let lo = span[0] + (span[1] - span[0]) * f64::from(piece) / 16.0;
+                let hi = span[0] + (span[1] - span[0]) * f64::from(piece + 1) / 16.0;
+                for (xk, wk) in x.iter().zip(&w) {
+                    let u = 0.5 * (lo + hi) + 0.5 * (hi - lo) * xk;
+                    let [c, d, _] = curve.derivatives(u);
+                    twice += 0.5 * (hi - lo) * wk * c.perp_dot(d);
+                }
+            }
+        }
+        // The hole runs clockwise: its signed area is negative.
+        area += 0.5 * twice;
+    }
+    assert!(
+        (area - std::f64::consts::PI * (1.0 - 0.16)).abs() < 1e-2,
+        "{area}"
+    );
+    vec![path, format!("{area:.17e}")]
+}
+
+/// Nodes and weights of 8-point Gauss-Legendre quadrature on [-1, 1].
+fn gauss_legendre_8() -> ([f64; 8], [f64; 8]) {
+    let x = [
+        0.183_434_642_495_649_8,
+        0.525_532_409_916_329,
+        0.796_666_477_413_626_7,
+        0.960_289_856_497_536_3,
+    ];
+    let w = [
+        0.362_683_783_378_362,
+        0.313_706_645_877_887_3,
+        0.222_381_034_453_374_5,
+        0.101_228_536_290_376_3,
+    ];
+    (
+        [-x[3], -x[2], -x[1], -x[0], x[0], x[1], x[2], x[3]],
+        [w[3], w[2], w[1], w[0], w[0], w[1], w[2], w[3]],
+    )
 }
 
 /// The shared three nested squares (domains 1, 2, 3) of the quality drivers.
@@ -686,6 +752,36 @@ fn asan_c_domains_static() {
 #[test]
 fn asan_c_quality_static() {
     run_c_driver_under_asan("quality");
+}
+
+#[test]
+fn c_order2_static() {
+    run_c_driver("order2", Linkage::Static);
+}
+
+#[test]
+fn c_order2_shared() {
+    run_c_driver("order2", Linkage::Shared);
+}
+
+#[test]
+fn valgrind_c_order2_shared() {
+    run_c_driver_under_valgrind("order2");
+}
+
+#[test]
+fn asan_c_order2_static() {
+    run_c_driver_under_asan("order2");
+}
+
+#[test]
+fn fortran_order2_static() {
+    run_fortran_program("order2", &order2_args(), Linkage::Static);
+}
+
+#[test]
+fn fortran_order2_shared() {
+    run_fortran_program("order2", &order2_args(), Linkage::Shared);
 }
 
 #[test]
