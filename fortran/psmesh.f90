@@ -53,6 +53,10 @@ module psmesh
   integer, parameter, public :: PSM_METHOD_PRETEST = 1
   !> psmesh's quality method (frontal-Delaunay placement, worst-element smoothing, clean-up).
   integer, parameter, public :: PSM_METHOD_QUALITY = 2
+  !> Node numberings for psm_set_renumber (psmesh.h PSM_RENUMBER_*).
+  integer, parameter, public :: PSM_RENUMBER_HILBERT = 0
+  integer, parameter, public :: PSM_RENUMBER_RCM = 1
+  integer, parameter, public :: PSM_RENUMBER_NONE = 2
   !> psm_mesh_write formats (PSM_FORMAT_* in psmesh.h; the numbers never change).
   integer, parameter, public :: PSM_FORMAT_BY_EXTENSION = 0, PSM_FORMAT_VTU = 1, &
        PSM_FORMAT_MSH41 = 2, PSM_FORMAT_MSH22 = 3, PSM_FORMAT_TRIANGLE = 4, &
@@ -100,6 +104,12 @@ module psmesh
      integer(c_int64_t) :: clipped_pieces
      integer(c_int64_t) :: nodes
      integer(c_int64_t) :: triangles
+     integer(c_int64_t) :: bandwidth_before       !< matrix pattern, before renumbering
+     integer(c_int64_t) :: profile_before
+     integer(c_int64_t) :: bandwidth              !< in the final numbering
+     integer(c_int64_t) :: profile
+     integer(c_int64_t) :: mid_edge_nodes         !< order 2
+     integer(c_int64_t) :: mid_edge_nodes_pulled  !< towards the chord, for valid elements
      integer(c_int32_t) :: budget_exhausted
      integer(c_int32_t) :: reserved
      real(c_double) :: time_validation
@@ -163,6 +173,9 @@ module psmesh
   public :: psm_mesh_quality_summary, psm_mesh_element_quality
   public :: psm_geometry_domains, psm_mesh_domain_builds
   public :: psm_set_domain_meshes_eager, psm_get_domain_meshes_eager
+  public :: psm_set_renumber, psm_get_renumber, psm_mesh_adjacency
+  public :: psm_set_element_order, psm_get_element_order, psm_mesh_triangles6
+  public :: psm_mesh_min_scaled_jacobian
 
   !> Sets the node budget; takes a default (c_int32_t) or a c_int64_t integer.
   interface psm_set_max_nodes
@@ -762,6 +775,79 @@ module psmesh
        integer(c_int32_t), intent(out) :: eager
        integer(c_int) :: status
      end function c_psm_options_get_domain_meshes_eager
+  end interface
+
+  ! The finite-element outputs (psmesh.h: psm_options_set_renumber,
+  ! psm_mesh_node_adjacency_count, psm_mesh_node_adjacency_csr).
+  interface
+     function c_psm_options_set_renumber(options, value) &
+          bind(C, name="psm_options_set_renumber") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_renumber
+
+     function c_psm_options_get_renumber(options, value) &
+          bind(C, name="psm_options_get_renumber") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_renumber
+
+     function c_psm_mesh_node_adjacency_count(mesh, count) &
+          bind(C, name="psm_mesh_node_adjacency_count") result(status)
+       import :: c_ptr, c_int, c_size_t
+       type(c_ptr), value :: mesh
+       integer(c_size_t), intent(out) :: count
+       integer(c_int) :: status
+     end function c_psm_mesh_node_adjacency_count
+
+     function c_psm_mesh_node_adjacency_csr(mesh, row_start, row_capacity, columns, column_capacity) &
+          bind(C, name="psm_mesh_node_adjacency_csr") result(status)
+       import :: c_ptr, c_int, c_size_t, c_int32_t, c_int64_t
+       type(c_ptr), value :: mesh
+       integer(c_int64_t), intent(inout) :: row_start(*)
+       integer(c_size_t), value :: row_capacity
+       integer(c_int32_t), intent(inout) :: columns(*)
+       integer(c_size_t), value :: column_capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_node_adjacency_csr
+
+     function c_psm_options_set_element_order(options, value) &
+          bind(C, name="psm_options_set_element_order") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), value :: value
+       integer(c_int) :: status
+     end function c_psm_options_set_element_order
+
+     function c_psm_options_get_element_order(options, value) &
+          bind(C, name="psm_options_get_element_order") result(status)
+       import :: c_ptr, c_int, c_int32_t
+       type(c_ptr), value :: options
+       integer(c_int32_t), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_options_get_element_order
+
+     function c_psm_mesh_triangles6(mesh, values, capacity) &
+          bind(C, name="psm_mesh_triangles6") result(status)
+       import :: c_ptr, c_int, c_size_t, c_int32_t
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), intent(inout) :: values(*)
+       integer(c_size_t), value :: capacity
+       integer(c_int) :: status
+     end function c_psm_mesh_triangles6
+
+     function c_psm_mesh_min_scaled_jacobian(mesh, domain, value) &
+          bind(C, name="psm_mesh_min_scaled_jacobian") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_double
+       type(c_ptr), value :: mesh
+       integer(c_int32_t), value :: domain
+       real(c_double), intent(out) :: value
+       integer(c_int) :: status
+     end function c_psm_mesh_min_scaled_jacobian
   end interface
 
 contains
@@ -1697,5 +1783,92 @@ contains
          int(format, c_int32_t), options))
     call c_psm_write_options_free(options)
   end subroutine psm_mesh_write
+
+  !> Node numbering once the mesh is made: PSM_RENUMBER_HILBERT (the
+  !> default, the stages' order), PSM_RENUMBER_RCM (reverse Cuthill-McKee,
+  !> small bandwidth for banded and skyline solvers) or PSM_RENUMBER_NONE.
+  !> Other values: PSM_INVALID_ARGUMENT.
+  subroutine psm_set_renumber(options, renumber, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(in) :: renumber
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_renumber(options%ptr, int(renumber, c_int32_t)))
+  end subroutine psm_set_renumber
+
+  !> The node numbering (PSM_RENUMBER_*).
+  subroutine psm_get_renumber(options, renumber, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(out) :: renumber
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    ierr = int(c_psm_options_get_renumber(options%ptr, value))
+    renumber = int(value)
+  end subroutine psm_get_renumber
+
+  !> The matrix pattern in CSR form, in the options' index base (1 unless
+  !> changed): row k holds the columns ja(ia(k):ia(k+1)-1) (1-based; with
+  !> base 0 shift by one), ascending, the diagonal among them; two nodes are
+  !> adjacent when a triangle holds both (its six nodes at order 2).
+  !> ia has node count + 1 entries.
+  subroutine psm_mesh_adjacency(mesh, ia, ja, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer(c_int64_t), allocatable, intent(out) :: ia(:)
+    integer(c_int32_t), allocatable, intent(out) :: ja(:)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: nodes, nonzeros
+    ierr = int(c_psm_mesh_node_count(mesh%ptr, nodes))
+    if (ierr /= PSM_OK) return
+    ierr = int(c_psm_mesh_node_adjacency_count(mesh%ptr, nonzeros))
+    if (ierr /= PSM_OK) return
+    allocate (ia(nodes + 1), ja(nonzeros))
+    ierr = int(c_psm_mesh_node_adjacency_csr(mesh%ptr, ia, nodes + 1, ja, nonzeros))
+    if (ierr /= PSM_OK) deallocate (ia, ja)
+  end subroutine psm_mesh_adjacency
+
+  !> Element order: 1 (linear triangles, the default) or 2 (6-node
+  !> triangles, mid-edge nodes on the curves). Other values: PSM_INVALID_ARGUMENT.
+  subroutine psm_set_element_order(options, order, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(in) :: order
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_options_set_element_order(options%ptr, int(order, c_int32_t)))
+  end subroutine psm_set_element_order
+
+  !> The element order (1 or 2).
+  subroutine psm_get_element_order(options, order, ierr)
+    type(psm_options_t), intent(in) :: options
+    integer, intent(out) :: order
+    integer, intent(out) :: ierr
+    integer(c_int32_t) :: value
+    ierr = int(c_psm_options_get_element_order(options%ptr, value))
+    order = int(value)
+  end subroutine psm_get_element_order
+
+  !> 6-node triangles of an order-2 mesh: tri(1:3, t) the corners
+  !> counter-clockwise, tri(4:6, t) the mid-edge nodes of the edges 1-2,
+  !> 2-3 and 3-1, in the options' index base (1 unless changed). A mesh of
+  !> order 1: PSM_INVALID_ARGUMENT.
+  subroutine psm_mesh_triangles6(mesh, tri, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: tri(:, :)
+    integer, intent(out) :: ierr
+    integer(c_size_t) :: count
+    ierr = int(c_psm_mesh_triangle_count(mesh%ptr, count))
+    if (ierr /= PSM_OK) return
+    allocate (tri(6, count))
+    ierr = int(c_psm_mesh_triangles6(mesh%ptr, tri, 6 * count))
+    if (ierr /= PSM_OK) deallocate (tri)
+  end subroutine psm_mesh_triangles6
+
+  !> Smallest scaled Jacobian (Bezier bound of min det J / max det J) of the
+  !> 6-node triangles of a domain (0: the whole mesh); order 1 or an empty
+  !> domain: PSM_INVALID_ARGUMENT.
+  subroutine psm_mesh_min_scaled_jacobian(mesh, domain, value, ierr)
+    type(psm_mesh_t), intent(in) :: mesh
+    integer, intent(in) :: domain
+    real(c_double), intent(out) :: value
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_mesh_min_scaled_jacobian(mesh%ptr, int(domain, c_int32_t), value))
+  end subroutine psm_mesh_min_scaled_jacobian
 
 end module psmesh

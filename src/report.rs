@@ -77,6 +77,22 @@ pub struct Report {
     pub nodes: usize,
     /// Triangles in the mesh.
     pub triangles: usize,
+    /// Bandwidth of the mesh's matrix pattern (max |i - j| over adjacent
+    /// nodes i, j; quadratic pattern at order 2) in the stages' numbering,
+    /// before [`crate::Options::renumber`].
+    pub bandwidth_before: usize,
+    /// Profile of that pattern (the sum over rows i of i - the smallest
+    /// adjacent j), before [`crate::Options::renumber`].
+    pub profile_before: usize,
+    /// Bandwidth in the mesh's final numbering.
+    pub bandwidth: usize,
+    /// Profile in the mesh's final numbering.
+    pub profile: usize,
+    /// Mid-edge nodes of an order-2 mesh (0 at order 1).
+    pub mid_edge_nodes: usize,
+    /// Curved mid-edge nodes pulled towards their chord so that no
+    /// triangle's scaled Jacobian falls below 0.2.
+    pub mid_edge_nodes_pulled: usize,
     /// Time of each stage (serialised as `seconds_stages`).
     #[cfg_attr(feature = "serde", serde(rename = "seconds_stages"))]
     pub times: StageTimes,

@@ -3,6 +3,7 @@
 
 pub use crate::boundary::BoundaryMethod;
 use crate::error::MeshError;
+pub use crate::fe::Renumber;
 use crate::geometry::ValidGeometry;
 
 /// How interior points are generated (paper III.F).
@@ -135,6 +136,20 @@ pub struct Options {
     /// guarantee off;
     /// otherwise in [20, 34]. Default: 30.
     pub min_angle: f64,
+    /// How the nodes are numbered once the mesh is made (the same mesh in
+    /// any case): [`Renumber::Hilbert`] (the default, the stages' order,
+    /// good for cache), [`Renumber::Rcm`] (reverse Cuthill-McKee, for
+    /// banded and skyline solvers) or [`Renumber::None`]. The report gives
+    /// the bandwidth and profile before and after.
+    pub renumber: Renumber,
+    /// Element order, 1 (linear triangles, the default) or 2: one mid-edge
+    /// node per edge (on the B-spline at the arc-length midpoint for an
+    /// edge of a curved boundary or interface, at the chord midpoint
+    /// elsewhere), numbered after the corners, and the 6-node triangles in
+    /// [`crate::Mesh::triangles6`]. A curved mid-edge node that would give a
+    /// triangle a scaled Jacobian below 0.2 is pulled towards the chord
+    /// (counted in the report).
+    pub element_order: u32,
 }
 
 impl Default for Options {
@@ -153,6 +168,8 @@ impl Default for Options {
             domains: Vec::new(),
             gradation: 0.2,
             min_angle: 30.0,
+            renumber: Renumber::Hilbert,
+            element_order: 1,
         }
     }
 }
@@ -190,6 +207,13 @@ impl Options {
                 "smoothing_iterations",
                 self.smoothing_iterations as f64,
                 "must be at most 1000",
+            );
+        }
+        if !(1..=2).contains(&self.element_order) {
+            return bad(
+                "element_order",
+                f64::from(self.element_order),
+                "must be 1 or 2",
             );
         }
         if !(1..=7).contains(&self.spline_degree) {
