@@ -1234,6 +1234,8 @@ fn per_domain_meshes_are_built_once_when_threads_query_one_mesh() {
     assert!(copies
         .iter()
         .all(|c| c == &copies[0] && c.iter().all(|d| !d.is_empty())));
+}
+
 #[test]
 fn the_csr_pattern_through_the_abi_is_the_core_one_in_the_index_base() {
     use super::fe::{
