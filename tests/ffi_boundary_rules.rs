@@ -10,6 +10,8 @@ const OPTIONAL_POINTERS: &[(&str, &str)] = &[
     ("psm_geometry_add_ring", "curved"),
     ("psm_mesh_write", "options"),
     ("psm_options_set_domains", "ids"),
+    ("psm_write_options_set_layers", "botm"),
+    ("psm_write_options_set_active_domains", "ids"),
 ];
 
 struct ExternFn {

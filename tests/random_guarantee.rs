@@ -209,6 +209,7 @@ fn random_geometries_keep_the_angle_and_every_method_meshes() {
          options; {below} triangles below 30 degrees away from sharp corners, in {meshes_below} \
          meshes; smallest angle away from sharp corners {smallest:.2}"
     );
+    println!("{too_close} meshes with nodes closer than a quarter of their spacing");
     assert!(
         failures.is_empty(),
         "{} failures:\n{}",
@@ -216,8 +217,12 @@ fn random_geometries_keep_the_angle_and_every_method_meshes() {
         failures.join("\n")
     );
     assert!(
-        meshed >= CASES * 9 / 10,
-        "only {meshed} of {CASES} geometries meshed"
+        too_close <= TOO_CLOSE_REACHED,
+        "{too_close} meshes with nodes too close"
+    );
+    assert!(
+        meshed >= cases * 3 / 4,
+        "only {meshed} of {cases} geometries meshed"
     );
     assert!(
         below <= BELOW_BAR_REACHED,

@@ -36,26 +36,6 @@ fn star(rng: &mut Lcg, centre: [f64; 2], r_min: f64, r_max: f64, n: usize) -> Ve
         .collect()
 }
 
-/// Smallest interior angle at a ring corner of the geometry, in degrees.
-fn sharpest_corner_deg(geometry: &Geometry) -> f64 {
-    let mut sharpest = 180.0f64;
-    for domain in &geometry.domains {
-        for ring in &domain.rings {
-            let n = ring.points.len();
-            for k in 0..n {
-                let p = |i: usize| geometry.points[ring.points[i % n] as usize];
-                let (a, b, c) = (p(k + n - 1), p(k), p(k + 1));
-                let (u, v) = ([a.x - b.x, a.y - b.y], [c.x - b.x, c.y - b.y]);
-                let angle = (u[0] * v[1] - u[1] * v[0])
-                    .abs()
-                    .atan2(u[0] * v[0] + u[1] * v[1]);
-                sharpest = sharpest.min(angle.to_degrees());
-            }
-        }
-    }
-    sharpest
-}
-
 #[test]
 fn random_star_polygons_mesh_and_meet_every_invariant() {
     let mut rng = Lcg(20261212);
@@ -120,7 +100,7 @@ fn random_star_polygons_mesh_and_meet_every_invariant() {
         // coarse end can be shorter than half its end's spacing.
         let spacings = geometry.points.iter().map(|p| p.spacing);
         let ratio = spacings.clone().fold(0.0, f64::max) / spacings.fold(f64::INFINITY, f64::min);
-        let blunt = sharpest_corner_deg(&geometry) >= 30.0 && ratio <= 2.0;
+        let blunt = common::sharpest_corner_deg(&geometry) >= 30.0 && ratio <= 2.0;
         if let Err(text) = verify_mesh_with(&mesh, &geometry, blunt) {
             panic!("case {case}: {text}");
         }

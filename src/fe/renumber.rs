@@ -74,28 +74,23 @@ pub fn reverse_cuthill_mckee(pattern: &Adjacency) -> Vec<u32> {
             continue;
         }
         let start = pseudo_peripheral(pattern, &degree, seed, &mut levels);
-        // Cuthill-McKee from `start`: breadth first, neighbours by degree.
+        // Cuthill-McKee from `start`, and again from the node it reached
+        // last (the other end of the pseudo-diameter); the narrower wins.
+        let from_start = cuthill_mckee(pattern, &degree, start, &placed, &mut neighbours);
+        let far = *from_start.last().unwrap_or(&start);
+        let from_far = cuthill_mckee(pattern, &degree, far, &placed, &mut neighbours);
+        let best = if component_bandwidth(pattern, &from_far)
+            < component_bandwidth(pattern, &from_start)
+        {
+            from_far
+        } else {
+            from_start
+        };
         let first = order.len();
-        order.push(start);
-        placed[start as usize] = true;
-        let mut head = first;
-        while head < order.len() {
-            let v = order[head] as usize;
-            head += 1;
-            neighbours.clear();
-            neighbours.extend(
-                pattern
-                    .row(v)
-                    .iter()
-                    .copied()
-                    .filter(|&w| !placed[w as usize]),
-            );
-            neighbours.sort_unstable_by_key(|&w| (degree[w as usize], w));
-            for &w in &neighbours {
-                placed[w as usize] = true;
-                order.push(w);
-            }
+        for &v in &best {
+            placed[v as usize] = true;
         }
+        order.extend_from_slice(&best);
         order[first..].reverse();
     }
     let mut new_of_old = vec![0u32; n];
@@ -103,6 +98,59 @@ pub fn reverse_cuthill_mckee(pattern: &Adjacency) -> Vec<u32> {
         new_of_old[old as usize] = new as u32;
     }
     new_of_old
+}
+
+/// The Cuthill-McKee order of the component of `start` among the nodes not
+/// `placed`: breadth first, neighbours by degree (then id).
+fn cuthill_mckee(
+    pattern: &Adjacency,
+    degree: &[u32],
+    start: u32,
+    placed: &[bool],
+    neighbours: &mut Vec<u32>,
+) -> Vec<u32> {
+    let mut seen: std::collections::HashSet<u32> = std::collections::HashSet::new();
+    let mut order = vec![start];
+    seen.insert(start);
+    let mut head = 0;
+    while head < order.len() {
+        let v = order[head] as usize;
+        head += 1;
+        neighbours.clear();
+        neighbours.extend(
+            pattern
+                .row(v)
+                .iter()
+                .copied()
+                .filter(|&w| !placed[w as usize] && !seen.contains(&w)),
+        );
+        neighbours.sort_unstable_by_key(|&w| (degree[w as usize], w));
+        for &w in neighbours.iter() {
+            seen.insert(w);
+            order.push(w);
+        }
+    }
+    order
+}
+
+/// The bandwidth of `order` (one component, in order) over `pattern`.
+fn component_bandwidth(pattern: &Adjacency, order: &[u32]) -> usize {
+    let position: std::collections::HashMap<u32, usize> =
+        order.iter().enumerate().map(|(k, &v)| (v, k)).collect();
+    order
+        .iter()
+        .enumerate()
+        .map(|(k, &v)| {
+            pattern
+                .row(v as usize)
+                .iter()
+                .filter_map(|w| position.get(w))
+                .map(|&j| j.abs_diff(k))
+                .max()
+                .unwrap_or(0)
+        })
+        .max()
+        .unwrap_or(0)
 }
 
 /// Breadth-first level structures without clearing an array per search:

@@ -93,6 +93,40 @@ pub fn smallest_sector_deg(tri: &Triangulation, v: u32) -> f64 {
     sectors.into_iter().fold(360.0, f64::min)
 }
 
+/// Which vertices are sharp corners (a smallest sector below
+/// [`SHARP_CORNER_DEG`]), measured when first asked; interior vertices
+/// never are.
+pub(crate) struct SharpCorners {
+    /// 0 unknown, 1 sharp, 2 not sharp.
+    state: Vec<u8>,
+}
+
+impl SharpCorners {
+    pub(crate) fn new(tri: &Triangulation) -> Self {
+        Self {
+            state: vec![0; tri.vertex_count()],
+        }
+    }
+
+    /// True when `v` is a sharp corner of `tri`.
+    pub(crate) fn is(&mut self, tri: &Triangulation, v: u32) -> bool {
+        if tri.kind(v) == VertexKind::Interior {
+            return false;
+        }
+        if self.state.len() <= v as usize {
+            self.state.resize(v as usize + 1, 0);
+        }
+        if self.state[v as usize] == 0 {
+            self.state[v as usize] = if smallest_sector_deg(tri, v) < SHARP_CORNER_DEG {
+                1
+            } else {
+                2
+            };
+        }
+        self.state[v as usize] == 1
+    }
+}
+
 /// Inserts points into the triangles whose smallest angle is below `bar_deg`
 /// (see the module docs) until none is left that can be improved, at most
 /// `max_new` points, or the vertex count reaches `max_nodes`.
@@ -104,24 +138,7 @@ pub fn clean_up(
     max_nodes: usize,
 ) -> Result<CleanupCounts, MeshError> {
     let mut counts = CleanupCounts::default();
-    // 0 unknown, 1 sharp, 2 not sharp.
-    let mut sharp: Vec<u8> = vec![0; tri.vertex_count()];
-    let is_sharp = |tri: &Triangulation, v: u32, sharp: &mut Vec<u8>| -> bool {
-        if tri.kind(v) == VertexKind::Interior {
-            return false;
-        }
-        if sharp.len() <= v as usize {
-            sharp.resize(v as usize + 1, 0);
-        }
-        if sharp[v as usize] == 0 {
-            sharp[v as usize] = if smallest_sector_deg(tri, v) < SHARP_CORNER_DEG {
-                1
-            } else {
-                2
-            };
-        }
-        sharp[v as usize] == 1
-    };
+    let mut sharp = SharpCorners::new(tri);
     // A triangle the cheap sine clears by a degree is not bad; the exact
     // measure decides the rest.
     let clear_sine = (bar_deg + 1.0).min(60.0).to_radians().sin();
@@ -146,7 +163,7 @@ pub fn clean_up(
             continue;
         }
         let tr = tri.triangle(t);
-        if tr.v.iter().any(|&v| is_sharp(tri, v, &mut sharp)) {
+        if tr.v.iter().any(|&v| sharp.is(tri, v)) {
             continue;
         }
         let corners = tri.corners(t);

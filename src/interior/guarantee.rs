@@ -1,7 +1,8 @@
 //! The quality method's last refinement: Delaunay refinement by
 //! off-centres (Üngör) until no triangle of the domain has a smallest
 //! angle below the bar, except those that touch a boundary corner sharper
-//! than [`SHARP_CORNER_DEG`] (no mesh keeps the bar in a narrow wedge).
+//! than [`super::cleanup::SHARP_CORNER_DEG`] (no mesh keeps the bar in a
+//! narrow wedge).
 //!
 //! ```text
 //!                C  circumcentre of the bad triangle (a, b, c)
@@ -28,7 +29,7 @@
 //! points and visits, whose end is an error, never a silent stop; the node
 //! budget ends it as it ends every stage (`budget_exhausted`).
 
-use super::cleanup::{smallest_sector_deg, SHARP_CORNER_DEG};
+use super::cleanup::SharpCorners;
 use super::frontal::circumcenter;
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
@@ -78,24 +79,7 @@ pub fn guarantee(
     if bar_deg <= 0.0 {
         return Ok(counts);
     }
-    // 0 unknown, 1 sharp, 2 not sharp.
-    let mut sharp: Vec<u8> = vec![0; tri.vertex_count()];
-    let is_sharp = |tri: &Triangulation, v: u32, sharp: &mut Vec<u8>| -> bool {
-        if tri.kind(v) == VertexKind::Interior {
-            return false;
-        }
-        if sharp.len() <= v as usize {
-            sharp.resize(v as usize + 1, 0);
-        }
-        if sharp[v as usize] == 0 {
-            sharp[v as usize] = if smallest_sector_deg(tri, v) < SHARP_CORNER_DEG {
-                1
-            } else {
-                2
-            };
-        }
-        sharp[v as usize] == 1
-    };
+    let mut sharp = SharpCorners::new(tri);
     let is_bad = |tri: &Triangulation, t: u32| -> bool {
         let [a, b, c] = tri.corners(t);
         tri.triangle(t).is_alive() && tri.domain(t) != 0 && min_angle_deg(a, b, c) < bar_deg
@@ -117,7 +101,7 @@ pub fn guarantee(
             continue;
         }
         let tr = tri.triangle(t);
-        if tr.v.iter().any(|&v| is_sharp(tri, v, &mut sharp)) {
+        if tr.v.iter().any(|&v| sharp.is(tri, v)) {
             continue;
         }
         if tri.vertex_count() >= max_nodes {
