@@ -77,7 +77,6 @@ pub(super) fn build(
 /// (5)'s points, and the field applies inside only.
 pub(super) fn caps_boundary(
     tri: &Triangulation,
-    _boundary: &Boundary,
     field: &SpacingField,
     settings: &BoundarySettings,
 ) -> bool {

@@ -103,7 +103,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     let mut field = field::build(&stage.tri, &stage.boundary, valid, &frame, options)?;
     let mut earlier = RecoveryCounts::default();
     for _ in 1..field::BOUNDARY_PASSES {
-        if !field::caps_boundary(&stage.tri, &stage.boundary, &field, &settings) {
+        if !field::caps_boundary(&stage.tri, &field, &settings) {
             break;
         }
         earlier.lost_edges += stage.recovery.lost_edges;
