@@ -85,8 +85,18 @@ echo "== python: $(python3 -c 'import meshio, gmsh, flopy, sys; print(sys.versio
 
 # `cargo test` does not refresh the cdylib and staticlib the drivers link
 # against: build them first, with the same profile as the tests.
+stage_start=$SECONDS
+stage_times=""
+stage_done() { # name
+    stage_times="${stage_times}${stage_times:+, }$1 $((SECONDS - stage_start)) s"
+    echo "== $1 took $((SECONDS - stage_start)) s"
+    stage_start=$SECONDS
+}
+stage_done "tools"
+
 echo "== cargo build --release --lib (libpsmesh.a, libpsmesh.so)"
 cargo build --release --lib
+stage_done "library build"
 
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
@@ -94,6 +104,7 @@ echo "== cargo test --release (Rust unit, integration and doc tests; C and Fortr
 export PSMESH_REQUIRE_VALGRIND=1
 status=0
 cargo test --release --no-fail-fast 2>&1 | tee "$log" || status=$?
+stage_done "cargo test"
 
 echo
 echo "== what ran"
@@ -139,6 +150,7 @@ else
     echo "!!! their stored findings still ran above (tests/fuzz_regressions.rs)." >&2
     echo "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!" >&2
 fi
+stage_done "fuzz smoke run"
 # The ThreadSanitizer check: needs nightly with rust-src (added here when
 # nightly is there without it). tsan/run.sh exits 77, after saying so
 # loudly, when either is missing; that does not fail the run.
@@ -158,5 +170,7 @@ case "$tsan_status" in
         [ "$status" -eq 0 ] && status=$tsan_status
         ;;
 esac
+stage_done "ThreadSanitizer check"
+echo "run-tests: stage times: ${stage_times}"
 echo "run-tests: ${passed} passed, ${failed} failed${fuzz_note}${tsan_note}"
 exit "$status"

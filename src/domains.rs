@@ -14,7 +14,7 @@
 //! whole-model run does, with the same nodes along every shared edge: an
 //! MPI rank can mesh its own domains without talking to the others.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 
 use std::sync::Mutex;
 
@@ -37,6 +37,28 @@ pub struct DomainTable {
     /// The most vertices the table may reach (its own share of the node
     /// budget, see `split`).
     pub budget: usize,
+    /// The constrained segments only this domain has (see
+    /// [`own_segments`]), by their ends' boundary-stage ids, lower first:
+    /// the domain may split them.
+    pub own_segments: HashSet<(u32, u32)>,
+    /// The vertices the domain put on its own segments.
+    pub segment_nodes: Vec<SegmentNode>,
+}
+
+/// Per (domain, segment by its ends' boundary-stage ids, lower first): the
+/// nodes the domain put on it, with their positions along it, in order.
+type SegmentPieces = HashMap<(i32, [u32; 2]), Vec<(f64, u32)>>;
+
+/// A vertex a domain put on one of its own segments.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentNode {
+    /// The vertex, in the domain's table.
+    pub vertex: u32,
+    /// The segment's ends, boundary-stage ids, lower first.
+    pub ends: [u32; 2],
+    /// Where the vertex lies along the segment, 0 at `ends[0]`, 1 at
+    /// `ends[1]`.
+    pub at: f64,
 }
 
 impl DomainTable {
@@ -48,6 +70,9 @@ impl DomainTable {
         self.global = vec![NO_VERTEX; old.len()];
         for (v, &g) in old.iter().enumerate() {
             self.global[new_of_old[v] as usize] = g;
+        }
+        for node in &mut self.segment_nodes {
+            node.vertex = new_of_old[node.vertex as usize];
         }
     }
 
@@ -72,11 +97,13 @@ impl DomainTable {
 }
 
 /// The tables of the domains `ids`, in that order; each may add
-/// `interior_budgets[id]` vertices to the ones it starts with.
+/// `interior_budgets[id]` vertices to the ones it starts with, and has
+/// `own_segments[id]` as its own segments.
 pub fn split(
     tri: &Triangulation,
     ids: &[i32],
     interior_budgets: &BTreeMap<i32, usize>,
+    mut own_segments: BTreeMap<i32, HashSet<(u32, u32)>>,
 ) -> Vec<DomainTable> {
     ids.iter()
         .map(|&id| {
@@ -87,9 +114,43 @@ pub fn split(
                 tri: table,
                 global,
                 budget,
+                own_segments: own_segments.remove(&id).unwrap_or_default(),
+                segment_nodes: Vec::new(),
             }
         })
         .collect()
+}
+
+/// Per domain, the straight constrained segments that belong to it alone,
+/// by their ends' boundary-stage ids, lower first: the segments of ring
+/// edges only that domain uses, and of the embedded lines inside it
+/// (`chain_domains`, from [`embedded_chain_domains`]). A domain may split
+/// these without asking its neighbours; interface segments and curves are
+/// not among them.
+pub fn own_segments(
+    boundary: &Boundary,
+    valid: &ValidGeometry,
+    chain_domains: &[Option<i32>],
+) -> BTreeMap<i32, HashSet<(u32, u32)>> {
+    let mut own: BTreeMap<i32, HashSet<(u32, u32)>> = BTreeMap::new();
+    for (c, chain) in boundary.chains.iter().enumerate() {
+        if chain.curve.is_some() {
+            continue;
+        }
+        let edge = &valid.edges[chain.edge as usize];
+        let domain = match (edge.kind, edge.uses.as_slice()) {
+            (EdgeKind::Ring, [only]) => Some(only.domain),
+            (EdgeKind::Embedded { .. }, _) => chain_domains.get(c).copied().flatten(),
+            _ => None,
+        };
+        if let Some(domain) = domain {
+            let set = own.entry(domain).or_default();
+            for w in chain.vertices.windows(2) {
+                set.insert((w[0].min(w[1]), w[0].max(w[1])));
+            }
+        }
+    }
+    own
 }
 
 /// The number of worker threads `threads` asks for (0: one per core).
@@ -244,8 +305,10 @@ pub fn join(
     // triangles, so the tables and the output are never both whole.
     let mut selected = Vec::with_capacity(domains.len());
     let mut parts = Vec::with_capacity(domains.len());
+    let mut segment_nodes = Vec::with_capacity(domains.len());
     for domain in domains {
         selected.push(domain.id);
+        segment_nodes.push(domain.segment_nodes);
         parts.push((domain.global, domain.tri.into_parts()));
     }
     let mut mesh = Mesh {
@@ -279,7 +342,7 @@ pub fn join(
     mesh.triangles.reserve_exact(total_triangles);
     mesh.triangle_domain.reserve_exact(total_triangles);
     mesh.neighbors.reserve_exact(total_triangles);
-    for ((_, part), node_of_local) in parts.into_iter().zip(node_maps) {
+    for ((_, part), node_of_local) in parts.into_iter().zip(&node_maps) {
         let offset = mesh.triangles.len() as u32;
         let TableParts {
             triangles,
@@ -317,6 +380,20 @@ pub fn join(
         }
     }
     link_across_domains(&mut mesh);
+    // The nodes the domains put on their own segments, per (domain,
+    // segment), in order along the segment.
+    let mut on_segment: SegmentPieces = HashMap::new();
+    for ((id, nodes), node_of_local) in selected.iter().zip(&segment_nodes).zip(&node_maps) {
+        for n in nodes {
+            on_segment
+                .entry((*id, n.ends))
+                .or_default()
+                .push((n.at, node_of_local[n.vertex as usize]));
+        }
+    }
+    for list in on_segment.values_mut() {
+        list.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
     boundary_edges(
         &mut mesh,
         &node_of_global,
@@ -324,6 +401,7 @@ pub fn join(
         valid,
         &selected,
         chain_domains,
+        &on_segment,
     );
     Ok((mesh, node_of_global))
 }
@@ -354,7 +432,8 @@ fn link_across_domains(mesh: &mut Mesh) {
 }
 
 /// The boundary edges of the domains meshed: one per ring use of a selected
-/// domain, then the embedded line segments inside the selected domains.
+/// domain, then the embedded line segments inside the selected domains;
+/// a segment a domain split (`on_segment`) gives one edge per piece.
 fn boundary_edges(
     mesh: &mut Mesh,
     node_of_global: &[u32],
@@ -362,19 +441,36 @@ fn boundary_edges(
     valid: &ValidGeometry,
     selected: &[i32],
     chain_domains: &[Option<i32>],
+    on_segment: &SegmentPieces,
 ) {
     let node = |v: u32| node_of_global[v as usize];
+    // The nodes from vertex a to vertex b of a chain in domain d, ends
+    // included.
+    let pieces = |d: i32, a: u32, b: u32| -> Vec<u32> {
+        let mut nodes = vec![node(a)];
+        if let Some(list) = on_segment.get(&(d, [a.min(b), a.max(b)])) {
+            if a < b {
+                nodes.extend(list.iter().map(|&(_, n)| n));
+            } else {
+                nodes.extend(list.iter().rev().map(|&(_, n)| n));
+            }
+        }
+        nodes.push(node(b));
+        nodes
+    };
     let mut embedded = Vec::new();
     for (c, chain) in boundary.chains.iter().enumerate() {
         let edge = &valid.edges[chain.edge as usize];
         for u in edge.uses.iter().filter(|u| selected.contains(&u.domain)) {
             let mut push = |a: u32, b: u32| {
-                mesh.boundary_edges.push(BoundaryEdge {
-                    nodes: [node(a), node(b)],
-                    domain: u.domain,
-                    ring: u.ring,
-                    edge: u.edge,
-                })
+                for w in pieces(u.domain, a, b).windows(2) {
+                    mesh.boundary_edges.push(BoundaryEdge {
+                        nodes: [w[0], w[1]],
+                        domain: u.domain,
+                        ring: u.ring,
+                        edge: u.edge,
+                    });
+                }
             };
             if u.forward {
                 chain.vertices.windows(2).for_each(|w| push(w[0], w[1]));
@@ -387,14 +483,16 @@ fn boundary_edges(
             }
         }
         if let EdgeKind::Embedded { line, segment } = edge.kind {
-            if chain_domains[c].is_some_and(|d| selected.contains(&d)) {
+            if let Some(d) = chain_domains[c].filter(|d| selected.contains(d)) {
                 for w in chain.vertices.windows(2) {
-                    embedded.push(BoundaryEdge {
-                        nodes: [node(w[0]), node(w[1])],
-                        domain: 0,
-                        ring: line,
-                        edge: segment,
-                    });
+                    for piece in pieces(d, w[0], w[1]).windows(2) {
+                        embedded.push(BoundaryEdge {
+                            nodes: [piece[0], piece[1]],
+                            domain: 0,
+                            ring: line,
+                            edge: segment,
+                        });
+                    }
                 }
             }
         }

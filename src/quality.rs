@@ -355,6 +355,65 @@ pub fn sharp_corners(mesh: &Mesh) -> Vec<bool> {
     sharp
 }
 
+/// Per triangle: true when the angle bar does not apply to it, because it
+/// touches a sharp corner ([`sharp_corners`]) or spans its wedge (its three
+/// nodes all lie on the input edges that meet at the corner, in the
+/// triangle's domain: no mesh keeps the bar across a narrow wedge near its
+/// apex). The input edges are those of [`Mesh::boundary_edges`], by
+/// (domain, ring, edge).
+pub fn excused_triangles(mesh: &Mesh) -> Vec<bool> {
+    let sharp = sharp_corners(mesh);
+    let n = mesh.nodes.len();
+    let is_sharp = |v: u32| sharp.get(v as usize).copied().unwrap_or(false);
+    // The nodes of every input edge, and the input edges at every node.
+    let mut nodes_of: std::collections::BTreeMap<(i32, u32, u32), Vec<u32>> =
+        std::collections::BTreeMap::new();
+    for e in &mesh.boundary_edges {
+        let list = nodes_of.entry((e.domain, e.ring, e.edge)).or_default();
+        list.extend(e.nodes.iter().copied().filter(|&v| (v as usize) < n));
+    }
+    let mut keys_at: Vec<Vec<(i32, u32, u32)>> = vec![Vec::new(); n];
+    for (key, list) in &mut nodes_of {
+        list.sort_unstable();
+        list.dedup();
+        for &v in list.iter() {
+            keys_at[v as usize].push(*key);
+        }
+    }
+    // Per node: the (sharp corner, domain) wedges it lies in.
+    let mut wedges: Vec<Vec<(u32, i32)>> = vec![Vec::new(); n];
+    for c in (0..n as u32).filter(|&c| is_sharp(c)) {
+        for key in &keys_at[c as usize] {
+            for &v in &nodes_of[key] {
+                if !wedges[v as usize].contains(&(c, key.0)) {
+                    wedges[v as usize].push((c, key.0));
+                }
+            }
+        }
+    }
+    mesh.triangles
+        .iter()
+        .enumerate()
+        .map(|(t, tri)| {
+            if tri.iter().any(|&v| is_sharp(v)) {
+                return true;
+            }
+            let domain = mesh.triangle_domain.get(t).copied().unwrap_or(0);
+            let Some(first) = wedges.get(tri[0] as usize) else {
+                return false;
+            };
+            first.iter().any(|&(c, d)| {
+                (d == domain || d == 0)
+                    && tri[1..].iter().all(|&v| {
+                        wedges
+                            .get(v as usize)
+                            .is_some_and(|w| w.iter().any(|&(c2, _)| c2 == c))
+                    })
+            })
+        })
+        .collect()
+}
+
 /// The quality summary of a mesh or of one domain.
 #[derive(Debug, Clone, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -375,11 +434,14 @@ pub struct QualitySummary {
     pub edges_within_band: f64,
     /// Triangles with a smallest angle below [`ANGLE_BAR_DEG`].
     pub triangles_below_bar: usize,
-    /// Triangles touching a sharp corner ([`sharp_corners`]).
+    /// Triangles touching a sharp corner or spanning its wedge
+    /// ([`excused_triangles`]).
     pub triangles_at_sharp_corners: usize,
-    /// Triangles below the bar that touch no sharp corner.
+    /// Triangles below the bar that neither touch a sharp corner nor span
+    /// its wedge.
     pub triangles_below_bar_away_from_sharp_corners: usize,
-    /// Smallest angle over the triangles that touch no sharp corner, degrees.
+    /// Smallest angle over the triangles that neither touch a sharp corner
+    /// nor span its wedge, degrees.
     pub min_angle_away_from_sharp_corners_deg: f64,
 }
 
@@ -429,7 +491,7 @@ pub fn quality_summary(mesh: &Mesh, domain: i32) -> QualitySummary {
         part = domain_part(mesh, domain);
         &part
     };
-    let sharp = sharp_corners(mesh);
+    let excused = excused_triangles(mesh);
     let mut summary = QualitySummary {
         domain,
         min_angle_away_from_sharp_corners_deg: if mesh.triangles.is_empty() { 0.0 } else { 60.0 },
@@ -447,9 +509,7 @@ pub fn quality_summary(mesh: &Mesh, domain: i32) -> QualitySummary {
             0
         };
         summary.min_angle_histogram[k] += 1;
-        let at_sharp = mesh.triangles[t]
-            .iter()
-            .any(|&v| sharp.get(v as usize).copied().unwrap_or(false));
+        let at_sharp = excused.get(t).copied().unwrap_or(false);
         let below = e.min_angle_deg < ANGLE_BAR_DEG;
         summary.triangles_below_bar += usize::from(below);
         if at_sharp {
@@ -461,7 +521,7 @@ pub fn quality_summary(mesh: &Mesh, domain: i32) -> QualitySummary {
                 .min(e.min_angle_deg);
         }
     });
-    drop(sharp);
+    drop(excused);
     angles.sort_unstable_by(f64::total_cmp);
     ratios.sort_unstable_by(f64::total_cmp);
     for (k, p) in [1.0, 5.0, 50.0].into_iter().enumerate() {

@@ -99,20 +99,12 @@ fn check(name: &str, geometry: &Geometry) -> Figures {
 /// away from sharp corners reached, largest count ratio reached). The test
 /// asserts the figure reached, so a regression fails; everything else is
 /// held to the bar.
-/// - the `ratio_*` cases: triangles at corners of the random outlines whose
-///   encroachment the guarantee may not split (it splits no segment yet);
-/// - `thin_layers`: triangles spanning the 5-degree wedge between the two
-///   interfaces (all three nodes on its two edges, excused by the bar's
-///   rule, not yet by `quality::sharp_corners`, which excuses touching);
+/// - `ratio_nested`: two triangles (29.8 degrees) on an interface segment
+///   between two nested domains, which the guarantee may not split (one
+///   domain may not decide its neighbour's boundary nodes);
 /// - `comb`: a tooth 0.02 wide meshed at a spacing of 0.02 has more
 ///   triangles than the field's integral asks (1.201).
-const NOT_YET: &[(&str, usize, f64)] = &[
-    ("ratio_holes.json", 12, 1.2),
-    ("ratio_nested.json", 3, 1.2),
-    ("ratio_ortho.json", 6, 1.2),
-    ("thin_layers", 11, 1.2),
-    ("comb", 0, 1.21),
-];
+const NOT_YET: &[(&str, usize, f64)] = &[("ratio_nested.json", 2, 1.2), ("comb", 0, 1.21)];
 
 fn assert_bars(name: &str, f: &Figures) {
     let ratio = f.triangles as f64 / f.ideal;

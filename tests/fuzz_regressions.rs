@@ -404,8 +404,8 @@ fn a_curve_reaching_a_boundary_between_its_points_is_refused() {
                 breaks,
                 // The feature size of the thin strip places the curve's
                 // boundary points again, closer together; the curve's piece
-                // beyond the straight side then stays lost.
-                "reaches another boundary between its boundary points"
+                // beyond the straight side then crosses the other curve.
+                "reaches the curve through points [2, 3] between its boundary points"
             );
         }
         other => panic!("expected CurveCrosses, got {other:?}"),

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{shared_case, verify_mesh_at_corners};
+use common::{shared_case, sharpest_corner_deg, verify_mesh_with};
 use psmesh::quality::mesh_quality;
 use psmesh::{InteriorMethod, Options};
 
@@ -39,7 +39,12 @@ fn no_method_and_no_sweep_count_inverts_or_flattens_a_triangle() {
                 };
                 let mesh = psmesh::generate(&geometry, &options)
                     .unwrap_or_else(|e| panic!("{name} {method:?} {sweeps}: {e}"));
-                verify_mesh_at_corners(&mesh, &geometry)
+                // The quality guarantee may refine below the field (down
+                // to its resolution, 1/64 of it) where the angle needs it,
+                // so the minimum node distance is the paper's methods' rule.
+                let min_distance =
+                    method != InteriorMethod::Quality && sharpest_corner_deg(&geometry) >= 30.0;
+                verify_mesh_with(&mesh, &geometry, min_distance)
                     .unwrap_or_else(|e| panic!("{name} {method:?} {sweeps} sweeps: {e}"));
                 let q = mesh_quality(&mesh);
                 assert_eq!(q.inverted_triangles, 0, "{name} {method:?} {sweeps}: {q}");

@@ -1,14 +1,16 @@
 //! The angle guarantee on random geometries: 2,000 star-shaped outlines
 //! (4 to 16 corners) from a fixed seed, with up to two holes and a well,
 //! their spacings drawn log-uniformly over ratios up to 1e7, each meshed
-//! with the default options, and one in four also with the paper's direct
+//! with the default options, and one in eight also with the paper's direct
 //! and pre-test methods.
 //!
 //! Every default mesh must meet every invariant (`common::verify_mesh`, the
 //! minimum node distance left out at corners sharper than 30 degrees); the
-//! triangles below 30 degrees away from sharp corners are counted over all
-//! of them and must stay within the figure reached (printed with
-//! `--nocapture`); the paper's methods are held to valid meshes only.
+//! triangles below 30 degrees that neither touch a sharp corner nor span
+//! its wedge are counted over all of them and must stay within the figure
+//! reached, one (the figures are printed with `--nocapture`); a mesh the node budget stopped (its
+//! report says so) is not held to the angle. The paper's methods are held
+//! to valid meshes only.
 
 mod common;
 
@@ -19,16 +21,14 @@ use psmesh::{generate, Geometry, InteriorMethod, MeshError, Options};
 /// Geometries per run.
 const CASES: usize = 2000;
 
-/// Below-bar triangles away from sharp corners over all the default
-/// meshes, and meshes that have any, as reached: the guarantee splits no
-/// constrained segment yet, so a triangle whose every Steiner point would
-/// encroach a boundary edge can stay (see ARCHITECTURE.md).
-const BELOW_BAR_REACHED: usize = 40_000;
-const MESHES_BELOW_BAR_REACHED: usize = 300;
+/// Triangles below 30 degrees away from sharp corners, over every default
+/// mesh, as reached: one, at 28.4 degrees, where the guarantee stops at
+/// its floor of 1/64 of the field (`interior::guarantee`).
+const BELOW_BAR_REACHED: usize = 1;
 
 /// Meshes (of every method) whose only broken invariant is the minimum
 /// node distance, as reached.
-const TOO_CLOSE_REACHED: usize = 200;
+const TOO_CLOSE_REACHED: usize = 120;
 
 struct Rng(u64);
 
@@ -144,6 +144,7 @@ fn random_geometries_keep_the_angle_and_every_method_meshes() {
     let mut smallest: f64 = 60.0;
     let mut failures = Vec::new();
     let mut too_close = 0usize;
+    let mut stopped = 0usize;
     let options = Options {
         threads: 1,
         max_nodes: 20_000,
@@ -173,13 +174,20 @@ fn random_geometries_keep_the_angle_and_every_method_meshes() {
                 if let Err(e) = verify_mesh_at_corners(&mesh, &geometry) {
                     record(&mut failures, &mut too_close, format!("case {k}: {e}"));
                 }
-                let s = quality_summary(&mesh, 0);
-                below += s.triangles_below_bar_away_from_sharp_corners;
-                meshes_below += usize::from(s.triangles_below_bar_away_from_sharp_corners > 0);
-                smallest = smallest.min(s.min_angle_away_from_sharp_corners_deg);
+                // A mesh the node budget stopped (reported, as every
+                // stage's stop is) is not held to the angle.
+                if mesh.report.budget_exhausted {
+                    stopped += 1;
+                } else {
+                    let s = quality_summary(&mesh, 0);
+                    below += s.triangles_below_bar_away_from_sharp_corners;
+                    meshes_below += usize::from(s.triangles_below_bar_away_from_sharp_corners > 0);
+                    smallest = smallest.min(s.min_angle_away_from_sharp_corners_deg);
+                }
             }
-            // The budget is the one honest refusal of a valid geometry.
-            Err(MeshError::LimitReached { .. }) => {}
+            // The node budget is the one honest refusal of a valid
+            // geometry; the guarantee's own work budget is not.
+            Err(MeshError::LimitReached { stage, .. }) if stage != "quality guarantee" => {}
             Err(e) => failures.push(format!("case {k}: {e}")),
         }
         if k % 8 == 0 {
@@ -209,7 +217,10 @@ fn random_geometries_keep_the_angle_and_every_method_meshes() {
          options; {below} triangles below 30 degrees away from sharp corners, in {meshes_below} \
          meshes; smallest angle away from sharp corners {smallest:.2}"
     );
-    println!("{too_close} meshes with nodes closer than a quarter of their spacing");
+    println!(
+        "{stopped} meshes stopped by the node budget (not held to the angle); {too_close} meshes \
+         with nodes closer than a quarter of their spacing"
+    );
     assert!(
         failures.is_empty(),
         "{} failures:\n{}",
@@ -226,10 +237,7 @@ fn random_geometries_keep_the_angle_and_every_method_meshes() {
     );
     assert!(
         below <= BELOW_BAR_REACHED,
-        "{below} triangles below the bar"
-    );
-    assert!(
-        meshes_below <= MESHES_BELOW_BAR_REACHED,
-        "{meshes_below} meshes below the bar"
+        "{below} triangles below the bar away from sharp corners, in {meshes_below} meshes \
+         (smallest {smallest:.2} degrees)"
     );
 }

@@ -118,6 +118,19 @@ fn check(name: &str, build: fn(f64) -> Geometry) {
                 assert!(!points.is_empty(), "{name}, height {h:e}: {detail}");
                 println!("{name}, height {h:e}: refused, points {points:?}: {detail}");
             }
+            // A sliver far below the field's resolution (1/64 of the
+            // spacing) asks the angle guarantee for more points than its
+            // work budget: refused, by name, never a silent stop.
+            Err(MeshError::LimitReached {
+                stage: "quality guarantee",
+                detail,
+            }) => {
+                assert!(
+                    detail.contains("min_angle"),
+                    "{name}, height {h:e}: {detail}"
+                );
+                println!("{name}, height {h:e}: refused by the guarantee's budget: {detail}");
+            }
             Err(other) => panic!("{name}, height {h:e}: {other}"),
         }
     }

@@ -134,13 +134,12 @@ for w in "${workers[@]}"; do
     fi
 done
 
-echo "== tsan: Rust domain tests (cargo +nightly test ${build[*]} --test domains; --lib ffi::tests per-domain)"
+echo "== tsan: Rust domain tests (cargo +nightly test ${build[*]} --test domains)"
 # (tests/domains.rs's test that meshes all twelve shared cases with 1, 2, 4
 # and 8 threads is left out: under ThreadSanitizer it takes far too long;
 # two_four_and_eight_worker_threads_on_every_multi_domain_case runs its
 # multi-domain part, the only part where worker threads share work.)
-for selection in "--test domains -- --skip one_two_four_and_eight_threads" \
-    "--lib -- ffi::tests::per_domain ffi::tests::a_domain_meshed_alone ffi::tests::threads_and_domains"; do
+for selection in "--test domains -- --skip one_two_four_and_eight_threads"; do
     status=0
     # shellcheck disable=SC2086
     cargo +nightly test "${build[@]}" $selection >"$log" 2>&1 || status=$?

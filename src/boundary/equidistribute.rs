@@ -77,21 +77,26 @@ pub(super) fn equidistribute(
                 }
                 l.min(c)
             };
-            // Samples a fraction of the local spacing apart (bounded either
-            // way): the cumulative integral of 1 / h by the trapezoidal rule.
+            // Samples half the local spacing apart (bounded either way);
+            // between two samples h is taken as linear, and 1 / h is
+            // integrated exactly there, so that a spacing that grows by
+            // orders of magnitude within one sample step still gives pieces
+            // that grow with it (geometrically), not a run of equal ones.
             let (min_step, max_step) = (length / MAX_SAMPLES as f64, length / MIN_SAMPLES as f64);
             let mut at_s = vec![0.0];
-            let mut previous = 1.0 / h(0.0);
+            let mut at_h = vec![h(0.0)];
             let mut cumulative = vec![0.0];
             let mut s = 0.0;
             while s < length && at_s.len() <= MAX_SAMPLES {
-                let step = (0.125 / previous).clamp(min_step, max_step);
+                let previous = at_h[at_h.len() - 1];
+                let step = (0.5 * previous).clamp(min_step, max_step);
                 s = (s + step).min(length);
-                let here = 1.0 / h(s);
-                let last = *cumulative.last().unwrap_or(&0.0);
-                cumulative.push(last + 0.5 * (previous + here) * (s - at_s[at_s.len() - 1]));
+                let here = h(s);
+                let last = cumulative[cumulative.len() - 1];
+                let ds = s - at_s[at_s.len() - 1];
+                cumulative.push(last + linear_integral(ds, previous, here));
                 at_s.push(s);
-                previous = here;
+                at_h.push(here);
             }
             let samples = at_s.len() - 1;
             if !binds.get() {
@@ -106,13 +111,36 @@ pub(super) fn equidistribute(
                 while at + 1 < samples && cumulative[at + 1] < t {
                     at += 1;
                 }
-                let (c0, c1) = (cumulative[at], cumulative[at + 1]);
-                let fraction = if c1 > c0 { (t - c0) / (c1 - c0) } else { 0.0 };
-                let s = (at_s[at] + fraction * (at_s[at + 1] - at_s[at])).clamp(0.0, length);
+                let ds = at_s[at + 1] - at_s[at];
+                let offset = linear_inverse(t - cumulative[at], ds, at_h[at], at_h[at + 1]);
+                let s = (at_s[at] + offset).clamp(0.0, length);
                 out.push((s, h(s)));
             }
             Some(out)
         }
+    }
+}
+
+/// The integral of 1 / h over a step of length `ds` along which h is
+/// linear from `ha` to `hb`.
+fn linear_integral(ds: f64, ha: f64, hb: f64) -> f64 {
+    let dh = hb - ha;
+    if dh.abs() <= 1e-9 * ha.max(hb) {
+        ds * 2.0 / (ha + hb)
+    } else {
+        ds / dh * (hb / ha).ln()
+    }
+}
+
+/// The distance into such a step at which the integral of 1 / h reaches
+/// `g` (in [0, the step's integral]).
+fn linear_inverse(g: f64, ds: f64, ha: f64, hb: f64) -> f64 {
+    let dh = hb - ha;
+    if dh.abs() <= 1e-9 * ha.max(hb) {
+        (g * 0.5 * (ha + hb)).clamp(0.0, ds)
+    } else {
+        let k = dh / ds;
+        (ha * (g * k).exp_m1() / k).clamp(0.0, ds)
     }
 }
 

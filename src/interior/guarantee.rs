@@ -1,8 +1,9 @@
 //! The quality method's last refinement: Delaunay refinement by
 //! off-centres (Üngör) until no triangle of the domain has a smallest
 //! angle below the bar, except those that touch a boundary corner sharper
-//! than [`super::cleanup::SHARP_CORNER_DEG`] (no mesh keeps the bar in a
-//! narrow wedge).
+//! than [`super::cleanup::SHARP_CORNER_DEG`] or span its wedge (all three
+//! corners on the two input edges that meet there: no mesh keeps the bar
+//! in a narrow wedge).
 //!
 //! ```text
 //!                C  circumcentre of the bad triangle (a, b, c)
@@ -14,35 +15,56 @@
 //! ```
 //!
 //! Unlike the clean-up before it, the guarantee may refine below the
-//! spacing field: the field sets the largest size, the geometry may ask
-//! for smaller triangles (down to [`MIN_EDGE_OVER_FIELD`] x the field,
-//! which the feature size has already brought down where the geometry is
-//! smaller than the spacing). A candidate that would encroach a
-//! constrained segment (lie in its diametral circle), leave the domain,
-//! cross a constrained edge or come closer than that to a node is replaced
-//! by the circumcentre, then the centroid; a triangle whose every
-//! candidate is refused is counted and left. Constrained segments are not
-//! split here (a split of an interface would have to be made on both
-//! sides, and the subset guarantee forbids one domain deciding it for its
-//! neighbour): the boundary stage has already placed them at the field's
-//! spacing, feature size included. The work is bounded by a budget of new
-//! points and visits, whose end is an error, never a silent stop; the node
-//! budget ends it as it ends every stage (`budget_exhausted`).
+//! spacing field: the field sets the largest size, the angle may ask for
+//! smaller triangles, down to [`MIN_EDGE_OVER_FIELD`] x the field (which
+//! the feature size has already brought down where the geometry is smaller
+//! than the spacing); a point also keeps [`MIN_EDGE_OVER_SHORTEST`] x the
+//! refined triangle's shortest side from every node it connects to, so
+//! that no refinement starts a cascade.
+//!
+//! An off-centre that would encroach a constrained segment (lie in its
+//! diametral circle) or lie beyond one splits that segment instead
+//! (Ruppert), when the segment is the domain's own: a straight ring edge
+//! no other domain uses, or an embedded line inside the domain. The split
+//! point is the midpoint, or, next to an input point, the point at a power
+//! of two from it nearest the midpoint (concentric shells, so that two
+//! segments meeting at a small angle do not split each other without end).
+//! A segment whose pieces would be shorter than [`MIN_SPLIT_OVER_FIELD`]
+//! x the field is not split. Interface segments and curves are not split: a split of an
+//! interface would have to be made on both sides, and the subset guarantee
+//! forbids one domain deciding it for its neighbour (the boundary stage
+//! has already placed them at the field's spacing, feature size included).
+//! There, and when no segment may be split, the circumcentre, then the
+//! centroid, is tried under the same rules (no encroachment, inside the
+//! cavity, not too close to a node); a triangle whose every candidate is
+//! refused is counted and left. The splits are recorded in
+//! [`SplitSegments::added`] for the join, which puts the new nodes into the
+//! boundary's edge lists.
+//!
+//! The work is bounded by a budget of new points and visits, whose end is
+//! an error, never a silent stop; the node budget ends it as it ends every
+//! stage (`budget_exhausted`).
+
+use std::collections::{HashMap, HashSet};
 
 use super::cleanup::SharpCorners;
 use super::frontal::circumcenter;
 use crate::error::MeshError;
-use crate::predicates::{orient2d, Orientation};
+use crate::predicates::{orient2d, Orientation, GRID_BITS};
 use crate::shape::min_angle_deg;
 use crate::spacing::FieldCursor;
-use crate::triangulation::{Location, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR};
+use crate::triangulation::{
+    Fan, Location, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR, NO_VERTEX,
+};
 use glam::DVec2;
 
 /// Counts of the guarantee refinement.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct GuaranteeCounts {
-    /// Points inserted.
+    /// Points inserted (inside the domain and on its segments).
     pub inserted: usize,
+    /// Of those, points that split a constrained segment.
+    pub segment_splits: usize,
     /// Bad triangles left because every candidate was refused.
     pub refused: usize,
     /// True when the node budget (`max_nodes`) stopped the refinement (the
@@ -51,13 +73,40 @@ pub struct GuaranteeCounts {
 }
 
 /// A guarantee point keeps at least this times the field's spacing from
-/// every node it connects to.
-pub const MIN_EDGE_OVER_FIELD: f64 = 0.3;
+/// every node it connects to: the field's own resolution of features
+/// smaller than the spacing (the feature size lowers it by at most 64),
+/// below which a sliver of a domain is meshed, not resolved.
+pub const MIN_EDGE_OVER_FIELD: f64 = 1.0 / 64.0;
 
 /// ... and at least this times the shortest side of the triangle it
 /// refines (an off-centre or a circumcentre is that far by construction; a
 /// centroid of a sliver is not, and would start a cascade).
 pub const MIN_EDGE_OVER_SHORTEST: f64 = 0.5;
+
+/// A constrained segment is split only when its pieces keep at least this
+/// times the field's spacing at the split point.
+pub const MIN_SPLIT_OVER_FIELD: f64 = 1.0 / 64.0;
+
+/// The guarantee refines up to at least this many degrees above the bar
+/// (see [`margin_deg`]).
+const BAR_MARGIN_DEG: f64 = 1e-6;
+
+/// How far above the bar the guarantee refines triangle (a, b, c): the
+/// change to the user's frame rounds the nodes, and gives the input points
+/// their exact coordinates, which lie up to a cell of the local grid
+/// (`2^-GRID_BITS`) from their local ones; a small triangle's angles move
+/// by up to a few cells over its shortest side.
+fn margin_deg(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+    let shortest = a.distance(b).min(b.distance(c)).min(c.distance(a));
+    let cell = (-GRID_BITS as f64).exp2();
+    BAR_MARGIN_DEG
+        .max((8.0 * cell / shortest).to_degrees())
+        .min(MAX_MARGIN_DEG)
+}
+
+/// ... and at most this many (a triangle a few cells small is below the
+/// frame's resolution, see `predicates::LocalFrame`).
+const MAX_MARGIN_DEG: f64 = 0.5;
 
 /// New points the guarantee may add, per vertex the table has when it
 /// starts, on top of [`EXTRA_POINTS`].
@@ -66,23 +115,91 @@ const POINTS_PER_VERTEX: usize = 1;
 /// New points the guarantee may add in any case.
 const EXTRA_POINTS: usize = 1024;
 
+/// A vertex the guarantee put on a constrained segment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SplitVertex {
+    /// The vertex, in the table refined.
+    pub vertex: u32,
+    /// The segment's ends as the boundary stage numbers them (the ids of
+    /// [`SplitSegments::global`]), lower first.
+    pub ends: [u32; 2],
+    /// Where the vertex is along the segment, from `ends[0]` (0) to
+    /// `ends[1]` (1).
+    pub at: f64,
+}
+
+/// Which constrained segments of a domain's table the guarantee may split,
+/// and the vertices it put on them.
+#[derive(Debug, Default)]
+pub struct SplitSegments<'a> {
+    /// For each vertex of the table: its id in the boundary stage, or
+    /// `NO_VERTEX` for a vertex the domain added (shorter than the table
+    /// once vertices were added).
+    pub global: &'a [u32],
+    /// The segments that may be split, by the boundary stage's ids of their
+    /// ends, lower first (a domain's own straight ring edges and embedded
+    /// lines).
+    pub splittable: Option<&'a HashSet<(u32, u32)>>,
+    /// The vertices put on segments, in the order they were added.
+    pub added: Vec<SplitVertex>,
+    /// Index into `added` by vertex.
+    index: HashMap<u32, usize>,
+}
+
+impl<'a> SplitSegments<'a> {
+    /// The segments `splittable` (boundary-stage ids, lower first) of a
+    /// table whose vertices have the boundary-stage ids `global`.
+    pub fn new(global: &'a [u32], splittable: &'a HashSet<(u32, u32)>) -> Self {
+        Self {
+            global,
+            splittable: Some(splittable),
+            added: Vec::new(),
+            index: HashMap::new(),
+        }
+    }
+
+    fn global_of(&self, v: u32) -> u32 {
+        self.global.get(v as usize).copied().unwrap_or(NO_VERTEX)
+    }
+
+    /// The original segment (boundary-stage ends, lower first) the table's
+    /// segment (x, y) is part of, when it may be split.
+    fn segment_of(&self, x: u32, y: u32) -> Option<[u32; 2]> {
+        for v in [x, y] {
+            if let Some(&k) = self.index.get(&v) {
+                return Some(self.added[k].ends);
+            }
+        }
+        let (gx, gy) = (self.global_of(x), self.global_of(y));
+        if gx == NO_VERTEX || gy == NO_VERTEX {
+            return None;
+        }
+        let key = (gx.min(gy), gx.max(gy));
+        self.splittable?.contains(&key).then_some([key.0, key.1])
+    }
+}
+
 /// Refines the triangles of `tri` below `bar_deg` (see the module docs);
-/// new points take their spacing from `field`. `max_nodes` bounds the
-/// vertex count. `bar_deg` = 0 does nothing.
+/// new points take their spacing from `field`; `segments` says which
+/// constrained segments may be split, and collects the splits. `max_nodes`
+/// bounds the vertex count. `bar_deg` = 0 does nothing.
 pub fn guarantee(
     tri: &mut Triangulation,
     field: &mut FieldCursor<'_>,
     bar_deg: f64,
     max_nodes: usize,
+    segments: &mut SplitSegments<'_>,
 ) -> Result<GuaranteeCounts, MeshError> {
     let mut counts = GuaranteeCounts::default();
     if bar_deg <= 0.0 {
         return Ok(counts);
     }
-    let mut sharp = SharpCorners::new(tri);
+    let mut excuse = Excuses::new(tri);
     let is_bad = |tri: &Triangulation, t: u32| -> bool {
         let [a, b, c] = tri.corners(t);
-        tri.triangle(t).is_alive() && tri.domain(t) != 0 && min_angle_deg(a, b, c) < bar_deg
+        tri.triangle(t).is_alive()
+            && tri.domain(t) != 0
+            && min_angle_deg(a, b, c) < bar_deg + margin_deg(a, b, c)
     };
     let mut stack: Vec<u32> = tri.live_triangles().filter(|&t| is_bad(tri, t)).collect();
     if stack.is_empty() {
@@ -94,14 +211,10 @@ pub fn guarantee(
         .saturating_add(EXTRA_POINTS);
     let visit_bound = 8 * stack.len() + 8 * max_new + 16;
     let mut visits = 0usize;
-    let half_bar = (0.5 * bar_deg).to_radians();
+
     while let Some(t) = stack.pop() {
         visits += 1;
-        if !is_bad(tri, t) {
-            continue;
-        }
-        let tr = tri.triangle(t);
-        if tr.v.iter().any(|&v| sharp.is(tri, v)) {
+        if !is_bad(tri, t) || excuse.is_excused(tri, t) {
             continue;
         }
         if tri.vertex_count() >= max_nodes {
@@ -131,58 +244,72 @@ pub fn guarantee(
             .unwrap_or(0);
         let (a, b) = (corners[(side + 1) % 3], corners[(side + 2) % 3]);
         let shortest = a.distance(b);
+        // Below the floor every candidate would be refused (and a sliver's
+        // cavity can hold the whole domain): left as it is.
+        let centroid = (corners[0] + corners[1] + corners[2]) / 3.0;
+        if shortest < MIN_EDGE_OVER_FIELD * field.at(centroid) {
+            counts.refused += 1;
+            continue;
+        }
         let mid = 0.5 * (a + b);
         let towards = center - mid;
         let reach = towards.length();
+        // The off-centre's triangle on (a, b) clears the bar by twice the
+        // margin.
+        let half_bar =
+            (0.5 * (bar_deg + 2.0 * margin_deg(corners[0], corners[1], corners[2]))).to_radians();
         let height = 0.5 * a.distance(b) / half_bar.tan();
         let off = if reach > height && reach > 0.0 {
             mid + towards * (height / reach)
         } else {
             center
         };
-        let centroid = (corners[0] + corners[1] + corners[2]) / 3.0;
-        let mut placed = None;
-        for p in [off, center, centroid] {
-            if !p.is_finite() {
-                continue;
-            }
-            let Some(u) = locate_in_domain(tri, p, t) else {
-                continue;
-            };
-            if !tri.prepare_cavity(p, u) || tri.cavity_splits_constrained() {
-                continue;
-            }
-            // The point must stay out of every constrained segment's
-            // diametral circle and strictly inside its cavity's boundary.
-            let encroaches = tri.cavity_edges().any(|(x, y, flags)| {
-                flags & CONSTRAINED != 0 && {
-                    let (px, py) = (tri.point(x), tri.point(y));
-                    (px - p).dot(py - p) <= 0.0
+        let mut outcome = Outcome::Refused;
+        let mut met = None;
+        for (k, p) in [off, center, centroid].into_iter().enumerate() {
+            match candidate(tri, field, segments, bar_deg, p, t, shortest) {
+                Candidate::Accepted => {
+                    outcome = Outcome::Insert(p);
+                    break;
                 }
-            });
-            let inside = tri.cavity_edges().all(|(x, y, _)| {
-                orient2d(tri.point(x), tri.point(y), p) == Orientation::CounterClockwise
-            });
-            // Below this fraction of the field (which the feature size has
-            // already limited) a point would start a cascade towards a
-            // segment it may not split.
-            let limit = (MIN_EDGE_OVER_FIELD * field.at(p)).max(MIN_EDGE_OVER_SHORTEST * shortest);
-            let too_close = tri
-                .cavity_vertices()
-                .any(|u| p.distance_squared(tri.point(u)) < limit * limit);
-            if !encroaches && inside && !too_close {
-                placed = Some(p);
-                break;
+                // The off-centre meets a segment: split it when the domain
+                // may, and come back to the triangle.
+                Candidate::Meets(x, y) => {
+                    if k == 0 && split_segment(tri, field, segments, x, y)? {
+                        outcome = Outcome::Split;
+                        break;
+                    }
+                    met = met.or(Some((x, y)));
+                }
+                Candidate::Refused => {}
             }
         }
-        let Some(p) = placed else {
-            counts.refused += 1;
-            continue;
-        };
-        let spacing = field.at(p);
-        let v = tri.push_vertex(p, spacing, VertexKind::Interior);
-        tri.commit_cavity(v);
-        counts.inserted += 1;
+        // A segment that may not be split: the apex of the equilateral
+        // triangle on it, on the domain's side (its left).
+        if let (Outcome::Refused, Some((x, y))) = (&outcome, met) {
+            let (px, py) = (tri.point(x), tri.point(y));
+            let apex = 0.5 * (px + py) + (py - px).perp() * (0.5 * 3f64.sqrt());
+            if let Candidate::Accepted = candidate(tri, field, segments, bar_deg, apex, t, shortest)
+            {
+                outcome = Outcome::Insert(apex);
+            }
+        }
+        match outcome {
+            Outcome::Insert(p) => {
+                let spacing = field.at(p);
+                let v = tri.push_vertex(p, spacing, VertexKind::Interior);
+                tri.commit_cavity(v);
+                counts.inserted += 1;
+            }
+            Outcome::Split => {
+                counts.inserted += 1;
+                counts.segment_splits += 1;
+            }
+            Outcome::Refused => {
+                counts.refused += 1;
+                continue;
+            }
+        }
         let created: Vec<u32> = tri.new_triangles().to_vec();
         for n in created.into_iter().rev() {
             if is_bad(tri, n) {
@@ -196,12 +323,317 @@ pub fn guarantee(
     Ok(counts)
 }
 
+/// What became of a bad triangle.
+enum Outcome {
+    /// A point goes into it (its cavity is prepared).
+    Insert(DVec2),
+    /// A segment it would encroach was split.
+    Split,
+    /// Every candidate was refused.
+    Refused,
+}
+
+/// The verdict on one candidate point.
+enum Candidate {
+    /// It may be inserted: its cavity is the one prepared last.
+    Accepted,
+    /// It lies beyond the constrained segment (x, y), or in its diametral
+    /// circle.
+    Meets(u32, u32),
+    /// Refused for another reason.
+    Refused,
+}
+
+/// Whether `p`, a candidate for the bad triangle `t` whose shortest side is
+/// `shortest` long, may be inserted (see the module docs).
+fn candidate(
+    tri: &mut Triangulation,
+    field: &mut FieldCursor<'_>,
+    segments: &SplitSegments<'_>,
+    bar_deg: f64,
+    p: DVec2,
+    t: u32,
+    shortest: f64,
+) -> Candidate {
+    if !p.is_finite() {
+        return Candidate::Refused;
+    }
+    let u = match locate_in_domain(tri, p, t) {
+        Ok(u) => u,
+        Err(Some((x, y))) => return Candidate::Meets(x, y),
+        Err(None) => return Candidate::Refused,
+    };
+    if !tri.prepare_cavity(p, u) || tri.cavity_splits_constrained() {
+        return Candidate::Refused;
+    }
+    // The point must stay out of every constrained segment's diametral
+    // circle and strictly inside its cavity's boundary. A segment the
+    // domain may not split is encroached only when the triangle the point
+    // would make on it is below the bar.
+    let encroached = tri.cavity_edges().find(|&(x, y, flags)| {
+        flags & CONSTRAINED != 0 && {
+            let (px, py) = (tri.point(x), tri.point(y));
+            (px - p).dot(py - p) <= 0.0
+                && (segments.segment_of(x, y).is_some() || min_angle_deg(px, py, p) < bar_deg)
+        }
+    });
+    if let Some((x, y, _)) = encroached {
+        return Candidate::Meets(x, y);
+    }
+    let inside = tri
+        .cavity_edges()
+        .all(|(x, y, _)| orient2d(tri.point(x), tri.point(y), p) == Orientation::CounterClockwise);
+    // Nearer than this a point would start a cascade (an off-centre or a
+    // circumcentre is this far from the nodes by construction; a centroid
+    // of a sliver is not), or refine below what the field, the feature size
+    // included, asks for.
+    let limit = (MIN_EDGE_OVER_FIELD * field.at(p)).max(MIN_EDGE_OVER_SHORTEST * shortest);
+    let too_close = tri
+        .cavity_vertices()
+        .any(|u| p.distance_squared(tri.point(u)) < limit * limit);
+    if inside && !too_close {
+        Candidate::Accepted
+    } else {
+        Candidate::Refused
+    }
+}
+
+/// Splits the constrained segment (x, y) of `tri` when `segments` allows it
+/// and it is long enough (see the module docs); true when it was split.
+fn split_segment(
+    tri: &mut Triangulation,
+    field: &mut FieldCursor<'_>,
+    segments: &mut SplitSegments<'_>,
+    x: u32,
+    y: u32,
+) -> Result<bool, MeshError> {
+    let Some(ends) = segments.segment_of(x, y) else {
+        return Ok(false);
+    };
+    let (px, py) = (tri.point(x), tri.point(y));
+    let len = px.distance(py);
+    if !(len.is_finite() && len > 0.0) {
+        return Ok(false);
+    }
+    // From x, the fraction of the segment where the split goes.
+    let (x_input, y_input) = (
+        tri.kind(x) == VertexKind::Input,
+        tri.kind(y) == VertexKind::Input,
+    );
+    let fraction = if x_input != y_input {
+        let d = power_of_two_near(0.5 * len) / len;
+        if x_input {
+            d
+        } else {
+            1.0 - d
+        }
+    } else {
+        0.5
+    };
+    let p = px + (py - px) * fraction;
+    let piece = len * fraction.min(1.0 - fraction);
+    if !p.is_finite() || piece < MIN_SPLIT_OVER_FIELD * field.at(p) || p == px || p == py {
+        return Ok(false);
+    }
+    let Some((t, i)) = tri.find_edge(x, y).or_else(|| tri.find_edge(y, x)) else {
+        return Ok(false);
+    };
+    // The four (or two) triangles the split makes must turn
+    // counter-clockwise (p is on the segment up to rounding).
+    let tr = tri.triangle(t);
+    let (a, b, apex) = (tr.v[(i + 1) % 3], tr.v[(i + 2) % 3], tr.v[i]);
+    let ccw =
+        |u: u32, w: u32| orient2d(p, tri.point(u), tri.point(w)) == Orientation::CounterClockwise;
+    if !(ccw(b, apex) && ccw(apex, a)) {
+        return Ok(false);
+    }
+    let across = tr.n[i];
+    if across != NO_NEIGHBOR {
+        let Some(j) = tri.triangle(across).side_towards(t) else {
+            return Ok(false);
+        };
+        let apex2 = tri.triangle(across).v[j];
+        if !(ccw(a, apex2) && ccw(apex2, b)) {
+            return Ok(false);
+        }
+    }
+    let at_of = |v: u32, segments: &SplitSegments<'_>| -> f64 {
+        match segments.index.get(&v) {
+            Some(&k) => segments.added[k].at,
+            None if segments.global_of(v) == ends[0] => 0.0,
+            None => 1.0,
+        }
+    };
+    let (at_x, at_y) = (at_of(x, segments), at_of(y, segments));
+    let spacing = field.at(p);
+    let v = tri.push_vertex(p, spacing, VertexKind::Boundary);
+    tri.split_side(v, t, i)
+        .map_err(|e| MeshError::LimitReached {
+            stage: "quality guarantee",
+            detail: format!("a segment split did not settle: {e:?}"),
+        })?;
+    segments.index.insert(v, segments.added.len());
+    segments.added.push(SplitVertex {
+        vertex: v,
+        ends,
+        at: at_x + (at_y - at_x) * fraction,
+    });
+    Ok(true)
+}
+
+/// The power of two nearest `x` (> 0) on a logarithmic scale, exactly.
+fn power_of_two_near(x: f64) -> f64 {
+    let below = f64::from_bits(x.to_bits() & 0xfff0_0000_0000_0000);
+    if x >= below * std::f64::consts::SQRT_2 {
+        2.0 * below
+    } else {
+        below
+    }
+}
+
+/// Which bad triangles are excused: those touching a sharp corner, and
+/// those spanning its wedge (every corner on the two input edges that meet
+/// there: the corner itself, a point of those edges, or their far ends).
+struct Excuses {
+    sharp: SharpCorners,
+    /// For a vertex on an input edge (not an input point): the input points
+    /// at the two ends of its chain of constrained edges; `UNKNOWN` until
+    /// asked.
+    ends: Vec<[u32; 2]>,
+    fan: Fan,
+}
+
+const UNKNOWN: u32 = u32::MAX - 1;
+
+impl Excuses {
+    fn new(tri: &Triangulation) -> Self {
+        Self {
+            sharp: SharpCorners::new(tri),
+            ends: Vec::new(),
+            fan: Fan::default(),
+        }
+    }
+
+    fn is_excused(&mut self, tri: &Triangulation, t: u32) -> bool {
+        let v = tri.triangle(t).v;
+        if v.iter().any(|&u| self.sharp.is(tri, u)) {
+            return true;
+        }
+        if v.iter().any(|&u| tri.kind(u) == VertexKind::Interior) {
+            return false;
+        }
+        let mut corners: Vec<u32> = Vec::with_capacity(6);
+        for &u in &v {
+            if tri.kind(u) != VertexKind::Input {
+                corners.extend(
+                    self.chain_ends(tri, u)
+                        .into_iter()
+                        .filter(|&c| c != NO_VERTEX),
+                );
+            }
+        }
+        corners.sort_unstable();
+        corners.dedup();
+        corners
+            .into_iter()
+            .any(|c| self.sharp.is(tri, c) && v.iter().all(|&u| self.on_edges_at(tri, u, c)))
+    }
+
+    /// True when `u` lies on one of the input edges that end at `c`.
+    fn on_edges_at(&mut self, tri: &Triangulation, u: u32, c: u32) -> bool {
+        if tri.kind(u) != VertexKind::Input {
+            return self.chain_ends(tri, u).contains(&c);
+        }
+        if u == c {
+            return true;
+        }
+        // An input point: is c at the other end of one of its chains?
+        for w in constrained_neighbours(tri, u, &mut self.fan) {
+            if w == c || (tri.kind(w) != VertexKind::Input && self.chain_ends(tri, w).contains(&c))
+            {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// The input points at the ends of the chain of constrained edges
+    /// through `u` (`NO_VERTEX` where the chain branches or is cut).
+    fn chain_ends(&mut self, tri: &Triangulation, u: u32) -> [u32; 2] {
+        if self.ends.len() < tri.vertex_count() {
+            self.ends.resize(tri.vertex_count(), [UNKNOWN; 2]);
+        }
+        if self.ends[u as usize][0] != UNKNOWN {
+            return self.ends[u as usize];
+        }
+        let first = constrained_neighbours(tri, u, &mut self.fan);
+        let mut ends = [NO_VERTEX; 2];
+        let mut visited = vec![u];
+        if first.len() == 2 {
+            for (k, &start) in first.iter().enumerate() {
+                let (mut prev, mut cur) = (u, start);
+                for _ in 0..tri.vertex_count() {
+                    if tri.kind(cur) == VertexKind::Input {
+                        ends[k] = cur;
+                        break;
+                    }
+                    let next = constrained_neighbours(tri, cur, &mut self.fan);
+                    if next.len() != 2 {
+                        break;
+                    }
+                    visited.push(cur);
+                    let step = if next[0] == prev { next[1] } else { next[0] };
+                    (prev, cur) = (cur, step);
+                }
+            }
+        }
+        for w in visited {
+            self.ends[w as usize] = ends;
+        }
+        ends
+    }
+}
+
+/// The vertices joined to `v` by a constrained edge or an edge of the
+/// table's boundary, in fan order, each once.
+fn constrained_neighbours(tri: &Triangulation, v: u32, fan: &mut Fan) -> Vec<u32> {
+    tri.fan_into(v, fan);
+    let mut out: Vec<u32> = Vec::with_capacity(2);
+    for &t in &fan.triangles {
+        let tr = tri.triangle(t);
+        let Some(k) = tr.index_of(v) else { continue };
+        for (side, other) in [
+            ((k + 1) % 3, tr.v[(k + 2) % 3]),
+            ((k + 2) % 3, tr.v[(k + 1) % 3]),
+        ] {
+            if (tri.edge_flags(t, side) & CONSTRAINED != 0 || tr.n[side] == NO_NEIGHBOR)
+                && !out.contains(&other)
+            {
+                out.push(other);
+            }
+        }
+    }
+    out
+}
+
+/// Most triangles a candidate's walk crosses: an off-centre lies within a
+/// few triangles of the one it refines; the circumcentre of a sliver may
+/// lie far along it, and is refused rather than walked to (a walk per
+/// visit across the whole domain would make the guarantee quadratic).
+const MAX_WALK: usize = 256;
+
 /// The triangle of `tri` holding `p`, by a walk from `start` that never
 /// crosses a constrained edge (so the point is seen from the bad triangle
-/// across no boundary); `None` when it leaves the domain or meets one.
-fn locate_in_domain(tri: &mut Triangulation, p: DVec2, start: u32) -> Option<u32> {
+/// across no boundary); the constrained edge met (as its two vertices) when
+/// it would cross one, `None` when it leaves the table otherwise, the
+/// point is on a vertex or the walk is longer than [`MAX_WALK`].
+fn locate_in_domain(
+    tri: &mut Triangulation,
+    p: DVec2,
+    start: u32,
+) -> Result<u32, Option<(u32, u32)>> {
     let mut t = start;
-    let bound = 4 * tri.triangle_slots() + 64;
+    let bound = (4 * tri.triangle_slots() + 64).min(MAX_WALK);
     'walk: for step in 0..bound {
         let tr = tri.triangle(t);
         let first = step % 3;
@@ -211,8 +643,11 @@ fn locate_in_domain(tri: &mut Triangulation, p: DVec2, start: u32) -> Option<u32
             let b = tri.point(tr.v[(i + 2) % 3]);
             if orient2d(a, b, p) == Orientation::Clockwise {
                 let nb = tr.n[i];
-                if nb == NO_NEIGHBOR || tri.edge_flags(t, i) & CONSTRAINED != 0 {
-                    return None;
+                if tri.edge_flags(t, i) & CONSTRAINED != 0 {
+                    return Err(Some((tr.v[(i + 1) % 3], tr.v[(i + 2) % 3])));
+                }
+                if nb == NO_NEIGHBOR {
+                    return Err(None);
                 }
                 t = nb;
                 continue 'walk;
@@ -221,9 +656,9 @@ fn locate_in_domain(tri: &mut Triangulation, p: DVec2, start: u32) -> Option<u32
         // p is in the closed triangle t; a point on one of its vertices is
         // no candidate.
         return match tri.locate_from(p, t) {
-            Location::Inside(u) | Location::OnEdge(u, _) => Some(u),
-            _ => None,
+            Location::Inside(u) | Location::OnEdge(u, _) => Ok(u),
+            _ => Err(None),
         };
     }
-    None
+    Err(None)
 }

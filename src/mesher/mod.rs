@@ -148,7 +148,8 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     let ids = options.domain_ids(valid)?;
     let budgets = output::interior_budgets(&tri, &field, valid, max_nodes);
     let chain_domains = domains::embedded_chain_domains(&tri, &boundary, valid)?;
-    let mut tables = domains::split(&tri, &ids, &budgets);
+    let own = domains::own_segments(&boundary, valid, &chain_domains);
+    let mut tables = domains::split(&tri, &ids, &budgets, own);
 
     // III.F.1-3: interior points.
     let counts = domains::for_each(options.threads, &mut tables, |d| {

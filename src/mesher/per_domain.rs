@@ -2,8 +2,9 @@
 //! interior points by the chosen method, with the gradation rounds, and
 //! smoothing, with the quality method's clean-up.
 
-use crate::domains::DomainTable;
+use crate::domains::{DomainTable, SegmentNode};
 use crate::error::MeshError;
+use crate::interior::guarantee::SplitSegments;
 use crate::interior::{
     clean_up, guarantee, insert_direct, insert_frontal, insert_lattice, insert_pretest,
     InteriorCounts,
@@ -78,7 +79,21 @@ pub(super) fn smoothing(
     // first one has already settled.
     let added: Vec<u32> = (before..d.tri.vertex_count() as u32).collect();
     let polished = smooth_worst(&mut d.tri, options.smoothing_iterations, Some(&added))?;
-    let guaranteed = guarantee(&mut d.tri, &mut cursor, options.min_angle, d.budget)?;
+    let mut segments = SplitSegments::new(&d.global, &d.own_segments);
+    let guaranteed = guarantee(
+        &mut d.tri,
+        &mut cursor,
+        options.min_angle,
+        d.budget,
+        &mut segments,
+    )?;
+    let added = std::mem::take(&mut segments.added);
+    d.segment_nodes
+        .extend(added.into_iter().map(|s| SegmentNode {
+            vertex: s.vertex,
+            ends: s.ends,
+            at: s.at,
+        }));
     d.renumber_appended();
     respace_interior(&mut d.tri, &mut cursor);
     let smoothed = SmoothCounts {

@@ -336,6 +336,26 @@ impl Triangulation {
                 on_side = Some(i);
             }
         }
+        self.split_and_flip(v, t, on_side)
+    }
+
+    /// Splits side `i` of triangle `t` (and the triangle across it, if any)
+    /// at vertex `v`, which the caller has placed on that side, up to
+    /// rounding: both halves keep the side's flags, so a constrained segment
+    /// becomes two. Then the Lawson flips around `v`, as in
+    /// [`Triangulation::insert_by_flips`]. The caller checks that `v` is
+    /// strictly inside the two angles at the side's ends, so that the four
+    /// new triangles are counter-clockwise.
+    pub(crate) fn split_side(&mut self, v: u32, t: u32, i: usize) -> Result<(), InsertError> {
+        self.split_and_flip(v, t, Some(i))
+    }
+
+    fn split_and_flip(
+        &mut self,
+        v: u32,
+        t: u32,
+        on_side: Option<usize>,
+    ) -> Result<(), InsertError> {
         let mut created: Vec<u32> = Vec::with_capacity(4);
         match on_side {
             None => self.split_triangle(v, t, &mut created),
