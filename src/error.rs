@@ -31,6 +31,17 @@ pub enum MeshError {
         /// Which node it hit.
         detail: String,
     },
+    /// The caller's spacing function gave a value that is not a finite
+    /// positive spacing.
+    #[error("the spacing function returned {value} at ({x}, {y}) (a spacing must be a positive finite length)")]
+    InvalidSpacingFunction {
+        /// x of the point, user coordinates.
+        x: f64,
+        /// y of the point, user coordinates.
+        y: f64,
+        /// The value returned.
+        value: f64,
+    },
     /// A bounded loop ran out of work budget before the stage could finish.
     #[error("{stage}: limit reached: {detail}")]
     LimitReached {

@@ -250,7 +250,7 @@ mod tests {
         let (t, _) = tri.find_edge(a, b).unwrap();
         tri.set_domain(t, 1);
         let field =
-            crate::spacing::build_field(&tri, &[], &std::collections::HashMap::new(), 0.0, 0)
+            crate::spacing::build_field(&tri, &[], &std::collections::HashMap::new(), 0.0, 0, None)
                 .unwrap();
         let mut cursor = FieldCursor::new(&field);
         let counts = insert_direct(&mut tri, &mut cursor, 1.3, 1000).unwrap();

@@ -54,8 +54,9 @@ pub use boundary::bspline;
 pub use error::MeshError;
 pub use fe::{Adjacency, PatternMeasures, Renumber};
 pub use geometry::{
-    ClippedPiece, CrossingPlace, Geometry, GeometryError, GeometryErrorKind, LineCrossing,
-    LineSplit, Meeting, RingSplit, ValidGeometry,
+    BackgroundMesh, CallerFields, ClippedPiece, CrossingPlace, Geometry, GeometryError,
+    GeometryErrorKind, LineCrossing, LineSplit, Meeting, RingSplit, SpacingFunction, SpacingRaster,
+    ValidGeometry,
 };
 pub use mesh::{BoundaryEdge, DomainMesh, Mesh};
 pub use mesher::{generate, generate_valid, BoundaryMethod, InteriorMethod, Options};

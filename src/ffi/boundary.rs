@@ -116,6 +116,7 @@ impl From<MeshError> for Failure {
             MeshError::InvalidOption { .. } => psm_status::PSM_INVALID_ARGUMENT,
             // Features closer than floating point can separate: a property of the input.
             MeshError::CoincidentNodes { .. } => psm_status::PSM_INVALID_GEOMETRY,
+            MeshError::InvalidSpacingFunction { .. } => psm_status::PSM_INVALID_GEOMETRY,
             MeshError::LimitReached { .. } => psm_status::PSM_LIMIT_REACHED,
             MeshError::Internal { .. } => psm_status::PSM_INTERNAL,
         };

@@ -171,6 +171,62 @@ pub enum GeometryError {
         /// y as given.
         y: f64,
     },
+    /// The caller's background mesh has arrays that do not fit together.
+    #[error("background mesh: {rule}")]
+    BackgroundMeshShape {
+        /// What does not fit.
+        rule: String,
+    },
+    /// A node of the caller's background mesh breaks a rule.
+    #[error("background mesh node {node} at ({x}, {y}) with spacing {spacing}: {rule}")]
+    BackgroundMeshNode {
+        /// The node's index.
+        node: usize,
+        /// Its x.
+        x: f64,
+        /// Its y.
+        y: f64,
+        /// Its spacing.
+        spacing: f64,
+        /// The rule it breaks.
+        rule: &'static str,
+    },
+    /// A triangle of the caller's background mesh is inverted, flat or
+    /// names a node that does not exist.
+    #[error("background mesh triangle {triangle} (nodes {corners:?}): {rule}")]
+    BackgroundMeshTriangle {
+        /// The triangle's index.
+        triangle: usize,
+        /// Its three node indices.
+        corners: [u32; 3],
+        /// The rule it breaks.
+        rule: String,
+    },
+    /// The caller's spacing raster has a shape that does not fit.
+    #[error("spacing raster: {rule}")]
+    RasterShape {
+        /// What does not fit.
+        rule: String,
+    },
+    /// A cell of the caller's spacing raster has a value that is neither
+    /// NaN (no constraint) nor a positive finite spacing.
+    #[error("spacing raster cell (column {column}, row {row}): value {value} is not allowed (NaN for no constraint, else a positive finite spacing)")]
+    RasterValue {
+        /// Column i of the cell.
+        column: usize,
+        /// Row j of the cell (0: the south row).
+        row: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// Every cell of the caller's spacing raster is NaN.
+    #[error("spacing raster of {nx} x {ny} cells has no valid cell (every value is NaN)")]
+    RasterNoValidCell {
+        /// Cells per row.
+        nx: usize,
+        /// Rows.
+        ny: usize,
+    },
     /// A point spacing is not positive or not finite.
     #[error("point {point}: spacing {spacing} is not allowed (the spacing must be a positive finite length)")]
     InvalidSpacing {

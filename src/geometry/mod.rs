@@ -10,6 +10,7 @@
 //!   rings clockwise, so every ring has its domain on its left) and builds the
 //!   global edge graph in which every geometric edge appears once.
 
+mod caller_field;
 mod error;
 mod json;
 mod segments;
@@ -18,6 +19,7 @@ mod validate;
 #[cfg(test)]
 mod tests;
 
+pub use caller_field::{BackgroundMesh, CallerFields, SpacingFunction, SpacingRaster};
 pub use error::{CrossingPlace, GeometryError, GeometryErrorKind, Meeting};
 pub use segments::{CurvedSegment, Segmentation};
 
@@ -72,6 +74,9 @@ pub struct Geometry {
     pub domains: Vec<Domain>,
     /// Embedded points and lines.
     pub embedded: Embedded,
+    /// The caller's spacing fields (a background mesh, a function, a
+    /// raster), each combined with the data points' spacings by the minimum.
+    pub caller_fields: CallerFields,
 }
 
 /// Where an edge of the global edge graph is used by a ring.
@@ -248,6 +253,8 @@ pub struct ValidGeometry {
     pub min: [f64; 2],
     /// Upper-right corner of the bounding box of all referenced points.
     pub max: [f64; 2],
+    /// The caller's spacing fields, checked (shared with the geometry).
+    pub caller_fields: CallerFields,
 }
 
 impl ValidGeometry {
@@ -390,6 +397,25 @@ impl Geometry {
     /// Reads a geometry file in the `psmesh-geometry` JSON format, version 1.
     pub fn from_json_file(path: &Path) -> Result<Self, GeometryError> {
         json::read_file(path)
+    }
+
+    /// Sets the caller's background mesh: the spacing `spacing[k]` at
+    /// `nodes[k]`, linear inside each counter-clockwise triangle; replaces
+    /// an earlier one. Checked by [`Geometry::validate`].
+    pub fn set_background_mesh(&mut self, mesh: BackgroundMesh) {
+        self.caller_fields.background_mesh = Some(std::sync::Arc::new(mesh));
+    }
+
+    /// Sets the caller's spacing function h(x, y) (see
+    /// [`SpacingFunction`]); replaces an earlier one.
+    pub fn set_spacing_function(&mut self, f: impl Fn(f64, f64) -> f64 + Send + Sync + 'static) {
+        self.caller_fields.function = Some(SpacingFunction::new(f));
+    }
+
+    /// Sets the caller's spacing raster (see [`SpacingRaster`]); replaces
+    /// an earlier one. Checked by [`Geometry::validate`].
+    pub fn set_spacing_raster(&mut self, raster: SpacingRaster) {
+        self.caller_fields.raster = Some(std::sync::Arc::new(raster));
     }
 
     /// Checks every rule of the geometry format and returns the normalised

@@ -7,11 +7,12 @@ use std::collections::HashMap;
 
 use crate::boundary::{Boundary, BoundaryMethod, BoundarySettings};
 use crate::error::MeshError;
-use crate::geometry::ValidGeometry;
+use crate::geometry::{CallerFields, SpacingFunction, SpacingRaster, ValidGeometry};
 use crate::mesher::Options;
 use crate::predicates::LocalFrame;
 use crate::spacing::{build_field, Feature, FieldCursor, SpacingField};
 use crate::triangulation::{Triangulation, VertexKind, NO_VERTEX, RECTANGLE_VERTICES};
+use glam::DVec2;
 
 /// Boundary stages at most: the first, and two placed again with the field
 /// of the one before (each can show features too fine for the one before).
@@ -24,14 +25,93 @@ const BACKGROUND_NODES_PER_TABLE_NODE: usize = 4;
 /// Background nodes the refinement may add in any case.
 const EXTRA_BACKGROUND_NODES: usize = 1 << 16;
 
+/// Most samples of the caller's fields per build of the field (each
+/// build also adds at most as many background nodes).
+const MAX_CALLER_SAMPLES: usize = 1 << 22;
+
+/// The caller's fields (`Geometry::caller_fields`) in the local frame and
+/// units, spacing factor applied: the minimum of those given at a point.
+/// The function is called from the thread that runs the mesher only (the
+/// field is built before the domains go to the worker threads).
+pub(super) struct CallerSampler<'a> {
+    frame: LocalFrame,
+    factor: f64,
+    /// The background mesh as a field of its own (local frame and units).
+    mesh: Option<SpacingField>,
+    hint: u32,
+    /// How far outside the background mesh a point still takes its value.
+    slack: f64,
+    function: Option<&'a SpacingFunction>,
+    raster: Option<&'a SpacingRaster>,
+}
+
+impl<'a> CallerSampler<'a> {
+    /// The sampler of `fields`, `None` when there are none.
+    pub(super) fn new(
+        fields: &'a CallerFields,
+        frame: &LocalFrame,
+        options: &Options,
+    ) -> Option<Self> {
+        if fields.is_empty() {
+            return None;
+        }
+        let factor = options.spacing_factor;
+        let mesh = fields.background_mesh.as_ref().map(|m| {
+            let points: Vec<DVec2> = m.nodes.iter().map(|p| frame.to_local(p[0], p[1])).collect();
+            let values = m
+                .spacing
+                .iter()
+                .map(|&h| frame.length_to_local(h * factor))
+                .collect();
+            SpacingField::from_mesh(points, values, m.triangles.clone())
+        });
+        Some(Self {
+            frame: *frame,
+            factor,
+            mesh,
+            hint: u32::MAX,
+            slack: 1e-9,
+            function: fields.function.as_ref(),
+            raster: fields.raster.as_deref(),
+        })
+    }
+
+    /// The caller's spacing at `p` (local frame and units).
+    fn sample(&mut self, p: DVec2) -> Result<Option<f64>, MeshError> {
+        let mut wanted: Option<f64> = None;
+        let mut take = |h: f64| wanted = Some(wanted.map_or(h, |w: f64| w.min(h)));
+        if let Some(mesh) = &self.mesh {
+            if let Some(h) = mesh.value_inside(p, &mut self.hint, self.slack) {
+                take(h);
+            }
+        }
+        let [x, y] = self.frame.to_user(p);
+        if let Some(raster) = self.raster {
+            if let Some(h) = raster.value_at(x, y) {
+                take(self.frame.length_to_local(h * self.factor));
+            }
+        }
+        if let Some(function) = self.function {
+            let value = function.value_at(x, y);
+            if !(value.is_finite() && value > 0.0) {
+                return Err(MeshError::InvalidSpacingFunction { x, y, value });
+            }
+            take(self.frame.length_to_local(value * self.factor));
+        }
+        Ok(wanted)
+    }
+}
+
 /// The field of the recovered table `tri` (see `crate::spacing`), with the
-/// frame and the input spacings for queries in user units.
+/// frame and the input spacings for queries in user units; the caller's
+/// fields join it through `caller`.
 pub(super) fn build(
     tri: &Triangulation,
     boundary: &Boundary,
     valid: &ValidGeometry,
     frame: &LocalFrame,
     options: &Options,
+    caller: Option<&mut CallerSampler<'_>>,
 ) -> Result<SpacingField, MeshError> {
     let mut features = vec![Feature::None; tri.vertex_count()];
     for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
@@ -59,7 +139,19 @@ pub(super) fn build(
         .saturating_mul(tri.vertex_count())
         .saturating_add(EXTRA_BACKGROUND_NODES)
         .min(options.max_nodes);
-    let mut field = build_field(tri, &features, &segments, options.gradation, max_new)?;
+    let max_samples = MAX_CALLER_SAMPLES.min(options.max_nodes);
+    let mut sample = caller.map(|c| move |p: DVec2| c.sample(p));
+    let caller = sample
+        .as_mut()
+        .map(|f| (f as &mut crate::spacing::CallerSpacing<'_>, max_samples));
+    let mut field = build_field(
+        tri,
+        &features,
+        &segments,
+        options.gradation,
+        max_new,
+        caller,
+    )?;
     field.set_frame(
         *frame,
         valid

@@ -100,7 +100,15 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         options.max_nodes,
         "interior points",
     )?;
-    let mut field = field::build(&stage.tri, &stage.boundary, valid, &frame, options)?;
+    let mut caller = field::CallerSampler::new(&valid.caller_fields, &frame, options);
+    let mut field = field::build(
+        &stage.tri,
+        &stage.boundary,
+        valid,
+        &frame,
+        options,
+        caller.as_mut(),
+    )?;
     let mut earlier = RecoveryCounts::default();
     for _ in 1..field::BOUNDARY_PASSES {
         if !field::caps_boundary(&stage.tri, &field, &settings) {
@@ -118,7 +126,14 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
             Some(&field),
             &mut report,
         )?;
-        field = field::build(&stage.tri, &stage.boundary, valid, &frame, options)?;
+        field = field::build(
+            &stage.tri,
+            &stage.boundary,
+            valid,
+            &frame,
+            options,
+            caller.as_mut(),
+        )?;
     }
     let BoundaryStage {
         mut tri,

@@ -70,6 +70,7 @@ pub(crate) mod cases {
             repaired: None,
             min,
             max,
+            caller_fields: Default::default(),
         }
     }
 

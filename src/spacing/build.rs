@@ -78,6 +78,25 @@ const MAX_ROUNDS: usize = 64;
 /// Most gradings of the background (each followed by refinement rounds).
 const MAX_GRADINGS: usize = 6;
 
+/// The caller's spacing at a point of the local frame, in local units
+/// (the minimum of the caller's fields there), `None` where the caller sets
+/// no constraint; an error stops the build (a spacing function's bad value).
+pub type CallerSpacing<'a> = dyn FnMut(DVec2) -> Result<Option<f64>, MeshError> + 'a;
+
+/// The background is refined for the caller's field where the linear
+/// interpolant of the node spacings differs from the combined field (the
+/// minimum of the geometry's and the caller's) at a triangle's centroid by
+/// more than this fraction of the combined field.
+const CALLER_TOLERANCE: f64 = 0.1;
+
+/// ... and the triangle's longest side is above this times the smallest
+/// spacing of its corners and its centroid: smaller triangles are the
+/// mesh's own business.
+const CALLER_REFINE_OVER_SPACING: f64 = 1.0;
+
+/// Most refinement rounds for the caller's field.
+const MAX_CALLER_ROUNDS: usize = 64;
+
 /// Builds the field from `tri`, the boundary stage's table after recovery
 /// (every live triangle tagged with its domain), whose vertex spacings are
 /// the boundary's (eq. (6)) and the wells'. `features[v]` is the feature of
@@ -85,17 +104,24 @@ const MAX_GRADINGS: usize = 6;
 /// segment (by its end vertices, lower id first); `gradation` is g (0: no
 /// gradation limit); at most `max_new` background nodes are added by the
 /// refinement (the field is then coarser where the budget stopped it, still
-/// well defined). The field has no frame for user-unit queries until
-/// [`SpacingField::set_frame`].
+/// well defined). `caller`, when given, is the caller's field with the
+/// most samples it may take: it joins as a minimum before the gradation,
+/// sampled at the background's nodes and at the centroids of the
+/// refinement ([`CALLER_TOLERANCE`]). The field has no frame for user-unit
+/// queries until [`SpacingField::set_frame`].
 pub fn build_field(
     tri: &Triangulation,
     features: &[Feature],
     segment_features: &HashMap<(u32, u32), Feature>,
     gradation: f64,
     max_new: usize,
+    caller: Option<(&mut CallerSpacing<'_>, usize)>,
 ) -> Result<SpacingField, MeshError> {
     let mut background = tri.clone();
     limit_by_feature_size(&mut background, features, segment_features);
+    if let Some((caller, max_samples)) = caller {
+        apply_caller(&mut background, caller, max_samples)?;
+    }
     grade_spacing(&mut background, gradation);
     if gradation > 0.0 {
         refine(&mut background, gradation, max_new)?;
@@ -148,6 +174,136 @@ fn limit_by_feature_size(
             tri.set_spacing(v as u32, limited);
         }
     }
+}
+
+/// The caller's field as a minimum on the background: every node of a
+/// domain triangle takes min(its spacing, the caller's), then, in rounds,
+/// every triangle whose interpolant is not within [`CALLER_TOLERANCE`] of
+/// min(the geometry's interpolant, the caller's field) at its centroid gets
+/// the centroid with that value. The geometry's own values are kept apart
+/// so that a new node gets the geometry's interpolant, not the caller's
+/// minimum twice. At most `max_samples` samples (and as many new nodes):
+/// past it the field is coarser where the budget stopped it, still well
+/// defined. Samples and insertions go in the order of the triangles and
+/// of the coordinates, so the caller is called in the same order every run.
+fn apply_caller(
+    tri: &mut Triangulation,
+    caller: &mut CallerSpacing<'_>,
+    max_samples: usize,
+) -> Result<(), MeshError> {
+    let mut own: Vec<f64> = (0..tri.vertex_count() as u32)
+        .map(|v| tri.spacing(v))
+        .collect();
+    let mut used = vec![false; tri.vertex_count()];
+    for t in tri.live_triangles() {
+        if tri.domain(t) != 0 {
+            for &v in &tri.triangle(t).v {
+                used[v as usize] = true;
+            }
+        }
+    }
+    let mut samples = 0usize;
+    for v in 0..tri.vertex_count() as u32 {
+        if !used[v as usize] || samples >= max_samples {
+            continue;
+        }
+        samples += 1;
+        if let Some(h) = caller(tri.point(v))? {
+            if h < tri.spacing(v) {
+                tri.set_spacing(v, h);
+            }
+        }
+    }
+    // Samples at centroids, by the centroid's bits: a triangle the last
+    // round left alone is not sampled again.
+    let mut sampled: HashMap<(u64, u64), Option<f64>> = HashMap::new();
+    let mut added = 0usize;
+    for _ in 0..MAX_CALLER_ROUNDS {
+        let mut candidates: Vec<(DVec2, f64, f64, u32)> = Vec::new();
+        for t in tri.live_triangles() {
+            if tri.domain(t) == 0 {
+                continue;
+            }
+            let mut v = tri.triangle(t).v;
+            v.sort_by(|&a, &b| {
+                let (p, q) = (tri.point(a), tri.point(b));
+                p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
+            });
+            let p = v.map(|u| tri.point(u));
+            let h = v.map(|u| tri.spacing(u));
+            let h_min = h[0].min(h[1]).min(h[2]);
+            let longest = p[0]
+                .distance(p[1])
+                .max(p[1].distance(p[2]))
+                .max(p[2].distance(p[0]));
+            if longest <= CALLER_REFINE_OVER_SPACING * h_min * (1.0 - CALLER_TOLERANCE) {
+                continue; // cannot pass the test below: no sample
+            }
+            let m = (p[0] + p[1] + p[2]) / 3.0;
+            let key = (m.x.to_bits(), m.y.to_bits());
+            let sample = match sampled.get(&key) {
+                Some(&s) => s,
+                None => {
+                    if samples >= max_samples {
+                        continue;
+                    }
+                    samples += 1;
+                    let s = caller(m)?;
+                    sampled.insert(key, s);
+                    s
+                }
+            };
+            let Some(wanted) = sample else {
+                continue;
+            };
+            let geometry = (own[v[0] as usize] + own[v[1] as usize] + own[v[2] as usize]) / 3.0;
+            let target = wanted.min(geometry);
+            let linear = (h[0] + h[1] + h[2]) / 3.0;
+            if (linear - target).abs() <= CALLER_TOLERANCE * target
+                || longest <= CALLER_REFINE_OVER_SPACING * h_min.min(target)
+            {
+                continue;
+            }
+            candidates.push((m, target, geometry, t));
+        }
+        if candidates.is_empty() || added >= max_samples {
+            break;
+        }
+        candidates.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
+        candidates.truncate(max_samples - added);
+        for (m, target, geometry, t) in candidates {
+            if !m.is_finite() {
+                continue;
+            }
+            let location = if tri.triangle(t).is_alive() {
+                tri.locate_from(m, t)
+            } else {
+                tri.locate(m)
+            };
+            let found = match location {
+                Location::Inside(u) | Location::OnEdge(u, _) => u,
+                Location::OnVertex(_) | Location::Outside => continue,
+            };
+            if tri.domain(found) == 0 {
+                continue;
+            }
+            let v = tri.push_vertex(m, target, VertexKind::Interior);
+            tri.insert_vertex_in(v, found)
+                .map_err(|_| MeshError::Internal {
+                    stage: "spacing field",
+                    detail: format!(
+                        "a background point at ({}, {}) for the caller's field could not be inserted",
+                        m.x, m.y
+                    ),
+                })?;
+            if own.len() <= v as usize {
+                own.resize(v as usize + 1, f64::INFINITY);
+            }
+            own[v as usize] = geometry;
+            added += 1;
+        }
+    }
+    Ok(())
 }
 
 /// Refines the background in rounds: every triangle larger than the
@@ -305,7 +461,7 @@ const MAX_GRID_CELLS: usize = 1 << 20;
 
 /// The grid of `field`'s triangles: about one cell per two triangles, each
 /// triangle listed in every cell its bounding box meets.
-fn start_grid(field: &SpacingField) -> StartGrid {
+pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
     let mut lo = DVec2::splat(f64::INFINITY);
     let mut hi = DVec2::splat(f64::NEG_INFINITY);
     for &p in &field.points {

@@ -33,7 +33,7 @@
 
 mod build;
 
-pub use build::{build_field, Feature};
+pub use build::{build_field, CallerSpacing, Feature};
 
 use glam::DVec2;
 
@@ -210,6 +210,49 @@ impl SpacingField {
             total += inverse_square_integral(area, tri.map(|v| self.values[v as usize]));
         }
         total * 4.0 / 3f64.sqrt()
+    }
+
+    /// A field given on a mesh (the caller's background mesh, in the local
+    /// frame and units): `values[k]` at `points[k]`, linear inside every
+    /// counter-clockwise triangle of `triangles`, queried by
+    /// [`SpacingField::value_inside`] with the same grid and walk as the
+    /// run's own field.
+    pub fn from_mesh(points: Vec<DVec2>, values: Vec<f64>, triangles: Vec<[u32; 3]>) -> Self {
+        let mut field = SpacingField {
+            constant: None,
+            domain: vec![1; triangles.len()],
+            points,
+            values,
+            triangles,
+            neighbors: Vec::new(),
+            grid: StartGrid::default(),
+            frame: None,
+            exact: Vec::new(),
+        };
+        field.grid = build::start_grid(&field);
+        field
+    }
+
+    /// The value at `p` (local frame) when `p` lies in a triangle of the
+    /// field or within `slack` of one (a boundary point a rounding error
+    /// outside), else `None`; the walk starts at `hint` and leaves there
+    /// the triangle found.
+    pub fn value_inside(&self, p: DVec2, hint: &mut u32, slack: f64) -> Option<f64> {
+        if self.triangles.is_empty() || !p.is_finite() {
+            return None;
+        }
+        let lo = self.grid.lo;
+        let hi = lo + DVec2::new(self.grid.nx as f64, self.grid.ny as f64) * self.grid.cell;
+        if p.x < lo.x - slack || p.y < lo.y - slack || p.x > hi.x + slack || p.y > hi.y + slack {
+            return None;
+        }
+        let t = match self.locate(p, *hint) {
+            Walk::Inside(t) => t,
+            Walk::Outside(t) if self.distance_to(t, p) <= slack => t,
+            Walk::Outside(_) => return None,
+        };
+        *hint = t;
+        Some(self.interpolate(t, p))
     }
 
     /// Number of background nodes.

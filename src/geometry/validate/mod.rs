@@ -118,16 +118,19 @@ struct Segment {
 pub(crate) fn validate(g: &Geometry) -> Result<ValidGeometry, GeometryError> {
     check_structure(g)?;
     check_point_values(g)?;
+    g.caller_fields.check()?;
     let (repaired, repairs) = repair::repair(g)?;
-    match repaired {
-        None => validate_checked(g, repairs),
+    let mut valid = match repaired {
+        None => validate_checked(g, repairs)?,
         Some(repaired) => {
             check_structure(&repaired)?;
             let mut valid = validate_checked(&repaired, repairs)?;
             valid.repaired = Some(repaired);
-            Ok(valid)
+            valid
         }
-    }
+    };
+    valid.caller_fields = g.caller_fields.clone();
+    Ok(valid)
 }
 
 /// [`validate`] without the repairs.
@@ -278,6 +281,7 @@ fn validate_checked(g: &Geometry, repairs: Repairs) -> Result<ValidGeometry, Geo
         curved_edges,
         min,
         max,
+        caller_fields: Default::default(),
     })
 }
 
