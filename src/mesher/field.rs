@@ -10,7 +10,7 @@ use crate::error::MeshError;
 use crate::geometry::{CallerFields, SpacingFunction, SpacingRaster, ValidGeometry};
 use crate::mesher::Options;
 use crate::predicates::LocalFrame;
-use crate::spacing::{build_field, Feature, FieldCursor, SpacingField};
+use crate::spacing::{build_field, CallerInput, Feature, FieldCursor, SpacingField};
 use crate::triangulation::{Triangulation, VertexKind, NO_VERTEX, RECTANGLE_VERTICES};
 use glam::DVec2;
 
@@ -43,6 +43,9 @@ pub(super) struct CallerSampler<'a> {
     slack: f64,
     function: Option<&'a SpacingFunction>,
     raster: Option<&'a SpacingRaster>,
+    /// Where the caller's fields have detail (see `CallerInput::seeds`):
+    /// the background mesh's nodes.
+    seeds: Vec<DVec2>,
 }
 
 impl<'a> CallerSampler<'a> {
@@ -65,7 +68,13 @@ impl<'a> CallerSampler<'a> {
                 .collect();
             SpacingField::from_mesh(points, values, m.triangles.clone())
         });
+        // A raster is sampled like a function (and gives the same field as
+        // the function that interpolates it); its cells are no seeds.
+        let seeds: Vec<DVec2> = mesh
+            .as_ref()
+            .map_or_else(Vec::new, |m| m.node_positions().to_vec());
         Some(Self {
+            seeds,
             frame: *frame,
             factor,
             mesh,
@@ -140,18 +149,28 @@ pub(super) fn build(
         .saturating_add(EXTRA_BACKGROUND_NODES)
         .min(options.max_nodes);
     let max_samples = MAX_CALLER_SAMPLES.min(options.max_nodes);
-    let mut sample = caller.map(|c| move |p: DVec2| c.sample(p));
-    let caller = sample
-        .as_mut()
-        .map(|f| (f as &mut crate::spacing::CallerSpacing<'_>, max_samples));
-    let mut field = build_field(
-        tri,
-        &features,
-        &segments,
-        options.gradation,
-        max_new,
-        caller,
-    )?;
+    let mut field = match caller {
+        None => build_field(tri, &features, &segments, options.gradation, max_new, None)?,
+        Some(caller) => {
+            let seeds = std::mem::take(&mut caller.seeds);
+            let mut sample = |p: DVec2| caller.sample(p);
+            let input = CallerInput {
+                spacing: &mut sample,
+                seeds: &seeds,
+                max_samples,
+            };
+            let field = build_field(
+                tri,
+                &features,
+                &segments,
+                options.gradation,
+                max_new,
+                Some(input),
+            );
+            caller.seeds = seeds;
+            field?
+        }
+    };
     field.set_frame(
         *frame,
         valid

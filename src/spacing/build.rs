@@ -83,6 +83,20 @@ const MAX_GRADINGS: usize = 6;
 /// no constraint; an error stops the build (a spacing function's bad value).
 pub type CallerSpacing<'a> = dyn FnMut(DVec2) -> Result<Option<f64>, MeshError> + 'a;
 
+/// The caller's field as [`build_field`] takes it.
+pub struct CallerInput<'a, 'b> {
+    /// The caller's spacing at a point.
+    pub spacing: &'a mut CallerSpacing<'b>,
+    /// Points where the caller's field is known to have detail (the nodes
+    /// of a background mesh, the centres of a raster's cells, local
+    /// frame): each is tried as a background node before the centroid
+    /// rounds, so that a fine feature between the background's centroids
+    /// is not missed.
+    pub seeds: &'a [DVec2],
+    /// Most samples of `spacing` (and most background nodes added).
+    pub max_samples: usize,
+}
+
 /// The background is refined for the caller's field where the linear
 /// interpolant of the node spacings differs from the combined field (the
 /// minimum of the geometry's and the caller's) at a triangle's centroid by
@@ -93,6 +107,10 @@ const CALLER_TOLERANCE: f64 = 0.1;
 /// spacing of its corners and its centroid: smaller triangles are the
 /// mesh's own business.
 const CALLER_REFINE_OVER_SPACING: f64 = 1.0;
+
+/// ... and its smallest height above this times that spacing (a sliver
+/// is left to the mesh).
+const CALLER_MIN_HEIGHT: f64 = 0.5;
 
 /// Most refinement rounds for the caller's field.
 const MAX_CALLER_ROUNDS: usize = 64;
@@ -115,12 +133,12 @@ pub fn build_field(
     segment_features: &HashMap<(u32, u32), Feature>,
     gradation: f64,
     max_new: usize,
-    caller: Option<(&mut CallerSpacing<'_>, usize)>,
+    caller: Option<CallerInput<'_, '_>>,
 ) -> Result<SpacingField, MeshError> {
     let mut background = tri.clone();
     limit_by_feature_size(&mut background, features, segment_features);
-    if let Some((caller, max_samples)) = caller {
-        apply_caller(&mut background, caller, max_samples)?;
+    if let Some(caller) = caller {
+        apply_caller(&mut background, caller)?;
     }
     grade_spacing(&mut background, gradation);
     if gradation > 0.0 {
@@ -186,11 +204,12 @@ fn limit_by_feature_size(
 /// past it the field is coarser where the budget stopped it, still well
 /// defined. Samples and insertions go in the order of the triangles and
 /// of the coordinates, so the caller is called in the same order every run.
-fn apply_caller(
-    tri: &mut Triangulation,
-    caller: &mut CallerSpacing<'_>,
-    max_samples: usize,
-) -> Result<(), MeshError> {
+fn apply_caller(tri: &mut Triangulation, input: CallerInput<'_, '_>) -> Result<(), MeshError> {
+    let CallerInput {
+        spacing: caller,
+        seeds,
+        max_samples,
+    } = input;
     let mut own: Vec<f64> = (0..tri.vertex_count() as u32)
         .map(|v| tri.spacing(v))
         .collect();
@@ -214,11 +233,105 @@ fn apply_caller(
             }
         }
     }
+    // The seeds, in their order, each inserted where the interpolant is
+    // not within the tolerance of the combined field there and the seed is
+    // not closer than the combined field to a corner.
+    let mut added = 0usize;
+    let mut hint = NO_NEIGHBOR;
+    for &p in seeds {
+        if samples >= max_samples || added >= max_samples {
+            break;
+        }
+        if !p.is_finite() {
+            continue;
+        }
+        let location = if hint != NO_NEIGHBOR && tri.triangle(hint).is_alive() {
+            tri.locate_from(p, hint)
+        } else {
+            tri.locate(p)
+        };
+        let t = match location {
+            Location::Inside(t) => t,
+            _ => continue, // on a node or a side, or outside: not a seed
+        };
+        hint = t;
+        if tri.domain(t) == 0 {
+            continue;
+        }
+        let v = tri.triangle(t).v;
+        let q = v.map(|u| tri.point(u));
+        let total = (q[1] - q[0]).perp_dot(q[2] - q[0]);
+        if total <= 0.0 {
+            continue;
+        }
+        let w = [
+            (q[1] - p).perp_dot(q[2] - p) / total,
+            (q[2] - p).perp_dot(q[0] - p) / total,
+            (q[0] - p).perp_dot(q[1] - p) / total,
+        ];
+        let linear: f64 = (0..3).map(|k| w[k] * tri.spacing(v[k])).sum();
+        let geometry: f64 = (0..3).map(|k| w[k] * own[v[k] as usize]).sum();
+        samples += 1;
+        let Some(wanted) = caller(p)? else {
+            continue;
+        };
+        let target = wanted.min(geometry);
+        let nearest = q
+            .iter()
+            .map(|c| c.distance(p))
+            .fold(f64::INFINITY, f64::min);
+        if linear <= (1.0 + CALLER_TOLERANCE) * target
+            || nearest <= CALLER_REFINE_OVER_SPACING * target
+        {
+            continue;
+        }
+        let u = tri.push_vertex(p, target, VertexKind::Interior);
+        tri.insert_vertex_in(u, t)
+            .map_err(|_| MeshError::Internal {
+                stage: "spacing field",
+                detail: format!(
+                    "a background point at ({}, {}) for the caller's field could not be inserted",
+                    p.x, p.y
+                ),
+            })?;
+        if own.len() <= u as usize {
+            own.resize(u as usize + 1, f64::INFINITY);
+        }
+        own[u as usize] = geometry;
+        added += 1;
+        hint = NO_NEIGHBOR;
+    }
     // Samples at centroids, by the centroid's bits: a triangle the last
     // round left alone is not sampled again.
     let mut sampled: HashMap<(u64, u64), Option<f64>> = HashMap::new();
-    let mut added = 0usize;
     for _ in 0..MAX_CALLER_ROUNDS {
+        // The round's new samples first, in the order of a Morton code of
+        // the centroid (queries near each other walk a few steps).
+        let mut wanted_samples: Vec<(u64, DVec2)> = Vec::new();
+        let (lo, hi) = bounding_box(tri);
+        for t in tri.live_triangles() {
+            if tri.domain(t) == 0 {
+                continue;
+            }
+            let m = sorted_centroid(tri, t);
+            if !sampled.contains_key(&(m.x.to_bits(), m.y.to_bits())) {
+                wanted_samples.push((morton(m, lo, hi), m));
+            }
+        }
+        wanted_samples.sort_by(|a, b| {
+            a.0.cmp(&b.0)
+                .then(a.1.x.total_cmp(&b.1.x))
+                .then(a.1.y.total_cmp(&b.1.y))
+        });
+        for (_, m) in wanted_samples {
+            let key = (m.x.to_bits(), m.y.to_bits());
+            if samples >= max_samples || sampled.contains_key(&key) {
+                continue;
+            }
+            samples += 1;
+            let s = caller(m)?;
+            sampled.insert(key, s);
+        }
         let mut candidates: Vec<(DVec2, f64, f64, u32)> = Vec::new();
         for t in tri.live_triangles() {
             if tri.domain(t) == 0 {
@@ -241,17 +354,8 @@ fn apply_caller(
             }
             let m = (p[0] + p[1] + p[2]) / 3.0;
             let key = (m.x.to_bits(), m.y.to_bits());
-            let sample = match sampled.get(&key) {
-                Some(&s) => s,
-                None => {
-                    if samples >= max_samples {
-                        continue;
-                    }
-                    samples += 1;
-                    let s = caller(m)?;
-                    sampled.insert(key, s);
-                    s
-                }
+            let Some(&sample) = sampled.get(&key) else {
+                continue; // past the sample budget
             };
             let Some(wanted) = sample else {
                 continue;
@@ -259,8 +363,14 @@ fn apply_caller(
             let geometry = (own[v[0] as usize] + own[v[1] as usize] + own[v[2] as usize]) / 3.0;
             let target = wanted.min(geometry);
             let linear = (h[0] + h[1] + h[2]) / 3.0;
+            // Not a sliver: a centroid closer than a fraction of the
+            // spacing to a side (a thin triangle along a boundary segment,
+            // which centroids never split) is not a useful node.
+            let height = (p[1] - p[0]).perp_dot(p[2] - p[0]).abs() / longest;
+            let size = h_min.min(target);
             if (linear - target).abs() <= CALLER_TOLERANCE * target
-                || longest <= CALLER_REFINE_OVER_SPACING * h_min.min(target)
+                || longest <= CALLER_REFINE_OVER_SPACING * size
+                || height <= CALLER_MIN_HEIGHT * size
             {
                 continue;
             }
@@ -304,6 +414,42 @@ fn apply_caller(
         }
     }
     Ok(())
+}
+
+/// The centroid of live triangle `t`, its corners summed in the order of
+/// their coordinates (the same bits however the triangle is numbered).
+fn sorted_centroid(tri: &Triangulation, t: u32) -> DVec2 {
+    let mut p = tri.triangle(t).v.map(|u| tri.point(u));
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    (p[0] + p[1] + p[2]) / 3.0
+}
+
+/// The box of the table's points.
+fn bounding_box(tri: &Triangulation) -> (DVec2, DVec2) {
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for v in 0..tri.vertex_count() as u32 {
+        let p = tri.point(v);
+        if p.is_finite() {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    (lo, hi)
+}
+
+/// A Morton code of `p` in the box [lo, hi], 16 bits per coordinate.
+fn morton(p: DVec2, lo: DVec2, hi: DVec2) -> u64 {
+    let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
+    let q = ((p - lo) / size * 65535.0).clamp(DVec2::ZERO, DVec2::splat(65535.0));
+    let spread = |x: u64| {
+        let mut x = x & 0xffff;
+        x = (x | (x << 8)) & 0x00ff_00ff;
+        x = (x | (x << 4)) & 0x0f0f_0f0f;
+        x = (x | (x << 2)) & 0x3333_3333;
+        (x | (x << 1)) & 0x5555_5555
+    };
+    spread(q.x as u64) | (spread(q.y as u64) << 1)
 }
 
 /// Refines the background in rounds: every triangle larger than the
@@ -448,12 +594,42 @@ fn flatten(tri: &Triangulation) -> SpacingField {
         triangles,
         neighbors,
         domain,
+        walks: false,
         grid: StartGrid::default(),
         frame: None,
         exact: Vec::new(),
     };
     field.grid = start_grid(&field);
     field
+}
+
+/// `neighbors[t][i]` of counter-clockwise triangles: the triangle across
+/// the side opposite corner i, [`NONE`] on the mesh's boundary (and where
+/// more than two triangles share a side, for the later ones).
+pub(super) fn neighbors_of(triangles: &[[u32; 3]]) -> Vec<[u32; 3]> {
+    // Every side once per triangle, keyed by its ends (lower first).
+    let mut sides: Vec<(u64, u32)> = Vec::with_capacity(3 * triangles.len());
+    for (t, tri) in triangles.iter().enumerate() {
+        for i in 0..3 {
+            let (a, b) = (tri[(i + 1) % 3], tri[(i + 2) % 3]);
+            let key = (u64::from(a.min(b)) << 32) | u64::from(a.max(b));
+            sides.push((key, (t as u32) * 3 + i as u32));
+        }
+    }
+    sides.sort_unstable();
+    let mut neighbors = vec![[NONE; 3]; triangles.len()];
+    for pair in sides.windows(2) {
+        let ((k0, s0), (k1, s1)) = (pair[0], pair[1]);
+        if k0 == k1 {
+            let (t0, i0) = ((s0 / 3) as usize, (s0 % 3) as usize);
+            let (t1, i1) = ((s1 / 3) as usize, (s1 % 3) as usize);
+            if neighbors[t0][i0] == NONE && neighbors[t1][i1] == NONE {
+                neighbors[t0][i0] = t1 as u32;
+                neighbors[t1][i1] = t0 as u32;
+            }
+        }
+    }
+    neighbors
 }
 
 /// Most cells of the grid.

@@ -33,7 +33,7 @@
 
 mod build;
 
-pub use build::{build_field, CallerSpacing, Feature};
+pub use build::{build_field, CallerInput, CallerSpacing, Feature};
 
 use glam::DVec2;
 
@@ -41,6 +41,9 @@ use crate::predicates::{orient2d, LocalFrame, Orientation};
 
 /// No triangle (a link on the background's boundary).
 const NONE: u32 = u32::MAX;
+
+/// Most steps of a walk from a hint (then the grid cell is searched).
+const MAX_WALK_STEPS: usize = 256;
 
 /// The spacing field of one run, in the local frame (see
 /// [`crate::predicates::LocalFrame`]), with the change to the user's frame
@@ -61,6 +64,10 @@ pub struct SpacingField {
     domain: Vec<i32>,
     /// Start triangles of the walks, one per grid cell.
     grid: StartGrid,
+    /// True when a query walks from its hint across `neighbors` before it
+    /// searches the grid cell (a caller's mesh, whose density the grid
+    /// does not follow).
+    walks: bool,
     /// The frame the field is made in (queries in user coordinates go
     /// through it).
     frame: Option<LocalFrame>,
@@ -218,13 +225,15 @@ impl SpacingField {
     /// [`SpacingField::value_inside`] with the same grid and walk as the
     /// run's own field.
     pub fn from_mesh(points: Vec<DVec2>, values: Vec<f64>, triangles: Vec<[u32; 3]>) -> Self {
+        let neighbors = build::neighbors_of(&triangles);
         let mut field = SpacingField {
             constant: None,
             domain: vec![1; triangles.len()],
             points,
             values,
             triangles,
-            neighbors: Vec::new(),
+            neighbors,
+            walks: true,
             grid: StartGrid::default(),
             frame: None,
             exact: Vec::new(),
@@ -253,6 +262,11 @@ impl SpacingField {
         };
         *hint = t;
         Some(self.interpolate(t, p))
+    }
+
+    /// The background's node positions (local frame).
+    pub fn node_positions(&self) -> &[DVec2] {
+        &self.points
     }
 
     /// Number of background nodes.
@@ -333,6 +347,11 @@ impl SpacingField {
         if (hint as usize) < self.triangles.len() && self.contains(hint, p) {
             return Walk::Inside(hint);
         }
+        if self.walks && (hint as usize) < self.triangles.len() {
+            if let Some(t) = self.walk(p, hint) {
+                return Walk::Inside(t);
+            }
+        }
         let (ci, cj) = self.grid.cell_coords(p);
         for &t in self.grid.items(ci, cj) {
             if self.contains(t, p) {
@@ -364,6 +383,30 @@ impl SpacingField {
             }
         }
         Walk::Outside(0)
+    }
+
+    /// The triangle holding `p`, walking from `start` across the side that
+    /// has `p` on its outer side (at most [`MAX_WALK_STEPS`] steps); `None`
+    /// when the walk leaves the mesh or runs out of steps.
+    fn walk(&self, p: DVec2, start: u32) -> Option<u32> {
+        let mut t = start;
+        for _ in 0..MAX_WALK_STEPS {
+            let v = self.triangles[t as usize].map(|v| self.points[v as usize]);
+            let mut next = None;
+            for i in 0..3 {
+                let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
+                if orient2d(a, b, p) == Orientation::Clockwise {
+                    next = Some(self.neighbors[t as usize][i]);
+                    break;
+                }
+            }
+            match next {
+                None => return Some(t),
+                Some(NONE) => return None,
+                Some(n) => t = n,
+            }
+        }
+        None
     }
 
     /// True when `p` lies in the closed triangle `t`.
