@@ -219,6 +219,13 @@ typedef struct psm_options psm_options;
 typedef struct psm_write_options psm_write_options;
 
 /**
+ * A spacing function: the wanted spacing at (`x`, `y`), `user` the pointer
+ * given to `psm_geometry_set_spacing_function`. It must return a positive
+ * finite value.
+ */
+typedef double (*psm_spacing_function)(double, double, void*);
+
+/**
  * The figures of one meshing run: counts per stage and stage times.
  * Plain data (C struct, Fortran `bind(C)` derived type), filled by
  * `psm_mesh_report`; counts are >= 0, times in seconds of wall-clock time.
@@ -482,6 +489,77 @@ typedef struct psm_quality_summary {
 #ifdef __cplusplus
 extern "C" {
 #endif /* __cplusplus */
+
+/**
+ * Sets the geometry's background mesh (replacing an earlier one): the
+ * wanted spacing `spacing[k]` at node k (`xy[2k]`, `xy[2k+1]`), linear
+ * inside each of the `triangle_count` triangles (`triangles[3t..3t+3]`,
+ * 0-based node indices, counter-clockwise). Points outside it keep the
+ * geometry's own spacing. The arrays stay owned by the caller and are
+ * copied during the call.
+ *
+ * A negative node index gives `PSM_INVALID_INDEX`; a node index out of
+ * range, an inverted or flat triangle, a node whose spacing is not
+ * positive and finite or whose coordinates are not finite give
+ * `PSM_INVALID_GEOMETRY`, each naming the triangle or node. On failure the
+ * geometry is left unchanged.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `xy` must point to `2 * node_count`
+ * doubles, `spacing` to `node_count` doubles and `triangles` to
+ * `3 * triangle_count` `int32_t`.
+ */
+enum psm_status psm_geometry_set_background_mesh(struct psm_geometry *geometry,
+                                                 const double *xy,
+                                                 const double *spacing,
+                                                 size_t node_count,
+                                                 const int32_t *triangles,
+                                                 size_t triangle_count);
+
+/**
+ * Sets the geometry's spacing function (replacing an earlier one): the
+ * wanted spacing at (x, y) is `function(x, y, user)`. psmesh calls it only
+ * from the thread that calls `psm_generate` (or `psm_generate_domains`),
+ * during that call, a bounded number of times, at the nodes of its
+ * background triangulation; never from a worker thread, never after the
+ * call returns. A value that is not positive and finite stops that call
+ * with `PSM_INVALID_GEOMETRY` and a message naming x, y and the value (no
+ * mesh is made). `user` may be NULL; it and the function must stay valid
+ * while the geometry is meshed.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `function` must be NULL (refused with
+ * `PSM_NULL_ARGUMENT`) or a function safe to call with `user`.
+ */
+enum psm_status psm_geometry_set_spacing_function(struct psm_geometry *geometry,
+                                                  psm_spacing_function function,
+                                                  void *user);
+
+/**
+ * Sets the geometry's spacing raster (replacing an earlier one): `nx` x
+ * `ny` square cells of side `cell_size` from the lower-left corner
+ * (`x0`, `y0`); `values[j * nx + i]` is the wanted spacing at the centre
+ * of cell (i, j), row j = 0 the lowest (south) row; NaN is "no
+ * constraint". Bilinear between the centres, constant beyond the outer
+ * centres, no constraint outside the grid. The array stays owned by the
+ * caller and is copied during the call.
+ *
+ * A cell size that is not positive and finite, a zero `nx` or `ny`, a
+ * value that is neither NaN nor positive and finite (naming its column
+ * and row) or a raster with no valid cell give `PSM_INVALID_GEOMETRY`; on
+ * failure the geometry is left unchanged.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `values` must point to `nx * ny`
+ * doubles.
+ */
+enum psm_status psm_geometry_set_spacing_raster(struct psm_geometry *geometry,
+                                                double x0,
+                                                double y0,
+                                                double cell_size,
+                                                size_t nx,
+                                                size_t ny,
+                                                const double *values);
 
 /**
  * Sets the degree of the interpolating B-splines of curved segments, in

@@ -1123,3 +1123,22 @@ fn without_comments(source: &str) -> String {
     code.push_str(rest);
     code
 }
+
+// The adaptive loop with the caller's background mesh, and the caller
+// fields' errors (c_tests/adapt.c, fortran/tests/adapt.f90); under valgrind
+// the quick loop (a coarser target, two rounds) with every error case.
+
+#[test]
+fn c_adapt_static() {
+    run_c_driver("adapt", Linkage::Static);
+}
+
+#[test]
+fn c_adapt_shared() {
+    run_c_driver("adapt", Linkage::Shared);
+}
+
+#[test]
+fn valgrind_c_adapt_shared() {
+    run_under_valgrind("adapt", &["quick".to_string()], Suppressions::Psmesh);
+}

@@ -24,6 +24,7 @@
 //! queries write indices with the index base chosen in the options (0 or 1).
 
 mod boundary;
+pub mod caller_field;
 pub mod curve_options;
 pub mod domains;
 pub mod fe;
