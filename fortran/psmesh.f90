@@ -28,7 +28,8 @@
 !>   works with a default-kind literal.
 module psmesh
   use, intrinsic :: iso_c_binding, only: c_ptr, c_null_ptr, c_associated, c_loc, &
-       c_f_pointer, c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char
+       c_f_pointer, c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char, &
+       c_funptr
   implicit none
   private
 
@@ -176,6 +177,7 @@ module psmesh
   public :: psm_set_renumber, psm_get_renumber, psm_mesh_adjacency
   public :: psm_set_element_order, psm_get_element_order, psm_mesh_triangles6
   public :: psm_mesh_min_scaled_jacobian
+  public :: psm_set_background_mesh, psm_set_spacing_function, psm_set_spacing_raster
 
   !> Sets the node budget; takes a default (c_int32_t) or a c_int64_t integer.
   interface psm_set_max_nodes
@@ -775,6 +777,41 @@ module psmesh
        integer(c_int32_t), intent(out) :: eager
        integer(c_int) :: status
      end function c_psm_options_get_domain_meshes_eager
+  end interface
+
+  ! The caller's spacing fields (psmesh.h: psm_geometry_set_background_mesh,
+  ! psm_geometry_set_spacing_function, psm_geometry_set_spacing_raster).
+  interface
+     function c_psm_geometry_set_background_mesh(geometry, xy, spacing, node_count, &
+          triangles, triangle_count) &
+          bind(C, name="psm_geometry_set_background_mesh") result(status)
+       import :: c_ptr, c_int, c_int32_t, c_size_t, c_double
+       type(c_ptr), value :: geometry
+       real(c_double), intent(in) :: xy(*), spacing(*)
+       integer(c_size_t), value :: node_count
+       integer(c_int32_t), intent(in) :: triangles(*)
+       integer(c_size_t), value :: triangle_count
+       integer(c_int) :: status
+     end function c_psm_geometry_set_background_mesh
+
+     function c_psm_geometry_set_spacing_function(geometry, function, user) &
+          bind(C, name="psm_geometry_set_spacing_function") result(status)
+       import :: c_ptr, c_int, c_funptr
+       type(c_ptr), value :: geometry
+       type(c_funptr), value :: function
+       type(c_ptr), value :: user
+       integer(c_int) :: status
+     end function c_psm_geometry_set_spacing_function
+
+     function c_psm_geometry_set_spacing_raster(geometry, x0, y0, cell_size, nx, ny, values) &
+          bind(C, name="psm_geometry_set_spacing_raster") result(status)
+       import :: c_ptr, c_int, c_size_t, c_double
+       type(c_ptr), value :: geometry
+       real(c_double), value :: x0, y0, cell_size
+       integer(c_size_t), value :: nx, ny
+       real(c_double), intent(in) :: values(*)
+       integer(c_int) :: status
+     end function c_psm_geometry_set_spacing_raster
   end interface
 
   ! The finite-element outputs (psmesh.h: psm_options_set_renumber,
@@ -1870,5 +1907,65 @@ contains
     integer, intent(out) :: ierr
     ierr = int(c_psm_mesh_min_scaled_jacobian(mesh%ptr, int(domain, c_int32_t), value))
   end subroutine psm_mesh_min_scaled_jacobian
+
+  !> The caller's background mesh (replacing an earlier one): the wanted
+  !> spacing(k) at node xy(:, k), linear inside every counter-clockwise
+  !> triangle triangles(:, t) (1-based node indices); combined with the data
+  !> points' spacings by the minimum, then graded. Points outside it keep
+  !> the geometry's spacing. Mismatched sizes give PSM_INVALID_ARGUMENT; an
+  !> index out of range, an inverted or flat triangle or a bad node spacing
+  !> PSM_INVALID_INDEX or PSM_INVALID_GEOMETRY naming the triangle or node
+  !> (counted from 0); the geometry is then unchanged.
+  subroutine psm_set_background_mesh(geometry, xy, spacing, triangles, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    real(c_double), intent(in) :: xy(:, :), spacing(:)
+    integer, intent(in) :: triangles(:, :)
+    integer, intent(out) :: ierr
+    integer(c_int32_t), allocatable :: zero_based(:, :)
+    if (size(xy, 1) /= 2 .or. size(xy, 2) /= size(spacing) .or. size(triangles, 1) /= 3) then
+       call wrapper_failure(PSM_INVALID_ARGUMENT, 'psm_set_background_mesh: xy is ' // &
+            decimal(size(xy, 1)) // ' x ' // decimal(size(xy, 2)) // ' for ' // &
+            decimal(size(spacing)) // ' spacings and triangles ' // &
+            decimal(size(triangles, 1)) // ' x ' // decimal(size(triangles, 2)) // &
+            ' (need xy(2, n), spacing(n), triangles(3, m))', ierr)
+       return
+    end if
+    allocate (zero_based(3, size(triangles, 2)))
+    zero_based = int(triangles - 1, c_int32_t)
+    ierr = int(c_psm_geometry_set_background_mesh(geometry%ptr, xy, spacing, &
+         int(size(spacing), c_size_t), zero_based, int(size(triangles, 2), c_size_t)))
+  end subroutine psm_set_background_mesh
+
+  !> The caller's spacing function (replacing an earlier one): function is
+  !> c_funloc of a function
+  !>   real(c_double) function h(x, y, user) bind(C)
+  !>     real(c_double), value :: x, y
+  !>     type(c_ptr), value :: user
+  !> and user is passed to it unchanged (c_null_ptr, or c_loc of the
+  !> caller's data). psmesh calls it only from the calling thread, during
+  !> psm_generate; a value that is not positive and finite makes that call
+  !> fail with PSM_INVALID_GEOMETRY naming x and y.
+  subroutine psm_set_spacing_function(geometry, function, user, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    type(c_funptr), intent(in) :: function
+    type(c_ptr), intent(in) :: user
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_geometry_set_spacing_function(geometry%ptr, function, user))
+  end subroutine psm_set_spacing_function
+
+  !> The caller's spacing raster (replacing an earlier one): values(i, j) is
+  !> the wanted spacing at the centre of cell (i, j), which covers
+  !> [x0 + (i-1) c, x0 + i c] x [y0 + (j-1) c, y0 + j c] (c = cell_size, j = 1
+  !> the south row); NaN for no constraint; bilinear between the centres.
+  !> A bad cell size, a bad value (naming its column and row, from 0) or no
+  !> valid cell give PSM_INVALID_GEOMETRY; the geometry is then unchanged.
+  subroutine psm_set_spacing_raster(geometry, x0, y0, cell_size, values, ierr)
+    type(psm_geometry_t), intent(in) :: geometry
+    real(c_double), intent(in) :: x0, y0, cell_size
+    real(c_double), intent(in) :: values(:, :)
+    integer, intent(out) :: ierr
+    ierr = int(c_psm_geometry_set_spacing_raster(geometry%ptr, x0, y0, cell_size, &
+         int(size(values, 1), c_size_t), int(size(values, 2), c_size_t), values))
+  end subroutine psm_set_spacing_raster
 
 end module psmesh

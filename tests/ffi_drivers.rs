@@ -1142,3 +1142,13 @@ fn c_adapt_shared() {
 fn valgrind_c_adapt_shared() {
     run_under_valgrind("adapt", &["quick".to_string()], Suppressions::Psmesh);
 }
+
+#[test]
+fn fortran_adapt_static() {
+    run_fortran_program("adapt", &[], Linkage::Static);
+}
+
+#[test]
+fn fortran_adapt_shared() {
+    run_fortran_program("adapt", &[], Linkage::Shared);
+}
