@@ -389,3 +389,85 @@ fn what_the_user_fixed_is_kept_with_a_caller_field() {
     assert_eq!(bits(&one), bits(&four));
     assert_eq!(one.triangles, four.triangles);
 }
+
+/// A JSON geometry naming a background mesh file (a VTU psmesh wrote,
+/// relative to the geometry file) and an inline raster (`null` for no
+/// constraint), and `psmesh mesh --background MESH.vtu`: the mesh of the
+/// Rust API with the same fields.
+#[test]
+fn json_spacing_fields_and_the_cli_background_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    // The background: a coarse square meshed, its spacing edited to a ramp.
+    let mut coarse = generate(&unit_square(0.1), &Options::default()).unwrap();
+    for (h, p) in coarse.node_spacing.iter_mut().zip(&coarse.nodes) {
+        *h = 0.02 + 0.08 * p[0];
+    }
+    psmesh::export::write_vtu_file(&coarse, &dir.path().join("background.vtu")).unwrap();
+    let square = r#"{"format": "psmesh-geometry", "version": 1,
+        "points": [[0, 0, 0.2], [1, 0, 0.2], [1, 1, 0.2], [0, 1, 0.2]],
+        "domains": [{"id": 1, "rings": [{"points": [0, 1, 2, 3]}]}]"#;
+    let with_fields = format!(
+        r#"{square}, "spacing_fields": {{"background_mesh": "background.vtu",
+        "raster": {{"origin": [0, 0], "cell_size": 0.5, "nx": 2, "ny": 2,
+                    "values": [null, 0.03, null, null]}}}}}}"#
+    );
+    let json_path = dir.path().join("square.json");
+    std::fs::write(&json_path, with_fields).unwrap();
+    let mut from_json = Geometry::from_json_file(&json_path).unwrap();
+    // Named but not read: refused, naming the file.
+    let error = generate(&from_json, &Options::default()).unwrap_err();
+    assert!(error.to_string().contains("background.vtu"), "{error}");
+    psmesh::export::read_background_mesh_file(&mut from_json).unwrap();
+    let a = generate(&from_json, &Options::default()).unwrap();
+    // The same fields through the API.
+    let mut api = unit_square(0.2);
+    api.set_background_mesh(background_of(&coarse));
+    api.set_spacing_raster(SpacingRaster {
+        origin: [0.0, 0.0],
+        cell_size: 0.5,
+        nx: 2,
+        ny: 2,
+        values: vec![f64::NAN, 0.03, f64::NAN, f64::NAN],
+    });
+    let b = generate(&api, &Options::default()).unwrap();
+    assert_eq!(a.nodes.len(), b.nodes.len());
+    assert_eq!(a.triangles, b.triangles);
+    // Finer where the raster's cell (1, 0) is (0.03 against the ramp's
+    // 0.06 to 0.1 there): more nodes than the background alone.
+    let mut only_background = unit_square(0.2);
+    only_background.set_background_mesh(background_of(&coarse));
+    let c = generate(&only_background, &Options::default()).unwrap();
+    assert!(a.nodes.len() > c.nodes.len() + 100);
+
+    // The CLI: the plain square with --background.
+    let plain = dir.path().join("plain.json");
+    std::fs::write(&plain, format!("{square}}}")).unwrap();
+    let out = dir.path().join("out.vtu");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_psmesh"))
+        .args(["mesh", plain.to_str().unwrap(), "--background"])
+        .arg(dir.path().join("background.vtu"))
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let written = psmesh::export::read_vtu_file(&out).unwrap();
+    assert_eq!(written.nodes.len(), c.nodes.len());
+    assert_eq!(written.triangles, c.triangles);
+    // A file that cannot be read: exit status 1, the file named.
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_psmesh"))
+        .args([
+            "mesh",
+            plain.to_str().unwrap(),
+            "--background",
+            "missing.vtu",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(1), "an unreadable background");
+    assert!(String::from_utf8_lossy(&run.stderr).contains("missing.vtu"));
+}

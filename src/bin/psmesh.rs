@@ -51,7 +51,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Mesh a geometry (psmesh-geometry JSON, version 1), write it and print a summary.
-    Mesh(MeshArgs),
+    Mesh(Box<MeshArgs>),
     /// Validate a geometry and print what it holds, without meshing.
     Check(CheckArgs),
     /// Print the counts and the quality of a mesh file (.vtu, .msh, .node).
@@ -101,6 +101,13 @@ struct MeshArgs {
     #[arg(long, value_name = "DEG", default_value_t = Options::default().min_angle, allow_negative_numbers = true)]
     min_angle: f64,
 
+    /// A background mesh for the spacing field: a mesh file psmesh wrote
+    /// (VTU, MSH or Triangle's .node/.ele) with the point array `spacing`;
+    /// its spacing, linear in its triangles, joins the geometry's by the
+    /// minimum (and replaces the geometry file's `spacing_fields`
+    /// background mesh).
+    #[arg(long, value_name = "MESH")]
+    background: Option<PathBuf>,
     /// Print the spacing field at the point X,Y (user coordinates and
     /// units) after meshing; may be repeated.
     #[arg(long, value_name = "X,Y", value_parser = parse_point, allow_negative_numbers = true)]
@@ -615,8 +622,31 @@ fn read_geometry(path: &Path) -> Result<Geometry, Failure> {
             e.utf8_error().valid_up_to()
         ))
     })?;
-    Geometry::from_json_str(&text)
-        .map_err(|e| Failure::InvalidInput(format!("invalid geometry {shown}: {e}")))
+    let mut geometry = Geometry::from_json_str(&text)
+        .map_err(|e| Failure::InvalidInput(format!("invalid geometry {shown}: {e}")))?;
+    // A background mesh file of `spacing_fields`, relative to the geometry.
+    if let Some(file) = &mut geometry.caller_fields.background_mesh_file {
+        if file.is_relative() {
+            if let Some(dir) = path.parent() {
+                *file = dir.join(&*file);
+            }
+        }
+    }
+    Ok(geometry)
+}
+
+/// Reads the background mesh of `--background` (or of the geometry's
+/// `spacing_fields`) into `geometry`: exit 1 when unreadable, 2 when invalid.
+fn read_background(geometry: &mut Geometry, flag: Option<&Path>) -> Result<(), Failure> {
+    if let Some(path) = flag {
+        geometry.caller_fields.background_mesh_file = Some(path.to_path_buf());
+    }
+    psmesh::export::read_background_mesh_file(geometry).map_err(|e| match e {
+        psmesh::GeometryError::Io { path, message } => {
+            Failure::Io(format!("cannot read background mesh {path}: {message}"))
+        }
+        other => Failure::InvalidInput(format!("invalid background mesh: {other}")),
+    })
 }
 
 /// A point `X,Y` of `--spacing-at`.
@@ -637,7 +667,8 @@ fn run_mesh(args: &MeshArgs, signals: &Signals) -> Result<(), Failure> {
     let write_options = args.write_options()?;
     let outputs = args.outputs()?;
     let started = Instant::now();
-    let geometry = read_geometry(&args.geometry)?;
+    let mut geometry = read_geometry(&args.geometry)?;
+    read_background(&mut geometry, args.background.as_deref())?;
     let seconds_reading = started.elapsed().as_secs_f64();
 
     // Fail before meshing, not after, when an output cannot be placed.
@@ -1009,7 +1040,8 @@ fn run_check(args: &CheckArgs) -> Result<(), Failure> {
             ShortFloat(args.spacing_factor)
         )));
     }
-    let geometry = read_geometry(&args.geometry)?;
+    let mut geometry = read_geometry(&args.geometry)?;
+    read_background(&mut geometry, None)?;
     let valid = geometry
         .validate()
         .map_err(|e| Failure::InvalidInput(format!("invalid geometry {shown}: {e}")))?;

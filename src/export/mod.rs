@@ -27,12 +27,14 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::mesh::Mesh;
 
+mod background;
 pub mod gmsh;
 pub mod modflow;
 pub mod svg;
 pub mod triangle;
 pub mod vtu;
 
+pub use background::{read_background_mesh, read_background_mesh_file};
 pub use gmsh::{read_msh, read_msh_file, write_msh, MshVersion};
 pub use modflow::{voronoi_dual, write_disv, DualGrid};
 pub use svg::{write_svg, SvgColoring};

@@ -355,7 +355,10 @@ pub unsafe extern "C" fn psm_geometry_validate(geometry: *const psm_geometry) ->
 /// `*out_geometry`; the caller frees it with `psm_geometry_free`.
 ///
 /// A file that cannot be read gives `PSM_IO`, text that is not the format
-/// gives `PSM_PARSE`. Point indices in the file are 0-based.
+/// gives `PSM_PARSE`. Point indices in the file are 0-based. A background
+/// mesh file named by the geometry's `spacing_fields` (relative to the
+/// geometry file) is read too: unreadable, `PSM_IO`; without its point
+/// array `spacing`, `PSM_INVALID_GEOMETRY`.
 ///
 /// # Safety
 /// `path` must be a NUL-terminated string; `out_geometry` must point to
@@ -369,7 +372,9 @@ pub unsafe extern "C" fn psm_geometry_read_json(
         // SAFETY: checked non-NULL; the caller guarantees NUL termination.
         let bytes = unsafe { CStr::from_ptr(path) }.to_bytes();
         let path = path_from_bytes(bytes)?;
-        let geometry = Geometry::from_json_file(&path)?;
+        let mut geometry = Geometry::from_json_file(&path)?;
+        // The background mesh file its `spacing_fields` name, if any.
+        crate::export::read_background_mesh_file(&mut geometry)?;
         let handle = Box::new(psm_geometry { inner: geometry });
         // SAFETY: checked non-NULL; the caller guarantees it is writable.
         unsafe { *out_geometry = Box::into_raw(handle) };

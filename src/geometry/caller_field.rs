@@ -136,6 +136,12 @@ pub struct CallerFields {
     pub function: Option<SpacingFunction>,
     /// A raster of spacings.
     pub raster: Option<Arc<SpacingRaster>>,
+    /// The background mesh file a JSON geometry names (`spacing_fields`,
+    /// relative to the geometry file when read from one): read into
+    /// `background_mesh` by `psmesh::export::read_background_mesh_file`
+    /// (the CLI and `psm_geometry_read_json` do), refused by validation
+    /// until then.
+    pub background_mesh_file: Option<std::path::PathBuf>,
 }
 
 impl CallerFields {
@@ -146,6 +152,15 @@ impl CallerFields {
 
     /// Every rule of the caller fields, each error naming the place.
     pub(crate) fn check(&self) -> Result<(), GeometryError> {
+        if let (Some(file), None) = (&self.background_mesh_file, &self.background_mesh) {
+            return Err(GeometryError::BackgroundMeshShape {
+                rule: format!(
+                    "the file {} is named but not read (read it with \
+                     psmesh::export::read_background_mesh_file)",
+                    file.display()
+                ),
+            });
+        }
         if let Some(mesh) = &self.background_mesh {
             check_background_mesh(mesh)?;
         }

@@ -11,7 +11,11 @@
 //! `add_*` helpers, so index errors read the same as for API users.
 
 use super::{Geometry, GeometryError};
+use std::path::PathBuf;
+
 use serde::Deserialize;
+
+use super::SpacingRaster;
 use serde_json::Value;
 
 const FORMAT: &str = "psmesh-geometry";
@@ -31,6 +35,30 @@ struct FileV1 {
     domains: Vec<DomainV1>,
     #[serde(default)]
     embedded: Option<EmbeddedV1>,
+    #[serde(default)]
+    spacing_fields: Option<SpacingFieldsV1>,
+}
+
+/// The caller's spacing fields: a background mesh file (a VTU psmesh wrote,
+/// with the point array `spacing`) and an inline raster.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SpacingFieldsV1 {
+    #[serde(default)]
+    background_mesh: Option<String>,
+    #[serde(default)]
+    raster: Option<RasterV1>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RasterV1 {
+    origin: [f64; 2],
+    cell_size: f64,
+    nx: usize,
+    ny: usize,
+    /// Row by row from the south; `null` for no constraint.
+    values: Vec<Option<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -129,6 +157,18 @@ pub(crate) fn parse(text: &str) -> Result<Geometry, GeometryError> {
             geometry.add_ring(domain.id, &ring.points, curved)?;
         }
     }
+    if let Some(fields) = file.spacing_fields {
+        geometry.caller_fields.background_mesh_file = fields.background_mesh.map(PathBuf::from);
+        if let Some(r) = fields.raster {
+            geometry.set_spacing_raster(SpacingRaster {
+                origin: r.origin,
+                cell_size: r.cell_size,
+                nx: r.nx,
+                ny: r.ny,
+                values: r.values.iter().map(|v| v.unwrap_or(f64::NAN)).collect(),
+            });
+        }
+    }
     if let Some(embedded) = file.embedded {
         for &point in &embedded.points {
             geometry.add_embedded_point(point)?;
@@ -145,7 +185,16 @@ pub(crate) fn read_file(path: &std::path::Path) -> Result<Geometry, GeometryErro
         path: path.display().to_string(),
         message: e.to_string(),
     })?;
-    parse(&text)
+    let mut geometry = parse(&text)?;
+    // A background mesh file is named relative to the geometry file.
+    if let Some(file) = &mut geometry.caller_fields.background_mesh_file {
+        if file.is_relative() {
+            if let Some(dir) = path.parent() {
+                *file = dir.join(&*file);
+            }
+        }
+    }
+    Ok(geometry)
 }
 
 #[cfg(test)]

@@ -30,6 +30,7 @@ fn one_ring(points: &[[f64; 3]], ring: &[u32]) -> Geometry {
             }],
         }],
         embedded: Embedded::default(),
+        ..Geometry::default()
     }
 }
 

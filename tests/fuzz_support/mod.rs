@@ -163,6 +163,7 @@ pub fn outcome_word(result: &Result<Mesh, MeshError>) -> String {
         }
         Err(MeshError::InvalidOption { name, .. }) => format!("invalid option {name}"),
         Err(MeshError::CoincidentNodes { .. }) => "coincident nodes".into(),
+        Err(MeshError::InvalidSpacingFunction { .. }) => "invalid spacing function".into(),
         Err(MeshError::LimitReached { stage, .. }) => format!("limit reached in {stage}"),
         Err(MeshError::Internal { stage, .. }) => format!("INTERNAL in {stage}"),
     }
