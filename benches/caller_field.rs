@@ -4,7 +4,7 @@
 //! triangles with the geometry's field alone, then the same job with that
 //! mesh (about 1,000,000 triangles, its `spacing` per node) as the
 //! background mesh; medians of `PSMESH_BENCH_REPEATS` (5) runs each and
-//! their ratio (the bar: at most 1.5). It asserts nothing.
+//! their ratio (the bar: at most 1.5), as a table. It asserts nothing.
 //!
 //! `cargo bench --bench caller_field`; `PSMESH_BENCH_TRIANGLES=200000`
 //! picks another size.
@@ -69,11 +69,15 @@ fn main() {
     }
     let (a, c) = (median(alone), median(caller));
     println!(
-        "background mesh of {} triangles, {} nodes",
-        first.triangles.len(),
-        first.nodes.len()
+        "| background mesh triangles | triangles, geometry's field alone | time (s) | \
+         triangles, with the background mesh | time (s) | ratio |"
     );
-    println!("geometry's field alone: {} triangles, {a:.3} s", counts.0);
-    println!("with the background mesh: {} triangles, {c:.3} s", counts.1);
-    println!("ratio {:.3} (medians of {repeats})", c / a);
+    println!("| --- | --- | --- | --- | --- | --- |");
+    println!(
+        "| {} | {} | {a:.3} | {} | {c:.3} | {:.3} |",
+        first.triangles.len(),
+        counts.0,
+        counts.1,
+        c / a
+    );
 }
