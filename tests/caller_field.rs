@@ -471,3 +471,30 @@ fn json_spacing_fields_and_the_cli_background_flag() {
     assert_eq!(run.status.code(), Some(1), "an unreadable background");
     assert!(String::from_utf8_lossy(&run.stderr).contains("missing.vtu"));
 }
+
+/// The raster's interpolation: a cell's value at its centre, bilinear
+/// between centres, constant beyond the outer centres, the valid cells
+/// only next to a NaN, nothing outside the grid.
+#[test]
+fn raster_values_are_bilinear_between_cell_centres() {
+    let raster = SpacingRaster {
+        origin: [10.0, 20.0],
+        cell_size: 2.0,
+        nx: 3,
+        ny: 2,
+        values: vec![1.0, 2.0, 3.0, 4.0, f64::NAN, 6.0],
+    };
+    // Centres at x = 11, 13, 15 and y = 21, 23.
+    assert_eq!(raster.value_at(11.0, 21.0), Some(1.0));
+    assert_eq!(raster.value_at(13.0, 21.0), Some(2.0));
+    assert_eq!(raster.value_at(12.0, 21.0), Some(1.5));
+    assert_eq!(raster.value_at(10.0, 20.0), Some(1.0)); // beyond the outer centres
+    assert_eq!(raster.value_at(16.0, 21.0), Some(3.0));
+    // Next to the NaN cell (1, 1): the valid ones, weights rescaled.
+    let v = raster.value_at(12.0, 22.0).unwrap();
+    let expected = (0.25 * 1.0 + 0.25 * 2.0 + 0.25 * 4.0) / 0.75;
+    assert!((v - expected).abs() < 1e-12, "{v} against {expected}");
+    assert_eq!(raster.value_at(13.0, 23.0), None); // only the NaN centre weighs
+    assert_eq!(raster.value_at(9.9, 21.0), None);
+    assert_eq!(raster.value_at(11.0, 24.1), None);
+}
