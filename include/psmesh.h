@@ -519,9 +519,8 @@ enum psm_status psm_geometry_set_background_mesh(struct psm_geometry *geometry,
 /**
  * Sets the geometry's spacing function (replacing an earlier one): the
  * wanted spacing at (x, y) is `function(x, y, user)`. psmesh calls it only
- * from the thread that calls `psm_generate` (or `psm_generate_domains`),
- * during that call, a bounded number of times, at the nodes of its
- * background triangulation; never from a worker thread, never after the
+ * from the thread that calls `psm_generate`, during that call, a bounded
+ * number of times, at the nodes of its background triangulation; never from a worker thread, never after the
  * call returns. A value that is not positive and finite stops that call
  * with `PSM_INVALID_GEOMETRY` and a message naming x, y and the value (no
  * mesh is made). `user` may be NULL; it and the function must stay valid
@@ -1110,7 +1109,10 @@ enum psm_status psm_geometry_validate(const struct psm_geometry *geometry);
  * `*out_geometry`; the caller frees it with `psm_geometry_free`.
  *
  * A file that cannot be read gives `PSM_IO`, text that is not the format
- * gives `PSM_PARSE`. Point indices in the file are 0-based.
+ * gives `PSM_PARSE`. Point indices in the file are 0-based. A background
+ * mesh file named by the geometry's `spacing_fields` (relative to the
+ * geometry file) is read too: unreadable, `PSM_IO`; without its point
+ * array `spacing`, `PSM_INVALID_GEOMETRY`.
  *
  * # Safety
  * `path` must be a NUL-terminated string; `out_geometry` must point to

@@ -16,9 +16,9 @@ use crate::geometry::{BackgroundMesh, CallerFields, SpacingFunction, SpacingRast
 pub type psm_spacing_function = Option<unsafe extern "C" fn(f64, f64, *mut c_void) -> f64>;
 
 /// The C function and its user pointer. psmesh calls it only from the
-/// thread that calls `psm_generate` (or `psm_generate_domains`), during the
-/// call: the spacing field is built on that thread before any worker
-/// thread starts, so the pointers never go to another thread in use.
+/// thread that calls `psm_generate`, during the call: the spacing field is
+/// built on that thread before any worker thread starts, so the pointers
+/// never go to another thread in use.
 struct CFunction {
     function: unsafe extern "C" fn(f64, f64, *mut c_void) -> f64,
     user: *mut c_void,
@@ -113,9 +113,8 @@ pub unsafe extern "C" fn psm_geometry_set_background_mesh(
 
 /// Sets the geometry's spacing function (replacing an earlier one): the
 /// wanted spacing at (x, y) is `function(x, y, user)`. psmesh calls it only
-/// from the thread that calls `psm_generate` (or `psm_generate_domains`),
-/// during that call, a bounded number of times, at the nodes of its
-/// background triangulation; never from a worker thread, never after the
+/// from the thread that calls `psm_generate`, during that call, a bounded
+/// number of times, at the nodes of its background triangulation; never from a worker thread, never after the
 /// call returns. A value that is not positive and finite stops that call
 /// with `PSM_INVALID_GEOMETRY` and a message naming x, y and the value (no
 /// mesh is made). `user` may be NULL; it and the function must stay valid
