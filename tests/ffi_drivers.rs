@@ -1144,6 +1144,11 @@ fn valgrind_c_adapt_shared() {
 }
 
 #[test]
+fn asan_c_adapt_static() {
+    run_c_driver_under_asan("adapt");
+}
+
+#[test]
 fn fortran_adapt_static() {
     run_fortran_program("adapt", &[], Linkage::Static);
 }
