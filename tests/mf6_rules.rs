@@ -9,7 +9,7 @@ mod mf6_support;
 
 use mf6_support::{parse_disv, relative_errors, thiem, thiem_disk, thiem_drawdown, Disv, RADIUS};
 use psmesh::export::{voronoi_dual, write_to, Format, WriteOptions};
-use psmesh::{InteriorMethod, Mesh, Options};
+use psmesh::{Mesh, Options};
 
 fn disv_of(mesh: &Mesh, format: Format) -> Disv {
     let mut bytes = Vec::new();
@@ -45,10 +45,34 @@ fn mesh_area(mesh: &Mesh) -> f64 {
         .sum()
 }
 
+/// True when `point` is inside cell `c` or one of its vertices (a boundary
+/// node is a vertex of its dual cell): the crossing number of a ray to +x.
+fn contains(disv: &Disv, c: usize, point: [f64; 2]) -> bool {
+    let list = &disv.cells[c];
+    let mut inside = false;
+    for k in 0..list.len() {
+        let (p, q) = (
+            disv.vertices[list[k]],
+            disv.vertices[list[(k + 1) % list.len()]],
+        );
+        if p == point {
+            return true;
+        }
+        if (p[1] > point[1]) != (q[1] > point[1]) {
+            let x = p[0] + (point[1] - p[1]) / (q[1] - p[1]) * (q[0] - p[0]);
+            if x > point[0] {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
 /// Each neighbouring pair shares one edge (but the `bent` faces the dual
 /// reported); the faces MODFLOW 6 sees cover every cell edge but the mesh's
 /// perimeter (so each face is the whole shared boundary: nothing of it is
-/// left out); areas are positive and sum to the mesh's.
+/// left out); areas are positive and sum to the mesh's; each cell contains
+/// its centre.
 fn check_faces(case: &str, what: &str, mesh: &Mesh, disv: &Disv, bent: usize) {
     let faces = disv.faces();
     let more = faces.iter().filter(|f| f.shared_edges > 1).count();
@@ -66,6 +90,11 @@ fn check_faces(case: &str, what: &str, mesh: &Mesh, disv: &Disv, bent: usize) {
             total_edges += (q[0] - p[0]).hypot(q[1] - p[1]);
         }
         assert!(disv.area(c) > 0.0, "{case} ({what}): cell {c} area");
+        assert!(
+            contains(disv, c, disv.centres[c]),
+            "{case} ({what}): cell {c} does not contain its centre {:?}",
+            disv.centres[c]
+        );
     }
     let widths: f64 = faces.iter().map(|f| f.hwva).sum();
     let boundary = perimeter(mesh);
@@ -88,30 +117,18 @@ fn check_faces(case: &str, what: &str, mesh: &Mesh, disv: &Disv, bent: usize) {
     );
 }
 
+/// Every shared geometry, the extreme-ratio cases included, meshed with the
+/// default options (what a user gets): no face of the dual stays bent, and
+/// no pair of cells, dual or triangle, shares more than one edge.
 #[test]
 fn every_face_is_one_edge_on_every_shared_geometry() {
     for case in common::shared_case_names() {
         let geometry = common::shared_case(&case);
-        // The extreme-ratio cases are meshed with the direct method, which
-        // keeps them fast; the others with the default.
-        let options = if case.starts_with("ratio_") {
-            Options {
-                method: InteriorMethod::Direct,
-                ..Options::default()
-            }
-        } else {
-            Options::default()
-        };
+        let options = Options::default();
         let started = std::time::Instant::now();
         let mesh = psmesh::generate(&geometry, &options).unwrap_or_else(|e| panic!("{case}: {e}"));
         let bent = voronoi_dual(&mesh).expect("dual").bent_faces;
-        // A sliver of the direct method (ratio_holes: an angle of 165
-        // degrees) can leave one face bent, reported as such; the default
-        // method's meshes leave none.
-        if !case.starts_with("ratio_") {
-            assert_eq!(bent, 0, "{case}: bent faces");
-        }
-        assert!(bent <= 2, "{case}: {bent} bent faces");
+        assert_eq!(bent, 0, "{case}: bent faces");
         check_faces(
             &case,
             "Voronoi dual",
