@@ -143,6 +143,23 @@ int main(int argc, char **argv) {
         snprintf(path, sizeof path, "%s/layers.disv", dir);
         CHECK_STATUS(psm_mesh_write(mesh, path, PSM_FORMAT_DISV_VORONOI, write_options), PSM_OK);
         CHECK(starts_with(dir, "layers.disv", "# MODFLOW 6 DISV"));
+        /* Domain 1's own elevations: TOP and BOTM per cell. */
+        const double domain_bottoms[3] = {-8.0, -15.0, -30.0};
+        CHECK_STATUS(psm_write_options_set_domain_layers(write_options, 1, 2.0, domain_bottoms, 3), PSM_OK);
+        snprintf(path, sizeof path, "%s/domains.disv", dir);
+        CHECK_STATUS(psm_mesh_write(mesh, path, PSM_FORMAT_DISV, write_options), PSM_OK);
+        CHECK(starts_with(dir, "domains.disv", "# MODFLOW 6 DISV"));
+        CHECK_STATUS(psm_write_options_set_domain_layers(write_options, 1, 2.0, domain_bottoms, 2), PSM_INVALID_ARGUMENT);
+        CHECK_MESSAGE_HAS("domain 1");
+        CHECK_STATUS(psm_write_options_set_domain_layers(write_options, 1, -9.0, domain_bottoms, 3), PSM_INVALID_ARGUMENT);
+        CHECK_MESSAGE_HAS("layer 1");
+        CHECK_STATUS(psm_write_options_set_domain_layers(write_options, 1, 2.0, NULL, 3), PSM_NULL_ARGUMENT);
+        CHECK_STATUS(psm_write_options_set_domain_layers(write_options, 77, 2.0, domain_bottoms, 3), PSM_OK);
+        snprintf(path, sizeof path, "%s/unknown.disv", dir);
+        CHECK_STATUS(psm_mesh_write(mesh, path, PSM_FORMAT_DISV, write_options), PSM_INVALID_ARGUMENT);
+        CHECK_MESSAGE_HAS("domain 77");
+        CHECK_STATUS(psm_write_options_set_domain_layers(write_options, 77, 0.0, NULL, 0), PSM_OK);
+        CHECK_STATUS(psm_write_options_set_domain_layers(write_options, 1, 0.0, NULL, 0), PSM_OK);
         const double rising[2] = {-10.0, -5.0};
         CHECK_STATUS(psm_write_options_set_layers(write_options, 0.0, rising, 2), PSM_INVALID_ARGUMENT);
         CHECK_MESSAGE_HAS("layer 2");
@@ -151,7 +168,7 @@ int main(int argc, char **argv) {
         CHECK_STATUS(psm_write_options_set_active_domains(write_options, NULL, 0), PSM_OK);
         CHECK_STATUS(psm_write_options_set_layers(write_options, 12.5, NULL, 0), PSM_OK);
     }
-    CHECK(entries(dir) == 10 + 1 + 4 + 1 + 1 + 1);
+    CHECK(entries(dir) == 10 + 1 + 4 + 1 + 1 + 1 + 1);
 
     /* Refused option values leave the options as they were. */
     CHECK_STATUS(psm_write_options_set_vtu_encoding(write_options, 9), PSM_INVALID_ARGUMENT);
@@ -179,7 +196,7 @@ int main(int argc, char **argv) {
     CHECK_STATUS(psm_mesh_write(mesh, path, PSM_FORMAT_VTU, write_options), PSM_IO);
     CHECK_MESSAGE_HAS("missing/mesh.vtu");
     CHECK_MESSAGE_HAS("No such file or directory");
-    CHECK(entries(dir) == 18); /* nothing new: no partial or temporary file */
+    CHECK(entries(dir) == 19); /* nothing new: no partial or temporary file */
     CHECK_STATUS(psm_write_options_new(NULL), PSM_NULL_ARGUMENT);
     CHECK_STATUS(psm_write_options_set_vtu_quality(NULL, 1), PSM_NULL_ARGUMENT);
 

@@ -1650,10 +1650,15 @@ contains
   !> DISV layers: layer_botm(k), the bottom of layer k top down, with top
   !> and without botm (NLAY = size(layer_botm)); active_domains, the domain
   !> ids whose cells get IDOMAIN 1 (the others 0).
+  !> DISV elevations by domain (all three or none): domain_ids(j) gets the
+  !> top domain_top(j) and the layer bottoms domain_botm(:, j), top down
+  !> (size(domain_botm, 1) = NLAY), instead of top and botm / layer_botm; a
+  !> Voronoi cell on an interface takes the lowest domain id's elevations.
   !> The file appears complete or not at all. An unwritable path gives
   !> ierr = PSM_IO and psm_last_error() names the path and the reason.
   subroutine psm_mesh_write(mesh, path, format, ierr, top, botm, vtu_encoding, quality, &
-       boundary_lines, index_base, svg_coloring, layer_botm, active_domains)
+       boundary_lines, index_base, svg_coloring, layer_botm, active_domains, &
+       domain_ids, domain_top, domain_botm)
     type(psm_mesh_t), intent(in) :: mesh
     character(len=*), intent(in) :: path
     integer, intent(in) :: format
@@ -1663,7 +1668,20 @@ contains
     logical, intent(in), optional :: quality, boundary_lines
     real(c_double), intent(in), optional :: layer_botm(:)
     integer, intent(in), optional :: active_domains(:)
+    integer, intent(in), optional :: domain_ids(:)
+    real(c_double), intent(in), optional :: domain_top(:), domain_botm(:, :)
+    integer :: j
     interface
+       function c_psm_write_options_set_domain_layers(options, domain, top, botm, count) &
+            bind(C, name="psm_write_options_set_domain_layers") result(status)
+         import :: c_ptr, c_int, c_int32_t, c_double, c_size_t
+         type(c_ptr), value :: options
+         integer(c_int32_t), value :: domain
+         real(c_double), value :: top
+         real(c_double), intent(in) :: botm(*)
+         integer(c_size_t), value :: count
+         integer(c_int) :: status
+       end function c_psm_write_options_set_domain_layers
        function c_psm_write_options_set_layers(options, top, botm, count) &
             bind(C, name="psm_write_options_set_layers") result(status)
          import :: c_ptr, c_int, c_double, c_size_t
@@ -1753,9 +1771,21 @@ contains
        ierr = PSM_INVALID_ARGUMENT
        return
     end if
+    if ((present(domain_ids) .neqv. present(domain_top)) &
+         .or. (present(domain_ids) .neqv. present(domain_botm))) then
+       ierr = PSM_INVALID_ARGUMENT
+       return
+    end if
+    if (present(domain_ids)) then
+       if (size(domain_top) /= size(domain_ids) .or. size(domain_botm, 2) /= size(domain_ids)) then
+          ierr = PSM_INVALID_ARGUMENT
+          return
+       end if
+    end if
     ierr = PSM_OK
     if (present(top) .or. present(vtu_encoding) .or. present(quality) .or. present(index_base) &
-         .or. present(boundary_lines) .or. present(svg_coloring) .or. present(active_domains)) then
+         .or. present(boundary_lines) .or. present(svg_coloring) .or. present(active_domains) &
+         .or. present(domain_ids)) then
        ierr = int(c_psm_write_options_new(options))
        if (ierr == PSM_OK .and. present(layer_botm)) then
           ierr = int(c_psm_write_options_set_layers(options, top, layer_botm, &
@@ -1766,6 +1796,14 @@ contains
        if (ierr == PSM_OK .and. present(active_domains)) then
           ierr = int(c_psm_write_options_set_active_domains(options, &
                int(active_domains, c_int32_t), int(size(active_domains), c_size_t)))
+       end if
+       if (present(domain_ids)) then
+          do j = 1, size(domain_ids)
+             if (ierr /= PSM_OK) exit
+             ierr = int(c_psm_write_options_set_domain_layers(options, &
+                  int(domain_ids(j), c_int32_t), domain_top(j), domain_botm(:, j), &
+                  int(size(domain_botm, 1), c_size_t)))
+          end do
        end if
        if (ierr == PSM_OK .and. present(vtu_encoding)) &
             ierr = int(c_psm_write_options_set_vtu_encoding(options, int(vtu_encoding, c_int32_t)))

@@ -1598,6 +1598,32 @@ enum psm_status psm_write_options_set_active_domains(struct psm_write_options *o
                                                      size_t count);
 
 /**
+ * Sets the DISV elevations of one domain's cells: `top`, the top of
+ * layer 1, and `botm`, the bottom of each of `count` layers, top down
+ * (finite, each below the one above, the first below `top`; `count` must
+ * be the grid's number of layers, so set the layers first with
+ * `psm_write_options_set_layer` or `_set_layers`). These override the
+ * options' constant elevations for the cells of domain `domain`; TOP and
+ * BOTM are then written per cell. A triangle cell belongs to its domain; a
+ * Voronoi cell to the lowest domain id among its node's triangles (a node
+ * on an interface takes the lower domain's elevations). Setting a domain
+ * again replaces its elevations; `count` 0 removes them (`botm` may then
+ * be NULL). A broken rule gives `PSM_INVALID_ARGUMENT` naming the domain
+ * and the layer, and the options are unchanged; a domain that is not in
+ * the mesh makes `psm_mesh_write` fail with `PSM_INVALID_ARGUMENT`
+ * naming it.
+ *
+ * # Safety
+ * `options` must be a live handle; `botm` must be NULL (with `count` 0) or
+ * point to `count` doubles, read during the call only.
+ */
+enum psm_status psm_write_options_set_domain_layers(struct psm_write_options *options,
+                                                    int32_t domain,
+                                                    double top,
+                                                    const double *botm,
+                                                    size_t count);
+
+/**
  * Sets what the SVG colours show: `PSM_SVG_COLOR_DOMAIN` (the default) or
  * `PSM_SVG_COLOR_QUALITY`; another value gives `PSM_INVALID_ARGUMENT`.
  *

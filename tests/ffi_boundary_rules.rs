@@ -12,6 +12,7 @@ const OPTIONAL_POINTERS: &[(&str, &str)] = &[
     ("psm_options_set_domains", "ids"),
     ("psm_write_options_set_layers", "botm"),
     ("psm_write_options_set_active_domains", "ids"),
+    ("psm_write_options_set_domain_layers", "botm"),
 ];
 
 struct ExternFn {

@@ -76,6 +76,28 @@ program write_mesh
   end do
   close (unit)
   call expect(found .and. exists, 'layers.disv has NLAY 3 and IDOMAIN LAYERED')
+  ! Domain 1's own elevations: TOP and BOTM written per cell.
+  call psm_mesh_write(mesh, trim(dir) // '/domains.disv', PSM_FORMAT_DISV, ierr, &
+       top=0.0_c_double, layer_botm=[-10.0_c_double, -15.0_c_double, -25.0_c_double], &
+       domain_ids=[1], domain_top=[2.5_c_double], &
+       domain_botm=reshape([-8.0_c_double, -15.0_c_double, -30.0_c_double], [3, 1]))
+  call expect(ierr == PSM_OK .and. file_exists('domains.disv'), 'write domains.disv')
+  found = .false.
+  open (newunit=unit, file=trim(dir) // '/domains.disv', status='old', action='read', iostat=status)
+  call expect(status == 0, 'open domains.disv')
+  do
+     read (unit, '(a)', iostat=status) line
+     if (status /= 0) exit
+     if (index(line, ' 2.5 2.5 ') > 0) found = .true.
+  end do
+  close (unit)
+  call expect(found, 'domains.disv has domain 1''s top 2.5 per cell')
+  call psm_mesh_write(mesh, trim(dir) // '/h.disv', PSM_FORMAT_DISV, ierr, &
+       top=0.0_c_double, layer_botm=[-10.0_c_double, -15.0_c_double, -25.0_c_double], &
+       domain_ids=[1], domain_top=[-9.0_c_double], &
+       domain_botm=reshape([-8.0_c_double, -15.0_c_double, -30.0_c_double], [3, 1]))
+  call expect(ierr == PSM_INVALID_ARGUMENT .and. index(psm_last_error(), 'domain 1') > 0, &
+       'a domain bottom above its top is refused, naming the domain')
   call psm_mesh_write(mesh, trim(dir) // '/h.disv', PSM_FORMAT_DISV, ierr, &
        top=0.0_c_double, layer_botm=[-10.0_c_double, -5.0_c_double])
   call expect(ierr == PSM_INVALID_ARGUMENT, 'a layer bottom above the one over it is refused')

@@ -30,8 +30,8 @@ use std::time::{Duration, Instant};
 use clap::{Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use psmesh::export::{
-    read_file, write_file_cancellable, ExportError, Format, ShortFloat, SvgColoring, VtuEncoding,
-    WriteOptions,
+    read_file, write_file_cancellable, DomainElevations, ExportError, Format, ShortFloat,
+    SvgColoring, VtuEncoding, WriteOptions,
 };
 use psmesh::geometry::EdgeKind;
 use psmesh::quality::{mesh_quality, quality_summaries, MeshQuality, QualitySummary};
@@ -51,7 +51,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Mesh a geometry (psmesh-geometry JSON, version 1), write it and print a summary.
-    Mesh(MeshArgs),
+    Mesh(Box<MeshArgs>),
     /// Validate a geometry and print what it holds, without meshing.
     Check(CheckArgs),
     /// Print the counts and the quality of a mesh file (.vtu, .msh, .node).
@@ -179,19 +179,17 @@ struct MeshArgs {
     )]
     index_base: i64,
 
-    /// Top elevation of the DISV layer.
-    #[arg(long, value_name = "Z", default_value_t = WriteOptions::default().top, allow_negative_numbers = true)]
-    top: f64,
+    /// Top elevation of the DISV grid: Z for every cell, or ID:Z for the cells of
+    /// domain ID (repeat the option for each domain; default 1).
+    #[arg(long, value_name = "Z|ID:Z", allow_hyphen_values = true)]
+    top: Vec<String>,
 
-    /// Bottom elevation of each DISV layer, top down (below --top, each below the one above).
-    #[arg(
-        long,
-        value_name = "Z,...",
-        value_delimiter = ',',
-        default_value = "0",
-        allow_hyphen_values = true
-    )]
-    botm: Vec<f64>,
+    /// Bottom elevation of each DISV layer, top down (below --top, each below the one above):
+    /// Z1,Z2,... for every cell, or ID:Z1,Z2,... for the cells of domain ID (one per layer;
+    /// repeat the option for each domain; default 0). A Voronoi cell on an interface takes the
+    /// elevations of the lowest domain id around its node.
+    #[arg(long, value_name = "Z,...|ID:Z,...", allow_hyphen_values = true)]
+    botm: Vec<String>,
 
     /// Number of DISV layers (as many --botm values; default: their count).
     #[arg(long, value_name = "N")]
@@ -405,11 +403,12 @@ impl MeshArgs {
                 self.index_base
             )));
         }
+        let elevations = self.elevations()?;
         if let Some(layers) = self.layers {
-            if layers != self.botm.len() {
+            if layers != elevations.botm.len() {
                 return Err(Failure::InvalidInput(format!(
                     "invalid option --layers {layers}: --botm gives {} bottom elevation(s), one per layer is needed",
-                    self.botm.len()
+                    elevations.botm.len()
                 )));
             }
         }
@@ -423,10 +422,10 @@ impl MeshArgs {
             quality: self.quality_arrays,
             boundary_lines: !self.no_boundary_lines,
             index_base: self.index_base as u32,
-            top: self.top,
-            botm: self.botm.first().copied().unwrap_or(0.0),
-            layer_botm: if self.botm.len() > 1 {
-                self.botm.clone()
+            top: elevations.top,
+            botm: elevations.botm.first().copied().unwrap_or(0.0),
+            layer_botm: if elevations.botm.len() > 1 {
+                elevations.botm.clone()
             } else {
                 Vec::new()
             },
@@ -435,11 +434,109 @@ impl MeshArgs {
                 ColorArg::Domain => SvgColoring::Domain,
                 ColorArg::Quality => SvgColoring::Quality,
             },
+            domain_elevations: elevations.domains,
         };
         options
             .validate()
             .map_err(|e| Failure::InvalidInput(format!("invalid option: {e}")))?;
         Ok(options)
+    }
+
+    /// The DISV elevations of `--top` and `--botm`: the constants (top 1 and
+    /// one bottom 0 when not given) and the domains' own. A domain given only
+    /// a top or only bottoms takes the rest from the constants.
+    fn elevations(&self) -> Result<Elevations, Failure> {
+        let bad = |flag: &str, value: &str, rule: &str| {
+            Failure::InvalidInput(format!("invalid option --{flag} {value}: {rule}"))
+        };
+        let number = |flag: &str, whole: &str, text: &str| -> Result<f64, Failure> {
+            text.trim()
+                .parse::<f64>()
+                .map_err(|_| bad(flag, whole, &format!("`{}` is not a number", text.trim())))
+        };
+        // "ID:rest" -> (Some(ID), rest); a plain value -> (None, value).
+        let split = |flag: &str, value: &str| -> Result<(Option<i32>, String), Failure> {
+            match value.split_once(':') {
+                Some((id, rest)) => id
+                    .trim()
+                    .parse::<i32>()
+                    .map(|id| (Some(id), rest.to_owned()))
+                    .map_err(|_| {
+                        bad(
+                            flag,
+                            value,
+                            &format!("domain id `{}` is not an integer", id.trim()),
+                        )
+                    }),
+                None => Ok((None, value.to_owned())),
+            }
+        };
+        let mut top = None;
+        let mut botm = Vec::new();
+        let mut domain_top: Vec<(i32, f64)> = Vec::new();
+        let mut domain_botm: Vec<(i32, Vec<f64>)> = Vec::new();
+        for value in &self.top {
+            let (id, rest) = split("top", value)?;
+            let z = number("top", value, &rest)?;
+            match id {
+                None if top.is_some() => {
+                    return Err(bad("top", value, "the top of every cell is given twice"))
+                }
+                None => top = Some(z),
+                Some(id) if domain_top.iter().any(|&(d, _)| d == id) => {
+                    return Err(bad(
+                        "top",
+                        value,
+                        &format!("the top of domain {id} is given twice"),
+                    ))
+                }
+                Some(id) => domain_top.push((id, z)),
+            }
+        }
+        for value in &self.botm {
+            let (id, rest) = split("botm", value)?;
+            let list = rest
+                .split(',')
+                .map(|z| number("botm", value, z))
+                .collect::<Result<Vec<f64>, Failure>>()?;
+            match id {
+                None => botm.extend(list),
+                Some(id) if domain_botm.iter().any(|(d, _)| *d == id) => {
+                    return Err(bad(
+                        "botm",
+                        value,
+                        &format!("the bottoms of domain {id} are given twice"),
+                    ))
+                }
+                Some(id) => domain_botm.push((id, list)),
+            }
+        }
+        let top = top.unwrap_or(WriteOptions::default().top);
+        if botm.is_empty() {
+            botm.push(WriteOptions::default().botm);
+        }
+        let mut ids: Vec<i32> = domain_top
+            .iter()
+            .map(|&(d, _)| d)
+            .chain(domain_botm.iter().map(|(d, _)| *d))
+            .collect();
+        ids.sort_unstable();
+        ids.dedup();
+        let domains = ids
+            .into_iter()
+            .map(|domain| DomainElevations {
+                domain,
+                top: domain_top
+                    .iter()
+                    .find(|&&(d, _)| d == domain)
+                    .map_or(top, |&(_, z)| z),
+                botm: domain_botm
+                    .iter()
+                    .find(|(d, _)| *d == domain)
+                    .map_or_else(|| botm.clone(), |(_, list)| list.clone()),
+            })
+            .collect();
+        Ok(Elevations { top, botm, domains })
     }
 
     /// Each output with its format: `--format`, else the extension.
@@ -465,6 +562,16 @@ impl MeshArgs {
             })
             .collect()
     }
+}
+
+/// The DISV elevations of the command line (`--top`, `--botm`).
+struct Elevations {
+    /// Top of every cell not in a listed domain.
+    top: f64,
+    /// Bottom of each layer of those cells, top down.
+    botm: Vec<f64>,
+    /// The listed domains' own elevations.
+    domains: Vec<DomainElevations>,
 }
 
 /// Why the program stops; decides the exit status.

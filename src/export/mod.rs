@@ -134,6 +134,26 @@ pub struct WriteOptions {
     pub active_domains: Vec<i32>,
     /// What the SVG picture's colours show. Default: [`SvgColoring::Domain`].
     pub svg_coloring: SvgColoring,
+    /// DISV elevations of single domains, overriding `top` and
+    /// `botm`/`layer_botm` for the cells of each listed domain (at most one
+    /// entry per domain, each with one bottom per layer). A cell belongs to
+    /// one domain: a triangle to its own, a Voronoi cell to the lowest id of
+    /// its node's triangles (a node on an interface takes the lower domain's
+    /// elevations). With an entry, TOP and BOTM are written per cell
+    /// (INTERNAL) instead of CONSTANT. Default: empty.
+    pub domain_elevations: Vec<DomainElevations>,
+}
+
+/// The DISV elevations of one domain's cells ([`WriteOptions::domain_elevations`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DomainElevations {
+    /// The domain id.
+    pub domain: i32,
+    /// Elevation of the top of layer 1.
+    pub top: f64,
+    /// Bottom elevation of each layer, top down: as many as the grid's
+    /// layers, each below the one above, the first below `top`.
+    pub botm: Vec<f64>,
 }
 
 impl Default for WriteOptions {
@@ -148,6 +168,7 @@ impl Default for WriteOptions {
             layer_botm: Vec::new(),
             active_domains: Vec::new(),
             svg_coloring: SvgColoring::Domain,
+            domain_elevations: Vec::new(),
         }
     }
 }
@@ -181,6 +202,52 @@ impl WriteOptions {
                 )));
             }
             above = bottom;
+        }
+        self.validate_domain_elevations()
+    }
+
+    /// The number of DISV layers: `layer_botm`'s count, or 1.
+    pub fn layer_count(&self) -> usize {
+        self.layer_botm.len().max(1)
+    }
+
+    fn validate_domain_elevations(&self) -> Result<(), ExportError> {
+        let layers = self.layer_count();
+        for (k, entry) in self.domain_elevations.iter().enumerate() {
+            let domain = entry.domain;
+            if self.domain_elevations[..k]
+                .iter()
+                .any(|e| e.domain == domain)
+            {
+                return Err(ExportError::InvalidOption(format!(
+                    "DISV elevations of domain {domain} are given twice"
+                )));
+            }
+            if entry.botm.len() != layers {
+                return Err(ExportError::InvalidOption(format!(
+                    "DISV elevations of domain {domain} give {} layer bottom(s), the grid has {layers} layer(s)",
+                    entry.botm.len()
+                )));
+            }
+            if !entry.top.is_finite() {
+                return Err(ExportError::InvalidOption(format!(
+                    "DISV top {} of domain {domain} must be finite",
+                    ShortFloat(entry.top)
+                )));
+            }
+            let mut above = entry.top;
+            for (layer, &bottom) in entry.botm.iter().enumerate() {
+                if !(bottom.is_finite() && bottom < above) {
+                    return Err(ExportError::InvalidOption(format!(
+                        "DISV layer {} bottom {} of domain {domain} must be finite and below {} (the {} above it)",
+                        layer + 1,
+                        ShortFloat(bottom),
+                        ShortFloat(above),
+                        if layer == 0 { "domain's top" } else { "domain's bottom of the layer" }
+                    )));
+                }
+                above = bottom;
+            }
         }
         Ok(())
     }

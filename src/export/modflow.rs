@@ -13,6 +13,9 @@
 //!     CONSTANT <WriteOptions::top>
 //!   BOTM LAYERED
 //!     CONSTANT <WriteOptions::botm, or each of layer_botm>
+//!                                  (with WriteOptions::domain_elevations, TOP
+//!                                   and each layer's BOTM are INTERNAL, one
+//!                                   value per cell, from the cell's domain)
 //!   IDOMAIN LAYERED                (with WriteOptions::active_domains)
 //!     INTERNAL
 //!       1 0 1 ...                  (per layer, one value per cell)
@@ -475,6 +478,7 @@ fn write_header<W: Write>(
     vertices: usize,
     options: &WriteOptions,
     active: Option<&[bool]>,
+    elevations: Option<&CellElevations>,
 ) -> std::io::Result<()> {
     writeln!(
         w,
@@ -492,13 +496,23 @@ fn write_header<W: Write>(
         "BEGIN DIMENSIONS\n  NLAY {}\n  NCPL {cells}\n  NVERT {vertices}\nEND DIMENSIONS\n",
         bottoms.len()
     )?;
-    writeln!(
-        w,
-        "BEGIN GRIDDATA\n  TOP\n    CONSTANT {}\n  BOTM LAYERED",
-        Float(options.top)
-    )?;
-    for &bottom in bottoms {
-        writeln!(w, "    CONSTANT {}", Float(bottom))?;
+    if let Some(elevations) = elevations {
+        writeln!(w, "BEGIN GRIDDATA\n  TOP\n    INTERNAL")?;
+        write_values(w, &elevations.top)?;
+        writeln!(w, "  BOTM LAYERED")?;
+        for layer in &elevations.botm {
+            writeln!(w, "    INTERNAL")?;
+            write_values(w, layer)?;
+        }
+    } else {
+        writeln!(
+            w,
+            "BEGIN GRIDDATA\n  TOP\n    CONSTANT {}\n  BOTM LAYERED",
+            Float(options.top)
+        )?;
+        for &bottom in bottoms {
+            writeln!(w, "    CONSTANT {}", Float(bottom))?;
+        }
     }
     if let Some(active) = active {
         writeln!(w, "  IDOMAIN LAYERED")?;
@@ -514,6 +528,73 @@ fn write_header<W: Write>(
         }
     }
     writeln!(w, "END GRIDDATA\n")
+}
+
+/// One INTERNAL array's values, ten to a line.
+fn write_values<W: Write>(w: &mut W, values: &[f64]) -> std::io::Result<()> {
+    for chunk in values.chunks(10) {
+        write!(w, "     ")?;
+        for &v in chunk {
+            write!(w, " {}", Float(v))?;
+        }
+        writeln!(w)?;
+    }
+    Ok(())
+}
+
+/// Each cell's DISV elevations when [`WriteOptions::domain_elevations`] is set.
+struct CellElevations {
+    /// Top of layer 1, per cell.
+    top: Vec<f64>,
+    /// Bottom of each layer, per layer and cell.
+    botm: Vec<Vec<f64>>,
+}
+
+/// The elevations of each cell from its domain (`cell_domain`, one id per
+/// cell): the domain's entry of [`WriteOptions::domain_elevations`], or the
+/// options' constants for a domain not listed. Every listed id must be a
+/// domain of some cell. None without per-domain elevations.
+fn cell_elevations(
+    cell_domain: &[i32],
+    options: &WriteOptions,
+) -> Result<Option<CellElevations>, ExportError> {
+    if options.domain_elevations.is_empty() {
+        return Ok(None);
+    }
+    for entry in &options.domain_elevations {
+        if !cell_domain.contains(&entry.domain) {
+            return Err(ExportError::InvalidOption(format!(
+                "DISV elevations are given for domain {}, which is no domain of the grid",
+                entry.domain
+            )));
+        }
+    }
+    let default_botm: Vec<f64> = if options.layer_botm.is_empty() {
+        vec![options.botm]
+    } else {
+        options.layer_botm.clone()
+    };
+    let of = |domain: i32| {
+        options
+            .domain_elevations
+            .iter()
+            .find(|e| e.domain == domain)
+            .map_or((options.top, default_botm.as_slice()), |e| {
+                (e.top, e.botm.as_slice())
+            })
+    };
+    let mut elevations = CellElevations {
+        top: Vec::with_capacity(cell_domain.len()),
+        botm: vec![Vec::with_capacity(cell_domain.len()); default_botm.len()],
+    };
+    for &domain in cell_domain {
+        let (top, botm) = of(domain);
+        elevations.top.push(top);
+        for (layer, &bottom) in elevations.botm.iter_mut().zip(botm) {
+            layer.push(bottom);
+        }
+    }
+    Ok(Some(elevations))
 }
 
 /// Which cells are active, one flag per cell, when
@@ -554,6 +635,7 @@ pub(crate) fn write_triangle_cells<W: Write>(
         mesh.triangle_domain.iter().map(std::slice::from_ref),
         options,
     )?;
+    let elevations = cell_elevations(&mesh.triangle_domain, options)?;
     write_header(
         w,
         "one cell per triangle, centre = centroid",
@@ -561,6 +643,7 @@ pub(crate) fn write_triangle_cells<W: Write>(
         mesh.nodes.len(),
         options,
         active.as_deref(),
+        elevations.as_ref(),
     )?;
     writeln!(w, "BEGIN VERTICES")?;
     for (i, &[x, y]) in mesh.nodes.iter().enumerate() {
@@ -626,6 +709,27 @@ fn write_disv_grid<W: Write>(
     } else {
         active_cells(grid.cell_domains.iter(), options)?
     };
+    let elevations = if options.domain_elevations.is_empty() {
+        None
+    } else {
+        // The lowest of each cell's domains (they are ascending).
+        let cell_domain: Option<Vec<i32>> = (grid.cell_domains.len() == grid.cells.len())
+            .then(|| {
+                grid.cell_domains
+                    .iter()
+                    .map(|d| d.first().copied())
+                    .collect()
+            })
+            .flatten();
+        let Some(cell_domain) = cell_domain else {
+            return Err(ExportError::InvalidOption(format!(
+                "DISV elevations by domain need every cell's domain: the grid has {} domain lists for {} cells",
+                grid.cell_domains.len(),
+                grid.cells.len()
+            )));
+        };
+        cell_elevations(&cell_domain, options)?
+    };
     write_header(
         w,
         "one cell per node (Voronoi dual), centre = node",
@@ -633,6 +737,7 @@ fn write_disv_grid<W: Write>(
         grid.vertices.len(),
         options,
         active.as_deref(),
+        elevations.as_ref(),
     )?;
     writeln!(w, "BEGIN VERTICES")?;
     for (i, &[x, y]) in grid.vertices.iter().enumerate() {

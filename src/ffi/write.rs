@@ -8,7 +8,9 @@ use std::path::PathBuf;
 
 use super::boundary::{ffi_boundary, psm_status, Failure};
 use super::mesh::psm_mesh;
-use crate::export::{write_file, ExportError, Format, SvgColoring, VtuEncoding, WriteOptions};
+use crate::export::{
+    write_file, DomainElevations, ExportError, Format, SvgColoring, VtuEncoding, WriteOptions,
+};
 
 /// `psm_mesh_write` format: from the file name's extension (`.vtu`, `.msh`
 /// = MSH 4.1, `.node` = Triangle, `.disv` = one cell per triangle, `.svg`).
@@ -302,6 +304,58 @@ pub unsafe extern "C" fn psm_write_options_set_active_domains(
         unsafe {
             update(options, |o| {
                 o.active_domains = list;
+                Ok(())
+            })
+        }
+    })
+}
+
+/// Sets the DISV elevations of one domain's cells: `top`, the top of
+/// layer 1, and `botm`, the bottom of each of `count` layers, top down
+/// (finite, each below the one above, the first below `top`; `count` must
+/// be the grid's number of layers, so set the layers first with
+/// `psm_write_options_set_layer` or `_set_layers`). These override the
+/// options' constant elevations for the cells of domain `domain`; TOP and
+/// BOTM are then written per cell. A triangle cell belongs to its domain; a
+/// Voronoi cell to the lowest domain id among its node's triangles (a node
+/// on an interface takes the lower domain's elevations). Setting a domain
+/// again replaces its elevations; `count` 0 removes them (`botm` may then
+/// be NULL). A broken rule gives `PSM_INVALID_ARGUMENT` naming the domain
+/// and the layer, and the options are unchanged; a domain that is not in
+/// the mesh makes `psm_mesh_write` fail with `PSM_INVALID_ARGUMENT`
+/// naming it.
+///
+/// # Safety
+/// `options` must be a live handle; `botm` must be NULL (with `count` 0) or
+/// point to `count` doubles, read during the call only.
+#[no_mangle]
+pub unsafe extern "C" fn psm_write_options_set_domain_layers(
+    options: *mut psm_write_options,
+    domain: i32,
+    top: f64,
+    botm: *const f64,
+    count: usize,
+) -> psm_status {
+    ffi_boundary!("psm_write_options_set_domain_layers", [options], {
+        let bottoms = if count == 0 {
+            None
+        } else if botm.is_null() {
+            return Err(Failure::new(
+                psm_status::PSM_NULL_ARGUMENT,
+                format!("argument `botm` is NULL with count {count}"),
+            ));
+        } else {
+            // SAFETY: non-NULL; the caller guarantees `count` readable elements.
+            Some(unsafe { std::slice::from_raw_parts(botm, count) }.to_vec())
+        };
+        // SAFETY: checked non-NULL; the caller guarantees a live handle.
+        unsafe {
+            update(options, |o| {
+                o.domain_elevations.retain(|e| e.domain != domain);
+                if let Some(botm) = bottoms {
+                    o.domain_elevations
+                        .push(DomainElevations { domain, top, botm });
+                }
                 Ok(())
             })
         }
