@@ -290,3 +290,104 @@ fn disv_layers_and_idomain_follow_the_domains() {
     let error = write_to(mesh, &mut Vec::new(), Format::Disv, &rising).unwrap_err();
     assert!(error.to_string().contains("layer 2"), "{error}");
 }
+
+/// Per-domain elevations reach every cell: a triangle takes its domain's, a
+/// Voronoi cell its node's lowest domain id's (found here from the
+/// triangles, not from the dual); unlisted domains keep the constants.
+#[test]
+fn disv_elevations_follow_each_cells_domain() {
+    use psmesh::export::DomainElevations;
+    let mesh = mesh("nested_three.json");
+    let options = WriteOptions {
+        top: 5.0,
+        layer_botm: vec![-1.0, -2.5],
+        domain_elevations: vec![
+            DomainElevations {
+                domain: 3,
+                top: 7.25,
+                botm: vec![2.0, -4.0],
+            },
+            DomainElevations {
+                domain: 2,
+                top: 6.0,
+                botm: vec![0.5, -3.0],
+            },
+        ],
+        ..WriteOptions::default()
+    };
+    let of = |domain: i32| match domain {
+        2 => (6.0, [0.5, -3.0]),
+        3 => (7.25, [2.0, -4.0]),
+        _ => (5.0, [-1.0, -2.5]),
+    };
+    let mut lowest = vec![i32::MAX; mesh.nodes.len()];
+    for (t, &d) in mesh.triangles.iter().zip(&mesh.triangle_domain) {
+        for &v in t {
+            lowest[v as usize] = lowest[v as usize].min(d);
+        }
+    }
+    for format in [Format::Disv, Format::DisvVoronoi] {
+        let mut bytes = Vec::new();
+        write_to(mesh, &mut bytes, format, &options).unwrap();
+        let text = String::from_utf8(bytes).unwrap();
+        assert!(text.contains("  TOP\n    INTERNAL\n"), "{format:?}");
+        let disv = mf6_support::parse_disv(&text);
+        let domains: &[i32] = if format == Format::Disv {
+            &mesh.triangle_domain
+        } else {
+            &lowest
+        };
+        assert_eq!(disv.top.len(), domains.len());
+        let mut seen = [0usize; 4];
+        for (c, &d) in domains.iter().enumerate() {
+            let (top, botm) = of(d);
+            assert_eq!(disv.top[c], top, "{format:?}: cell {c} of domain {d}");
+            assert_eq!(
+                [disv.botm[0][c], disv.botm[1][c]],
+                botm,
+                "{format:?}: cell {c} of domain {d}"
+            );
+            seen[d as usize] += 1;
+        }
+        assert!(seen[1..].iter().all(|&n| n > 0), "{format:?}: {seen:?}");
+    }
+
+    // Refused: a bottom above the domain's top, the wrong layer count, a
+    // domain given twice, a domain that is not in the mesh.
+    let with = |entries: Vec<DomainElevations>| WriteOptions {
+        layer_botm: vec![-1.0, -2.5],
+        domain_elevations: entries,
+        ..WriteOptions::default()
+    };
+    let entry = |domain: i32, top: f64, botm: Vec<f64>| DomainElevations { domain, top, botm };
+    for (options, named) in [
+        (
+            with(vec![entry(2, 0.0, vec![-1.0, 0.5])]),
+            "layer 2 bottom 0.5 of domain 2",
+        ),
+        (
+            with(vec![entry(3, 0.0, vec![1.0, -2.0])]),
+            "layer 1 bottom 1 of domain 3",
+        ),
+        (
+            with(vec![entry(2, 0.0, vec![-1.0])]),
+            "domain 2 give 1 layer bottom(s), the grid has 2",
+        ),
+        (
+            with(vec![
+                entry(2, 0.0, vec![-1.0, -2.0]),
+                entry(2, 0.0, vec![-1.0, -2.0]),
+            ]),
+            "domain 2 are given twice",
+        ),
+        (
+            with(vec![entry(42, 0.0, vec![-1.0, -2.0])]),
+            "domain 42, which is no domain",
+        ),
+    ] {
+        for format in [Format::Disv, Format::DisvVoronoi] {
+            let error = write_to(mesh, &mut Vec::new(), format, &options).unwrap_err();
+            assert!(error.to_string().contains(named), "{format:?}: {error}");
+        }
+    }
+}

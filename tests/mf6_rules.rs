@@ -215,3 +215,72 @@ fn layered_thiem_disk_on_the_dual() {
         );
     }
 }
+
+/// The layered test on a disk of two domains whose elevations differ (domain
+/// 2 the same thickness, [`mf6_support::DOMAIN_2_OFFSET`] lower): each cell
+/// gets its domain's TOP and BOTM (a cell on the interface domain 1's), the
+/// faces follow MODFLOW 6's rule, and the drawdown is Hunt and Scott's.
+#[test]
+fn layered_thiem_disk_with_elevations_by_domain() {
+    use mf6_support::{
+        layered_drawdown, layered_exact, thiem_disk_two_domains, two_domain_elevations,
+        DOMAIN_2_OFFSET, LAYER_BOTM,
+    };
+    let mesh = common::mesh_default(&thiem_disk_two_domains());
+    let grid = voronoi_dual(&mesh).expect("dual");
+    assert_eq!(grid.bent_faces, 0);
+    let mut bytes = Vec::new();
+    write_to(
+        &mesh,
+        &mut bytes,
+        Format::DisvVoronoi,
+        &two_domain_elevations(),
+    )
+    .expect("write");
+    let disv = parse_disv(&String::from_utf8(bytes).expect("UTF-8"));
+    check_faces("two-domain disk", "Voronoi dual", &mesh, &disv, 0);
+    assert_eq!(disv.nlay, 3);
+    // A node's domains, from its triangles; only domain 2 lowers the cell.
+    let mut domains = vec![Vec::new(); mesh.nodes.len()];
+    for (t, &d) in mesh.triangles.iter().zip(&mesh.triangle_domain) {
+        for &v in t {
+            domains[v as usize].push(d);
+        }
+    }
+    let mut lowered = 0;
+    for (c, list) in domains.iter().enumerate() {
+        let offset = if list.iter().all(|&d| d == 2) {
+            lowered += 1;
+            DOMAIN_2_OFFSET
+        } else {
+            0.0
+        };
+        assert_eq!(disv.top[c], -offset, "cell {c} ({list:?}): top");
+        for (layer, bottom) in LAYER_BOTM.iter().enumerate() {
+            assert_eq!(
+                disv.botm[layer][c],
+                bottom - offset,
+                "cell {c} ({list:?}): layer {} bottom",
+                layer + 1
+            );
+        }
+    }
+    assert!(
+        lowered > 500 && lowered < disv.cells.len() - 500,
+        "{lowered} of {} cells in domain 2",
+        disv.cells.len()
+    );
+    let drawdown = layered_drawdown(&disv);
+    for (layer, name) in [(0, "upper aquifer"), (2, "lower aquifer (pumped)")] {
+        let (max, mean, count) =
+            relative_errors(&disv.centres, &drawdown[layer], |r| layered_exact(layer, r));
+        println!(
+            "three layers, two domains 3 m apart, Voronoi dual, MODFLOW 6's rule, {name}: {} cells, max relative drawdown error {:.3} %, mean {:.3} %",
+            disv.cells.len(),
+            100.0 * max,
+            100.0 * mean
+        );
+        assert!(count > 1000);
+        assert!(max <= 0.005, "{name}: max relative error {max}");
+    }
+}

@@ -128,3 +128,43 @@ fn modflow_6_on_the_layered_thiem_disk() {
         assert!(max <= 0.005, "{name}: {max}");
     }
 }
+
+#[test]
+fn modflow_6_on_the_layered_thiem_disk_with_elevations_by_domain() {
+    use mf6_support::{thiem_disk_two_domains, two_domain_elevations};
+    let Ok(mf6) = std::env::var("MF6") else {
+        eprintln!(
+            "\n*** mf6_run: MF6 is not set, so MODFLOW 6 was NOT run on the layered Thiem test \
+             with elevations by domain. ***\n"
+        );
+        return;
+    };
+    let mesh = common::mesh_default(&thiem_disk_two_domains());
+    let mut bytes = Vec::new();
+    write_to(
+        &mesh,
+        &mut bytes,
+        Format::DisvVoronoi,
+        &two_domain_elevations(),
+    )
+    .expect("write");
+    let text = String::from_utf8(bytes).expect("UTF-8");
+    assert!(text.contains("  TOP\n    INTERNAL\n"), "TOP per cell");
+    let dir = tempfile::tempdir().expect("temp dir");
+    write_mf6_layered(dir.path(), &text);
+    run_mf6(&mf6, dir.path());
+    let disv = parse_disv(&text);
+    let heads = read_heads(&dir.path().join("model.hds"));
+    assert_eq!(heads.len(), 3, "three layers of heads");
+    for (layer, name) in [(0, "upper aquifer"), (2, "lower aquifer (pumped)")] {
+        let drawdown: Vec<f64> = heads[layer].iter().map(|h| -h).collect();
+        let (max, mean, _) = relative_errors(&disv.centres, &drawdown, |r| layered_exact(layer, r));
+        println!(
+            "MODFLOW 6, three layers, two domains 3 m apart, Voronoi dual, {name}: {} cells, max relative drawdown error {:.3} %, mean {:.3} %",
+            disv.cells.len(),
+            100.0 * max,
+            100.0 * mean
+        );
+        assert!(max <= 0.005, "{name}: {max}");
+    }
+}

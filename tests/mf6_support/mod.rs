@@ -48,6 +48,59 @@ pub fn thiem_disk() -> Geometry {
     geometry
 }
 
+/// Radius of the inner domain of [`thiem_disk_two_domains`] (m).
+pub const INNER_RADIUS: f64 = 400.0;
+/// How far domain 2's elevations of [`two_domain_elevations`] lie below
+/// domain 1's (m): the layers keep their thickness, so the flow is the
+/// one-domain model's.
+pub const DOMAIN_2_OFFSET: f64 = 3.0;
+
+/// The Thiem disk split by a curved interface at [`INNER_RADIUS`]: domain 1
+/// the inner disk with the well, domain 2 the ring around it.
+pub fn thiem_disk_two_domains() -> Geometry {
+    let mut geometry = Geometry::new();
+    let circle = |geometry: &mut Geometry, radius: f64, count: u32, spacing: f64| -> Vec<u32> {
+        (0..count)
+            .map(|k| {
+                let angle = 2.0 * std::f64::consts::PI * f64::from(k) / f64::from(count);
+                geometry.add_point(radius * angle.cos(), radius * angle.sin(), spacing)
+            })
+            .collect()
+    };
+    let outer = circle(&mut geometry, RADIUS, 64, 60.0);
+    let inner = circle(&mut geometry, INNER_RADIUS, 48, 25.0);
+    let well = geometry.add_point(0.0, 0.0, 10.0);
+    geometry.add_domain(1).expect("domain 1");
+    geometry.add_domain(2).expect("domain 2");
+    geometry
+        .add_ring(1, &inner, Some(&vec![true; inner.len()]))
+        .expect("inner ring");
+    geometry
+        .add_ring(2, &outer, Some(&vec![true; outer.len()]))
+        .expect("outer ring");
+    let reversed: Vec<u32> = inner.iter().rev().copied().collect();
+    geometry
+        .add_ring(2, &reversed, Some(&vec![true; reversed.len()]))
+        .expect("interface seen from domain 2");
+    geometry.add_embedded_point(well).expect("well");
+    geometry
+}
+
+/// The layered test's elevations ([`LAYER_BOTM`], top 0) for domain 1, the
+/// same [`DOMAIN_2_OFFSET`] lower for domain 2.
+pub fn two_domain_elevations() -> psmesh::export::WriteOptions {
+    psmesh::export::WriteOptions {
+        top: 0.0,
+        layer_botm: LAYER_BOTM.to_vec(),
+        domain_elevations: vec![psmesh::export::DomainElevations {
+            domain: 2,
+            top: -DOMAIN_2_OFFSET,
+            botm: LAYER_BOTM.iter().map(|b| b - DOMAIN_2_OFFSET).collect(),
+        }],
+        ..psmesh::export::WriteOptions::default()
+    }
+}
+
 /// A DISV file read back: what MODFLOW 6 reads of it.
 #[derive(Debug, Clone)]
 pub struct Disv {
