@@ -571,11 +571,44 @@ fn disv_layers_and_idomain_reach_the_file() {
         "domain 1 inactive, 2 and 3 active"
     );
 
+    // Domain 2's own elevations: TOP and BOTM per cell, domain 2's cells lower.
+    let run = psmesh(&[
+        "mesh",
+        nested,
+        "-o",
+        path_str(&path),
+        "--voronoi",
+        "--top",
+        "0",
+        "--botm",
+        "-10,-15,-25.5",
+        "--top",
+        "2:-3",
+        "--botm",
+        "2:-13,-18,-28.5",
+    ]);
+    assert!(run.status.success(), "stderr: {}", text(&run.stderr));
+    let disv = std::fs::read_to_string(&path).unwrap();
+    assert!(disv.contains("NLAY 3\n"), "{disv:.400}");
+    assert!(disv.contains("  TOP\n    INTERNAL\n"), "{disv:.400}");
+    let top = &disv[disv.find("  TOP\n").unwrap()..disv.find("  BOTM").unwrap()];
+    assert!(top.contains(" 0 ") && top.contains(" -3 "), "{top:.400}");
+    let botm = &disv[disv.find("  BOTM").unwrap()..disv.find("END GRIDDATA").unwrap()];
+    assert!(
+        botm.contains(" -28.5") && botm.contains(" -25.5") && !botm.contains("CONSTANT"),
+        "{botm:.400}"
+    );
+
     // One --botm per layer; an unknown domain; rising bottoms: exit 2, naming the option.
     for (args, named) in [
         (vec!["--layers", "2", "--botm", "-1"], "--layers 2"),
         (vec!["--idomain", "9"], "active domain 9"),
         (vec!["--botm", "-1,0"], "layer 2"),
+        (vec!["--botm", "2:-1,-2"], "domain 2 give 2 layer bottom(s)"),
+        (vec!["--top", "2:-5"], "layer 1 bottom 0 of domain 2"),
+        (vec!["--top", "2:1", "--top", "2:3"], "--top 2:3"),
+        (vec!["--botm", "x:-1"], "--botm x:-1"),
+        (vec!["--botm", "7:-1"], "domain 7, which is no domain"),
     ] {
         let mut all = vec!["mesh", nested, "-o", path_str(&path)];
         all.extend(args);

@@ -1,6 +1,7 @@
 //! Other programs read psmesh's files: meshio (VTU, MSH 4.1, MSH 2.2), the
 //! gmsh Python API (MSH 4.1, 2.2) and FloPy (MODFLOW 6 DISV, per triangle and
-//! Voronoi dual, one layer and three with IDOMAIN), on three shared cases, aquifer_utm at UTM coordinates
+//! Voronoi dual, one layer, three with IDOMAIN, three with one domain's own
+//! elevations), on three shared cases, aquifer_utm at UTM coordinates
 //! among them. The checks are the Python scripts in tests/python; a missing
 //! Python package fails these tests (./run-tests.sh installs them).
 
@@ -8,7 +9,9 @@ mod common;
 mod export_support;
 
 use export_support::{boundary_area, domain_counts, mesh, python, CASES};
-use psmesh::export::{voronoi_dual, write_file, Format, VtuEncoding, WriteOptions};
+use psmesh::export::{
+    voronoi_dual, write_file, DomainElevations, Format, VtuEncoding, WriteOptions,
+};
 
 fn written(
     case: &str,
@@ -79,7 +82,9 @@ fn meshio_and_gmsh_read_msh_41_and_22() {
 }
 
 /// psmesh's own cells for the FloPy check: `nlay N active K`, then each
-/// cell's area and centre (shortest round-trip form).
+/// cell's area, centre, top and layer bottoms (shortest round-trip form).
+/// The elevations come from the options by the cell's domain, found from
+/// the triangles (a Voronoi cell: the lowest id among its node's).
 fn expected_cells(
     mesh: &psmesh::Mesh,
     format: Format,
@@ -127,22 +132,54 @@ fn expected_cells(
             .unzip()
     };
     let nlay = options.layer_botm.len().max(1);
+    let cell_domain: Vec<i32> = if format == Format::DisvVoronoi {
+        let mut lowest = vec![i32::MAX; mesh.nodes.len()];
+        for (t, &d) in mesh.triangles.iter().zip(&mesh.triangle_domain) {
+            for &v in t {
+                lowest[v as usize] = lowest[v as usize].min(d);
+            }
+        }
+        lowest
+    } else {
+        mesh.triangle_domain.clone()
+    };
+    let elevations = |domain: i32| -> Vec<f64> {
+        match options
+            .domain_elevations
+            .iter()
+            .find(|e| e.domain == domain)
+        {
+            Some(e) => std::iter::once(e.top)
+                .chain(e.botm.iter().copied())
+                .collect(),
+            None if options.layer_botm.is_empty() => vec![options.top, options.botm],
+            None => std::iter::once(options.top)
+                .chain(options.layer_botm.iter().copied())
+                .collect(),
+        }
+    };
     let active = if options.active_domains.is_empty() {
         -1
     } else {
         active.iter().filter(|&&a| a).count() as i64
     };
     let mut text = format!("nlay {nlay} active {active}\n");
-    for (area, [x, y]) in cells {
-        text.push_str(&format!("{area:?} {x:?} {y:?}\n"));
+    for ((area, [x, y]), &domain) in cells.into_iter().zip(&cell_domain) {
+        text.push_str(&format!("{area:?} {x:?} {y:?}"));
+        for z in elevations(domain) {
+            text.push_str(&format!(" {z:?}"));
+        }
+        text.push('\n');
     }
     std::fs::write(path, text).expect("expected cells");
     path.to_str().expect("UTF-8 temp path").to_owned()
 }
 
 /// FloPy loads every DISV variant psmesh writes (one cell per triangle and
-/// the Voronoi dual; one layer, and three layers with an IDOMAIN) into a
-/// VertexGrid whose layers, IDOMAIN, cell areas and centres are psmesh's.
+/// the Voronoi dual; one layer, three layers with an IDOMAIN, and three
+/// layers with one domain's own elevations, on nested_three) into a
+/// VertexGrid whose layers,
+/// IDOMAIN, cell areas, centres, tops and bottoms are psmesh's.
 #[test]
 fn flopy_cells_agree_with_psmesh_in_every_disv_variant() {
     for case in CASES {
@@ -162,8 +199,22 @@ fn flopy_cells_agree_with_psmesh_in_every_disv_variant() {
                 active_domains: vec![domain],
                 ..WriteOptions::default()
             },
+            WriteOptions {
+                top: 0.0,
+                layer_botm: vec![-10.0, -15.0, -25.0],
+                domain_elevations: vec![DomainElevations {
+                    domain,
+                    top: 2.5,
+                    botm: vec![-8.25, -17.0, -30.5],
+                }],
+                ..WriteOptions::default()
+            },
         ];
         for (k, options) in variants.iter().enumerate() {
+            // Elevations by domain on the multi-domain case only (FloPy is slow to load).
+            if !options.domain_elevations.is_empty() && case != "nested_three.json" {
+                continue;
+            }
             for format in [Format::Disv, Format::DisvVoronoi] {
                 let path = written(
                     case,

@@ -10,8 +10,9 @@ lies inside its cell or on its boundary.
 
 EXPECTED (written by the Rust test from psmesh's own grid): a first line
 `nlay N active K` (K the active cells of each layer, -1 without IDOMAIN),
-then one line `area xc yc` per cell. FloPy's layer count and IDOMAIN must
-match; each cell's area (from FloPy's vertices, and FloPy's own
+then one line `area xc yc top botm1 botm2 ...` per cell. FloPy's layer
+count, IDOMAIN, and each cell's top and bottoms must match exactly; each
+cell's area (from FloPy's vertices, and FloPy's own
 `VertexGrid.area` within the rounding of its shoelace sum on absolute
 coordinates) and centre must agree with psmesh's to 1e-12 relative.
 """
@@ -82,7 +83,7 @@ def check(path, cells, area, expected_path):
             twice += ax * by - bx * ay
         cell_area = -0.5 * twice
         if expected is not None:
-            want_area, want_x, want_y = expected[c]
+            want_area, want_x, want_y = expected[c][:3]
             if abs(cell_area - want_area) > 1e-12 * want_area:
                 fail(f"{path}: cell {c + 1}: area {cell_area!r} from FloPy's vertices, psmesh's {want_area!r}")
             # FloPy's own shoelace sums products of absolute coordinates: its rounding.
@@ -113,6 +114,16 @@ def check(path, cells, area, expected_path):
     if expected is not None:
         if grid.nlay != expected_nlay:
             fail(f"{path}: FloPy found {grid.nlay} layers, psmesh wrote {expected_nlay}")
+        top, botm = grid.top, grid.botm
+        for c in range(grid.ncpl):
+            want = expected[c][3:]
+            if len(want) != 1 + grid.nlay:
+                fail(f"{path}: cell {c + 1}: {len(want)} expected elevations for {grid.nlay} layers")
+            if float(top[c]) != want[0]:
+                fail(f"{path}: cell {c + 1}: FloPy's top {float(top[c])!r}, psmesh wrote {want[0]!r}")
+            for layer in range(grid.nlay):
+                if float(botm[layer][c]) != want[1 + layer]:
+                    fail(f"{path}: cell {c + 1}: FloPy's layer {layer + 1} bottom {float(botm[layer][c])!r}, psmesh wrote {want[1 + layer]!r}")
         if expected_active >= 0:
             idomain = grid.idomain
             for layer in range(grid.nlay):
