@@ -55,6 +55,11 @@ fn newest_source_time(dir: &Path) -> SystemTime {
             .flatten()
         {
             let path = entry.path();
+            // The command-line program (src/bin) is not part of the libraries:
+            // a change there leaves them as they are.
+            if path.is_dir() && path.file_name() == Some(std::ffi::OsStr::new("bin")) {
+                continue;
+            }
             if path.is_dir() {
                 pending.push(path);
             } else if let Ok(modified) = entry.metadata().and_then(|m| m.modified()) {
