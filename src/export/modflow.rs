@@ -78,8 +78,10 @@ pub struct DualGrid {
     /// project's shared cases; a few on slivers of 165 degrees and more.
     pub bent_faces: usize,
     /// Each cell's domains: the ids of its node's triangles, ascending (what
-    /// [`WriteOptions::active_domains`] is matched against). May be empty for
-    /// a grid built by hand, which then takes no IDOMAIN.
+    /// [`WriteOptions::active_domains`] is matched against; the first, the
+    /// lowest, picks the cell's [`WriteOptions::domain_elevations`]). May be
+    /// empty for a grid built by hand, which then takes no IDOMAIN and no
+    /// elevations by domain.
     pub cell_domains: Vec<Vec<i32>>,
 }
 
