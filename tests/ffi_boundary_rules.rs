@@ -13,6 +13,7 @@ const OPTIONAL_POINTERS: &[(&str, &str)] = &[
     ("psm_write_options_set_layers", "botm"),
     ("psm_write_options_set_active_domains", "ids"),
     ("psm_geometry_set_spacing_function", "user"),
+    ("psm_write_options_set_domain_layers", "botm"),
 ];
 
 struct ExternFn {
