@@ -219,6 +219,13 @@ typedef struct psm_options psm_options;
 typedef struct psm_write_options psm_write_options;
 
 /**
+ * A spacing function: the wanted spacing at (`x`, `y`), `user` the pointer
+ * given to `psm_geometry_set_spacing_function`. It must return a positive
+ * finite value.
+ */
+typedef double (*psm_spacing_function)(double, double, void*);
+
+/**
  * The figures of one meshing run: counts per stage and stage times.
  * Plain data (C struct, Fortran `bind(C)` derived type), filled by
  * `psm_mesh_report`; counts are >= 0, times in seconds of wall-clock time.
@@ -482,6 +489,76 @@ typedef struct psm_quality_summary {
 #ifdef __cplusplus
 extern "C" {
 #endif /* __cplusplus */
+
+/**
+ * Sets the geometry's background mesh (replacing an earlier one): the
+ * wanted spacing `spacing[k]` at node k (`xy[2k]`, `xy[2k+1]`), linear
+ * inside each of the `triangle_count` triangles (`triangles[3t..3t+3]`,
+ * 0-based node indices, counter-clockwise). Points outside it keep the
+ * geometry's own spacing. The arrays stay owned by the caller and are
+ * copied during the call.
+ *
+ * A negative node index gives `PSM_INVALID_INDEX`; a node index out of
+ * range, an inverted or flat triangle, a node whose spacing is not
+ * positive and finite or whose coordinates are not finite give
+ * `PSM_INVALID_GEOMETRY`, each naming the triangle or node. On failure the
+ * geometry is left unchanged.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `xy` must point to `2 * node_count`
+ * doubles, `spacing` to `node_count` doubles and `triangles` to
+ * `3 * triangle_count` `int32_t`.
+ */
+enum psm_status psm_geometry_set_background_mesh(struct psm_geometry *geometry,
+                                                 const double *xy,
+                                                 const double *spacing,
+                                                 size_t node_count,
+                                                 const int32_t *triangles,
+                                                 size_t triangle_count);
+
+/**
+ * Sets the geometry's spacing function (replacing an earlier one): the
+ * wanted spacing at (x, y) is `function(x, y, user)`. psmesh calls it only
+ * from the thread that calls `psm_generate`, during that call, a bounded
+ * number of times, at the nodes of its background triangulation; never from a worker thread, never after the
+ * call returns. A value that is not positive and finite stops that call
+ * with `PSM_INVALID_GEOMETRY` and a message naming x, y and the value (no
+ * mesh is made). `user` may be NULL; it and the function must stay valid
+ * while the geometry is meshed.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `function` must be NULL (refused with
+ * `PSM_NULL_ARGUMENT`) or a function safe to call with `user`.
+ */
+enum psm_status psm_geometry_set_spacing_function(struct psm_geometry *geometry,
+                                                  psm_spacing_function function,
+                                                  void *user);
+
+/**
+ * Sets the geometry's spacing raster (replacing an earlier one): `nx` x
+ * `ny` square cells of side `cell_size` from the lower-left corner
+ * (`x0`, `y0`); `values[j * nx + i]` is the wanted spacing at the centre
+ * of cell (i, j), row j = 0 the lowest (south) row; NaN is "no
+ * constraint". Bilinear between the centres, constant beyond the outer
+ * centres, no constraint outside the grid. The array stays owned by the
+ * caller and is copied during the call.
+ *
+ * A cell size that is not positive and finite, a zero `nx` or `ny`, a
+ * value that is neither NaN nor positive and finite (naming its column
+ * and row) or a raster with no valid cell give `PSM_INVALID_GEOMETRY`; on
+ * failure the geometry is left unchanged.
+ *
+ * # Safety
+ * `geometry` must be a live handle; `values` must point to `nx * ny`
+ * doubles.
+ */
+enum psm_status psm_geometry_set_spacing_raster(struct psm_geometry *geometry,
+                                                double x0,
+                                                double y0,
+                                                double cell_size,
+                                                size_t nx,
+                                                size_t ny,
+                                                const double *values);
 
 /**
  * Sets the degree of the interpolating B-splines of curved segments, in
@@ -1032,7 +1109,10 @@ enum psm_status psm_geometry_validate(const struct psm_geometry *geometry);
  * `*out_geometry`; the caller frees it with `psm_geometry_free`.
  *
  * A file that cannot be read gives `PSM_IO`, text that is not the format
- * gives `PSM_PARSE`. Point indices in the file are 0-based.
+ * gives `PSM_PARSE`. Point indices in the file are 0-based. A background
+ * mesh file named by the geometry's `spacing_fields` (relative to the
+ * geometry file) is read too: unreadable, `PSM_IO`; without its point
+ * array `spacing`, `PSM_INVALID_GEOMETRY`.
  *
  * # Safety
  * `path` must be a NUL-terminated string; `out_geometry` must point to
@@ -1596,6 +1676,32 @@ enum psm_status psm_write_options_set_layers(struct psm_write_options *options,
 enum psm_status psm_write_options_set_active_domains(struct psm_write_options *options,
                                                      const int32_t *ids,
                                                      size_t count);
+
+/**
+ * Sets the DISV elevations of one domain's cells: `top`, the top of
+ * layer 1, and `botm`, the bottom of each of `count` layers, top down
+ * (finite, each below the one above, the first below `top`; `count` must
+ * be the grid's number of layers, so set the layers first with
+ * `psm_write_options_set_layer` or `_set_layers`). These override the
+ * options' constant elevations for the cells of domain `domain`; TOP and
+ * BOTM are then written per cell. A triangle cell belongs to its domain; a
+ * Voronoi cell to the lowest domain id among its node's triangles (a node
+ * on an interface takes the lower domain's elevations). Setting a domain
+ * again replaces its elevations; `count` 0 removes them (`botm` may then
+ * be NULL). A broken rule gives `PSM_INVALID_ARGUMENT` naming the domain
+ * and the layer, and the options are unchanged; a domain that is not in
+ * the mesh makes `psm_mesh_write` fail with `PSM_INVALID_ARGUMENT`
+ * naming it.
+ *
+ * # Safety
+ * `options` must be a live handle; `botm` must be NULL (with `count` 0) or
+ * point to `count` doubles, read during the call only.
+ */
+enum psm_status psm_write_options_set_domain_layers(struct psm_write_options *options,
+                                                    int32_t domain,
+                                                    double top,
+                                                    const double *botm,
+                                                    size_t count);
 
 /**
  * Sets what the SVG colours show: `PSM_SVG_COLOR_DOMAIN` (the default) or

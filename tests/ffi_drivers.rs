@@ -55,6 +55,11 @@ fn newest_source_time(dir: &Path) -> SystemTime {
             .flatten()
         {
             let path = entry.path();
+            // The command-line program (src/bin) is not part of the libraries:
+            // a change there leaves them as they are.
+            if path.is_dir() && path.file_name() == Some(std::ffi::OsStr::new("bin")) {
+                continue;
+            }
             if path.is_dir() {
                 pending.push(path);
             } else if let Ok(modified) = entry.metadata().and_then(|m| m.modified()) {
@@ -1122,4 +1127,38 @@ fn without_comments(source: &str) -> String {
     }
     code.push_str(rest);
     code
+}
+
+// The adaptive loop with the caller's background mesh, and the caller
+// fields' errors (c_tests/adapt.c, fortran/tests/adapt.f90); under valgrind
+// the quick loop (a coarser target, two rounds) with every error case.
+
+#[test]
+fn c_adapt_static() {
+    run_c_driver("adapt", Linkage::Static);
+}
+
+#[test]
+fn c_adapt_shared() {
+    run_c_driver("adapt", Linkage::Shared);
+}
+
+#[test]
+fn valgrind_c_adapt_shared() {
+    run_under_valgrind("adapt", &["quick".to_string()], Suppressions::Psmesh);
+}
+
+#[test]
+fn asan_c_adapt_static() {
+    run_c_driver_under_asan("adapt");
+}
+
+#[test]
+fn fortran_adapt_static() {
+    run_fortran_program("adapt", &[], Linkage::Static);
+}
+
+#[test]
+fn fortran_adapt_shared() {
+    run_fortran_program("adapt", &[], Linkage::Shared);
 }
