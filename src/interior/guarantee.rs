@@ -244,13 +244,7 @@ pub fn guarantee(
             .unwrap_or(0);
         let (a, b) = (corners[(side + 1) % 3], corners[(side + 2) % 3]);
         let shortest = a.distance(b);
-        // Below the floor every candidate would be refused (and a sliver's
-        // cavity can hold the whole domain): left as it is.
-        let centroid = (corners[0] + corners[1] + corners[2]) / 3.0;
-        if shortest < MIN_EDGE_OVER_FIELD * field.at(centroid) {
-            counts.refused += 1;
-            continue;
-        }
+
         let mid = 0.5 * (a + b);
         let towards = center - mid;
         let reach = towards.length();
@@ -264,6 +258,7 @@ pub fn guarantee(
         } else {
             center
         };
+        let centroid = (corners[0] + corners[1] + corners[2]) / 3.0;
         let mut outcome = Outcome::Refused;
         let mut met = None;
         for (k, p) in [off, center, centroid].into_iter().enumerate() {

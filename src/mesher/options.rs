@@ -129,12 +129,14 @@ pub struct Options {
     pub gradation: f64,
     /// The smallest angle, degrees, the quality method guarantees
     /// (`interior::guarantee`, the quality method only): every triangle
-    /// below it that does not touch an input corner sharper than 60
-    /// degrees gets a Steiner point (an off-centre, else the circumcentre
-    /// or the centroid, none encroaching a constrained segment), refining
-    /// below the spacing field where the geometry needs it. 0 turns the
-    /// guarantee off;
-    /// otherwise in [20, 34]. Default: 30.
+    /// below it that neither touches an input corner sharper than 60
+    /// degrees nor spans its wedge gets a Steiner point (an off-centre,
+    /// else the circumcentre or the centroid); a point that would encroach
+    /// one of the domain's own straight segments splits the segment
+    /// instead (interface segments are never split, so that a domain
+    /// meshed alone keeps its interface nodes). It refines below the
+    /// spacing field where the angle needs it, down to 1/64 of it. 0 turns
+    /// the guarantee off; otherwise in [20, 34]. Default: 30.
     pub min_angle: f64,
     /// How the nodes are numbered once the mesh is made (the same mesh in
     /// any case): [`Renumber::Hilbert`] (the default, the stages' order,
