@@ -382,30 +382,10 @@ fn apply_caller(tri: &mut Triangulation, input: CallerInput<'_, '_>) -> Result<(
         candidates.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
         candidates.truncate(max_samples - added);
         for (m, target, geometry, t) in candidates {
-            if !m.is_finite() {
+            let Some(v) = insert_background_point(tri, m, target, t, " for the caller's field")?
+            else {
                 continue;
-            }
-            let location = if tri.triangle(t).is_alive() {
-                tri.locate_from(m, t)
-            } else {
-                tri.locate(m)
             };
-            let found = match location {
-                Location::Inside(u) | Location::OnEdge(u, _) => u,
-                Location::OnVertex(_) | Location::Outside => continue,
-            };
-            if tri.domain(found) == 0 {
-                continue;
-            }
-            let v = tri.push_vertex(m, target, VertexKind::Interior);
-            tri.insert_vertex_in(v, found)
-                .map_err(|_| MeshError::Internal {
-                    stage: "spacing field",
-                    detail: format!(
-                        "a background point at ({}, {}) for the caller's field could not be inserted",
-                        m.x, m.y
-                    ),
-                })?;
             if own.len() <= v as usize {
                 own.resize(v as usize + 1, f64::INFINITY);
             }
@@ -513,32 +493,9 @@ fn refine_rounds(
         candidates.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
         candidates.truncate(max_new - *added);
         for (m, h, t) in candidates {
-            if !m.is_finite() {
+            if insert_background_point(tri, m, h, t, "")?.is_none() {
                 continue;
             }
-            // The centroid lies in its triangle unless an earlier point of
-            // the round changed it: walk from there.
-            let location = if tri.triangle(t).is_alive() {
-                tri.locate_from(m, t)
-            } else {
-                tri.locate(m)
-            };
-            let found = match location {
-                Location::Inside(u) | Location::OnEdge(u, _) => u,
-                Location::OnVertex(_) | Location::Outside => continue,
-            };
-            if tri.domain(found) == 0 {
-                continue;
-            }
-            let v = tri.push_vertex(m, h, VertexKind::Interior);
-            tri.insert_vertex_in(v, found)
-                .map_err(|_| MeshError::Internal {
-                    stage: "spacing field",
-                    detail: format!(
-                        "a background point at ({}, {}) could not be inserted",
-                        m.x, m.y
-                    ),
-                })?;
             *added += 1;
         }
     }
@@ -732,4 +689,42 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
     grid.start = counts;
     grid.items = items;
     grid
+}
+
+/// Inserts the background point `m` with spacing `h`, found from triangle
+/// `hint` (it lies there unless an earlier point of the round changed it:
+/// the walk starts there); `None` when it is not finite, on a vertex, or
+/// outside every domain. `what` completes the error's message.
+fn insert_background_point(
+    tri: &mut Triangulation,
+    m: DVec2,
+    h: f64,
+    hint: u32,
+    what: &str,
+) -> Result<Option<u32>, MeshError> {
+    if !m.is_finite() {
+        return Ok(None);
+    }
+    let location = if tri.triangle(hint).is_alive() {
+        tri.locate_from(m, hint)
+    } else {
+        tri.locate(m)
+    };
+    let found = match location {
+        Location::Inside(u) | Location::OnEdge(u, _) => u,
+        Location::OnVertex(_) | Location::Outside => return Ok(None),
+    };
+    if tri.domain(found) == 0 {
+        return Ok(None);
+    }
+    let v = tri.push_vertex(m, h, VertexKind::Interior);
+    tri.insert_vertex_in(v, found)
+        .map_err(|_| MeshError::Internal {
+            stage: "spacing field",
+            detail: format!(
+                "a background point at ({}, {}){what} could not be inserted",
+                m.x, m.y
+            ),
+        })?;
+    Ok(Some(v))
 }
