@@ -130,7 +130,7 @@ pub struct SplitVertex {
 
 /// Which constrained segments of a domain's table the guarantee may split,
 /// and the vertices it put on them.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct SplitSegments<'a> {
     /// For each vertex of the table: its id in the boundary stage, or
     /// `NO_VERTEX` for a vertex the domain added (shorter than the table
@@ -139,7 +139,7 @@ pub struct SplitSegments<'a> {
     /// The segments that may be split, by the boundary stage's ids of their
     /// ends, lower first (a domain's own straight ring edges and embedded
     /// lines).
-    pub splittable: Option<&'a HashSet<(u32, u32)>>,
+    pub splittable: &'a HashSet<(u32, u32)>,
     /// The vertices put on segments, in the order they were added.
     pub added: Vec<SplitVertex>,
     /// Index into `added` by vertex.
@@ -152,7 +152,7 @@ impl<'a> SplitSegments<'a> {
     pub fn new(global: &'a [u32], splittable: &'a HashSet<(u32, u32)>) -> Self {
         Self {
             global,
-            splittable: Some(splittable),
+            splittable,
             added: Vec::new(),
             index: HashMap::new(),
         }
@@ -175,7 +175,7 @@ impl<'a> SplitSegments<'a> {
             return None;
         }
         let key = (gx.min(gy), gx.max(gy));
-        self.splittable?.contains(&key).then_some([key.0, key.1])
+        self.splittable.contains(&key).then_some([key.0, key.1])
     }
 }
 
@@ -211,7 +211,6 @@ pub fn guarantee(
         .saturating_add(EXTRA_POINTS);
     let visit_bound = 8 * stack.len() + 8 * max_new + 16;
     let mut visits = 0usize;
-
     while let Some(t) = stack.pop() {
         visits += 1;
         if !is_bad(tri, t) || excuse.is_excused(tri, t) {
@@ -244,7 +243,6 @@ pub fn guarantee(
             .unwrap_or(0);
         let (a, b) = (corners[(side + 1) % 3], corners[(side + 2) % 3]);
         let shortest = a.distance(b);
-
         let mid = 0.5 * (a + b);
         let towards = center - mid;
         let reach = towards.length();
