@@ -98,12 +98,21 @@ fn translation_options(geometry: &Geometry) -> psmesh::Options {
 /// nearly cocircular quadruples whose exact incircle sign follows the
 /// rounding of the local frame (about 1e-10 here), so a translated input may
 /// take a different diagonal and then different points. Its translated mesh
-/// must still be valid and of the same size within 1 %.
+/// must still be valid and of the same size within 1 %. The square with
+/// its square hole is again checked with the paper's halving on the
+/// boundary (see [`translation_options`]): with equidistributed points its
+/// lattice of exact ties tips with the last bit of every boundary point.
 #[test]
 fn translated_input_with_the_quality_method_gives_a_valid_mesh_of_the_same_size() {
-    let options = psmesh::Options::default();
-    assert_eq!(options.method, psmesh::InteriorMethod::Quality);
+    assert_eq!(
+        psmesh::Options::default().method,
+        psmesh::InteriorMethod::Quality
+    );
     for geometry in cases() {
+        let options = psmesh::Options {
+            boundary_method: translation_options(&geometry).boundary_method,
+            ..psmesh::Options::default()
+        };
         let here = psmesh::generate(&geometry, &options).unwrap();
         let far = psmesh::generate(&translated(&geometry), &options).unwrap();
         let (a, b) = (here.triangles.len() as f64, far.triangles.len() as f64);

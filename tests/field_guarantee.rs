@@ -161,9 +161,10 @@ fn every_awkward_case_honours_the_field_and_the_angle() {
     }
 }
 
-/// The same geometry with every ring starting at another point, given the
-/// other way round where the format allows (it reverses it back), and its
-/// domains listed in reverse order.
+/// The same geometry with every ring starting at another point and given
+/// the other way round (the validation turns it back: outer rings
+/// counter-clockwise, inner ones clockwise), and its domains listed in
+/// reverse order.
 fn reordered(geometry: &Geometry) -> Geometry {
     let mut other = geometry.clone();
     other.domains.reverse();
@@ -172,26 +173,38 @@ fn reordered(geometry: &Geometry) -> Geometry {
             let n = ring.points.len();
             let shift = 1 + n / 3;
             ring.points.rotate_left(shift % n);
+            ring.points.reverse();
             if !ring.curved.is_empty() {
                 ring.curved.rotate_left(shift % n);
+                // Edge j of the reversed ring is edge n - 2 - j of the ring.
+                let old = ring.curved.clone();
+                for (j, flag) in ring.curved.iter_mut().enumerate() {
+                    *flag = old[(2 * n - 2 - j) % n];
+                }
             }
         }
     }
     other
 }
 
-/// The largest relative change of the field with the input's order, as
-/// measured (see the test).
-const ORDER_TOLERANCE: f64 = 0.5;
-
+/// Every shared case and every awkward case, meshed as given and as
+/// [`reordered`]: the field is the same at 1,000 points over the nodes' box
+/// to the last bit, and the triangle count within 1 %.
 #[test]
 fn the_field_does_not_depend_on_the_order_of_the_input() {
-    let mut cases: Vec<(String, Geometry)> =
-        ["nine_domains.json", "aquifer_utm.json", "ratio_holes.json"]
-            .iter()
-            .map(|&n| (n.to_owned(), shared_case(n)))
-            .collect();
-    cases.push(("naca0012_channel".into(), awkward::naca_channel()));
+    let mut cases: Vec<(String, Geometry)> = shared_case_names()
+        .into_iter()
+        .map(|n| {
+            let g = shared_case(&n);
+            (n, g)
+        })
+        .collect();
+    cases.extend(
+        awkward::all()
+            .into_iter()
+            .map(|c| (c.name.to_owned(), c.geometry)),
+    );
+    let mut failures = Vec::new();
     for (name, geometry) in cases {
         let options = Options::default();
         let a = generate(&geometry, &options).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -228,15 +241,13 @@ fn the_field_does_not_depend_on_the_order_of_the_input() {
             a.triangles.len(),
             b.triangles.len()
         );
-        // Bitwise equality is not reached yet: the background's boundary
-        // points and its Delaunay ties (cocircular nodes) follow the input's
-        // order. The field agrees to within the bound measured here.
-        assert!(
-            worst <= ORDER_TOLERANCE,
-            "{name}: the field moves by {worst:e} with the input's order"
-        );
-        assert!((0.99..=1.01).contains(&ratio), "{name}: {ratio}");
+        if differ != 0 || !(0.99..=1.01).contains(&ratio) {
+            failures.push(format!(
+                "{name}: {differ} points differ, count ratio {ratio}"
+            ));
+        }
     }
+    assert!(failures.is_empty(), "{failures:#?}");
 }
 
 #[test]

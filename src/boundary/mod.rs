@@ -246,11 +246,25 @@ pub fn insert_boundary_points(
             (Some((s, k)), method) => {
                 curved_chains = true;
                 let curve = &curves[s as usize];
-                let (ua, ub) = edge_parameters(curve, &segmentation.curved[s as usize], k as usize);
+                let segment = &segmentation.curved[s as usize];
+                let (ua, ub) = edge_parameters(curve, segment, k as usize);
                 ends = Some((s, ua, ub));
-                let a = CurvePoint { u: ua, spacing: sa };
-                let b = CurvePoint { u: ub, spacing: sb };
-                match method {
+                // A curved edge is discretised in its segment's direction
+                // (which does not depend on the input's order; see
+                // `geometry::segments`), whichever way the rings run it.
+                let backwards = !segment.edges[k as usize].1;
+                let (a, b) = if backwards {
+                    (
+                        CurvePoint { u: ub, spacing: sb },
+                        CurvePoint { u: ua, spacing: sa },
+                    )
+                } else {
+                    (
+                        CurvePoint { u: ua, spacing: sa },
+                        CurvePoint { u: ub, spacing: sb },
+                    )
+                };
+                let fits = match method {
                     BoundaryMethod::Halving => curves::subdivide_curved(
                         curve,
                         a,
@@ -269,39 +283,62 @@ pub fn insert_boundary_points(
                         room,
                         &mut points,
                     ),
+                };
+                if backwards {
+                    points.reverse();
                 }
-            }
-            (None, BoundaryMethod::Halving) => {
-                let mut straight = Vec::new();
-                let fits = subdivide_straight(
-                    local(edge.a),
-                    sa,
-                    local(edge.b),
-                    sb,
-                    MAX_SUBDIVISION_DEPTH,
-                    room,
-                    &mut straight,
-                );
-                points.extend(straight.into_iter().map(|(p, s)| (p, s, 0.0)));
                 fits
             }
-            (None, BoundaryMethod::Equidistributed) => {
-                let (pa, pb) = (local(edge.a), local(edge.b));
-                let length = pa.distance(pb);
-                let cap = |s: f64| field_at(pa + (pb - pa) * (s / length));
-                let capped: Option<&dyn Fn(f64) -> f64> =
-                    field.map(|_| &cap as &dyn Fn(f64) -> f64);
-                match equidistribute::equidistribute(length, sa, sb, capped, room) {
-                    Some(along) => {
-                        points.extend(
-                            along
-                                .into_iter()
-                                .map(|(s, h)| (pa + (pb - pa) * (s / length), h, 0.0)),
-                        );
-                        true
-                    }
-                    None => false,
+            (None, method) => {
+                // A straight edge is discretised from its end that comes
+                // first in the order of the coordinates, whichever way the
+                // rings run it: an edge shared by two domains gets the same
+                // points to the last bit whatever order the domains and
+                // rings are listed in.
+                let (mut pa, mut pb) = (local(edge.a), local(edge.b));
+                let (mut sa, mut sb) = (sa, sb);
+                let backwards = pb.x.total_cmp(&pa.x).then(pb.y.total_cmp(&pa.y)).is_lt();
+                if backwards {
+                    std::mem::swap(&mut pa, &mut pb);
+                    std::mem::swap(&mut sa, &mut sb);
                 }
+                let fits = match method {
+                    BoundaryMethod::Halving => {
+                        let mut straight = Vec::new();
+                        let fits = subdivide_straight(
+                            pa,
+                            sa,
+                            pb,
+                            sb,
+                            MAX_SUBDIVISION_DEPTH,
+                            room,
+                            &mut straight,
+                        );
+                        points.extend(straight.into_iter().map(|(p, s)| (p, s, 0.0)));
+                        fits
+                    }
+                    BoundaryMethod::Equidistributed => {
+                        let length = pa.distance(pb);
+                        let cap = |s: f64| field_at(pa + (pb - pa) * (s / length));
+                        let capped: Option<&dyn Fn(f64) -> f64> =
+                            field.map(|_| &cap as &dyn Fn(f64) -> f64);
+                        match equidistribute::equidistribute(length, sa, sb, capped, room) {
+                            Some(along) => {
+                                points.extend(
+                                    along
+                                        .into_iter()
+                                        .map(|(s, h)| (pa + (pb - pa) * (s / length), h, 0.0)),
+                                );
+                                true
+                            }
+                            None => false,
+                        }
+                    }
+                };
+                if backwards {
+                    points.reverse();
+                }
+                fits
             }
         };
         if !fits {

@@ -17,7 +17,10 @@ use glam::DVec2;
 use super::{SpacingField, StartGrid, NONE};
 use crate::error::MeshError;
 use crate::grading::grade_spacing;
-use crate::triangulation::{Location, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR};
+use crate::predicates::{incircle, CircleSide};
+use crate::triangulation::{
+    ccw, cw, Location, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR,
+};
 
 /// What boundary feature a vertex of the boundary stage's table lies on,
 /// for the local feature size: two features limit each other's spacing
@@ -136,6 +139,7 @@ pub fn build_field(
     caller: Option<CallerInput<'_, '_>>,
 ) -> Result<SpacingField, MeshError> {
     let mut background = tri.clone();
+    break_ties(&mut background);
     limit_by_feature_size(&mut background, features, segment_features);
     if let Some(caller) = caller {
         apply_caller(&mut background, caller)?;
@@ -145,6 +149,92 @@ pub fn build_field(
         refine(&mut background, gradation, max_new)?;
     }
     Ok(flatten(&background))
+}
+
+/// Most flips of [`break_ties`] per side of the table (each flip lowers a
+/// sum of ranks, so the pass ends well before; the bound is a guard).
+const MAX_TIE_FLIPS_PER_SIDE: usize = 4;
+
+/// Makes the background's triangulation a function of its nodes and
+/// constrained sides alone. A Delaunay triangulation is unique but where
+/// four or more nodes lie on one circle: there the table's diagonals
+/// follow the order the nodes were inserted in, which follows the order of
+/// the rings and domains. Every unconstrained side whose two triangles
+/// share their circumcircle (exactly, or to within a frame's rounding:
+/// [`nearly_cocircular`]) is flipped, until each such side
+/// ends at the first node, in the order of the coordinates, of its
+/// quadrilateral: every cocircular polygon becomes the fan from its first
+/// node, whatever the input's order. The feature size, the gradation and
+/// the interpolation all read the background's sides, so they then agree
+/// to the last bit. Returns the number of flips.
+fn break_ties(tri: &mut Triangulation) -> usize {
+    let first = |a: DVec2, b: DVec2| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)).is_lt();
+    let mut work: Vec<(u32, usize)> = tri
+        .live_triangles()
+        .flat_map(|t| (0..3).map(move |i| (t, i)))
+        .collect();
+    let limit = MAX_TIE_FLIPS_PER_SIDE.saturating_mul(work.len()) + 64;
+    let mut flips = 0usize;
+    while let Some((t, i)) = work.pop() {
+        if flips >= limit {
+            break;
+        }
+        let tt = tri.triangle(t);
+        let u = tt.n[i];
+        if !tt.is_alive()
+            || u == NO_NEIGHBOR
+            || tri.edge_flags(t, i) != 0
+            || tri.domain(t) != tri.domain(u)
+        {
+            continue;
+        }
+        let uu = tri.triangle(u);
+        let Some(j) = uu.side_towards(t) else {
+            continue;
+        };
+        let [pp, pa, pb] = [tt.v[i], tt.v[ccw(i)], tt.v[cw(i)]].map(|v| tri.point(v));
+        let pq = tri.point(uu.v[j]);
+        // The side (a, b) stays when a or b comes first of the four.
+        let apex_first = first(lex_min(pp, pq), lex_min(pa, pb));
+        if !apex_first || !nearly_cocircular(pp, pa, pb, pq) {
+            continue;
+        }
+        if let Some((t2, u2)) = tri.flip(t, i) {
+            flips += 1;
+            work.extend([(t2, 0), (t2, 2), (u2, 0), (u2, 2)]);
+        }
+    }
+    flips
+}
+
+/// Four points whose incircle determinant is below this times the fourth
+/// power of their largest distance from the first are a tie for
+/// [`break_ties`]: exactly cocircular ones, and those a frame's rounding
+/// (the same geometry translated far from the origin) made so, whose
+/// exact sign would follow that rounding.
+const COCIRCULAR_TOLERANCE: f64 = 1e-9;
+
+/// True when `d` lies on the circle through `a`, `b`, `c` (exactly, or
+/// within [`COCIRCULAR_TOLERANCE`]).
+fn nearly_cocircular(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+    if incircle(a, b, c, d) == CircleSide::On {
+        return true;
+    }
+    let [u, v, w] = [b - a, c - a, d - a];
+    let lift = |p: DVec2| p.length_squared();
+    let det = u.x * (v.y * lift(w) - lift(v) * w.y) - u.y * (v.x * lift(w) - lift(v) * w.x)
+        + lift(u) * (v.x * w.y - v.y * w.x);
+    let scale = lift(u).max(lift(v)).max(lift(w));
+    det.abs() <= COCIRCULAR_TOLERANCE * scale * scale
+}
+
+/// The first of two points in the order of their coordinates.
+fn lex_min(a: DVec2, b: DVec2) -> DVec2 {
+    if b.x.total_cmp(&a.x).then(b.y.total_cmp(&a.y)).is_lt() {
+        b
+    } else {
+        a
+    }
 }
 
 /// Lowers every node's spacing to the local feature size there, measured
@@ -301,6 +391,7 @@ fn apply_caller(tri: &mut Triangulation, input: CallerInput<'_, '_>) -> Result<(
         added += 1;
         hint = NO_NEIGHBOR;
     }
+    break_ties(tri);
     // Samples at centroids, by the centroid's bits: a triangle the last
     // round left alone is not sampled again.
     let mut sampled: HashMap<(u64, u64), Option<f64>> = HashMap::new();
@@ -392,6 +483,7 @@ fn apply_caller(tri: &mut Triangulation, input: CallerInput<'_, '_>) -> Result<(
             own[v as usize] = geometry;
             added += 1;
         }
+        break_ties(tri);
     }
     Ok(())
 }
@@ -462,7 +554,13 @@ fn refine_rounds(
             if tri.domain(t) == 0 {
                 continue;
             }
-            let v = tri.triangle(t).v;
+            // Corners in the order of their coordinates: the centroid and
+            // the mean have the same bits however the triangle is numbered.
+            let mut v = tri.triangle(t).v;
+            v.sort_by(|&a, &b| {
+                let (p, q) = (tri.point(a), tri.point(b));
+                p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
+            });
             let p = v.map(|u| tri.point(u));
             let h = v.map(|u| tri.spacing(u));
             let h_min = h[0].min(h[1]).min(h[2]);
@@ -498,6 +596,7 @@ fn refine_rounds(
             }
             *added += 1;
         }
+        break_ties(tri);
     }
     Ok(())
 }

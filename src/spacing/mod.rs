@@ -311,6 +311,15 @@ impl SpacingField {
                 (c - p).perp_dot(a - p) / total,
                 (a - p).perp_dot(b - p) / total,
             ];
+            // A point on a side takes the value along that side alone, the
+            // same from both of its triangles (each one's weights round
+            // differently).
+            for (k, (i, j)) in [(1, 2), (0, 2), (0, 1)].into_iter().enumerate() {
+                if w[k].abs() <= ON_SIDE_WEIGHT && orient2d(q[i], q[j], p) == Orientation::Collinear
+                {
+                    return along_side(q[i], h[i], q[j], h[j], p).1;
+                }
+            }
             let value = w[0] * h[0] + w[1] * h[1] + w[2] * h[2];
             let lo = h[0].min(h[1]).min(h[2]);
             let hi = h[0].max(h[1]).max(h[2]);
@@ -319,21 +328,8 @@ impl SpacingField {
         // The nearest point of the sides (ties to the first side).
         let mut best = (f64::INFINITY, h[0]);
         for (i, j) in [(0, 1), (1, 2), (0, 2)] {
-            let (u, w) = (q[i], q[j]);
-            let uw = w - u;
-            let l2 = uw.length_squared();
-            let s = if l2 > 0.0 {
-                ((p - u).dot(uw) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let d = p.distance_squared(u + s * uw);
+            let (d, value) = along_side(q[i], h[i], q[j], h[j], p);
             if d < best.0 {
-                let value = if h[i].to_bits() == h[j].to_bits() {
-                    h[i]
-                } else {
-                    h[i] + s * (h[j] - h[i])
-                };
                 best = (d, value);
             }
         }
@@ -372,7 +368,10 @@ impl SpacingField {
                     }
                     for &t in self.grid.items(i, j) {
                         let d = self.distance_to(t, p);
-                        if best.is_none_or(|(bd, bt)| d < bd || (d == bd && t < bt)) {
+                        let nearer = best.is_none_or(|(bd, bt)| {
+                            d < bd || (d == bd && self.sorted_corners(t) < self.sorted_corners(bt))
+                        });
+                        if nearer {
                             best = Some((d, t));
                         }
                     }
@@ -417,15 +416,28 @@ impl SpacingField {
             && orient2d(c, a, p) != Orientation::Clockwise
     }
 
-    /// Distance from `p` to the closed triangle `t` (0 inside).
+    /// Distance from `p` to the closed triangle `t` (0 inside), its sides
+    /// taken from their ends in the order of the coordinates (the same
+    /// bits however the triangle is numbered: where `p` lies outside the
+    /// background, the nearest triangle must not depend on the numbering).
     fn distance_to(&self, t: u32, p: DVec2) -> f64 {
         if self.contains(t, p) {
             return 0.0;
         }
-        let [a, b, c] = self.triangles[t as usize].map(|v| self.points[v as usize]);
+        let [a, b, c] = self
+            .sorted_corners(t)
+            .map(|(x, y)| DVec2::new(f64::from_bits(x), f64::from_bits(y)));
         segment_distance(p, a, b)
             .min(segment_distance(p, b, c))
-            .min(segment_distance(p, c, a))
+            .min(segment_distance(p, a, c))
+    }
+
+    /// The corners of triangle `t` in the order of their coordinates, as
+    /// bits (a key that orders triangles whatever their numbering).
+    fn sorted_corners(&self, t: u32) -> [(u64, u64); 3] {
+        let mut corners = self.triangles[t as usize].map(|v| self.points[v as usize]);
+        corners.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        corners.map(|p| (p.x.to_bits(), p.y.to_bits()))
     }
 }
 
@@ -452,6 +464,30 @@ impl<'a> FieldCursor<'a> {
     pub fn field(&self) -> &'a SpacingField {
         self.field
     }
+}
+
+/// A barycentric weight at most this (in absolute value) may be a point
+/// exactly on the opposite side, which the exact test then decides.
+const ON_SIDE_WEIGHT: f64 = 1e-9;
+
+/// The nearest point of the side from `u` (value `hu`) to `w` (value `hw`)
+/// to `p`: its squared distance from `p`, and the value there, linear along
+/// the side (exactly `hu` where both ends have it).
+fn along_side(u: DVec2, hu: f64, w: DVec2, hw: f64, p: DVec2) -> (f64, f64) {
+    let uw = w - u;
+    let l2 = uw.length_squared();
+    let s = if l2 > 0.0 {
+        ((p - u).dot(uw) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let d = p.distance_squared(u + s * uw);
+    let value = if hu.to_bits() == hw.to_bits() {
+        hu
+    } else {
+        hu + s * (hw - hu)
+    };
+    (d, value)
 }
 
 /// Distance from `p` to the segment `ab`.
