@@ -36,7 +36,7 @@ pub mod vtu;
 
 pub use background::{read_background_mesh, read_background_mesh_file};
 pub use gmsh::{read_msh, read_msh_file, write_msh, MshVersion};
-pub use modflow::{voronoi_dual, write_disv, DualGrid};
+pub use modflow::{point_source_shares, voronoi_dual, write_disv, DualGrid, PointSource};
 pub use svg::{write_svg, SvgColoring};
 pub use triangle::{read_triangle, write_triangle_files, TriangleFiles};
 pub use vtu::{read_vtu, read_vtu_file, write_vtu, write_vtu_file, write_vtu_with, VtuEncoding};

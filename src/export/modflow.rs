@@ -627,6 +627,173 @@ fn active_cells(
     ))
 }
 
+/// The centre written for triangle `t` on the one-cell-per-triangle grid:
+/// its centroid, from its first corner (exact differences at UTM
+/// coordinates).
+fn triangle_centre(mesh: &Mesh, t: usize) -> [f64; 2] {
+    let [pa, pb, pc] = mesh.triangles[t].map(|v| mesh.nodes[v as usize]);
+    [
+        pa[0] + ((pb[0] - pa[0]) + (pc[0] - pa[0])) / 3.0,
+        pa[1] + ((pb[1] - pa[1]) + (pc[1] - pa[1])) / 3.0,
+    ]
+}
+
+/// A point source (a pumping well) at a mesh node, shared among the cells
+/// of the one-cell-per-triangle DISV grid: what [`point_source_shares`]
+/// returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointSource {
+    /// The cells that take the source, each with its share of the rate:
+    /// (triangle index, 0-based, i.e. the DISV cell number minus 1; share),
+    /// in triangle order. The shares are positive and add up to 1.
+    pub cells: Vec<(u32, f64)>,
+    /// The share-weighted mean of the cells' centres minus the node (in the
+    /// mesh's units): [0, 0] to rounding when the source is centred, as it is
+    /// at every node whose triangles surround it and whose cell centres
+    /// surround it too. Elsewhere (a node on the mesh boundary, whose
+    /// triangles lie on one side of it) the angle shares are kept, and this
+    /// is their offset.
+    pub offset: [f64; 2],
+}
+
+/// Iterations of the Newton solve for the centred shares (4 to 6 in
+/// practice; each one at least halves the offset or the solve stops).
+const SHARE_NEWTON_STEPS: usize = 64;
+
+/// How a point source at mesh node `node` (a well given to the mesh as an
+/// embedded point) is shared among the cells of [`super::Format::Disv`],
+/// one cell per triangle, so that the source stays at the node.
+///
+/// The triangles around the node take the rate. A cell-centred model such
+/// as MODFLOW 6 places each cell's part of it at the cell's centre (the
+/// centroid written), so the source acts at the share-weighted mean of
+/// those centres. Sharing by the triangles' angles at the node keeps it at
+/// the node only where the node's star is regular: on a star whose first
+/// ring lies at 7.7 to 11.7 m from a well of spacing 10 m, the angle shares
+/// put it 0.85 m off the well, and MODFLOW 6 with XT3D then makes a dipole
+/// of drawdown error, 0.55 % at 50 m on the Thiem test (`tests/mf6_run.rs`),
+/// where the centred shares give 0.12 %.
+///
+/// The shares returned are the angle shares tilted as little as possible
+/// (least relative entropy, `w_i` proportional to `angle_i exp(lambda .
+/// (c_i - node))`, lambda found by Newton's method) so that the share-weighted
+/// mean of the centres `c_i` is the node: positive, adding up to 1, equal to
+/// the angle shares where those are centred already (a regular rosette).
+/// A node on the mesh boundary keeps the angle shares (see
+/// [`PointSource::offset`]).
+///
+/// Fails with [`ExportError::InvalidOption`] for a node that is not in the
+/// mesh or that no triangle uses.
+pub fn point_source_shares(mesh: &Mesh, node: u32) -> Result<PointSource, ExportError> {
+    let Some(&origin) = mesh.nodes.get(node as usize) else {
+        return Err(ExportError::InvalidOption(format!(
+            "point source at node {node}: the mesh has {} nodes",
+            mesh.nodes.len()
+        )));
+    };
+    let origin = DVec2::from(origin);
+    // The node's triangles, each with its angle there and its centre
+    // relative to the node; the far edges of the fan, to tell whether the
+    // triangles surround the node.
+    let mut cells = Vec::new();
+    let mut angles = Vec::new();
+    let mut offsets = Vec::new();
+    let mut sides: HashMap<u32, i32> = HashMap::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let Some(k) = tri.iter().position(|&v| v == node) else {
+            continue;
+        };
+        let (next, prev) = (tri[(k + 1) % 3], tri[(k + 2) % 3]);
+        let a = DVec2::from(mesh.nodes[next as usize]) - origin;
+        let b = DVec2::from(mesh.nodes[prev as usize]) - origin;
+        cells.push(t as u32);
+        angles.push(a.perp_dot(b).abs().atan2(a.dot(b)));
+        offsets.push(DVec2::from(triangle_centre(mesh, t)) - origin);
+        // Around an interior node each neighbour is once `next` of a
+        // triangle and once `prev` of another.
+        *sides.entry(next).or_insert(0) += 1;
+        *sides.entry(prev).or_insert(0) -= 1;
+    }
+    if cells.is_empty() {
+        return Err(ExportError::InvalidOption(format!(
+            "point source at node {node}: no triangle uses the node"
+        )));
+    }
+    let total: f64 = angles.iter().sum();
+    let prior: Vec<f64> = angles.iter().map(|a| a / total).collect();
+    let moment = |w: &[f64]| -> DVec2 { w.iter().zip(&offsets).map(|(&w, &d)| w * d).sum() };
+    let angle_shares = |offset: DVec2| PointSource {
+        cells: cells.iter().copied().zip(prior.iter().copied()).collect(),
+        offset: offset.to_array(),
+    };
+    let surrounded = sides.values().all(|&s| s == 0);
+    if !surrounded {
+        return Ok(angle_shares(moment(&prior)));
+    }
+    // Newton's method on the convex log-partition function of lambda, in
+    // offsets scaled to the largest (so lambda is of order 1).
+    let scale = offsets.iter().map(|d| d.length()).fold(0.0, f64::max);
+    if scale <= 0.0 || !scale.is_finite() {
+        return Ok(angle_shares(moment(&prior)));
+    }
+    let unit: Vec<DVec2> = offsets.iter().map(|&d| d / scale).collect();
+    let tilted = |lambda: DVec2| -> (Vec<f64>, DVec2) {
+        let top = unit.iter().map(|u| lambda.dot(*u)).fold(f64::MIN, f64::max);
+        let mut w: Vec<f64> = prior
+            .iter()
+            .zip(&unit)
+            .map(|(&p, u)| p * (lambda.dot(*u) - top).exp())
+            .collect();
+        let sum: f64 = w.iter().sum();
+        w.iter_mut().for_each(|w| *w /= sum);
+        let m = w.iter().zip(&unit).map(|(&w, &u)| w * u).sum();
+        (w, m)
+    };
+    let mut lambda = DVec2::ZERO;
+    let (mut shares, mut m) = tilted(lambda);
+    for _ in 0..SHARE_NEWTON_STEPS {
+        if m.length() <= 1e-15 {
+            break;
+        }
+        // Hessian: the covariance of the unit offsets under the shares.
+        let (mut xx, mut xy, mut yy) = (0.0, 0.0, 0.0);
+        for (&w, u) in shares.iter().zip(&unit) {
+            let d = *u - m;
+            xx += w * d.x * d.x;
+            xy += w * d.x * d.y;
+            yy += w * d.y * d.y;
+        }
+        let det = xx * yy - xy * xy;
+        if det.is_nan() || det <= 1e-30 {
+            break;
+        }
+        let step = -DVec2::new(yy * m.x - xy * m.y, xx * m.y - xy * m.x) / det;
+        // Halve the step until the offset shrinks (at most 30 times).
+        let mut t = 1.0;
+        let mut accepted = None;
+        for _ in 0..30 {
+            let (w, next) = tilted(lambda + t * step);
+            if next.length() < m.length() {
+                accepted = Some((lambda + t * step, w, next));
+                break;
+            }
+            t *= 0.5;
+        }
+        let Some((l, w, next)) = accepted else { break };
+        (lambda, shares, m) = (l, w, next);
+    }
+    let offset = moment(&shares);
+    if offset.is_nan() || offset.length() > 1e-9 * scale {
+        // The node is not inside the hull of its cells' centres: no positive
+        // shares centre the source; the angle shares are kept.
+        return Ok(angle_shares(moment(&prior)));
+    }
+    Ok(PointSource {
+        cells: cells.into_iter().zip(shares).collect(),
+        offset: offset.to_array(),
+    })
+}
+
 /// Writes the one-cell-per-triangle grid.
 pub(crate) fn write_triangle_cells<W: Write>(
     mesh: &Mesh,
@@ -653,9 +820,7 @@ pub(crate) fn write_triangle_cells<W: Write>(
     }
     writeln!(w, "END VERTICES\n\nBEGIN CELL2D")?;
     for (t, &[a, b, c]) in mesh.triangles.iter().enumerate() {
-        let [pa, pb, pc] = [a, b, c].map(|v| mesh.nodes[v as usize]);
-        let x = pa[0] + ((pb[0] - pa[0]) + (pc[0] - pa[0])) / 3.0;
-        let y = pa[1] + ((pb[1] - pa[1]) + (pc[1] - pa[1])) / 3.0;
+        let [x, y] = triangle_centre(mesh, t);
         // CCW a, b, c -> clockwise a, c, b.
         writeln!(
             w,
@@ -814,5 +979,116 @@ mod tests {
         };
         let error = voronoi_dual(&mesh).unwrap_err();
         assert!(error.to_string().contains("node 3"), "{error}");
+    }
+
+    /// A fan of triangles around node 0 at the origin through the ring
+    /// `ring` (counter-clockwise).
+    fn fan(ring: &[[f64; 2]]) -> Mesh {
+        let n = ring.len() as u32;
+        let mut nodes = vec![[0.0, 0.0]];
+        nodes.extend_from_slice(ring);
+        Mesh {
+            node_spacing: vec![1.0; nodes.len()],
+            nodes,
+            triangles: (0..n).map(|k| [0, 1 + k, 1 + (k + 1) % n]).collect(),
+            triangle_domain: vec![1; n as usize],
+            ..Mesh::default()
+        }
+    }
+
+    fn centre_of(mesh: &Mesh, source: &PointSource) -> DVec2 {
+        source
+            .cells
+            .iter()
+            .map(|&(t, w)| w * DVec2::from(triangle_centre(mesh, t as usize)))
+            .sum()
+    }
+
+    #[test]
+    fn point_source_on_a_regular_rosette_takes_the_angle_shares() {
+        let ring: Vec<[f64; 2]> = (0..6)
+            .map(|k| {
+                let a = std::f64::consts::PI * f64::from(k) / 3.0;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        let mesh = fan(&ring);
+        let source = point_source_shares(&mesh, 0).unwrap();
+        assert_eq!(source.cells.len(), 6);
+        for &(_, w) in &source.cells {
+            assert!((w - 1.0 / 6.0).abs() < 1e-14, "{w}");
+        }
+        assert!(DVec2::from(source.offset).length() < 1e-15);
+    }
+
+    #[test]
+    fn point_source_on_an_irregular_star_is_centred() {
+        // The first ring of a well of spacing 10 as meshed: 7.7 to 11.7 m
+        // away, angles 48 to 70 degrees apart.
+        let ring: Vec<[f64; 2]> = [
+            (7.78, 0.0),
+            (10.44, 47.8),
+            (11.52, 105.8),
+            (11.68, 159.3),
+            (7.94, 223.7),
+            (7.65, 290.0),
+        ]
+        .iter()
+        .map(|&(r, deg): &(f64, f64)| [r * deg.to_radians().cos(), r * deg.to_radians().sin()])
+        .collect();
+        let mesh = fan(&ring);
+        let source = point_source_shares(&mesh, 0).unwrap();
+        let total: f64 = source.cells.iter().map(|c| c.1).sum();
+        assert!((total - 1.0).abs() < 1e-14, "{total}");
+        assert!(source.cells.iter().all(|c| c.1 > 0.0), "{source:?}");
+        let centre = centre_of(&mesh, &source);
+        assert!(centre.length() < 1e-12, "{centre}");
+        assert!(DVec2::from(source.offset).length() < 1e-12);
+        // The angle shares alone put the source off the node.
+        let angles: Vec<f64> = (0..6)
+            .map(|k| {
+                let (a, b) = (DVec2::from(ring[k]), DVec2::from(ring[(k + 1) % 6]));
+                a.perp_dot(b).atan2(a.dot(b)) / std::f64::consts::TAU
+            })
+            .collect();
+        let by_angle: DVec2 = angles
+            .iter()
+            .enumerate()
+            .map(|(t, &w)| w * DVec2::from(triangle_centre(&mesh, t)))
+            .sum();
+        assert!(by_angle.length() > 0.5, "{by_angle}");
+    }
+
+    #[test]
+    fn point_source_on_the_boundary_keeps_the_angle_shares() {
+        // Node 0 on the edge of a half disk: two triangles of 60 and 120 degrees.
+        let mesh = Mesh {
+            nodes: vec![
+                [0.0, 0.0],
+                [1.0, 0.0],
+                [0.5, 3f64.sqrt() / 2.0],
+                [-1.0, 0.0],
+            ],
+            node_spacing: vec![1.0; 4],
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+            triangle_domain: vec![1; 2],
+            ..Mesh::default()
+        };
+        let source = point_source_shares(&mesh, 0).unwrap();
+        assert!((source.cells[0].1 - 1.0 / 3.0).abs() < 1e-14, "{source:?}");
+        assert!((source.cells[1].1 - 2.0 / 3.0).abs() < 1e-14, "{source:?}");
+        let centre = centre_of(&mesh, &source);
+        assert!((centre - DVec2::from(source.offset)).length() < 1e-14);
+        assert!(centre.y > 0.1, "{centre}");
+        assert!(point_source_shares(&mesh, 4).is_err());
+        let orphan = Mesh {
+            nodes: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [5.0, 5.0]],
+            node_spacing: vec![1.0; 4],
+            triangles: vec![[0, 1, 2]],
+            triangle_domain: vec![1],
+            ..Mesh::default()
+        };
+        let error = point_source_shares(&orphan, 3).unwrap_err();
+        assert!(error.to_string().contains("no triangle"), "{error}");
     }
 }

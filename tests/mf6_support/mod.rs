@@ -453,7 +453,9 @@ pub fn thiem(r: f64) -> f64 {
 
 /// The cells that take the well's pumping, with their share of it: the
 /// cell whose centre is the well, or else the cells having the well as a
-/// vertex, each its angle there over 2 pi (so the source stays centred).
+/// vertex, each its angle there over 2 pi. The angle shares keep the source
+/// at the well only where the well's star is regular (their centre-weighted
+/// mean is the well); `psmesh::export::point_source_shares` centres them.
 pub fn well_cells(disv: &Disv) -> Vec<(usize, f64)> {
     if let Some(c) = (0..disv.cells.len()).find(|&c| disv.centres[c] == [0.0, 0.0]) {
         return vec![(c, 1.0)];
@@ -552,19 +554,26 @@ pub fn thiem_drawdown(disv: &Disv) -> Vec<f64> {
 /// on `disv_text` (a DISV file with top 10 and bottom 0: K = 10 m/d gives
 /// [`TRANSMISSIVITY`]), written into `dir`: every boundary cell held at
 /// Thiem's head at its centre (the head is minus the drawdown), the well's
-/// rate shared by [`well_cells`], heads saved to `model.hds`.
-pub fn write_mf6_thiem(dir: &std::path::Path, disv_text: &str, xt3d: bool) {
-    write_mf6_model(dir, disv_text, xt3d, false);
+/// rate shared by `wells` (cell, 0-based; share), heads saved to `model.hds`.
+pub fn write_mf6_thiem(dir: &std::path::Path, disv_text: &str, xt3d: bool, wells: &[(usize, f64)]) {
+    write_mf6_model(dir, disv_text, xt3d, false, wells);
 }
 
 /// The files of the layered Thiem test ([`LAYER_BOTM`], [`LAYER_K`],
 /// [`LAYER_K33`]) for MODFLOW 6: the aquifers' boundary cells held at
-/// [`layered_exact`], the well in layer 3.
+/// [`layered_exact`], the well in layer 3 (its cells by [`well_cells`]).
 pub fn write_mf6_layered(dir: &std::path::Path, disv_text: &str) {
-    write_mf6_model(dir, disv_text, false, true);
+    let wells = well_cells(&parse_disv(disv_text));
+    write_mf6_model(dir, disv_text, false, true, &wells);
 }
 
-fn write_mf6_model(dir: &std::path::Path, disv_text: &str, xt3d: bool, layered: bool) {
+fn write_mf6_model(
+    dir: &std::path::Path,
+    disv_text: &str,
+    xt3d: bool,
+    layered: bool,
+    wells: &[(usize, f64)],
+) {
     let disv = parse_disv(disv_text);
     let write = |name: &str, text: String| {
         std::fs::write(dir.join(name), text).unwrap_or_else(|e| panic!("{name}: {e}"))
@@ -647,7 +656,6 @@ fn write_mf6_model(dir: &std::path::Path, disv_text: &str, xt3d: bool, layered: 
         "model.chd",
         format!("BEGIN OPTIONS\nEND OPTIONS\nBEGIN DIMENSIONS\n  MAXBOUND {count}\nEND DIMENSIONS\nBEGIN PERIOD 1\n{chd}END PERIOD\n"),
     );
-    let wells = well_cells(&disv);
     let well_layer = if layered { 3 } else { 1 };
     let wel: String = wells
         .iter()
