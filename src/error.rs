@@ -12,7 +12,7 @@ pub enum MeshError {
     /// An option is out of its range.
     #[error("option {name} = {value} is invalid: {rule}")]
     InvalidOption {
-        /// Option name, as in [`Options`].
+        /// Option name, as in [`Options`](crate::Options).
         name: &'static str,
         /// The value given.
         value: f64,

@@ -128,7 +128,7 @@ const MAX_CALLER_ROUNDS: usize = 64;
 /// well defined). `caller`, when given, is the caller's field with the
 /// most samples it may take: it joins as a minimum before the gradation,
 /// sampled at the background's nodes and at the centroids of the
-/// refinement ([`CALLER_TOLERANCE`]). The field has no frame for user-unit
+/// refinement (`CALLER_TOLERANCE`). The field has no frame for user-unit
 /// queries until [`SpacingField::set_frame`].
 pub fn build_field(
     tri: &Triangulation,
