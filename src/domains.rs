@@ -14,11 +14,11 @@
 //! whole-model run does, with the same nodes along every shared edge: an
 //! MPI rank can mesh its own domains without talking to the others.
 
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::{BTreeMap, HashMap};
 
 use std::sync::Mutex;
 
-use crate::boundary::Boundary;
+use crate::boundary::{Boundary, CurvePiece, OwnSegments};
 use crate::error::MeshError;
 use crate::geometry::{EdgeKind, GeometryError, ValidGeometry};
 use crate::mesh::{BoundaryEdge, Mesh};
@@ -39,11 +39,16 @@ pub struct DomainTable {
     pub budget: usize,
     /// The constrained segments only this domain has (see
     /// [`own_segments`]), by their ends' boundary-stage ids, lower first:
-    /// the domain may split them.
-    pub own_segments: HashSet<(u32, u32)>,
+    /// the domain may split them; a piece of a curve names it.
+    pub own_segments: OwnSegments,
     /// The vertices the domain put on its own segments.
     pub segment_nodes: Vec<SegmentNode>,
 }
+
+/// Per curved segment piece (its ends' boundary-stage ids, lower first):
+/// the nodes a domain put on it, as (position along it, parameter on the
+/// curve, node), in order from the lower-id end.
+pub type CurveSplits = HashMap<[u32; 2], Vec<(f64, f64, u32)>>;
 
 /// Per (domain, segment by its ends' boundary-stage ids, lower first): the
 /// nodes the domain put on it, with their positions along it, in order.
@@ -59,6 +64,8 @@ pub struct SegmentNode {
     /// Where the vertex lies along the segment, 0 at `ends[0]`, 1 at
     /// `ends[1]`.
     pub at: f64,
+    /// Its parameter on the segment's curve (NaN on a straight segment).
+    pub parameter: f64,
 }
 
 impl DomainTable {
@@ -103,7 +110,7 @@ pub fn split(
     tri: &Triangulation,
     ids: &[i32],
     interior_budgets: &BTreeMap<i32, usize>,
-    mut own_segments: BTreeMap<i32, HashSet<(u32, u32)>>,
+    mut own_segments: BTreeMap<i32, OwnSegments>,
 ) -> Vec<DomainTable> {
     ids.iter()
         .map(|&id| {
@@ -121,22 +128,20 @@ pub fn split(
         .collect()
 }
 
-/// Per domain, the straight constrained segments that belong to it alone,
-/// by their ends' boundary-stage ids, lower first: the segments of ring
-/// edges only that domain uses, and of the embedded lines inside it
+/// Per domain, the constrained segments that belong to it alone, by their
+/// ends' boundary-stage ids, lower first: the segments of ring edges only
+/// that domain uses (straight or curved: a curved one names its curve and
+/// its ends' parameters), and of the embedded lines inside it
 /// (`chain_domains`, from [`embedded_chain_domains`]). A domain may split
-/// these without asking its neighbours; interface segments and curves are
-/// not among them.
+/// these without asking its neighbours; interface segments are not among
+/// them.
 pub fn own_segments(
     boundary: &Boundary,
     valid: &ValidGeometry,
     chain_domains: &[Option<i32>],
-) -> BTreeMap<i32, HashSet<(u32, u32)>> {
-    let mut own: BTreeMap<i32, HashSet<(u32, u32)>> = BTreeMap::new();
+) -> BTreeMap<i32, OwnSegments> {
+    let mut own: BTreeMap<i32, OwnSegments> = BTreeMap::new();
     for (c, chain) in boundary.chains.iter().enumerate() {
-        if chain.curve.is_some() {
-            continue;
-        }
         let edge = &valid.edges[chain.edge as usize];
         let domain = match (edge.kind, edge.uses.as_slice()) {
             (EdgeKind::Ring, [only]) => Some(only.domain),
@@ -145,8 +150,15 @@ pub fn own_segments(
         };
         if let Some(domain) = domain {
             let set = own.entry(domain).or_default();
-            for w in chain.vertices.windows(2) {
-                set.insert((w[0].min(w[1]), w[0].max(w[1])));
+            for (k, w) in chain.vertices.windows(2).enumerate() {
+                let piece = chain.curve.as_ref().map(|(curve, parameters)| {
+                    let (ua, ub) = (parameters[k], parameters[k + 1]);
+                    CurvePiece {
+                        curve: *curve,
+                        parameters: if w[0] < w[1] { [ua, ub] } else { [ub, ua] },
+                    }
+                });
+                set.insert((w[0].min(w[1]), w[0].max(w[1])), piece);
             }
         }
     }
@@ -270,7 +282,7 @@ pub fn join(
     boundary: &Boundary,
     valid: &ValidGeometry,
     chain_domains: &[Option<i32>],
-) -> Result<(Mesh, Vec<u32>), MeshError> {
+) -> Result<(Mesh, Vec<u32>, CurveSplits), MeshError> {
     // Node ids of the boundary stage's vertices.
     let mut node_of_global = vec![NO_VERTEX; boundary_vertices];
     for domain in &domains {
@@ -394,6 +406,20 @@ pub fn join(
     for list in on_segment.values_mut() {
         list.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
+    // The nodes on curved segments, with their parameters, in order.
+    let mut curve_splits: CurveSplits = HashMap::new();
+    for (nodes, node_of_local) in segment_nodes.iter().zip(&node_maps) {
+        for n in nodes.iter().filter(|n| n.parameter.is_finite()) {
+            curve_splits.entry(n.ends).or_default().push((
+                n.at,
+                n.parameter,
+                node_of_local[n.vertex as usize],
+            ));
+        }
+    }
+    for list in curve_splits.values_mut() {
+        list.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
     boundary_edges(
         &mut mesh,
         &node_of_global,
@@ -403,7 +429,7 @@ pub fn join(
         chain_domains,
         &on_segment,
     );
-    Ok((mesh, node_of_global))
+    Ok((mesh, node_of_global, curve_splits))
 }
 
 /// Restores the neighbour links across the edges two domains share: a side

@@ -59,6 +59,9 @@ pub struct InteriorCounts {
     pub rejected_too_close: usize,
     /// True when the node budget stopped insertion.
     pub budget_exhausted: bool,
+    /// Triangles the quality guarantee left below the bar
+    /// (`guarantee::GuaranteeCounts::left`).
+    pub left_below_bar: usize,
 }
 
 impl InteriorCounts {
@@ -68,6 +71,7 @@ impl InteriorCounts {
         self.rejected_near_boundary += other.rejected_near_boundary;
         self.rejected_too_close += other.rejected_too_close;
         self.budget_exhausted |= other.budget_exhausted;
+        self.left_below_bar += other.left_below_bar;
     }
 }
 

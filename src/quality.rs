@@ -299,22 +299,42 @@ pub fn edge_length_ratios(mesh: &Mesh) -> Vec<f64> {
 }
 
 /// Per node: true when the node is a sharp corner, a node of the boundary
-/// edges where the triangles of one domain meet at a total angle below
-/// [`SHARP_CORNER_DEG`].
+/// edges with a sector below [`SHARP_CORNER_DEG`]: the triangles around it
+/// between two consecutive input edges (ring edges, interfaces and
+/// embedded lines alike, or the mesh's boundary) meet there at a total
+/// angle below it. So a river that turns sharply, or meets a ring at a
+/// small angle, makes a sharp corner as a ring's corner does (the same
+/// rule as the guarantee's, `interior::cleanup::smallest_sector_deg`).
 pub fn sharp_corners(mesh: &Mesh) -> Vec<bool> {
     let n = mesh.nodes.len();
     let mut on_boundary = vec![false; n];
+    let mut constrained = std::collections::HashSet::new();
     for e in &mesh.boundary_edges {
         for &v in &e.nodes {
             if let Some(b) = on_boundary.get_mut(v as usize) {
                 *b = true;
             }
         }
+        constrained.insert((e.nodes[0].min(e.nodes[1]), e.nodes[0].max(e.nodes[1])));
     }
-    // (node, domain, angle), summed per (node, domain).
-    let mut angles: Vec<(u32, i32, f64)> = Vec::new();
+    // Every corner (3 t + k) of a triangle at a boundary node, with its
+    // angle; corners across an unconstrained side at the same node are one
+    // sector (union-find).
+    let corners = 3 * mesh.triangles.len();
+    let mut parent: Vec<u32> = (0..corners as u32).collect();
+    let mut angle = vec![0.0f64; corners];
+    let mut node_of = vec![u32::MAX; corners];
+    let mut side_corners: std::collections::HashMap<(u32, u32), u32> =
+        std::collections::HashMap::new();
+    fn root(parent: &mut [u32], mut c: u32) -> u32 {
+        while parent[c as usize] != c {
+            let up = parent[parent[c as usize] as usize];
+            parent[c as usize] = up;
+            c = up;
+        }
+        c
+    }
     for (t, tri) in mesh.triangles.iter().enumerate() {
-        let domain = mesh.triangle_domain.get(t).copied().unwrap_or(0);
         let Some(p) = tri
             .iter()
             .map(|&v| mesh.nodes.get(v as usize).map(|&q| DVec2::from(q)))
@@ -323,33 +343,48 @@ pub fn sharp_corners(mesh: &Mesh) -> Vec<bool> {
             continue;
         };
         for k in 0..3 {
-            if !on_boundary.get(tri[k] as usize).copied().unwrap_or(false) {
+            let v = tri[k];
+            if !on_boundary.get(v as usize).copied().unwrap_or(false) {
                 continue;
             }
+            let c = (3 * t + k) as u32;
             let (u, w) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
             // A power of two brings both to order one (exact): the angle's
             // products neither underflow nor overflow at any scale.
             let scale = unit_scale(u.abs().max(w.abs()).max_element());
             let (u, w) = (u * scale, w * scale);
-            angles.push((
-                tri[k],
-                domain,
-                u.perp_dot(w).abs().atan2(u.dot(w)).to_degrees(),
-            ));
+            angle[c as usize] = u.perp_dot(w).abs().atan2(u.dot(w)).to_degrees();
+            node_of[c as usize] = v;
+            for other in [tri[(k + 1) % 3], tri[(k + 2) % 3]] {
+                if constrained.contains(&(v.min(other), v.max(other))) {
+                    continue;
+                }
+                match side_corners.entry((v, other)) {
+                    std::collections::hash_map::Entry::Vacant(slot) => {
+                        slot.insert(c);
+                    }
+                    std::collections::hash_map::Entry::Occupied(slot) => {
+                        let (a, b) = (root(&mut parent, *slot.get()), root(&mut parent, c));
+                        if a != b {
+                            parent[a.max(b) as usize] = a.min(b);
+                        }
+                    }
+                }
+            }
         }
     }
-    angles.sort_unstable_by_key(|x| (x.0, x.1));
-    let mut sharp = vec![false; n];
-    let mut k = 0;
-    while k < angles.len() {
-        let (v, d, mut sum) = angles[k];
-        k += 1;
-        while k < angles.len() && angles[k].0 == v && angles[k].1 == d {
-            sum += angles[k].2;
-            k += 1;
+    drop(side_corners);
+    let mut sum = vec![0.0f64; corners];
+    for c in 0..corners as u32 {
+        if node_of[c as usize] != u32::MAX {
+            let r = root(&mut parent, c);
+            sum[r as usize] += angle[c as usize];
         }
-        if sum < SHARP_CORNER_DEG {
-            sharp[v as usize] = true;
+    }
+    let mut sharp = vec![false; n];
+    for c in 0..corners {
+        if node_of[c] != u32::MAX && parent[c] == c as u32 && sum[c] < SHARP_CORNER_DEG {
+            sharp[node_of[c] as usize] = true;
         }
     }
     sharp

@@ -73,6 +73,13 @@ pub struct Report {
     pub clipped_pieces: usize,
     /// True when [`crate::Options::max_nodes`] stopped interior point insertion.
     pub budget_exhausted: bool,
+    /// Triangles the quality guarantee left below
+    /// [`crate::Options::min_angle`], away from sharp corners: every point
+    /// it tried there was refused, because the geometry has a feature
+    /// below its refinement floor (1/64 of the spacing field; a well a
+    /// rounding error from an edge) or the triangle rests on an interface
+    /// segment, which one domain may not split (Rust only).
+    pub guarantee_left: usize,
     /// Nodes in the mesh.
     pub nodes: usize,
     /// Triangles in the mesh.

@@ -468,3 +468,59 @@ fn a_well_left_outside_by_recovery_on_a_curve_is_refused() {
         other => panic!("expected CurveCrosses, got {other:?}"),
     }
 }
+
+/// The polygon target's input model on 20,000 seeded pseudo-random byte
+/// strings (the fuzzer's own inputs are coverage-guided and need nightly;
+/// these run in every `cargo test`; most of them draw an invalid geometry,
+/// about one in fourteen a mesh): every case the builder keeps ends in
+/// a typed error or a mesh that meets the invariants, the quality method's
+/// angle guarantee among them (`fuzz_support::check_outcome`). Prints how
+/// many meshes the guarantee left a triangle in and said so.
+#[test]
+fn seeded_polygon_cases_meet_every_invariant_and_the_angle_guarantee() {
+    let mut z = 0x1234_5678_9abc_def1u64;
+    let mut next = || {
+        z ^= z << 13;
+        z ^= z >> 7;
+        z ^= z << 17;
+        z
+    };
+    let (mut ran, mut said, mut quality) = (0, 0, 0);
+    let mut failures = Vec::new();
+    for k in 0..20_000 {
+        let len = 32 + (next() % 480) as usize;
+        let bytes: Vec<u8> = (0..len).map(|_| next() as u8).collect();
+        let case = PolygonCase::from_bytes(&bytes);
+        if case.refused.is_some() {
+            continue;
+        }
+        ran += 1;
+        let result = psmesh::generate(&case.geometry, &case.options);
+        if std::env::var_os("PSMESH_SEEDED_LIST").is_some() {
+            println!(
+                "{k} {:?} {}",
+                case.options.method,
+                fuzz_support::outcome_word(&result)
+            );
+        }
+        if let Ok(mesh) = &result {
+            if case.options.method == psmesh::InteriorMethod::Quality {
+                quality += 1;
+                said += usize::from(mesh.report.guarantee_left > 0);
+            }
+        }
+        if let Err(report) = fuzz_support::check_outcome(&case.geometry, &case.options, result) {
+            failures.push(format!(
+                "case {k}: {report}\noptions: {:?}\ngeometry:\n{}",
+                case.options,
+                fuzz_support::geometry_json(&case.geometry)
+            ));
+        }
+    }
+    println!(
+        "{ran} polygon cases meshed or refused with a typed error; {quality} quality meshes, \
+         {said} of them with triangles the guarantee left and reported"
+    );
+    assert!(quality >= 200, "{quality} quality meshes");
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}

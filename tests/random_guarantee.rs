@@ -141,6 +141,7 @@ fn record(failures: &mut Vec<String>, too_close: &mut usize, text: String) {
 #[test]
 fn random_geometries_keep_the_angle_and_every_method_meshes() {
     let (mut meshed, mut below, mut meshes_below) = (0, 0usize, 0usize);
+    let mut unreported = 0usize;
     let mut smallest: f64 = 60.0;
     let mut failures = Vec::new();
     let mut too_close = 0usize;
@@ -180,6 +181,9 @@ fn random_geometries_keep_the_angle_and_every_method_meshes() {
                     stopped += 1;
                 } else {
                     let s = quality_summary(&mesh, 0);
+                    unreported += s
+                        .triangles_below_bar_away_from_sharp_corners
+                        .saturating_sub(mesh.report.guarantee_left);
                     below += s.triangles_below_bar_away_from_sharp_corners;
                     meshes_below += usize::from(s.triangles_below_bar_away_from_sharp_corners > 0);
                     smallest = smallest.min(s.min_angle_away_from_sharp_corners_deg);
@@ -215,7 +219,7 @@ fn random_geometries_keep_the_angle_and_every_method_meshes() {
     println!(
         "{cases} random geometries (spacing ratios 1 to 1e7): {meshed} meshed with the default \
          options; {below} triangles below 30 degrees away from sharp corners, in {meshes_below} \
-         meshes; smallest angle away from sharp corners {smallest:.2}"
+         meshes ({unreported} of them not in the report's guarantee_left); smallest angle          away from sharp corners {smallest:.2}"
     );
     println!(
         "{stopped} meshes stopped by the node budget (not held to the angle); {too_close} meshes \
@@ -234,6 +238,10 @@ fn random_geometries_keep_the_angle_and_every_method_meshes() {
     assert!(
         meshed >= cases * 3 / 4,
         "only {meshed} of {cases} geometries meshed"
+    );
+    assert_eq!(
+        unreported, 0,
+        "the guarantee left triangles below the bar that the report does not count"
     );
     assert!(
         below <= BELOW_BAR_REACHED,

@@ -973,6 +973,12 @@ fn print_human_summary(run: &Run<'_>) {
         "  interior         {} candidates rejected near the boundary, {} too close to a node",
         report.interior_rejected_near_boundary, report.interior_rejected_too_close
     );
+    if report.guarantee_left > 0 {
+        println!(
+            "  guarantee        {} triangles left below the angle bar: a feature below 1/64 of the spacing, or an interface segment one domain may not split",
+            report.guarantee_left
+        );
+    }
     println!("  lost edges       {}", report.lost_edges);
     println!(
         "  pseudo-points    {} added, {} removed, {} left",

@@ -66,6 +66,22 @@ pub struct BoundarySettings {
     pub max_vertices: usize,
 }
 
+/// A piece of a curved boundary edge between two boundary nodes: the curve
+/// (index into [`Boundary::curves`]) and the parameters of the piece's
+/// lower-id end and higher-id end on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurvePiece {
+    /// Index of the curve in [`Boundary::curves`].
+    pub curve: u32,
+    /// Parameters at the ends, lower boundary-stage id first.
+    pub parameters: [f64; 2],
+}
+
+/// Constrained segments by their ends' boundary-stage ids (lower first),
+/// with the curve of a curved one: a domain's own segments, which the
+/// quality guarantee may split (`domains::own_segments`).
+pub type OwnSegments = std::collections::HashMap<(u32, u32), Option<CurvePiece>>;
+
 /// The vertices of one edge of the global edge graph, from `a` to `b`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chain {

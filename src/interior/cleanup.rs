@@ -51,16 +51,19 @@ pub struct CleanupCounts {
     pub budget_exhausted: bool,
 }
 
-/// The angles, degrees, of the sectors around vertex `v` between
-/// consecutive constrained edges (or the mesh boundary); the smallest is
-/// returned, 360 for a vertex with no constrained edge.
+/// The angles, degrees, of the sectors of the domain around vertex `v`
+/// between consecutive constrained edges (or the mesh boundary); the
+/// smallest is returned, 360 for a vertex with no constrained edge.
 pub fn smallest_sector_deg(tri: &Triangulation, v: u32) -> f64 {
     let fan = tri.fan(v);
     if fan.triangles.is_empty() {
         return 360.0;
     }
-    let mut sectors: Vec<f64> = Vec::new();
-    let mut current = 0.0;
+    // Per sector: its angle and whether it is the domain's (a sector
+    // outside the domain, between two of its boundary edges, is no corner
+    // of it: the report's `quality::sharp_corners` sees the mesh alone).
+    let mut sectors: Vec<(f64, bool)> = Vec::new();
+    let mut current = (0.0, false);
     let mut cut = false;
     for &t in &fan.triangles {
         let tr = tri.triangle(t);
@@ -69,28 +72,33 @@ pub fn smallest_sector_deg(tri: &Triangulation, v: u32) -> f64 {
         };
         let [p, a, b] = [tr.v[k], tr.v[(k + 1) % 3], tr.v[(k + 2) % 3]].map(|u| tri.point(u));
         let (u, w) = (a - p, b - p);
-        current += u.perp_dot(w).abs().atan2(u.dot(w)).to_degrees();
+        current.0 += u.perp_dot(w).abs().atan2(u.dot(w)).to_degrees();
+        current.1 |= tri.domain(t) != 0;
         // The side (v, b) is shared with the next triangle counter-clockwise:
         // it is opposite a, index (k + 1) % 3.
         let side = (k + 1) % 3;
         if tri.edge_flags(t, side) & CONSTRAINED != 0 || tr.n[side] == NO_NEIGHBOR {
             sectors.push(current);
-            current = 0.0;
+            current = (0.0, false);
             cut = true;
         }
     }
     if !cut {
         return 360.0;
     }
-    if current > 0.0 {
+    if current.0 > 0.0 {
         // A closed fan's first sector continues the last one.
         if fan.closed {
-            sectors[0] += current;
+            sectors[0].0 += current.0;
+            sectors[0].1 |= current.1;
         } else {
             sectors.push(current);
         }
     }
-    sectors.into_iter().fold(360.0, f64::min)
+    sectors
+        .into_iter()
+        .filter(|&(_, inside)| inside)
+        .fold(360.0, |m, (angle, _)| m.min(angle))
 }
 
 /// Which vertices are sharp corners (a smallest sector below
@@ -241,6 +249,20 @@ mod tests {
         for k in 0..4 {
             let (t, i) = tri.find_edge(ids[k], ids[(k + 1) % 4]).unwrap();
             tri.set_edge_flags(t, i, CONSTRAINED);
+        }
+        // Outside the domain, the corner is no corner.
+        assert_eq!(smallest_sector_deg(&tri, ids[0]), 360.0);
+        let inside: Vec<u32> = tri
+            .live_triangles()
+            .filter(|&t| {
+                let [a, b, c] = tri.corners(t);
+                let m = (a + b + c) / 3.0;
+                m.x > 0.0 && m.x < 1.0 && m.y > 0.0 && m.y < 1.0
+            })
+            .collect();
+        assert_eq!(inside.len(), 2);
+        for t in inside {
+            tri.set_domain(t, 1);
         }
         let angle = smallest_sector_deg(&tri, ids[0]);
         assert!((angle - 90.0).abs() < 1e-9, "{angle}");

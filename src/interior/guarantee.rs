@@ -24,13 +24,15 @@
 //!
 //! An off-centre that would encroach a constrained segment (lie in its
 //! diametral circle) or lie beyond one splits that segment instead
-//! (Ruppert), when the segment is the domain's own: a straight ring edge
-//! no other domain uses, or an embedded line inside the domain. The split
-//! point is the midpoint, or, next to an input point, the point at a power
-//! of two from it nearest the midpoint (concentric shells, so that two
-//! segments meeting at a small angle do not split each other without end).
+//! (Ruppert), when the segment is the domain's own: a ring edge no other
+//! domain uses, or an embedded line inside the domain. The split point is
+//! the midpoint, or, next to an input point, the point at a power of two
+//! from it nearest the midpoint (concentric shells, so that two segments
+//! meeting at a small angle do not split each other without end); on a
+//! curved edge, the point of its B-spline at that fraction of the piece's
+//! parameters, when the triangles on both sides stay counter-clockwise.
 //! A segment whose pieces would be shorter than [`MIN_SPLIT_OVER_FIELD`]
-//! x the field is not split. Interface segments and curves are not split: a split of an
+//! x the field is not split. Interface segments are not split: a split of an
 //! interface would have to be made on both sides, and the subset guarantee
 //! forbids one domain deciding it for its neighbour (the boundary stage
 //! has already placed them at the field's spacing, feature size included).
@@ -45,10 +47,12 @@
 //! an error, never a silent stop; the node budget ends it as it ends every
 //! stage (`budget_exhausted`).
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 use super::cleanup::SharpCorners;
 use super::frontal::circumcenter;
+use crate::boundary::bspline::BSpline;
+use crate::boundary::OwnSegments;
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation, GRID_BITS};
 use crate::shape::min_angle_deg;
@@ -67,6 +71,11 @@ pub struct GuaranteeCounts {
     pub segment_splits: usize,
     /// Bad triangles left because every candidate was refused.
     pub refused: usize,
+    /// Triangles still below the bar at the end, not excused: every
+    /// candidate for them was refused (a feature below the refinement
+    /// floor, [`MIN_EDGE_OVER_FIELD`] x the field, or an interface segment
+    /// the domain may not split).
+    pub left: usize,
     /// True when the node budget (`max_nodes`) stopped the refinement (the
     /// run reports it, as every stage does).
     pub budget_exhausted: bool,
@@ -126,6 +135,8 @@ pub struct SplitVertex {
     /// Where the vertex is along the segment, from `ends[0]` (0) to
     /// `ends[1]` (1).
     pub at: f64,
+    /// Its parameter on the segment's curve (NaN on a straight segment).
+    pub parameter: f64,
 }
 
 /// Which constrained segments of a domain's table the guarantee may split,
@@ -137,9 +148,12 @@ pub struct SplitSegments<'a> {
     /// once vertices were added).
     pub global: &'a [u32],
     /// The segments that may be split, by the boundary stage's ids of their
-    /// ends, lower first (a domain's own straight ring edges and embedded
-    /// lines).
-    pub splittable: &'a HashSet<(u32, u32)>,
+    /// ends, lower first (a domain's own ring edges and embedded lines),
+    /// with the curve of a curved one.
+    pub splittable: &'a OwnSegments,
+    /// The boundary's curves (local frame): a curved segment is split at a
+    /// point of its curve.
+    pub curves: &'a [BSpline],
     /// The vertices put on segments, in the order they were added.
     pub added: Vec<SplitVertex>,
     /// Index into `added` by vertex.
@@ -149,10 +163,11 @@ pub struct SplitSegments<'a> {
 impl<'a> SplitSegments<'a> {
     /// The segments `splittable` (boundary-stage ids, lower first) of a
     /// table whose vertices have the boundary-stage ids `global`.
-    pub fn new(global: &'a [u32], splittable: &'a HashSet<(u32, u32)>) -> Self {
+    pub fn new(global: &'a [u32], splittable: &'a OwnSegments, curves: &'a [BSpline]) -> Self {
         Self {
             global,
             splittable,
+            curves,
             added: Vec::new(),
             index: HashMap::new(),
         }
@@ -175,7 +190,20 @@ impl<'a> SplitSegments<'a> {
             return None;
         }
         let key = (gx.min(gy), gx.max(gy));
-        self.splittable.contains(&key).then_some([key.0, key.1])
+        self.splittable.contains_key(&key).then_some([key.0, key.1])
+    }
+
+    /// For a piece (x, y) of the curved segment `ends`: the curve and the
+    /// parameters of x and y on it; `None` for a straight segment.
+    fn curve_of(&self, ends: [u32; 2], x: u32, y: u32) -> Option<(&'a BSpline, f64, f64)> {
+        let piece = (*self.splittable.get(&(ends[0], ends[1]))?)?;
+        let curve = self.curves.get(piece.curve as usize)?;
+        let parameter = |v: u32| match self.index.get(&v) {
+            Some(&k) => self.added[k].parameter,
+            None if self.global_of(v) == ends[0] => piece.parameters[0],
+            None => piece.parameters[1],
+        };
+        Some((curve, parameter(x), parameter(y)))
     }
 }
 
@@ -211,6 +239,7 @@ pub fn guarantee(
         .saturating_add(EXTRA_POINTS);
     let visit_bound = 8 * stack.len() + 8 * max_new + 16;
     let mut visits = 0usize;
+    let mut given_up: Vec<u32> = Vec::new();
     while let Some(t) = stack.pop() {
         visits += 1;
         if !is_bad(tri, t) || excuse.is_excused(tri, t) {
@@ -300,6 +329,7 @@ pub fn guarantee(
             }
             Outcome::Refused => {
                 counts.refused += 1;
+                given_up.push(t);
                 continue;
             }
         }
@@ -313,6 +343,14 @@ pub fn guarantee(
             stack.push(t);
         }
     }
+    // What is left below the bar (later insertions may have fixed or
+    // removed a triangle given up on), said in the report, never silent.
+    given_up.sort_unstable();
+    given_up.dedup();
+    counts.left = given_up
+        .into_iter()
+        .filter(|&t| is_bad(tri, t) && !excuse.is_excused(tri, t))
+        .count();
     Ok(counts)
 }
 
@@ -423,8 +461,17 @@ fn split_segment(
     } else {
         0.5
     };
-    let p = px + (py - px) * fraction;
-    let piece = len * fraction.min(1.0 - fraction);
+    // On a curve, the point at that fraction of the parameters, on the
+    // curve (the pieces then follow the curve more closely than the chord).
+    let curve = segments.curve_of(ends, x, y);
+    let (p, parameter) = match curve {
+        Some((spline, ux, uy)) => {
+            let u = ux + (uy - ux) * fraction;
+            (spline.point(u), u)
+        }
+        None => (px + (py - px) * fraction, f64::NAN),
+    };
+    let piece = p.distance(px).min(p.distance(py));
     if !p.is_finite() || piece < MIN_SPLIT_OVER_FIELD * field.at(p) || p == px || p == py {
         return Ok(false);
     }
@@ -432,7 +479,9 @@ fn split_segment(
         return Ok(false);
     };
     // The four (or two) triangles the split makes must turn
-    // counter-clockwise (p is on the segment up to rounding).
+    // counter-clockwise (p is on the segment up to rounding, or on its
+    // curve: then p lies in the two triangles' quadrilateral, and no other
+    // triangle is crossed).
     let tr = tri.triangle(t);
     let (a, b, apex) = (tr.v[(i + 1) % 3], tr.v[(i + 2) % 3], tr.v[i]);
     let ccw =
@@ -470,6 +519,7 @@ fn split_segment(
         vertex: v,
         ends,
         at: at_x + (at_y - at_x) * fraction,
+        parameter,
     });
     Ok(true)
 }

@@ -180,7 +180,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
 
     // III.F.4: smoothing and flips (and the quality method's clean-up).
     let smoothed = domains::for_each(options.threads, &mut tables, |d| {
-        per_domain::smoothing(d, options, &field)
+        per_domain::smoothing(d, options, &field, &boundary.curves)
     })?;
     for (s, cleaned) in &smoothed {
         report.smoothing_moves += s.moves;
@@ -188,6 +188,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         report.flips += s.flips;
         report.interior_points += cleaned.inserted;
         report.budget_exhausted |= cleaned.budget_exhausted;
+        report.guarantee_left += cleaned.left_below_bar;
     }
     report.times.smoothing = lap(&mut clock);
 
@@ -212,7 +213,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     })?;
     report.flips += flips.iter().sum::<usize>();
     drop(tri);
-    let (mut mesh, node_of_vertex) = domains::join(
+    let (mut mesh, node_of_vertex, curve_splits) = domains::join(
         tables,
         boundary_vertices,
         frame.user_scale,
@@ -221,7 +222,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         &chain_domains,
     )?;
     if options.element_order == 2 {
-        let curved = output::curved_edges(&boundary, &node_of_vertex);
+        let curved = output::curved_edges(&boundary, &node_of_vertex, &curve_splits);
         let curves = Curves {
             splines: &boundary.curves,
             frame: &frame,

@@ -253,10 +253,12 @@ fn turned_by_rounding(
 }
 
 /// The mesh edges along the boundary's curves, with their ends' parameters
-/// (edges whose nodes no domain meshed uses are left out).
+/// (edges whose nodes no domain meshed uses are left out); a piece the
+/// quality guarantee split (`curve_splits`) gives one edge per part.
 pub(super) fn curved_edges(
     boundary: &Boundary,
     node_of_vertex: &[u32],
+    curve_splits: &crate::domains::CurveSplits,
 ) -> Vec<crate::fe::order2::CurvedEdge> {
     let node = |v: u32| node_of_vertex.get(v as usize).copied().unwrap_or(NO_VERTEX);
     let mut edges = Vec::new();
@@ -266,11 +268,25 @@ pub(super) fn curved_edges(
         };
         for (w, u) in chain.vertices.windows(2).zip(parameters.windows(2)) {
             let nodes = [node(w[0]), node(w[1])];
-            if !nodes.contains(&NO_VERTEX) {
+            if nodes.contains(&NO_VERTEX) {
+                continue;
+            }
+            // The piece's nodes from w[0] to w[1], with their parameters.
+            let mut along = vec![(nodes[0], u[0])];
+            if let Some(list) = curve_splits.get(&[w[0].min(w[1]), w[0].max(w[1])]) {
+                let inner = list.iter().map(|&(_, parameter, n)| (n, parameter));
+                if w[0] < w[1] {
+                    along.extend(inner);
+                } else {
+                    along.extend(inner.rev());
+                }
+            }
+            along.push((nodes[1], u[1]));
+            for pair in along.windows(2) {
                 edges.push(crate::fe::order2::CurvedEdge {
-                    nodes,
+                    nodes: [pair[0].0, pair[1].0],
                     curve: *curve,
-                    parameters: [u[0], u[1]],
+                    parameters: [pair[0].1, pair[1].1],
                 });
             }
         }

@@ -2,6 +2,7 @@
 //! interior points by the chosen method, with the gradation rounds, and
 //! smoothing, with the quality method's clean-up.
 
+use crate::boundary::bspline::BSpline;
 use crate::domains::{DomainTable, SegmentNode};
 use crate::error::MeshError;
 use crate::interior::guarantee::SplitSegments;
@@ -58,6 +59,7 @@ pub(super) fn smoothing(
     d: &mut DomainTable,
     options: &Options,
     field: &SpacingField,
+    curves: &[BSpline],
 ) -> Result<(SmoothCounts, InteriorCounts), MeshError> {
     let mut cursor = FieldCursor::new(field);
     if options.method != InteriorMethod::Quality {
@@ -79,7 +81,7 @@ pub(super) fn smoothing(
     // first one has already settled.
     let added: Vec<u32> = (before..d.tri.vertex_count() as u32).collect();
     let polished = smooth_worst(&mut d.tri, options.smoothing_iterations, Some(&added))?;
-    let mut segments = SplitSegments::new(&d.global, &d.own_segments);
+    let mut segments = SplitSegments::new(&d.global, &d.own_segments, curves);
     let guaranteed = guarantee(
         &mut d.tri,
         &mut cursor,
@@ -93,6 +95,7 @@ pub(super) fn smoothing(
             vertex: s.vertex,
             ends: s.ends,
             at: s.at,
+            parameter: s.parameter,
         }));
     d.renumber_appended();
     respace_interior(&mut d.tri, &mut cursor);
@@ -108,6 +111,7 @@ pub(super) fn smoothing(
         InteriorCounts {
             inserted: cleaned.inserted + guaranteed.inserted,
             budget_exhausted: exhausted,
+            left_below_bar: guaranteed.left,
             ..InteriorCounts::default()
         },
     ))

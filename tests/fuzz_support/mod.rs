@@ -36,6 +36,8 @@ pub const MAX_NODES: usize = 20_000;
 /// links, orphan nodes, open edges = listed boundary, every input edge a
 /// chain of mesh edges, wells as nodes, the area of every domain and the
 /// Delaunay property of the unconstrained edges together pin the mesh down.
+/// With the quality method (and no budget stop), the angle guarantee holds
+/// too ([`check_angle_guarantee`]).
 ///
 /// A run over a subset of the domains (`Options::domains`) is checked
 /// against those domains alone, without matching its embedded segments to
@@ -70,20 +72,41 @@ pub fn check_outcome(
     if !options.domains.is_empty() {
         rings_only.boundary_edges.retain(|e| e.domain != 0);
     }
-    common::verdict(
-        &mesh,
-        geometry,
-        vec![
-            common::check_orientation(&mesh),
-            common::check_neighbors(&mesh),
-            common::check_no_orphan_nodes(&mesh),
-            common::check_open_edges_are_boundary(&mesh),
-            common::check_input_edges_present(&rings_only, geometry),
-            common::check_embedded_points_are_nodes(&mesh, geometry),
-            common::check_area(&mesh, geometry),
-            common::check_delaunay(&mesh),
-        ],
-    )
+    let mut checks = vec![
+        common::check_orientation(&mesh),
+        common::check_neighbors(&mesh),
+        common::check_no_orphan_nodes(&mesh),
+        common::check_open_edges_are_boundary(&mesh),
+        common::check_input_edges_present(&rings_only, geometry),
+        common::check_embedded_points_are_nodes(&mesh, geometry),
+        common::check_area(&mesh, geometry),
+        common::check_delaunay(&mesh),
+    ];
+    checks.push(check_angle_guarantee(&mesh, options));
+    common::verdict(&mesh, geometry, checks)
+}
+
+/// The quality method's guarantee: no triangle below the bar but those
+/// that touch a boundary corner sharper than 60 degrees or span its wedge
+/// (`psmesh::quality::excused_triangles`), unless the run says why: the
+/// node budget stopped it, or the guarantee left triangles at a feature
+/// below its refinement floor or on an interface (`Report::guarantee_left`).
+/// The paper's methods are not held to it.
+fn check_angle_guarantee(mesh: &Mesh, options: &Options) -> Result<(), String> {
+    if options.method != InteriorMethod::Quality || mesh.report.budget_exhausted {
+        return Ok(());
+    }
+    let s = psmesh::quality::quality_summary(mesh, 0);
+    let below = s.triangles_below_bar_away_from_sharp_corners;
+    let said = mesh.report.guarantee_left;
+    if below > said {
+        return Err(format!(
+            "the angle guarantee: {below} triangles below {} degrees away from sharp corners (smallest {:.2}), the report says {said}",
+            psmesh::quality::ANGLE_BAR_DEG,
+            s.min_angle_away_from_sharp_corners_deg
+        ));
+    }
+    Ok(())
 }
 
 /// `geometry` with its embedded lines split where validation splits them
