@@ -404,9 +404,30 @@ impl BSpline {
         if !u0.is_finite() || !s.is_finite() {
             return f64::NAN;
         }
+        self.parameter_at_arc_length_from(u0, self.extended_length(u0), s)
+    }
+
+    /// The arc length from the domain start to `u` (closed curve: on the
+    /// periodic extension, so it may be negative or exceed one turn), for
+    /// [`BSpline::parameter_at_arc_length_from`]. NaN for a non-finite
+    /// parameter.
+    pub fn arc_position(&self, u: f64) -> f64 {
+        if !u.is_finite() {
+            return f64::NAN;
+        }
+        self.extended_length(u)
+    }
+
+    /// [`BSpline::parameter_at_arc_length`]`(u0, s)`, the same value, for
+    /// a caller that asks for many `s` from one `u0` and has measured
+    /// `position = arc_position(u0)` once.
+    pub fn parameter_at_arc_length_from(&self, u0: f64, position: f64, s: f64) -> f64 {
+        if !u0.is_finite() || !s.is_finite() {
+            return f64::NAN;
+        }
+        let target = position + s;
         let (a, b) = self.domain();
         let total = self.length();
-        let target = self.extended_length(u0) + s;
         if !self.periodic {
             if !is_positive(target) {
                 return a;
@@ -528,8 +549,7 @@ impl BSpline {
             if high - low <= 2.0 * f64::EPSILON * high.abs().max(low.abs()) {
                 break;
             }
-            let d1 = self.derivatives_in_span(span, u)[1];
-            let speed = d1.x.hypot(d1.y);
+            let speed = self.speed_in_span(span, u);
             let newton = u - f / speed;
             let next = if speed > 0.0 && newton > low && newton < high {
                 newton
@@ -572,9 +592,23 @@ impl BSpline {
         out
     }
 
+    /// `P'(u)` from the polynomial piece of knot span `span`: the same
+    /// value, bit for bit, as [`BSpline::derivatives_in_span`]'s, without
+    /// the values and second derivatives (the arc-length quadrature asks
+    /// for nothing else).
+    fn first_derivative_in_span(&self, span: usize, u: f64) -> DVec2 {
+        // The common degrees get a copy of the loops with a fixed bound.
+        match self.degree {
+            1 => first_derivative(&self.knots, &self.control, 1, span, u),
+            2 => first_derivative(&self.knots, &self.control, 2, span, u),
+            3 => first_derivative(&self.knots, &self.control, 3, span, u),
+            k => first_derivative(&self.knots, &self.control, k, span, u),
+        }
+    }
+
     /// Speed `|P'(u)|` on knot span `span`.
     fn speed_in_span(&self, span: usize, u: f64) -> f64 {
-        let d1 = self.derivatives_in_span(span, u)[1];
+        let d1 = self.first_derivative_in_span(span, u);
         d1.x.hypot(d1.y)
     }
 
@@ -773,6 +807,49 @@ fn basis_functions(knots: &[f64], k: usize, span: usize, u: f64) -> [f64; ORD] {
         n[j] = saved;
     }
     n
+}
+
+/// The first derivative on knot span `span` of the curve with control
+/// points `control`: the sum of the control points weighted by the first
+/// derivatives of the `k + 1` basis functions non-zero there, computed with
+/// the same operations, in the same order, as [`basis_derivatives`] (the
+/// basis of degree k - 1 by eq. (3), eq. (4), the knot differences of
+/// degree k, and N'_{i,k} = k (N_{i,k-1} / d_{i-1} - N_{i+1,k-1} / d_i)),
+/// so that the value is the same to the last bit.
+#[inline(always)]
+fn first_derivative(knots: &[f64], control: &[DVec2], k: usize, span: usize, u: f64) -> DVec2 {
+    let mut left = [0.0; ORD];
+    let mut right = [0.0; ORD];
+    for j in 1..=k {
+        left[j] = u - knots[span + 1 - j];
+        right[j] = knots[span + j] - u;
+    }
+    // The basis of degree k - 1, in place (the upper part of
+    // `basis_derivatives`' table, column k - 1).
+    let mut n = [0.0; ORD];
+    n[0] = 1.0;
+    for j in 1..k {
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = n[r] / (right[r + 1] + left[j - r]);
+            n[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        n[j] = saved;
+    }
+    let factor = k as f64;
+    let mut sum = DVec2::ZERO;
+    for r in 0..=k {
+        let mut d = 0.0;
+        if r >= 1 {
+            d = (1.0 / (right[r] + left[k - r + 1])) * n[r - 1];
+        }
+        if r < k {
+            d += (-1.0 / (right[r + 1] + left[k - r])) * n[r];
+        }
+        sum += control[span - k + r] * (d * factor);
+    }
+    sum
 }
 
 /// The non-zero basis functions of span `span` and their first and second
@@ -1478,6 +1555,44 @@ mod tests {
         let (a, b) = open.domain();
         let jump = (open.derivative(a) - open.derivative(b)).length();
         assert!(jump > 1e-3);
+    }
+
+    #[test]
+    fn first_derivative_is_the_full_table_s_to_the_bit() {
+        let mut splines = Vec::new();
+        for degree in 1..=MAX_DEGREE {
+            splines.push(BSpline::interpolate_open(&irregular_open(), degree).unwrap());
+            if let Ok(closed) = BSpline::interpolate_closed(&irregular_closed(), degree) {
+                splines.push(closed);
+            }
+        }
+        assert!(splines.len() > MAX_DEGREE);
+        for spline in &splines {
+            let (a, b) = spline.domain();
+            for u in sample(spline, 97) {
+                for u in [
+                    u,
+                    u + 0.013 * (b - a),
+                    spline.map_parameter(u - 1e-3 * (b - a)),
+                ] {
+                    let span = spline.span(u);
+                    let full = spline.derivatives_in_span(span, u)[1];
+                    let first = spline.first_derivative_in_span(span, u);
+                    assert_eq!(
+                        full.x.to_bits(),
+                        first.x.to_bits(),
+                        "degree {}",
+                        spline.degree
+                    );
+                    assert_eq!(
+                        full.y.to_bits(),
+                        first.y.to_bits(),
+                        "degree {}",
+                        spline.degree
+                    );
+                }
+            }
+        }
     }
 
     #[test]

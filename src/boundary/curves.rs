@@ -123,11 +123,16 @@ pub(super) fn equidistribute_curved(
     let length = curve.arc_length(a.u, b.u).abs();
     // The parameter at distance s from a along the curve, measured from the
     // end with the lower parameter so the inversion always runs forward.
+    let (from, position) = if a.u <= b.u {
+        (a.u, curve.arc_position(a.u))
+    } else {
+        (b.u, curve.arc_position(b.u))
+    };
     let at = |s: f64| {
         if a.u <= b.u {
-            curve.parameter_at_arc_length(a.u, s)
+            curve.parameter_at_arc_length_from(from, position, s)
         } else {
-            curve.parameter_at_arc_length(b.u, length - s)
+            curve.parameter_at_arc_length_from(from, position, length - s)
         }
     };
     let cap = |s: f64| {

@@ -213,6 +213,65 @@ fn size_ratio(tri: &Triangulation, t: u32) -> f64 {
     }
 }
 
+/// No field walk is known for a vertex.
+const NO_HINT: u32 = u32::MAX;
+
+/// Cells per side of [`Cursors`].
+const CURSOR_CELLS: usize = 64;
+
+/// Field cursors by region: the front's queue pops triangles by size, from
+/// all over the domain, so one cursor would walk the background from the
+/// last point to the next across the domain; one cursor per cell of a
+/// grid over the table keeps each walk short. (The field's value at a
+/// point does not depend on where its walk starts.)
+struct Cursors<'a> {
+    lo: DVec2,
+    scale: DVec2,
+    cursors: Vec<FieldCursor<'a>>,
+}
+
+impl<'a> Cursors<'a> {
+    fn new(tri: &Triangulation, field: &FieldCursor<'a>) -> Self {
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for v in 0..tri.vertex_count() as u32 {
+            if tri.kind(v) != VertexKind::Removed {
+                lo = lo.min(tri.point(v));
+                hi = hi.max(tri.point(v));
+            }
+        }
+        let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
+        let scale = DVec2::splat(CURSOR_CELLS as f64) / size;
+        let (lo, scale) = if lo.is_finite() && scale.is_finite() {
+            (lo, scale)
+        } else {
+            (DVec2::ZERO, DVec2::ZERO)
+        };
+        Self {
+            lo,
+            scale,
+            cursors: vec![*field; CURSOR_CELLS * CURSOR_CELLS],
+        }
+    }
+
+    /// The field at `p`, walked from `start` (a [`FieldCursor::hint`])
+    /// when known, else from the last point of its cell; and where the walk
+    /// ended.
+    fn at(&mut self, p: DVec2, start: Option<u32>) -> (f64, u32) {
+        let q = ((p - self.lo) * self.scale)
+            .clamp(DVec2::ZERO, DVec2::splat((CURSOR_CELLS - 1) as f64));
+        let (i, j) = if q.is_finite() {
+            (q.x as usize, q.y as usize)
+        } else {
+            (0, 0)
+        };
+        let cursor = &mut self.cursors[j * CURSOR_CELLS + i];
+        if let Some(start) = start {
+            cursor.set_hint(start);
+        }
+        (cursor.at(p), cursor.hint())
+    }
+}
+
 /// Inserts interior points by frontal-Delaunay placement until every
 /// triangle is accepted or the vertex count reaches `max_nodes`; each new
 /// point gets the spacing `field` gives at its position.
@@ -243,6 +302,10 @@ pub fn insert_frontal(
     let mut pops = 0usize;
     let sqrt3 = 3f64.sqrt();
     let mut created: Vec<(u32, f64)> = Vec::new();
+    let mut cursors = Cursors::new(tri, field);
+    // Per vertex: where the field's walk for it ended (NO_HINT: not
+    // known), the start for a point placed next to it.
+    let mut hints: Vec<u32> = vec![NO_HINT; tri.vertex_count()];
     while let Some((_, Reverse(t), generation)) = front.queue.pop() {
         pops += 1;
         if pops > pop_bound {
@@ -292,7 +355,19 @@ pub fn insert_frontal(
         // Stay inside the circumcircle, so the point is in t's cavity.
         let height = ideal.min(0.95 * (q + radius));
         let p = mid + height * inward;
-        let spacing = field.at(p);
+        let (ea, eb) = (tr.v[(i + 1) % 3], tr.v[(i + 2) % 3]);
+        let start = [ea, eb]
+            .map(|u| hints.get(u as usize).copied().unwrap_or(NO_HINT))
+            .into_iter()
+            .find(|&h| h != NO_HINT);
+        let (spacing, ended) = cursors.at(p, start);
+        for u in [ea, eb] {
+            if let Some(h) = hints.get_mut(u as usize) {
+                if *h == NO_HINT {
+                    *h = ended;
+                }
+            }
+        }
         let placed = height > 0.0
             && p.is_finite()
             && orient2d(a, b, p) == Orientation::CounterClockwise
@@ -329,6 +404,10 @@ pub fn insert_frontal(
         let v = tri.push_vertex(p, spacing, VertexKind::Interior);
         tri.commit_cavity(v);
         counts.inserted += 1;
+        if hints.len() <= v as usize {
+            hints.resize(v as usize + 1, NO_HINT);
+        }
+        hints[v as usize] = ended;
         front.grow(tri.triangle_slots());
         created.clear();
         created.extend(tri.new_triangles().iter().map(|&n| (n, size_ratio(tri, n))));

@@ -108,6 +108,56 @@ fn margin_deg(a: DVec2, b: DVec2, c: DVec2) -> f64 {
 /// frame's resolution, see `predicates::LocalFrame`).
 const MAX_MARGIN_DEG: f64 = 0.5;
 
+/// How far, degrees, above the bar and its largest margin a triangle's
+/// smallest angle must be, measured in plain floating point, for
+/// [`ClearOfBar`] to pass it without the exact measure: far more than the
+/// rounding of either measure, so both agree on every triangle it passes.
+const CLEAR_SLACK_DEG: f64 = 0.01;
+
+/// The cheap first test of a bad triangle: most triangles are far above
+/// the bar, and the sine of the smallest angle (2A over the product of the
+/// two longer sides, no arc tangent) shows it; only the others are measured
+/// by [`min_angle_deg`].
+struct ClearOfBar {
+    /// The sine of the bar plus its largest margin and the slack; above 1
+    /// (nothing passes) when that angle is not below 60 degrees, the most a
+    /// smallest angle can be.
+    sine: f64,
+}
+
+/// Below this (a fourth power of a length) the plain measure may have
+/// lost precision to underflow, and [`ClearOfBar`] passes nothing.
+const TINY: f64 = 1e-280;
+
+impl ClearOfBar {
+    fn new(bar_deg: f64) -> Self {
+        let angle = bar_deg + MAX_MARGIN_DEG + CLEAR_SLACK_DEG;
+        let sine = if angle.is_finite() && angle < 60.0 {
+            angle.to_radians().sin()
+        } else {
+            2.0
+        };
+        Self { sine }
+    }
+
+    /// True when the smallest angle of (a, b, c) is certainly at least the
+    /// bar plus its margin (false for a flat or non-finite triangle).
+    fn holds(&self, a: DVec2, b: DVec2, c: DVec2) -> bool {
+        let (ab, bc, ca) = (b - a, c - b, a - c);
+        let twice_area = ab.perp_dot(-ca).abs();
+        let (l0, l1, l2) = (
+            ab.length_squared(),
+            bc.length_squared(),
+            ca.length_squared(),
+        );
+        // sin(smallest) = 2A / (product of the two longer sides): squared,
+        // 4A^2 > sine^2 x (product of their squares).
+        let shortest = l0.min(l1).min(l2);
+        let others = l0 * l1 * l2 / shortest;
+        others >= TINY && twice_area * twice_area > self.sine * self.sine * others
+    }
+}
+
 /// New points the guarantee may add, per vertex the table has when it
 /// starts, on top of [`EXTRA_POINTS`].
 const POINTS_PER_VERTEX: usize = 1;
@@ -195,10 +245,12 @@ pub fn guarantee(
         return Ok(counts);
     }
     let mut excuse = Excuses::new(tri);
+    let clear = ClearOfBar::new(bar_deg);
     let is_bad = |tri: &Triangulation, t: u32| -> bool {
         let [a, b, c] = tri.corners(t);
         tri.triangle(t).is_alive()
             && tri.domain(t) != 0
+            && !clear.holds(a, b, c)
             && min_angle_deg(a, b, c) < bar_deg + margin_deg(a, b, c)
     };
     let mut stack: Vec<u32> = tri.live_triangles().filter(|&t| is_bad(tri, t)).collect();

@@ -349,7 +349,57 @@ impl SpacingField {
             }
         }
         let (ci, cj) = self.grid.cell_coords(p);
-        for &t in self.grid.items(ci, cj) {
+        let items = self.grid.items(ci, cj);
+        // Where the short walk left the background, if it did.
+        let mut exit = None;
+        if !self.walks && (hint as usize) < self.triangles.len() {
+            // A short walk from the hint (queries come in runs near each
+            // other) to a triangle holding p: p is then in that one alone,
+            // or on a side and in the one across too (not on a corner,
+            // where more meet); the first of those the cell lists is the
+            // one the search below would find.
+            const SHORT_WALK: usize = 48;
+            let mut t = hint;
+            let mut holders = None;
+            'walk: for _ in 0..SHORT_WALK {
+                let v = self.triangles[t as usize].map(|v| self.points[v as usize]);
+                let mut on_side = None;
+                for i in 0..3 {
+                    match orient2d(v[(i + 1) % 3], v[(i + 2) % 3], p) {
+                        Orientation::Clockwise => match self.neighbors[t as usize][i] {
+                            NONE => {
+                                exit = Some(t);
+                                break 'walk;
+                            }
+                            n => {
+                                t = n;
+                                continue 'walk;
+                            }
+                        },
+                        Orientation::Collinear if on_side.is_some() => break 'walk,
+                        Orientation::Collinear => on_side = Some(i),
+                        Orientation::CounterClockwise => {}
+                    }
+                }
+                holders = Some(match on_side {
+                    Some(i) => [t, self.neighbors[t as usize][i]],
+                    None => [t, NONE],
+                });
+                break;
+            }
+            if let Some([a, b]) = holders {
+                if let Some(&t) = items.iter().find(|&&u| u == a || u == b) {
+                    return Walk::Inside(t);
+                }
+            }
+        }
+        for &t in items {
+            // A triangle holds p only when its box does (compared exactly).
+            let [a, b, c] = self.triangles[t as usize].map(|v| self.points[v as usize]);
+            let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
+            if p.x < lo.x || p.x > hi.x || p.y < lo.y || p.y > hi.y {
+                continue;
+            }
             if self.contains(t, p) {
                 return Walk::Inside(t);
             }
@@ -357,8 +407,24 @@ impl SpacingField {
         // Outside the background: the nearest triangle of the nearest ring
         // of cells that lists one.
         let rings = self.grid.nx.max(self.grid.ny);
+        // `distance_to` of a triangle known not to hold p.
+        let sides = |t: u32| {
+            let [a, b, c] = self
+                .sorted_corners(t)
+                .map(|(x, y)| DVec2::new(f64::from_bits(x), f64::from_bits(y)));
+            segment_distance(p, a, b)
+                .min(segment_distance(p, b, c))
+                .min(segment_distance(p, a, c))
+        };
         for r in 0..=rings {
-            let mut best: Option<(f64, u32)> = None;
+            // The nearest (ties by the corners) is the same whatever the
+            // order: ring 0 starts from the triangle the walk left by,
+            // when the cell lists it, so that the boxes prune from the
+            // start.
+            let mut best: Option<(f64, u32)> = match exit {
+                Some(t) if r == 0 && items.contains(&t) => Some((sides(t), t)),
+                _ => None,
+            };
             let (lo_i, hi_i) = (ci.saturating_sub(r), (ci + r).min(self.grid.nx - 1));
             let (lo_j, hi_j) = (cj.saturating_sub(r), (cj + r).min(self.grid.ny - 1));
             for j in lo_j..=hi_j {
@@ -367,7 +433,25 @@ impl SpacingField {
                         continue; // inside the ring: searched already
                     }
                     for &t in self.grid.items(i, j) {
-                        let d = self.distance_to(t, p);
+                        // A triangle whose box is farther than the best
+                        // distance by more than any rounding of the two
+                        // cannot win: it is passed over.
+                        let [a, b, c] = self.triangles[t as usize].map(|v| self.points[v as usize]);
+                        let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
+                        if let Some((bd, _)) = best {
+                            let gap = (lo - p).max(p - hi).max(DVec2::ZERO).length();
+                            let size = p.abs().max(lo.abs()).max(hi.abs()).max_element();
+                            if gap > bd + 64.0 * f64::EPSILON * (size + bd) {
+                                continue;
+                            }
+                        }
+                        // Ring 0 is the cell searched above: no triangle of
+                        // it holds p.
+                        let d = if r == 0 {
+                            sides(t)
+                        } else {
+                            self.distance_to(t, p)
+                        };
                         let nearer = best.is_none_or(|(bd, bt)| {
                             d < bd || (d == bd && self.sorted_corners(t) < self.sorted_corners(bt))
                         });
@@ -458,6 +542,17 @@ impl<'a> FieldCursor<'a> {
     /// The spacing at `p` (local frame and units).
     pub fn at(&mut self, p: DVec2) -> f64 {
         self.field.at(p, &mut self.hint)
+    }
+
+    /// Where the last query ended (a start for a later query near it).
+    pub fn hint(&self) -> u32 {
+        self.hint
+    }
+
+    /// The next query starts where the query that gave `hint` (from
+    /// [`FieldCursor::hint`] of a cursor on the same field) ended.
+    pub fn set_hint(&mut self, hint: u32) {
+        self.hint = hint;
     }
 
     /// The field this cursor reads.

@@ -5,8 +5,26 @@
 use super::{Triangulation, VertexKind, NO_NEIGHBOR, RECTANGLE_VERTICES};
 use glam::DVec2;
 
-/// Position of cell (x, y) along the Hilbert curve filling a 2^16 x 2^16 grid.
-fn hilbert_index(mut x: u32, mut y: u32) -> u64 {
+/// Position of cell (x, y) along the Hilbert curve filling a 2^16 x 2^16
+/// grid (x, y below 2^16), four levels of the curve a step through
+/// [`HILBERT_STEPS`]: the same index as [`hilbert_index_by_bits`], in a
+/// quarter of the steps.
+fn hilbert_index(x: u32, y: u32) -> u64 {
+    let mut d = 0u64;
+    let mut state = 0usize;
+    for level in (0..4).rev() {
+        let (xn, yn) = ((x >> (4 * level)) & 15, (y >> (4 * level)) & 15);
+        let step = HILBERT_STEPS[state][(xn << 4 | yn) as usize];
+        d = d << 8 | (step & 0xFF) as u64;
+        state = (step >> 8) as usize;
+    }
+    d
+}
+
+/// The Hilbert index one level (one bit of x and y) at a time: the
+/// definition [`HILBERT_STEPS`] is made from.
+#[cfg(test)]
+fn hilbert_index_by_bits(mut x: u32, mut y: u32) -> u64 {
     const N: u32 = 1 << 16;
     let mut d = 0u64;
     let mut s = N / 2;
@@ -24,6 +42,48 @@ fn hilbert_index(mut x: u32, mut y: u32) -> u64 {
         s /= 2;
     }
     d
+}
+
+/// Four levels of the Hilbert curve at once. The curve's recursion turns
+/// the remaining bits of (x, y) by one of four maps, a state: bit 0 swaps
+/// x and y, bit 1 complements both. Entry `[state][x << 4 | y]` for four
+/// bits of x and of y holds the four 2-bit digits of the index (low byte)
+/// and the state after them (next byte), exactly as the level-by-level
+/// loop computes them.
+const HILBERT_STEPS: [[u16; 256]; 4] = hilbert_steps();
+
+const fn hilbert_steps() -> [[u16; 256]; 4] {
+    let mut table = [[0u16; 256]; 4];
+    let mut start = 0;
+    while start < 4 {
+        let mut xy = 0;
+        while xy < 256 {
+            let (ox, oy) = (xy >> 4, xy & 15);
+            let mut state = start;
+            let mut digits = 0u16;
+            let mut bit = 4;
+            while bit > 0 {
+                bit -= 1;
+                let (bx, by) = ((ox >> bit) & 1, (oy >> bit) & 1);
+                let (mut rx, mut ry) = if state & 1 != 0 { (by, bx) } else { (bx, by) };
+                if state & 2 != 0 {
+                    rx ^= 1;
+                    ry ^= 1;
+                }
+                digits = digits << 2 | ((3 * rx) ^ ry) as u16;
+                if ry == 0 {
+                    if rx == 1 {
+                        state ^= 2;
+                    }
+                    state ^= 1;
+                }
+            }
+            table[start][xy] = digits | (state as u16) << 8;
+            xy += 1;
+        }
+        start += 1;
+    }
+    table
 }
 
 /// Maps points of the box [lo, hi] to Hilbert indices.
@@ -302,6 +362,26 @@ mod tests {
                 permute_by_cycles(&mut Plain(&mut cycled), &entries);
                 assert_eq!(cycled, expected);
             }
+        }
+    }
+
+    #[test]
+    fn hilbert_steps_match_the_level_by_level_index() {
+        for x in 0..64 {
+            for y in 0..64 {
+                assert_eq!(hilbert_index(x, y), hilbert_index_by_bits(x, y));
+            }
+        }
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        for _ in 0..100_000 {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            let (x, y) = ((z & 0xFFFF) as u32, ((z >> 16) & 0xFFFF) as u32);
+            assert_eq!(hilbert_index(x, y), hilbert_index_by_bits(x, y));
+        }
+        for (x, y) in [(0, 65535), (65535, 0), (65535, 65535), (32768, 32767)] {
+            assert_eq!(hilbert_index(x, y), hilbert_index_by_bits(x, y));
         }
     }
 
