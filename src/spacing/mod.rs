@@ -387,9 +387,14 @@ impl SpacingField {
                 });
                 break;
             }
+            // A cell lists its triangles by increasing id (the grid is
+            // filled triangle by triangle), so the first listed is the
+            // lower id listed, found by halving.
             if let Some([a, b]) = holders {
-                if let Some(&t) = items.iter().find(|&&u| u == a || u == b) {
-                    return Walk::Inside(t);
+                for t in [a.min(b), a.max(b)] {
+                    if t != NONE && items.binary_search(&t).is_ok() {
+                        return Walk::Inside(t);
+                    }
                 }
             }
         }
@@ -422,7 +427,7 @@ impl SpacingField {
             // when the cell lists it, so that the boxes prune from the
             // start.
             let mut best: Option<(f64, u32)> = match exit {
-                Some(t) if r == 0 && items.contains(&t) => Some((sides(t), t)),
+                Some(t) if r == 0 && items.binary_search(&t).is_ok() => Some((sides(t), t)),
                 _ => None,
             };
             let (lo_i, hi_i) = (ci.saturating_sub(r), (ci + r).min(self.grid.nx - 1));
