@@ -7,6 +7,12 @@
 //! or bring it closer than [`MIN_DISTANCE_FACTOR`] x the smaller spacing to a
 //! neighbour, is not made. After the sweeps, unconstrained edges that are
 //! not locally Delaunay are flipped.
+//!
+//! The quality method instead moves nodes one at a time and only where a
+//! move improves its star: [`smooth_worst`] (Laplacian trials that never
+//! make the star's worst triangle worse) before the guarantee, and
+//! [`optimize_angles`] (a local max-min search of each star's smallest
+//! angle around the worst triangles) after it.
 
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
@@ -181,17 +187,31 @@ fn star_shape(tri: &Triangulation, p: DVec2, ring: &[u32]) -> Option<(f64, f64)>
 /// worst triangle of a star worse. The first sweep tries the nodes of the
 /// triangles below [`GOOD_STAR_DEG`] (or, with `only`, those nodes and
 /// their neighbours), each later one the nodes next to a node that moved.
-/// Delaunay flips follow, around the nodes that moved.
+/// Delaunay flips follow, around the nodes that moved. Without `only`, the
+/// nodes of the triangles below [`OPTIMIZE_BELOW_DEG`] at the start are
+/// appended to `seeds` (the start of [`optimize_angles`], found in the same
+/// pass over the triangles).
 pub fn smooth_worst(
     tri: &mut Triangulation,
     iterations: u32,
     only: Option<&[u32]>,
+    seeds: &mut Vec<u32>,
 ) -> Result<SmoothCounts, MeshError> {
     let mut counts = SmoothCounts::default();
+    let n = tri.vertex_count() as u32;
     if iterations == 0 {
+        if only.is_none() {
+            // The seeds alone.
+            let seed_sine = OPTIMIZE_BELOW_DEG.to_radians().sin();
+            for t in tri.live_triangles() {
+                let [a, b, c] = tri.corners(t);
+                if sine_min_angle_and_radius_ratio(a, b, c).0 < seed_sine {
+                    seeds.extend_from_slice(&tri.triangle(t).v);
+                }
+            }
+        }
         return Ok(counts);
     }
-    let n = tri.vertex_count() as u32;
     let mut ring: Vec<u32> = Vec::with_capacity(16);
     let mut fan = Fan::default();
     // The nodes to try in this sweep: at first every node of a triangle
@@ -202,11 +222,16 @@ pub fn smooth_worst(
     let mut due = vec![false; n as usize];
     if only.is_none() {
         let good_sine = GOOD_STAR_DEG.to_radians().sin();
+        let seed_sine = OPTIMIZE_BELOW_DEG.to_radians().sin();
         for t in tri.live_triangles() {
             let [a, b, c] = tri.corners(t);
-            if sine_min_angle_and_radius_ratio(a, b, c).0 < good_sine {
+            let sine = sine_min_angle_and_radius_ratio(a, b, c).0;
+            if sine < good_sine {
                 for v in tri.triangle(t).v {
                     due[v as usize] = true;
+                }
+                if sine < seed_sine {
+                    seeds.extend_from_slice(&tri.triangle(t).v);
                 }
             }
         }
@@ -298,5 +323,310 @@ pub fn smooth_worst(
     let moved: Vec<u32> = (0..n).filter(|&v| was_moved[v as usize]).collect();
     drop(was_moved);
     counts.flips += tri.legalize_around(&moved, "smoothing")?;
+    Ok(counts)
+}
+
+/// [`optimize_angles`] works on the stars of the triangles whose smallest
+/// angle is below this, in degrees: well above any bar, so that the worst
+/// triangles of a good mesh are raised too, and below the bulk of a frontal
+/// mesh (whose median triangle is above 55 degrees), so that the pass
+/// touches few nodes.
+pub const OPTIMIZE_BELOW_DEG: f64 = 50.0;
+
+/// [`best_position`] raises a star's smallest angle up to this, in degrees;
+/// above it the star's summed radius ratio decides (a larger smallest angle
+/// there would cost its neighbours more radius ratio than it gains).
+pub const OPTIMIZE_CAP_DEG: f64 = 42.5;
+
+/// Rounds of [`optimize_angles`]: each visits the nodes next to a node that
+/// moved in the round before.
+const OPTIMIZE_ROUNDS: usize = 4;
+
+/// Star evaluations of one node's pattern search in [`optimize_angles`]
+/// (its candidates included).
+const OPTIMIZE_EVALUATIONS: usize = 48;
+
+/// A move of [`best_position`] that keeps its star's capped smallest angle
+/// must raise the star's summed radius ratio by at least this much: no node
+/// is moved for a gain no figure shows.
+const OPTIMIZE_RATIO_GAIN: f64 = 1e-4;
+
+/// The pattern search's first step, times the star's mean edge length; it
+/// halves down to [`OPTIMIZE_LAST_STEP`].
+const OPTIMIZE_FIRST_STEP: f64 = 0.125;
+
+/// See [`OPTIMIZE_FIRST_STEP`].
+const OPTIMIZE_LAST_STEP: f64 = 1.0 / 1024.0;
+
+/// The objective of [`best_position`] at `x` (relative to the node's old
+/// position, as the ring `q`): the sine of the star's smallest angle,
+/// capped at `cap`, and the sum of its radius ratios; `None` when a
+/// triangle is not counter-clockwise in floating point or `x` comes closer
+/// to a ring node than its `limit2` (squared). Plain floating point: the
+/// search's objective; the point it keeps is checked exactly.
+fn star_objective(x: DVec2, q: &[DVec2], limit2: &[f64], cap: f64) -> Option<(f64, f64)> {
+    let mut worst = f64::INFINITY;
+    let mut sum = 0.0;
+    for k in 0..q.len() {
+        let (a, b) = (q[k], q[(k + 1) % q.len()]);
+        if (a - x).perp_dot(b - x) <= 0.0 || x.distance_squared(a) < limit2[k] {
+            return None;
+        }
+        let (sine, ratio) = sine_min_angle_and_radius_ratio(x, a, b);
+        worst = worst.min(sine);
+        sum += ratio;
+    }
+    Some((worst.min(cap), sum))
+}
+
+/// True when objective `a` beats `b`: a larger capped smallest angle, or
+/// the same and a larger sum of radius ratios.
+fn beats(a: (f64, f64), b: (f64, f64)) -> bool {
+    a.0 > b.0 || (a.0 == b.0 && a.1 > b.1)
+}
+
+/// The ring of `v`'s star in counter-clockwise order (the other corners of
+/// its triangles, `ring[k]` and `ring[k + 1]` with `v` forming one), or
+/// false when `v` is fixed or its fan is not closed.
+fn star_ring(tri: &Triangulation, v: u32, fan: &mut Fan, ring: &mut Vec<u32>) -> bool {
+    if tri.kind(v).is_fixed() {
+        return false;
+    }
+    tri.fan_into(v, fan);
+    if !fan.closed || fan.triangles.len() < 3 {
+        return false;
+    }
+    ring.clear();
+    for &t in &fan.triangles {
+        let tr = tri.triangle(t);
+        let Some(k) = tr.index_of(v) else { break };
+        ring.push(tr.v[(k + 1) % 3]);
+    }
+    ring.len() == fan.triangles.len()
+}
+
+/// Scratch of [`optimize_angles`]' search for one node.
+#[derive(Default)]
+struct StarScratch {
+    fan: Fan,
+    ring: Vec<u32>,
+    q: Vec<DVec2>,
+    limit2: Vec<f64>,
+    old_sines: Vec<f64>,
+}
+
+/// The best position found for free node `v`, by the objective of
+/// [`star_objective`]: the star's smallest angle (max-min) up to
+/// [`OPTIMIZE_CAP_DEG`], then the star's summed radius ratio; `None` when
+/// no position raises the smallest angle by [`MIN_GAIN_DEG`], or keeps it
+/// and raises the summed ratio by [`OPTIMIZE_RATIO_GAIN`]. Candidates: the
+/// mean of the ring, the mean of the apices that make each ring edge's
+/// triangle equilateral and, when the star is below the cap, each of those
+/// apices and from the best of all a compass search (eight directions, the
+/// step halved when none improves, [`OPTIMIZE_EVALUATIONS`] at most).
+/// The point kept passes the exact tests: every star triangle strictly
+/// counter-clockwise (orient2d), no ring node closer than
+/// [`MIN_DISTANCE_FACTOR`] x the smaller spacing, and no triangle that was at
+/// least `floor_sine` (the sine of the bar) falls below it.
+fn best_position(
+    tri: &Triangulation,
+    v: u32,
+    floor_sine: f64,
+    s: &mut StarScratch,
+) -> Option<DVec2> {
+    if !star_ring(tri, v, &mut s.fan, &mut s.ring) {
+        return None;
+    }
+    let p0 = tri.point(v);
+    // Local coordinates: the UTM case sits millions of units from the origin.
+    s.q.clear();
+    s.q.extend(s.ring.iter().map(|&u| tri.point(u) - p0));
+    s.limit2.clear();
+    s.limit2.extend(s.ring.iter().map(|&u| {
+        let limit = MIN_DISTANCE_FACTOR * tri.spacing(v).min(tri.spacing(u));
+        limit * limit
+    }));
+    let m = s.q.len();
+    s.old_sines.clear();
+    for k in 0..m {
+        let (a, b) = (s.q[k], s.q[(k + 1) % m]);
+        s.old_sines
+            .push(sine_min_angle_and_radius_ratio(DVec2::ZERO, a, b).0);
+    }
+    let cap = OPTIMIZE_CAP_DEG.to_radians().sin();
+    let Some(f0) = star_objective(DVec2::ZERO, &s.q, &s.limit2, cap) else {
+        return None;
+    };
+    // A star whose triangles are all above the pass's threshold is left.
+    if s.old_sines
+        .iter()
+        .all(|&x| x >= OPTIMIZE_BELOW_DEG.to_radians().sin())
+    {
+        return None;
+    }
+    let mut best = DVec2::ZERO;
+    let mut f_best = f0;
+    let try_point = |x: DVec2, best: &mut DVec2, f_best: &mut (f64, f64)| -> bool {
+        match star_objective(x, &s.q, &s.limit2, cap) {
+            Some(f) if beats(f, *f_best) => {
+                *best = x;
+                *f_best = f;
+                true
+            }
+            _ => false,
+        }
+    };
+    let half_sqrt3 = 0.5 * 3f64.sqrt();
+    let angle_at_stake = f0.0 < cap;
+    let mut mean_len = 0.0;
+    let mut centre = DVec2::ZERO;
+    let mut apices = DVec2::ZERO;
+    for k in 0..m {
+        let (a, b) = (s.q[k], s.q[(k + 1) % m]);
+        centre += a;
+        mean_len += a.length();
+        let apex = 0.5 * (a + b) + half_sqrt3 * (b - a).perp();
+        apices += apex;
+        if angle_at_stake {
+            try_point(apex, &mut best, &mut f_best);
+        }
+    }
+    // The mean of the ring and the mean of the ideal apices (where a star
+    // of equal triangles would put the node).
+    try_point(centre / m as f64, &mut best, &mut f_best);
+    try_point(apices / m as f64, &mut best, &mut f_best);
+    mean_len /= m as f64;
+    let mut evaluations = m + 2;
+    let mut step = OPTIMIZE_FIRST_STEP * mean_len;
+    let last = OPTIMIZE_LAST_STEP * mean_len;
+    const DIRECTIONS: [DVec2; 8] = [
+        DVec2::new(1.0, 0.0),
+        DVec2::new(
+            std::f64::consts::FRAC_1_SQRT_2,
+            std::f64::consts::FRAC_1_SQRT_2,
+        ),
+        DVec2::new(0.0, 1.0),
+        DVec2::new(
+            -std::f64::consts::FRAC_1_SQRT_2,
+            std::f64::consts::FRAC_1_SQRT_2,
+        ),
+        DVec2::new(-1.0, 0.0),
+        DVec2::new(
+            -std::f64::consts::FRAC_1_SQRT_2,
+            -std::f64::consts::FRAC_1_SQRT_2,
+        ),
+        DVec2::new(0.0, -1.0),
+        DVec2::new(
+            std::f64::consts::FRAC_1_SQRT_2,
+            -std::f64::consts::FRAC_1_SQRT_2,
+        ),
+    ];
+    // The compass search is for stars whose smallest angle is at stake;
+    // the others take the best candidate only.
+    let budget = if angle_at_stake {
+        OPTIMIZE_EVALUATIONS
+    } else {
+        0
+    };
+    while step >= last && evaluations + DIRECTIONS.len() <= budget {
+        let from = best;
+        let mut improved = false;
+        evaluations += DIRECTIONS.len();
+        for d in DIRECTIONS {
+            improved |= try_point(from + step * d, &mut best, &mut f_best);
+        }
+        if !improved {
+            step *= 0.5;
+        }
+    }
+    let gain = f_best.0.min(1.0).asin() - f0.0.min(1.0).asin();
+    if best == DVec2::ZERO
+        || !(gain > MIN_GAIN_DEG.to_radians()
+            || (gain >= 0.0 && f_best.1 > f0.1 + OPTIMIZE_RATIO_GAIN))
+    {
+        return None;
+    }
+    // The exact tests, on the position in the table's coordinates.
+    let p = p0 + best;
+    if !p.is_finite() || p == p0 {
+        return None;
+    }
+    for k in 0..m {
+        let (a, b) = (tri.point(s.ring[k]), tri.point(s.ring[(k + 1) % m]));
+        if orient2d(p, a, b) != Orientation::CounterClockwise {
+            return None;
+        }
+        let limit = MIN_DISTANCE_FACTOR * tri.spacing(v).min(tri.spacing(s.ring[k]));
+        if p.distance_squared(a) < limit * limit {
+            return None;
+        }
+        let sine = sine_min_angle_and_radius_ratio(p, a, b).0;
+        if s.old_sines[k] >= floor_sine && sine < floor_sine {
+            return None;
+        }
+    }
+    Some(p)
+}
+
+/// Max-min angle optimisation of the free nodes around the worst triangles,
+/// for the quality method after its guarantee. The nodes tried first are
+/// `seeds` (the nodes of the triangles below [`OPTIMIZE_BELOW_DEG`] that
+/// [`smooth_worst`] found) and those of the triangles around every node
+/// from `added_from` on (the clean-up's and the guarantee's points); no pass
+/// over the whole table. Each free node whose star has a triangle below
+/// [`OPTIMIZE_BELOW_DEG`] moves to the position [`best_position`] finds
+/// (the star's smallest angle as large as it can be up to
+/// [`OPTIMIZE_CAP_DEG`], then its summed radius ratio), when that is
+/// better; Delaunay flips around the nodes that moved follow each round,
+/// and the next round tries the neighbours of the nodes that moved, for
+/// [`OPTIMIZE_ROUNDS`] rounds at most. A move never lowers its star's
+/// smallest angle and never takes a triangle that was at least `floor_deg`
+/// below it (a flip only raises the smallest angle of the pair it flips),
+/// so the pass keeps the guarantee. Nodes are visited in index order,
+/// Gauss-Seidel (deterministic).
+pub fn optimize_angles(
+    tri: &mut Triangulation,
+    floor_deg: f64,
+    seeds: Vec<u32>,
+    added_from: u32,
+) -> Result<SmoothCounts, MeshError> {
+    let mut counts = SmoothCounts::default();
+    let mut due = seeds;
+    let mut fan = Fan::default();
+    for v in added_from..tri.vertex_count() as u32 {
+        tri.fan_into(v, &mut fan);
+        for &t in &fan.triangles {
+            due.extend_from_slice(&tri.triangle(t).v);
+        }
+    }
+    let floor_sine = floor_deg.to_radians().sin();
+    let mut scratch = StarScratch::default();
+    let mut moved_round: Vec<u32> = Vec::new();
+    for _ in 0..OPTIMIZE_ROUNDS {
+        due.sort_unstable();
+        due.dedup();
+        if due.is_empty() {
+            break;
+        }
+        moved_round.clear();
+        let mut next: Vec<u32> = Vec::new();
+        for &v in &due {
+            match best_position(tri, v, floor_sine, &mut scratch) {
+                Some(p) => {
+                    tri.set_position(v, p);
+                    moved_round.push(v);
+                    next.extend_from_slice(&scratch.ring);
+                    next.push(v);
+                }
+                None => counts.refused += 1,
+            }
+        }
+        counts.moves += moved_round.len();
+        if moved_round.is_empty() {
+            break;
+        }
+        counts.flips += tri.legalize_around(&moved_round, "smoothing")?;
+        due = next;
+    }
     Ok(counts)
 }

@@ -188,3 +188,59 @@ fn uniform_spacing_gets_the_lattice_and_graded_spacing_does_not() {
         assert!(s.mesh.mean_radius_ratio >= 0.97, "{geometry}: {s}");
     }
 }
+
+/// Gmsh 4.15.2 Frontal-Delaunay (`Mesh.Algorithm = 6`) on the shared cases,
+/// with the same point sizes, as `benches/gmsh_quality.py` measures them
+/// (the geometry in Gmsh's built-in kernel, curved runs as its splines
+/// through the data points; the smallest angle by psmesh's rule, away from
+/// sharp corners): (case, smallest angle in degrees, mean 2r/R), each
+/// rounded up. Written here so that the test needs no Gmsh.
+const GMSH_FRONTAL_DELAUNAY: [(&str, f64, f64); 8] = [
+    ("square.json", 42.0452, 0.98819),
+    ("concave_slots.json", 33.8238, 0.97802),
+    ("flange.json", 36.2273, 0.98083),
+    ("nine_domains.json", 36.1146, 0.97304),
+    ("aquifer_utm.json", 30.8074, 0.97764),
+    ("nested_three.json", 34.6233, 0.98271),
+    ("curved_two_domains.json", 39.7438, 0.98326),
+    ("disk.json", 38.8007, 0.99759),
+];
+
+/// The cases whose mean 2r/R is not yet at Gmsh's (measured: square 0.9868,
+/// nine_domains 0.9723, curved_two_domains 0.9773, disk 0.9970): for them
+/// the test asserts the smallest angle only.
+const MEAN_RATIO_BELOW_GMSH: [&str; 4] = [
+    "square.json",
+    "nine_domains.json",
+    "curved_two_domains.json",
+    "disk.json",
+];
+
+/// psmesh's default method against Gmsh's Frontal-Delaunay on every shared
+/// case: a smallest angle (away from sharp corners) at least Gmsh's, and a
+/// mean radius ratio at least Gmsh's except on the cases of
+/// [`MEAN_RATIO_BELOW_GMSH`].
+#[test]
+fn at_least_gmsh_frontal_delaunay() {
+    let options = psmesh::Options::default();
+    let mut below = Vec::new();
+    for (file, gmsh_angle, gmsh_ratio) in GMSH_FRONTAL_DELAUNAY {
+        let geometry = shared_case(file);
+        let mesh = psmesh::generate(&geometry, &options).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let s = quality_summary(&mesh, 0);
+        let angle = s.min_angle_away_from_sharp_corners_deg;
+        let ratio = s.mesh.mean_radius_ratio;
+        println!(
+            "{file}: min angle {angle:.2} (Gmsh {gmsh_angle:.2}), mean 2r/R {ratio:.4} \
+             (Gmsh {gmsh_ratio:.4}), {} triangles",
+            mesh.triangles.len()
+        );
+        if angle < gmsh_angle {
+            below.push(format!("{file}: min angle {angle} < {gmsh_angle}"));
+        }
+        if !MEAN_RATIO_BELOW_GMSH.contains(&file) && ratio < gmsh_ratio {
+            below.push(format!("{file}: mean 2r/R {ratio} < {gmsh_ratio}"));
+        }
+    }
+    assert!(below.is_empty(), "{below:#?}");
+}

@@ -10,7 +10,7 @@ use crate::interior::{
     InteriorCounts,
 };
 use crate::mesher::{InteriorMethod, Options};
-use crate::smooth::{smooth, smooth_worst, SmoothCounts};
+use crate::smooth::{optimize_angles, smooth, smooth_worst, SmoothCounts};
 use crate::spacing::{FieldCursor, SpacingField};
 use crate::triangulation::{Triangulation, VertexKind};
 
@@ -65,7 +65,8 @@ pub(super) fn smoothing(
         respace_interior(&mut d.tri, &mut cursor);
         return Ok((s, InteriorCounts::default()));
     }
-    let first = smooth_worst(&mut d.tri, options.smoothing_iterations, None)?;
+    let mut seeds = Vec::new();
+    let first = smooth_worst(&mut d.tri, options.smoothing_iterations, None, &mut seeds)?;
     let max_new = d.tri.vertex_count() / 4 + 64;
     let before = d.tri.vertex_count() as u32;
     let cleaned = clean_up(
@@ -78,7 +79,12 @@ pub(super) fn smoothing(
     // The second smoothing starts at the clean-up's points: elsewhere the
     // first one has already settled.
     let added: Vec<u32> = (before..d.tri.vertex_count() as u32).collect();
-    let polished = smooth_worst(&mut d.tri, options.smoothing_iterations, Some(&added))?;
+    let polished = smooth_worst(
+        &mut d.tri,
+        options.smoothing_iterations,
+        Some(&added),
+        &mut Vec::new(),
+    )?;
     let mut segments = SplitSegments::new(&d.global, &d.own_segments);
     let guaranteed = guarantee(
         &mut d.tri,
@@ -95,11 +101,14 @@ pub(super) fn smoothing(
             at: s.at,
         }));
     d.renumber_appended();
+    // Max-min optimisation of the worst stars: those smooth_worst found,
+    // and around every point the clean-up and the guarantee added.
+    let optimized = optimize_angles(&mut d.tri, options.min_angle, seeds, before)?;
     respace_interior(&mut d.tri, &mut cursor);
     let smoothed = SmoothCounts {
-        moves: first.moves + polished.moves,
-        refused: first.refused + polished.refused,
-        flips: first.flips + polished.flips,
+        moves: first.moves + polished.moves + optimized.moves,
+        refused: first.refused + polished.refused + optimized.refused,
+        flips: first.flips + polished.flips + optimized.flips,
     };
     let exhausted = (cleaned.budget_exhausted && d.tri.vertex_count() >= d.budget)
         || guaranteed.budget_exhausted;
