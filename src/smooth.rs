@@ -346,6 +346,11 @@ const OPTIMIZE_ROUNDS: usize = 4;
 /// (its candidates included).
 const OPTIMIZE_EVALUATIONS: usize = 48;
 
+/// Star evaluations of one node's search in [`optimize_angles`] when its
+/// star is at [`OPTIMIZE_CAP_DEG`] already (its summed radius ratio at
+/// stake only): its candidates and a short compass search.
+const OPTIMIZE_RATIO_EVALUATIONS: usize = 32;
+
 /// A move of [`best_position`] that keeps its star's capped smallest angle
 /// must raise the star's summed radius ratio by at least this much: no node
 /// is moved for a gain no figure shows.
@@ -359,30 +364,49 @@ const OPTIMIZE_FIRST_STEP: f64 = 0.125;
 const OPTIMIZE_LAST_STEP: f64 = 1.0 / 1024.0;
 
 /// The objective of [`best_position`] at `x` (relative to the node's old
-/// position, as the ring `q`): the sine of the star's smallest angle,
-/// capped at `cap`, and the sum of its radius ratios; `None` when a
-/// triangle is not counter-clockwise in floating point or `x` comes closer
-/// to a ring node than its `limit2` (squared). Plain floating point: the
+/// position, as the ring `q`), when it beats `best`: the squared sine of
+/// the star's smallest angle, capped at `cap2`, and, when that is at the
+/// cap, the sum of the star's radius ratios (else 0: below the cap a tie
+/// of the smallest angle decides nothing). `None` when it does not beat
+/// `best` (a larger capped smallest angle, or the same at the cap and a
+/// larger sum), when a triangle is not counter-clockwise in floating point,
+/// or when `x` comes closer to a ring node than its `limit2` (squared). The
+/// smallest angle lies opposite the shortest side, its sine is 2A times
+/// that side over the product of the three: no square root, and a trial
+/// stops at its first triangle below `best`. Plain floating point: the
 /// search's objective; the point it keeps is checked exactly.
-fn star_objective(x: DVec2, q: &[DVec2], limit2: &[f64], cap: f64) -> Option<(f64, f64)> {
-    let mut worst = f64::INFINITY;
+fn star_objective(x: DVec2, s: &StarScratch, cap2: f64, best: (f64, f64)) -> Option<(f64, f64)> {
+    let mut worst2 = cap2;
     let mut sum = 0.0;
-    for k in 0..q.len() {
-        let (a, b) = (q[k], q[(k + 1) % q.len()]);
-        if (a - x).perp_dot(b - x) <= 0.0 || x.distance_squared(a) < limit2[k] {
+    let mut a = s.q[s.q.len() - 1];
+    let mut lu = (a - x).length_squared();
+    // The triangle (x, q[k - 1], q[k]): `edge2[k]` is its side from q[k - 1]
+    // to q[k], squared, and `limit2[k]` the squared distance limit of q[k].
+    for ((&b, &lab), &limit2) in s.q.iter().zip(&s.edge2).zip(&s.limit2) {
+        let (u, w) = (a - x, b - x);
+        let cross = u.perp_dot(w);
+        let lw = w.length_squared();
+        if cross <= 0.0 || lw < limit2 {
             return None;
         }
-        let (sine, ratio) = sine_min_angle_and_radius_ratio(x, a, b);
-        worst = worst.min(sine);
-        sum += ratio;
+        let product2 = lu * lw * lab;
+        let sine2 = cross * cross * lu.min(lw).min(lab) / product2;
+        if sine2 < best.0 {
+            return None;
+        }
+        worst2 = worst2.min(sine2);
+        // 2r/R = 4 (2A)^2 / (perimeter l0 l1 l2), as in
+        // `sine_min_angle_and_radius_ratio`.
+        let perimeter = lu.sqrt() + lw.sqrt() + lab.sqrt();
+        sum += (4.0 * cross * cross / (perimeter * product2.sqrt())).min(1.0);
+        a = b;
+        lu = lw;
     }
-    Some((worst.min(cap), sum))
-}
-
-/// True when objective `a` beats `b`: a larger capped smallest angle, or
-/// the same and a larger sum of radius ratios.
-fn beats(a: (f64, f64), b: (f64, f64)) -> bool {
-    a.0 > b.0 || (a.0 == b.0 && a.1 > b.1)
+    if worst2 < cap2 {
+        // Below the cap a tie of the smallest angle decides nothing.
+        return (worst2 > best.0).then_some((worst2, 0.0));
+    }
+    (worst2 > best.0 || sum > best.1).then_some((worst2, sum))
 }
 
 /// The ring of `v`'s star in counter-clockwise order (the other corners of
@@ -412,6 +436,7 @@ struct StarScratch {
     ring: Vec<u32>,
     q: Vec<DVec2>,
     limit2: Vec<f64>,
+    edge2: Vec<f64>,
     old_sines: Vec<f64>,
 }
 
@@ -422,8 +447,9 @@ struct StarScratch {
 /// and raises the summed ratio by [`OPTIMIZE_RATIO_GAIN`]. Candidates: the
 /// mean of the ring, the mean of the apices that make each ring edge's
 /// triangle equilateral and, when the star is below the cap, each of those
-/// apices and from the best of all a compass search (eight directions, the
-/// step halved when none improves, [`OPTIMIZE_EVALUATIONS`] at most).
+/// apices; from the best of all a compass search (eight directions, the
+/// step halved when none improves), [`OPTIMIZE_EVALUATIONS`] evaluations at
+/// most below the cap, [`OPTIMIZE_RATIO_EVALUATIONS`] at it.
 /// The point kept passes the exact tests: every star triangle strictly
 /// counter-clockwise (orient2d), no ring node closer than
 /// [`MIN_DISTANCE_FACTOR`] x the smaller spacing, and no triangle that was at
@@ -447,6 +473,9 @@ fn best_position(
         limit * limit
     }));
     let m = s.q.len();
+    s.edge2.clear();
+    s.edge2
+        .extend((0..m).map(|k| s.q[(k + m - 1) % m].distance_squared(s.q[k])));
     s.old_sines.clear();
     for k in 0..m {
         let (a, b) = (s.q[k], s.q[(k + 1) % m]);
@@ -454,9 +483,8 @@ fn best_position(
             .push(sine_min_angle_and_radius_ratio(DVec2::ZERO, a, b).0);
     }
     let cap = OPTIMIZE_CAP_DEG.to_radians().sin();
-    let Some(f0) = star_objective(DVec2::ZERO, &s.q, &s.limit2, cap) else {
-        return None;
-    };
+    let cap2 = cap * cap;
+    let f0 = star_objective(DVec2::ZERO, s, cap2, (f64::NEG_INFINITY, f64::NEG_INFINITY))?;
     // A star whose triangles are all above the pass's threshold is left.
     if s.old_sines
         .iter()
@@ -467,8 +495,8 @@ fn best_position(
     let mut best = DVec2::ZERO;
     let mut f_best = f0;
     let try_point = |x: DVec2, best: &mut DVec2, f_best: &mut (f64, f64)| -> bool {
-        match star_objective(x, &s.q, &s.limit2, cap) {
-            Some(f) if beats(f, *f_best) => {
+        match star_objective(x, s, cap2, *f_best) {
+            Some(f) => {
                 *best = x;
                 *f_best = f;
                 true
@@ -477,7 +505,7 @@ fn best_position(
         }
     };
     let half_sqrt3 = 0.5 * 3f64.sqrt();
-    let angle_at_stake = f0.0 < cap;
+    let angle_at_stake = f0.0 < cap2;
     let mut mean_len = 0.0;
     let mut centre = DVec2::ZERO;
     let mut apices = DVec2::ZERO;
@@ -521,12 +549,12 @@ fn best_position(
             -std::f64::consts::FRAC_1_SQRT_2,
         ),
     ];
-    // The compass search is for stars whose smallest angle is at stake;
-    // the others take the best candidate only.
+    // A long compass search for stars whose smallest angle is at stake,
+    // a short one for the others.
     let budget = if angle_at_stake {
         OPTIMIZE_EVALUATIONS
     } else {
-        0
+        OPTIMIZE_RATIO_EVALUATIONS
     };
     while step >= last && evaluations + DIRECTIONS.len() <= budget {
         let from = best;
@@ -539,7 +567,7 @@ fn best_position(
             step *= 0.5;
         }
     }
-    let gain = f_best.0.min(1.0).asin() - f0.0.min(1.0).asin();
+    let gain = f_best.0.sqrt().min(1.0).asin() - f0.0.sqrt().min(1.0).asin();
     if best == DVec2::ZERO
         || !(gain > MIN_GAIN_DEG.to_radians()
             || (gain >= 0.0 && f_best.1 > f0.1 + OPTIMIZE_RATIO_GAIN))
