@@ -213,13 +213,25 @@ pub struct SplitSegments<'a> {
 impl<'a> SplitSegments<'a> {
     /// The segments `splittable` (boundary-stage ids, lower first) of a
     /// table whose vertices have the boundary-stage ids `global`.
-    pub fn new(global: &'a [u32], splittable: &'a OwnSegments, curves: &'a [BSpline]) -> Self {
+    /// On these segments the vertices `known` lie already (an earlier
+    /// run's splits): they start `added`.
+    pub fn with_known(
+        global: &'a [u32],
+        splittable: &'a OwnSegments,
+        curves: &'a [BSpline],
+        known: Vec<SplitVertex>,
+    ) -> Self {
+        let index = known
+            .iter()
+            .enumerate()
+            .map(|(k, s)| (s.vertex, k))
+            .collect();
         Self {
             global,
             splittable,
             curves,
-            added: Vec::new(),
-            index: HashMap::new(),
+            added: known,
+            index,
         }
     }
 

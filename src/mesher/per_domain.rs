@@ -5,7 +5,7 @@
 use crate::boundary::bspline::BSpline;
 use crate::domains::{DomainTable, SegmentNode};
 use crate::error::MeshError;
-use crate::interior::guarantee::SplitSegments;
+use crate::interior::guarantee::{GuaranteeCounts, SplitSegments, SplitVertex};
 use crate::interior::{
     clean_up, guarantee, insert_direct, insert_frontal, insert_lattice, insert_pretest,
     InteriorCounts,
@@ -87,26 +87,20 @@ pub(super) fn smoothing(
         Some(&added),
         &mut Vec::new(),
     )?;
-    let mut segments = SplitSegments::new(&d.global, &d.own_segments, curves);
-    let guaranteed = guarantee(
-        &mut d.tri,
-        &mut cursor,
-        options.min_angle,
-        d.budget,
-        &mut segments,
-    )?;
-    let added = std::mem::take(&mut segments.added);
-    d.segment_nodes
-        .extend(added.into_iter().map(|s| SegmentNode {
-            vertex: s.vertex,
-            ends: s.ends,
-            at: s.at,
-            parameter: s.parameter,
-        }));
-    d.renumber_appended();
+    let mut guaranteed = guarantee_in(d, &mut cursor, options.min_angle, curves)?;
     // Max-min optimisation of the worst stars: those smooth_worst found,
-    // and around every point the clean-up and the guarantee added.
+    // and around every point the clean-up and the guarantee added. Its
+    // moves keep every triangle at the bar that was, but a flip after them
+    // can move a bad angle off a sharp corner, so the guarantee runs again
+    // where anything moved (an empty pass when nothing is below the bar).
     let optimized = optimize_angles(&mut d.tri, options.min_angle, seeds, before)?;
+    if optimized.moves > 0 {
+        let again = guarantee_in(d, &mut cursor, options.min_angle, curves)?;
+        guaranteed.inserted += again.inserted;
+        guaranteed.segment_splits += again.segment_splits;
+        guaranteed.budget_exhausted |= again.budget_exhausted;
+        guaranteed.left = again.left;
+    }
     respace_interior(&mut d.tri, &mut cursor);
     let smoothed = SmoothCounts {
         moves: first.moves + polished.moves + optimized.moves,
@@ -124,6 +118,41 @@ pub(super) fn smoothing(
             ..InteriorCounts::default()
         },
     ))
+}
+
+/// The guarantee refinement (`interior::guarantee`) of the domain's table
+/// at `bar_deg`, its segment splits recorded (those of an earlier run
+/// known to it) and the new vertices numbered.
+fn guarantee_in(
+    d: &mut DomainTable,
+    cursor: &mut FieldCursor<'_>,
+    bar_deg: f64,
+    curves: &[BSpline],
+) -> Result<GuaranteeCounts, MeshError> {
+    let known: Vec<SplitVertex> = d
+        .segment_nodes
+        .iter()
+        .map(|s| SplitVertex {
+            vertex: s.vertex,
+            ends: s.ends,
+            at: s.at,
+            parameter: s.parameter,
+        })
+        .collect();
+    let first_new = known.len();
+    let mut segments = SplitSegments::with_known(&d.global, &d.own_segments, curves, known);
+    let counts = guarantee(&mut d.tri, cursor, bar_deg, d.budget, &mut segments)?;
+    let added = segments.added.split_off(first_new);
+    drop(segments);
+    d.segment_nodes
+        .extend(added.into_iter().map(|s| SegmentNode {
+            vertex: s.vertex,
+            ends: s.ends,
+            at: s.at,
+            parameter: s.parameter,
+        }));
+    d.renumber_appended();
+    Ok(counts)
 }
 
 /// Every interior node's spacing becomes the field's at its position
