@@ -418,6 +418,27 @@ pub fn guarantee(
     Ok(counts)
 }
 
+/// The triangles of `tri`'s domain below `bar_deg` that the guarantee
+/// does not excuse: after the last flips (in the user's frame, where
+/// rounding may tip a tie of four cocircular nodes the other way and move
+/// a small angle off a sharp corner), what the report must say is left.
+pub fn left_below_bar(tri: &Triangulation, bar_deg: f64) -> usize {
+    if bar_deg <= 0.0 {
+        return 0;
+    }
+    let clear = ClearOfBar::new(bar_deg);
+    let mut excuse = Excuses::new(tri);
+    tri.live_triangles()
+        .filter(|&t| {
+            let [a, b, c] = tri.corners(t);
+            tri.domain(t) != 0
+                && !clear.holds(a, b, c)
+                && min_angle_deg(a, b, c) < bar_deg
+                && !excuse.is_excused(tri, t)
+        })
+        .count()
+}
+
 /// What became of a bad triangle.
 enum Outcome {
     /// A point goes into it (its cavity is prepared).

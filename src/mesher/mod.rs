@@ -199,6 +199,11 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         let local = d.local_of_global(boundary_vertices);
         output::to_user_frame(&mut d.tri, &local, &boundary, valid, &frame, &field)?;
         let flips = d.tri.legalize("output")?;
+        // These flips may tip a tie the other way (see
+        // `interior::guarantee::left_below_bar`): the report then counts
+        // again what is left below the bar.
+        let recount = (flips > 0 && options.method == InteriorMethod::Quality)
+            .then(|| crate::interior::guarantee::left_below_bar(&d.tri, options.min_angle));
         if cfg!(any(test, debug_assertions)) {
             // Every invariant of ARCHITECTURE.md, checked in the unit tests
             // and debug builds (a full pass over the table, too slow for
@@ -209,9 +214,14 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
             })?;
         }
         d.tri.release_scratch();
-        Ok(flips)
+        Ok((flips, recount))
     })?;
-    report.flips += flips.iter().sum::<usize>();
+    report.flips += flips.iter().map(|f| f.0).sum::<usize>();
+    report.guarantee_left = flips
+        .iter()
+        .zip(&smoothed)
+        .map(|((_, recount), (_, cleaned))| recount.unwrap_or(cleaned.left_below_bar))
+        .sum();
     drop(tri);
     let (mut mesh, node_of_vertex, curve_splits) = domains::join(
         tables,
