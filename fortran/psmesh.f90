@@ -111,6 +111,7 @@ module psmesh
      integer(c_int64_t) :: profile
      integer(c_int64_t) :: mid_edge_nodes         !< order 2
      integer(c_int64_t) :: mid_edge_nodes_pulled  !< towards the chord, for valid elements
+     integer(c_int64_t) :: guarantee_left         !< below the angle bar, said, not silent
      integer(c_int32_t) :: budget_exhausted
      integer(c_int32_t) :: reserved
      real(c_double) :: time_validation

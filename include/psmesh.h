@@ -337,6 +337,13 @@ typedef struct psm_report {
    */
   int64_t mid_edge_nodes_pulled;
   /**
+   * Triangles the quality guarantee left below the angle bar away from
+   * sharp corners (a feature below 1/64 of the spacing, an interface
+   * segment one domain may not split, a tie the user frame's rounding
+   * tipped); 0 almost always.
+   */
+  int64_t guarantee_left;
+  /**
    * 1 when the node budget (max nodes) stopped interior-point insertion,
    * else 0 (a budget too small for the boundary fails `psm_generate` instead).
    */

@@ -78,7 +78,8 @@ pub struct Report {
     /// it tried there was refused, because the geometry has a feature
     /// below its refinement floor (1/64 of the spacing field; a well a
     /// rounding error from an edge) or the triangle rests on an interface
-    /// segment, which one domain may not split (Rust only).
+    /// segment, which one domain may not split, or the last flips in the
+    /// user's frame tipped a tie of four cocircular nodes.
     pub guarantee_left: usize,
     /// Nodes in the mesh.
     pub nodes: usize,

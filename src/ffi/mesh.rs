@@ -91,6 +91,11 @@ pub struct psm_report {
     /// Curved mid-edge nodes pulled towards their chord so that no
     /// triangle's scaled Jacobian falls below 0.2.
     pub mid_edge_nodes_pulled: i64,
+    /// Triangles the quality guarantee left below the angle bar away from
+    /// sharp corners (a feature below 1/64 of the spacing, an interface
+    /// segment one domain may not split, a tie the user frame's rounding
+    /// tipped); 0 almost always.
+    pub guarantee_left: i64,
     /// 1 when the node budget (max nodes) stopped interior-point insertion,
     /// else 0 (a budget too small for the boundary fails `psm_generate` instead).
     pub budget_exhausted: i32,
@@ -141,6 +146,7 @@ impl From<&Report> for psm_report {
             profile: count(report.profile),
             mid_edge_nodes: count(report.mid_edge_nodes),
             mid_edge_nodes_pulled: count(report.mid_edge_nodes_pulled),
+            guarantee_left: count(report.guarantee_left),
             budget_exhausted: i32::from(report.budget_exhausted),
             reserved: 0,
             time_validation: report.times.validation,

@@ -93,7 +93,12 @@ pub(super) fn smoothing(
     // moves keep every triangle at the bar that was, but a flip after them
     // can move a bad angle off a sharp corner, so the guarantee runs again
     // where anything moved (an empty pass when nothing is below the bar).
-    let optimized = optimize_angles(&mut d.tri, options.min_angle, seeds, before)?;
+    // `smoothing_iterations` = 0 asks for no moves at all.
+    let optimized = if options.smoothing_iterations > 0 {
+        optimize_angles(&mut d.tri, options.min_angle, seeds, before)?
+    } else {
+        SmoothCounts::default()
+    };
     if optimized.moves > 0 {
         let again = guarantee_in(d, &mut cursor, options.min_angle, curves)?;
         guaranteed.inserted += again.inserted;

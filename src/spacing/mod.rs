@@ -413,14 +413,7 @@ impl SpacingField {
         // of cells that lists one.
         let rings = self.grid.nx.max(self.grid.ny);
         // `distance_to` of a triangle known not to hold p.
-        let sides = |t: u32| {
-            let [a, b, c] = self
-                .sorted_corners(t)
-                .map(|(x, y)| DVec2::new(f64::from_bits(x), f64::from_bits(y)));
-            segment_distance(p, a, b)
-                .min(segment_distance(p, b, c))
-                .min(segment_distance(p, a, c))
-        };
+        let sides = |t: u32| self.distance_to_sides(t, p);
         for r in 0..=rings {
             // The nearest (ties by the corners) is the same whatever the
             // order: ring 0 starts from the triangle the walk left by,
@@ -513,6 +506,12 @@ impl SpacingField {
         if self.contains(t, p) {
             return 0.0;
         }
+        self.distance_to_sides(t, p)
+    }
+
+    /// Distance from `p` to the sides of triangle `t`, each taken from its
+    /// end that comes first in the order of the coordinates.
+    fn distance_to_sides(&self, t: u32, p: DVec2) -> f64 {
         let [a, b, c] = self
             .sorted_corners(t)
             .map(|(x, y)| DVec2::new(f64::from_bits(x), f64::from_bits(y)));
