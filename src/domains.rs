@@ -18,6 +18,7 @@ use std::collections::{BTreeMap, HashMap};
 
 use std::sync::Mutex;
 
+pub use crate::boundary::SegmentNode;
 use crate::boundary::{Boundary, CurvePiece, OwnSegments};
 use crate::error::MeshError;
 use crate::geometry::{EdgeKind, GeometryError, ValidGeometry};
@@ -53,20 +54,6 @@ pub type CurveSplits = HashMap<[u32; 2], Vec<(f64, f64, u32)>>;
 /// Per (domain, segment by its ends' boundary-stage ids, lower first): the
 /// nodes the domain put on it, with their positions along it, in order.
 type SegmentPieces = HashMap<(i32, [u32; 2]), Vec<(f64, u32)>>;
-
-/// A vertex a domain put on one of its own segments.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SegmentNode {
-    /// The vertex, in the domain's table.
-    pub vertex: u32,
-    /// The segment's ends, boundary-stage ids, lower first.
-    pub ends: [u32; 2],
-    /// Where the vertex lies along the segment, 0 at `ends[0]`, 1 at
-    /// `ends[1]`.
-    pub at: f64,
-    /// Its parameter on the segment's curve (NaN on a straight segment).
-    pub parameter: f64,
-}
 
 impl DomainTable {
     /// Extends `global` to vertices added since, and applies a renumbering

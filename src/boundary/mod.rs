@@ -82,6 +82,21 @@ pub struct CurvePiece {
 /// quality guarantee may split (`domains::own_segments`).
 pub type OwnSegments = std::collections::HashMap<(u32, u32), Option<CurvePiece>>;
 
+/// A vertex a domain put on one of its own segments (the quality
+/// guarantee's segment splits, `DomainTable::segment_nodes`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentNode {
+    /// The vertex, in the domain's table.
+    pub vertex: u32,
+    /// The segment's ends, boundary-stage ids, lower first.
+    pub ends: [u32; 2],
+    /// Where the vertex lies along the segment, 0 at `ends[0]`, 1 at
+    /// `ends[1]`.
+    pub at: f64,
+    /// Its parameter on the segment's curve (NaN on a straight segment).
+    pub parameter: f64,
+}
+
 /// The vertices of one edge of the global edge graph, from `a` to `b`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chain {

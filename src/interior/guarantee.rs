@@ -52,7 +52,7 @@ use std::collections::HashMap;
 use super::cleanup::SharpCorners;
 use super::frontal::circumcenter;
 use crate::boundary::bspline::BSpline;
-use crate::boundary::OwnSegments;
+use crate::boundary::{OwnSegments, SegmentNode};
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation, GRID_BITS};
 use crate::shape::min_angle_deg;
@@ -174,21 +174,6 @@ const POINTS_PER_VERTEX: usize = 1;
 /// New points the guarantee may add in any case.
 const EXTRA_POINTS: usize = 1024;
 
-/// A vertex the guarantee put on a constrained segment.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SplitVertex {
-    /// The vertex, in the table refined.
-    pub vertex: u32,
-    /// The segment's ends as the boundary stage numbers them (the ids of
-    /// [`SplitSegments::global`]), lower first.
-    pub ends: [u32; 2],
-    /// Where the vertex is along the segment, from `ends[0]` (0) to
-    /// `ends[1]` (1).
-    pub at: f64,
-    /// Its parameter on the segment's curve (NaN on a straight segment).
-    pub parameter: f64,
-}
-
 /// Which constrained segments of a domain's table the guarantee may split,
 /// and the vertices it put on them.
 #[derive(Debug)]
@@ -205,7 +190,7 @@ pub struct SplitSegments<'a> {
     /// point of its curve.
     pub curves: &'a [BSpline],
     /// The vertices put on segments, in the order they were added.
-    pub added: Vec<SplitVertex>,
+    pub added: Vec<SegmentNode>,
     /// Index into `added` by vertex.
     index: HashMap<u32, usize>,
 }
@@ -219,7 +204,7 @@ impl<'a> SplitSegments<'a> {
         global: &'a [u32],
         splittable: &'a OwnSegments,
         curves: &'a [BSpline],
-        known: Vec<SplitVertex>,
+        known: Vec<SegmentNode>,
     ) -> Self {
         let index = known
             .iter()
@@ -600,7 +585,7 @@ fn split_segment(
             detail: format!("a segment split did not settle: {e:?}"),
         })?;
     segments.index.insert(v, segments.added.len());
-    segments.added.push(SplitVertex {
+    segments.added.push(SegmentNode {
         vertex: v,
         ends,
         at: at_x + (at_y - at_x) * fraction,

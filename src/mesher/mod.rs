@@ -188,7 +188,6 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         report.flips += s.flips;
         report.interior_points += cleaned.inserted;
         report.budget_exhausted |= cleaned.budget_exhausted;
-        report.guarantee_left += cleaned.left_below_bar;
     }
     report.times.smoothing = lap(&mut clock);
 

@@ -3,9 +3,9 @@
 //! smoothing, with the quality method's clean-up.
 
 use crate::boundary::bspline::BSpline;
-use crate::domains::{DomainTable, SegmentNode};
+use crate::domains::DomainTable;
 use crate::error::MeshError;
-use crate::interior::guarantee::{GuaranteeCounts, SplitSegments, SplitVertex};
+use crate::interior::guarantee::{GuaranteeCounts, SplitSegments};
 use crate::interior::{
     clean_up, guarantee, insert_direct, insert_frontal, insert_lattice, insert_pretest,
     InteriorCounts,
@@ -134,28 +134,13 @@ fn guarantee_in(
     bar_deg: f64,
     curves: &[BSpline],
 ) -> Result<GuaranteeCounts, MeshError> {
-    let known: Vec<SplitVertex> = d
-        .segment_nodes
-        .iter()
-        .map(|s| SplitVertex {
-            vertex: s.vertex,
-            ends: s.ends,
-            at: s.at,
-            parameter: s.parameter,
-        })
-        .collect();
+    let known = d.segment_nodes.clone();
     let first_new = known.len();
     let mut segments = SplitSegments::with_known(&d.global, &d.own_segments, curves, known);
     let counts = guarantee(&mut d.tri, cursor, bar_deg, d.budget, &mut segments)?;
     let added = segments.added.split_off(first_new);
     drop(segments);
-    d.segment_nodes
-        .extend(added.into_iter().map(|s| SegmentNode {
-            vertex: s.vertex,
-            ends: s.ends,
-            at: s.at,
-            parameter: s.parameter,
-        }));
+    d.segment_nodes.extend(added);
     d.renumber_appended();
     Ok(counts)
 }
