@@ -343,13 +343,23 @@ pub const OPTIMIZE_CAP_DEG: f64 = 42.5;
 const OPTIMIZE_ROUNDS: usize = 4;
 
 /// Star evaluations of one node's pattern search in [`optimize_angles`]
-/// (its candidates included).
+/// when its star's smallest angle is below [`OPTIMIZE_CAP_DEG`] (its
+/// candidates included).
 const OPTIMIZE_EVALUATIONS: usize = 48;
 
-/// Star evaluations of one node's search in [`optimize_angles`] when its
-/// star is at [`OPTIMIZE_CAP_DEG`] already (its summed radius ratio at
-/// stake only): its candidates and a short compass search.
-const OPTIMIZE_RATIO_EVALUATIONS: usize = 32;
+/// Gradient steps of one node's search in [`optimize_angles`] when its star
+/// is at [`OPTIMIZE_CAP_DEG`] already (its summed radius ratio at stake
+/// only), each a line search of at most [`OPTIMIZE_LINE_TRIALS`] trials.
+const OPTIMIZE_RATIO_STEPS: usize = 3;
+
+/// See [`OPTIMIZE_RATIO_STEPS`].
+const OPTIMIZE_LINE_TRIALS: usize = 4;
+
+/// A move made for the summed radius ratio alone has the next round of
+/// [`optimize_angles`] try its neighbours only when it raised the sum by at
+/// least this much (a smaller change leaves their stars as they were
+/// judged, near enough).
+const OPTIMIZE_PROPAGATE_GAIN: f64 = 3e-3;
 
 /// A move of [`best_position`] that keeps its star's capped smallest angle
 /// must raise the star's summed radius ratio by at least this much: no node
@@ -376,37 +386,91 @@ const OPTIMIZE_LAST_STEP: f64 = 1.0 / 1024.0;
 /// stops at its first triangle below `best`. Plain floating point: the
 /// search's objective; the point it keeps is checked exactly.
 fn star_objective(x: DVec2, s: &StarScratch, cap2: f64, best: (f64, f64)) -> Option<(f64, f64)> {
+    // The sum decides only at the cap: while the best so far is below it,
+    // the sum is computed once a trial reaches it.
+    let at_cap = best.0 >= cap2;
     let mut worst2 = cap2;
     let mut sum = 0.0;
-    let mut a = s.q[s.q.len() - 1];
-    let mut lu = (a - x).length_squared();
-    // The triangle (x, q[k - 1], q[k]): `edge2[k]` is its side from q[k - 1]
-    // to q[k], squared, and `limit2[k]` the squared distance limit of q[k].
-    for ((&b, &lab), &limit2) in s.q.iter().zip(&s.edge2).zip(&s.limit2) {
-        let (u, w) = (a - x, b - x);
+    let mut u = s.q[s.q.len() - 1] - x;
+    let mut lu = u.length_squared();
+    let mut ru = if at_cap { lu.sqrt() } else { 0.0 };
+    // The triangle (x, q[k - 1], q[k]), `c` the corner of q[k].
+    for c in &s.corners {
+        let w = c.q - x;
         let cross = u.perp_dot(w);
         let lw = w.length_squared();
-        if cross <= 0.0 || lw < limit2 {
+        if cross <= 0.0 || lw < c.limit2 {
             return None;
         }
-        let product2 = lu * lw * lab;
-        let sine2 = cross * cross * lu.min(lw).min(lab) / product2;
+        let product2 = lu * lw * c.edge2;
+        let sine2 = cross * cross * lu.min(lw).min(c.edge2) / product2;
         if sine2 < best.0 {
             return None;
         }
         worst2 = worst2.min(sine2);
-        // 2r/R = 4 (2A)^2 / (perimeter l0 l1 l2), as in
-        // `sine_min_angle_and_radius_ratio`.
-        let perimeter = lu.sqrt() + lw.sqrt() + lab.sqrt();
-        sum += (4.0 * cross * cross / (perimeter * product2.sqrt())).min(1.0);
-        a = b;
+        if at_cap {
+            let rw = lw.sqrt();
+            sum += radius_ratio(cross, ru, rw, c.edge);
+            ru = rw;
+        }
+        u = w;
         lu = lw;
     }
     if worst2 < cap2 {
         // Below the cap a tie of the smallest angle decides nothing.
         return (worst2 > best.0).then_some((worst2, 0.0));
     }
+    if !at_cap {
+        // The first trial at the cap beats the best whatever its sum.
+        let mut u = s.q[s.q.len() - 1] - x;
+        let mut ru = u.length();
+        for c in &s.corners {
+            let w = c.q - x;
+            let rw = w.length();
+            sum += radius_ratio(u.perp_dot(w), ru, rw, c.edge);
+            u = w;
+            ru = rw;
+        }
+        return Some((worst2, sum));
+    }
     (worst2 > best.0 || sum > best.1).then_some((worst2, sum))
+}
+
+/// 2r/R of a triangle of twice the area `cross` and sides `l0`, `l1`, `l2`:
+/// 4 (2A)^2 / (perimeter l0 l1 l2), as in `sine_min_angle_and_radius_ratio`.
+#[inline]
+fn radius_ratio(cross: f64, l0: f64, l1: f64, l2: f64) -> f64 {
+    (4.0 * cross * cross / ((l0 + l1 + l2) * (l0 * l1 * l2))).min(1.0)
+}
+
+/// The gradient at `x` of the summed radius ratio of [`star_objective`]'s
+/// star (its triangles counter-clockwise at `x`): per triangle (x, a, b),
+/// with 2A its doubled area, P its perimeter and l_a, l_b its sides at x,
+/// 2r/R (2 grad(2A) / 2A - grad(l_a + l_b) / P - grad(l_a) / l_a -
+/// grad(l_b) / l_b), grad(2A) = (b - a) turned a quarter counter-clockwise
+/// and grad(l_a) = (x - a) / l_a. One pass, the cost of one evaluation.
+fn ratio_gradient(x: DVec2, s: &StarScratch) -> DVec2 {
+    let mut g = DVec2::ZERO;
+    let mut a = s.q[s.q.len() - 1];
+    let mut da = x - a;
+    let mut la = da.length();
+    for c in &s.corners {
+        let b = c.q;
+        let db = x - b;
+        let lb = db.length();
+        let cross = (a - x).perp_dot(b - x);
+        let perimeter = la + lb + c.edge;
+        let ratio = 4.0 * cross * cross / (perimeter * la * lb * c.edge);
+        // A ratio rounded up to 1 is at its maximum.
+        if ratio < 1.0 {
+            let (ga, gb) = (da / la, db / lb);
+            g += ratio * (2.0 * (b - a).perp() / cross - (ga + gb) / perimeter - ga / la - gb / lb);
+        }
+        a = b;
+        da = db;
+        la = lb;
+    }
+    g
 }
 
 /// The ring of `v`'s star in counter-clockwise order (the other corners of
@@ -429,15 +493,35 @@ fn star_ring(tri: &Triangulation, v: u32, fan: &mut Fan, ring: &mut Vec<u32>) ->
     ring.len() == fan.triangles.len()
 }
 
-/// Scratch of [`optimize_angles`]' search for one node.
+/// A ring node of [`star_objective`]'s star: its position `q` (relative to
+/// the node's old position), the squared length and the length of the ring
+/// edge from the ring node before it to it, and the squared distance the
+/// node may come to it.
+#[derive(Clone, Copy)]
+struct Corner {
+    q: DVec2,
+    edge2: f64,
+    edge: f64,
+    limit2: f64,
+}
+
+/// Scratch of [`optimize_angles`]' search for one node, with the pass's
+/// thresholds as squared sines and what the last search found.
 #[derive(Default)]
 struct StarScratch {
     fan: Fan,
     ring: Vec<u32>,
     q: Vec<DVec2>,
-    limit2: Vec<f64>,
-    edge2: Vec<f64>,
+    corners: Vec<Corner>,
     old_sines: Vec<f64>,
+    /// The sine of [`OPTIMIZE_BELOW_DEG`] and the squared sine of
+    /// [`OPTIMIZE_CAP_DEG`].
+    below_sine: f64,
+    cap2: f64,
+    /// The last position returned: whether its star's smallest angle was
+    /// below the cap, and the gain of its summed radius ratio.
+    at_stake: bool,
+    ratio_gain: f64,
 }
 
 /// The best position found for free node `v`, by the objective of
@@ -467,31 +551,30 @@ fn best_position(
     // Local coordinates: the UTM case sits millions of units from the origin.
     s.q.clear();
     s.q.extend(s.ring.iter().map(|&u| tri.point(u) - p0));
-    s.limit2.clear();
-    s.limit2.extend(s.ring.iter().map(|&u| {
-        let limit = MIN_DISTANCE_FACTOR * tri.spacing(v).min(tri.spacing(u));
-        limit * limit
-    }));
     let m = s.q.len();
-    s.edge2.clear();
-    s.edge2
-        .extend((0..m).map(|k| s.q[(k + m - 1) % m].distance_squared(s.q[k])));
     s.old_sines.clear();
     for k in 0..m {
         let (a, b) = (s.q[k], s.q[(k + 1) % m]);
         s.old_sines
             .push(sine_min_angle_and_radius_ratio(DVec2::ZERO, a, b).0);
     }
-    let cap = OPTIMIZE_CAP_DEG.to_radians().sin();
-    let cap2 = cap * cap;
-    let f0 = star_objective(DVec2::ZERO, s, cap2, (f64::NEG_INFINITY, f64::NEG_INFINITY))?;
     // A star whose triangles are all above the pass's threshold is left.
-    if s.old_sines
-        .iter()
-        .all(|&x| x >= OPTIMIZE_BELOW_DEG.to_radians().sin())
-    {
+    if s.old_sines.iter().all(|&x| x >= s.below_sine) {
         return None;
     }
+    s.corners.clear();
+    for k in 0..m {
+        let limit = MIN_DISTANCE_FACTOR * tri.spacing(v).min(tri.spacing(s.ring[k]));
+        let edge2 = s.q[(k + m - 1) % m].distance_squared(s.q[k]);
+        s.corners.push(Corner {
+            q: s.q[k],
+            edge2,
+            edge: edge2.sqrt(),
+            limit2: limit * limit,
+        });
+    }
+    let cap2 = s.cap2;
+    let f0 = star_objective(DVec2::ZERO, s, cap2, (f64::NEG_INFINITY, f64::NEG_INFINITY))?;
     let mut best = DVec2::ZERO;
     let mut f_best = f0;
     let try_point = |x: DVec2, best: &mut DVec2, f_best: &mut (f64, f64)| -> bool {
@@ -549,14 +632,32 @@ fn best_position(
             -std::f64::consts::FRAC_1_SQRT_2,
         ),
     ];
-    // A long compass search for stars whose smallest angle is at stake,
-    // a short one for the others.
-    let budget = if angle_at_stake {
-        OPTIMIZE_EVALUATIONS
-    } else {
-        OPTIMIZE_RATIO_EVALUATIONS
-    };
-    while step >= last && evaluations + DIRECTIONS.len() <= budget {
+    if !angle_at_stake {
+        // The summed radius ratio alone is at stake, a smooth function of
+        // the position: steps up its gradient, each a line search from the
+        // last step length halving, while a trial keeps the cap.
+        for _ in 0..OPTIMIZE_RATIO_STEPS {
+            let g = ratio_gradient(best, s);
+            let len = g.length();
+            if !(len > 0.0 && len.is_finite()) {
+                break;
+            }
+            let (from, direction) = (best, g / len);
+            let mut improved = false;
+            for _ in 0..OPTIMIZE_LINE_TRIALS {
+                if try_point(from + step * direction, &mut best, &mut f_best) {
+                    improved = true;
+                    break;
+                }
+                step *= 0.5;
+            }
+            if !improved {
+                break;
+            }
+        }
+    }
+    // A compass search for stars whose smallest angle is at stake.
+    while angle_at_stake && step >= last && evaluations + DIRECTIONS.len() <= OPTIMIZE_EVALUATIONS {
         let from = best;
         let mut improved = false;
         evaluations += DIRECTIONS.len();
@@ -574,6 +675,8 @@ fn best_position(
     {
         return None;
     }
+    s.at_stake = angle_at_stake;
+    s.ratio_gain = f_best.1 - f0.1;
     // The exact tests, on the position in the table's coordinates.
     let p = p0 + best;
     if !p.is_finite() || p == p0 {
@@ -619,32 +722,46 @@ pub fn optimize_angles(
     added_from: u32,
 ) -> Result<SmoothCounts, MeshError> {
     let mut counts = SmoothCounts::default();
-    let mut due = seeds;
+    let n = tri.vertex_count();
+    let mut due = vec![false; n];
+    for &v in &seeds {
+        due[v as usize] = true;
+    }
+    drop(seeds);
     let mut fan = Fan::default();
-    for v in added_from..tri.vertex_count() as u32 {
+    for v in added_from..n as u32 {
         tri.fan_into(v, &mut fan);
         for &t in &fan.triangles {
-            due.extend_from_slice(&tri.triangle(t).v);
+            for u in tri.triangle(t).v {
+                due[u as usize] = true;
+            }
         }
     }
     let floor_sine = floor_deg.to_radians().sin();
-    let mut scratch = StarScratch::default();
+    let cap = OPTIMIZE_CAP_DEG.to_radians().sin();
+    let mut scratch = StarScratch {
+        below_sine: OPTIMIZE_BELOW_DEG.to_radians().sin(),
+        cap2: cap * cap,
+        ..StarScratch::default()
+    };
     let mut moved_round: Vec<u32> = Vec::new();
+    let mut next = vec![false; n];
     for _ in 0..OPTIMIZE_ROUNDS {
-        due.sort_unstable();
-        due.dedup();
-        if due.is_empty() {
-            break;
-        }
         moved_round.clear();
-        let mut next: Vec<u32> = Vec::new();
-        for &v in &due {
+        for v in RECTANGLE_VERTICES..n as u32 {
+            if !due[v as usize] {
+                continue;
+            }
             match best_position(tri, v, floor_sine, &mut scratch) {
                 Some(p) => {
                     tri.set_position(v, p);
                     moved_round.push(v);
-                    next.extend_from_slice(&scratch.ring);
-                    next.push(v);
+                    if scratch.at_stake || scratch.ratio_gain >= OPTIMIZE_PROPAGATE_GAIN {
+                        next[v as usize] = true;
+                        for &u in &scratch.ring {
+                            next[u as usize] = true;
+                        }
+                    }
                 }
                 None => counts.refused += 1,
             }
@@ -654,7 +771,8 @@ pub fn optimize_angles(
             break;
         }
         counts.flips += tri.legalize_around(&moved_round, "smoothing")?;
-        due = next;
+        std::mem::swap(&mut due, &mut next);
+        next.iter_mut().for_each(|d| *d = false);
     }
     Ok(counts)
 }
