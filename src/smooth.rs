@@ -156,10 +156,12 @@ pub const GOOD_STAR_DEG: f64 = 57.0;
 /// See [`MIN_GAIN_DEG`].
 const MIN_RATIO_GAIN: f64 = 1e-6;
 
-/// The smallest angle (degrees) and the sum of the radius ratios of the
+/// The sine of the smallest angle and the sum of the radius ratios of the
 /// triangles (v, ring[k], ring[k+1]) with `v` at `p`, or `None` when one of
-/// them is not strictly counter-clockwise (exact orient2d).
-fn star_shape(tri: &Triangulation, p: DVec2, ring: &[u32]) -> Option<(f64, f64)> {
+/// them is not strictly counter-clockwise (exact orient2d) or has a
+/// smallest angle whose sine is below `floor_sine` (a trial stops at the
+/// first such triangle).
+fn star_shape(tri: &Triangulation, p: DVec2, ring: &[u32], floor_sine: f64) -> Option<(f64, f64)> {
     let mut worst_sine = f64::INFINITY;
     let mut ratio_sum = 0.0;
     for k in 0..ring.len() {
@@ -169,11 +171,19 @@ fn star_shape(tri: &Triangulation, p: DVec2, ring: &[u32]) -> Option<(f64, f64)>
             return None;
         }
         let (sine, ratio) = sine_min_angle_and_radius_ratio(p, a, b);
+        if sine < floor_sine {
+            return None;
+        }
         worst_sine = worst_sine.min(sine);
         ratio_sum += ratio;
     }
-    // The smallest angle is at most 60 degrees, where the sine is monotone.
-    Some((worst_sine.asin().to_degrees(), ratio_sum))
+    Some((worst_sine, ratio_sum))
+}
+
+/// Degrees of a smallest angle from its sine (at most 60 degrees, where
+/// the sine is monotone).
+fn degrees_of_sine(sine: f64) -> f64 {
+    sine.min(1.0).asin().to_degrees()
 }
 
 /// Worst-element smoothing for the quality method: `iterations` Gauss-Seidel
@@ -267,9 +277,10 @@ pub fn smooth_worst(
                 continue;
             }
             let p0 = tri.point(v);
-            let Some((worst0, sum0)) = star_shape(tri, p0, &ring) else {
+            let Some((sine0, sum0)) = star_shape(tri, p0, &ring, f64::NEG_INFINITY) else {
                 continue;
             };
+            let worst0 = degrees_of_sine(sine0);
             if worst0 >= GOOD_STAR_DEG {
                 continue;
             }
@@ -287,7 +298,10 @@ pub fn smooth_worst(
                 if short {
                     continue;
                 }
-                if let Some((worst, sum)) = star_shape(tri, p, &ring) {
+                // A trial whose smallest angle is below the star's is refused
+                // at its first such triangle.
+                if let Some((sine, sum)) = star_shape(tri, p, &ring, sine0) {
+                    let worst = degrees_of_sine(sine);
                     if worst > worst0 + MIN_GAIN_DEG
                         || (worst >= worst0 && sum > sum0 + MIN_RATIO_GAIN)
                     {
