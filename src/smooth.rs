@@ -12,7 +12,8 @@
 //! move improves its star: [`smooth_worst`] (Laplacian trials that never
 //! make the star's worst triangle worse) before the guarantee, and
 //! [`optimize_angles`] (a local max-min search of each star's smallest
-//! angle around the worst triangles) after it.
+//! angle around the worst triangles, then a gradient ascent of its summed
+//! radius ratio) after it.
 
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
@@ -545,9 +546,12 @@ struct StarScratch {
 /// and raises the summed ratio by [`OPTIMIZE_RATIO_GAIN`]. Candidates: the
 /// mean of the ring, the mean of the apices that make each ring edge's
 /// triangle equilateral and, when the star is below the cap, each of those
-/// apices; from the best of all a compass search (eight directions, the
-/// step halved when none improves), [`OPTIMIZE_EVALUATIONS`] evaluations at
-/// most below the cap, [`OPTIMIZE_RATIO_EVALUATIONS`] at it.
+/// apices. From the best of all, below the cap, a compass search (eight
+/// directions, the step halved when none improves) of
+/// [`OPTIMIZE_EVALUATIONS`] evaluations at most; at the cap, where only the
+/// summed ratio can gain, [`OPTIMIZE_RATIO_STEPS`] steps up its analytic
+/// gradient ([`ratio_gradient`]), each a halving line search of
+/// [`OPTIMIZE_LINE_TRIALS`] trials at most that must keep the cap.
 /// The point kept passes the exact tests: every star triangle strictly
 /// counter-clockwise (orient2d), no ring node closer than
 /// [`MIN_DISTANCE_FACTOR`] x the smaller spacing, and no triangle that was at
@@ -723,8 +727,9 @@ fn best_position(
 /// (the star's smallest angle as large as it can be up to
 /// [`OPTIMIZE_CAP_DEG`], then its summed radius ratio), when that is
 /// better; Delaunay flips around the nodes that moved follow each round,
-/// and the next round tries the neighbours of the nodes that moved, for
-/// [`OPTIMIZE_ROUNDS`] rounds at most. A move never lowers its star's
+/// and the next round tries the neighbours of the nodes that moved (of
+/// those moved for the summed ratio alone, only where it rose by
+/// [`OPTIMIZE_PROPAGATE_GAIN`]), for [`OPTIMIZE_ROUNDS`] rounds at most. A move never lowers its star's
 /// smallest angle and never takes a triangle that was at least `floor_deg`
 /// below it (a flip only raises the smallest angle of the pair it flips),
 /// so the pass keeps the guarantee. Nodes are visited in index order,
