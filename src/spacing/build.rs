@@ -139,14 +139,15 @@ pub fn build_field(
     caller: Option<CallerInput<'_, '_>>,
 ) -> Result<SpacingField, MeshError> {
     let mut background = tri.clone();
-    break_ties(&mut background);
+    let mut ties = Ties::default();
+    break_ties(&mut background, &mut ties);
     limit_by_feature_size(&mut background, features, segment_features);
     if let Some(caller) = caller {
-        apply_caller(&mut background, caller)?;
+        apply_caller(&mut background, &mut ties, caller)?;
     }
     grade_spacing(&mut background, gradation);
     if gradation > 0.0 {
-        refine(&mut background, gradation, max_new)?;
+        refine(&mut background, &mut ties, gradation, max_new)?;
     }
     Ok(flatten(&background))
 }
@@ -154,6 +155,29 @@ pub fn build_field(
 /// Most flips of [`break_ties`] per side of the table (each flip lowers a
 /// sum of ranks, so the pass ends well before; the bound is a guard).
 const MAX_TIE_FLIPS_PER_SIDE: usize = 4;
+
+/// What [`break_ties`] must look at again: after a pass that ran to its
+/// end every side is settled, and a side can only come unsettled when one
+/// of its two triangles is made anew (an insertion makes triangles, all
+/// listed by [`Triangulation::new_triangles`]; the triangles outside its
+/// cavity keep their corners and change a link only across a new one).
+#[derive(Debug, Default)]
+struct Ties {
+    /// True when the last pass ran to its end and `touched` lists every
+    /// triangle made since (some of them dead or made again by now).
+    settled: bool,
+    /// The triangles made by insertions since the last pass.
+    touched: Vec<u32>,
+}
+
+impl Ties {
+    /// Notes the triangles the table's last insertion made.
+    fn note_insertion(&mut self, tri: &Triangulation) {
+        if self.settled {
+            self.touched.extend_from_slice(tri.new_triangles());
+        }
+    }
+}
 
 /// Makes the background's triangulation a function of its nodes and
 /// constrained sides alone. A Delaunay triangulation is unique but where
@@ -167,36 +191,51 @@ const MAX_TIE_FLIPS_PER_SIDE: usize = 4;
 /// node, whatever the input's order. The feature size, the gradation and
 /// the interpolation all read the background's sides, so they then agree
 /// to the last bit. Returns the number of flips.
-fn break_ties(tri: &mut Triangulation) -> usize {
-    let first = |a: DVec2, b: DVec2| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)).is_lt();
-    let mut work: Vec<(u32, usize)> = tri
-        .live_triangles()
-        .flat_map(|t| (0..3).map(move |i| (t, i)))
-        .collect();
-    let limit = MAX_TIE_FLIPS_PER_SIDE.saturating_mul(work.len()) + 64;
+///
+/// The pass looks at the sides of every live triangle, in the order of
+/// their ids, or, when `ties` is settled, at those of the triangles made
+/// since the last pass and of their neighbours alone, in the same order:
+/// every other side is settled and stays so until a flip of this pass
+/// reaches it (which queues it again), so the same flips are made in the
+/// same order and the table ends the same, to the slot.
+fn break_ties(tri: &mut Triangulation, ties: &mut Ties) -> usize {
+    let live = tri.live_triangles().count();
+    let incremental = ties.settled;
+    let mut work: Vec<(u32, usize)> = if incremental {
+        let mut around: Vec<u32> = Vec::with_capacity(4 * ties.touched.len());
+        for &t in &ties.touched {
+            let tt = tri.triangle(t);
+            if !tt.is_alive() {
+                continue;
+            }
+            around.push(t);
+            around.extend(
+                tt.n.iter()
+                    .copied()
+                    .filter(|&n| n != NO_NEIGHBOR && tri.triangle(n).is_alive()),
+            );
+        }
+        around.sort_unstable();
+        around.dedup();
+        around
+            .into_iter()
+            .flat_map(|t| (0..3).map(move |i| (t, i)))
+            .collect()
+    } else {
+        tri.live_triangles()
+            .flat_map(|t| (0..3).map(move |i| (t, i)))
+            .collect()
+    };
+    ties.touched.clear();
+    let limit = MAX_TIE_FLIPS_PER_SIDE.saturating_mul(3 * live) + 64;
     let mut flips = 0usize;
+    let mut finished = true;
     while let Some((t, i)) = work.pop() {
         if flips >= limit {
+            finished = false;
             break;
         }
-        let tt = tri.triangle(t);
-        let u = tt.n[i];
-        if !tt.is_alive()
-            || u == NO_NEIGHBOR
-            || tri.edge_flags(t, i) != 0
-            || tri.domain(t) != tri.domain(u)
-        {
-            continue;
-        }
-        let uu = tri.triangle(u);
-        let Some(j) = uu.side_towards(t) else {
-            continue;
-        };
-        let [pp, pa, pb] = [tt.v[i], tt.v[ccw(i)], tt.v[cw(i)]].map(|v| tri.point(v));
-        let pq = tri.point(uu.v[j]);
-        // The side (a, b) stays when a or b comes first of the four.
-        let apex_first = first(lex_min(pp, pq), lex_min(pa, pb));
-        if !apex_first || !nearly_cocircular(pp, pa, pb, pq) {
+        if !is_tie_to_flip(tri, t, i) {
             continue;
         }
         if let Some((t2, u2)) = tri.flip(t, i) {
@@ -204,7 +243,42 @@ fn break_ties(tri: &mut Triangulation) -> usize {
             work.extend([(t2, 0), (t2, 2), (u2, 0), (u2, 2)]);
         }
     }
+    #[cfg(test)]
+    if incremental && finished {
+        let left = tri
+            .live_triangles()
+            .flat_map(|t| (0..3).map(move |i| (t, i)))
+            .filter(|&(t, i)| is_tie_to_flip(tri, t, i) && tri.clone().flip(t, i).is_some())
+            .count();
+        assert_eq!(left, 0, "the incremental pass left sides to flip");
+    }
+    ties.settled = finished;
     flips
+}
+
+/// True when [`break_ties`] flips side `i` of live triangle `t`: an
+/// unconstrained side inside one domain whose quadrilateral is cocircular
+/// and whose first node (in the order of the coordinates) is an apex.
+fn is_tie_to_flip(tri: &Triangulation, t: u32, i: usize) -> bool {
+    let first = |a: DVec2, b: DVec2| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)).is_lt();
+    let tt = tri.triangle(t);
+    let u = tt.n[i];
+    if !tt.is_alive()
+        || u == NO_NEIGHBOR
+        || tri.edge_flags(t, i) != 0
+        || tri.domain(t) != tri.domain(u)
+    {
+        return false;
+    }
+    let uu = tri.triangle(u);
+    let Some(j) = uu.side_towards(t) else {
+        return false;
+    };
+    let [pp, pa, pb] = [tt.v[i], tt.v[ccw(i)], tt.v[cw(i)]].map(|v| tri.point(v));
+    let pq = tri.point(uu.v[j]);
+    // The side (a, b) stays when a or b comes first of the four.
+    let apex_first = first(lex_min(pp, pq), lex_min(pa, pb));
+    apex_first && nearly_cocircular(pp, pa, pb, pq)
 }
 
 /// Four points whose incircle determinant is below this times the fourth
@@ -294,7 +368,11 @@ fn limit_by_feature_size(
 /// past it the field is coarser where the budget stopped it, still well
 /// defined. Samples and insertions go in the order of the triangles and
 /// of the coordinates, so the caller is called in the same order every run.
-fn apply_caller(tri: &mut Triangulation, input: CallerInput<'_, '_>) -> Result<(), MeshError> {
+fn apply_caller(
+    tri: &mut Triangulation,
+    ties: &mut Ties,
+    input: CallerInput<'_, '_>,
+) -> Result<(), MeshError> {
     let CallerInput {
         spacing: caller,
         seeds,
@@ -384,6 +462,7 @@ fn apply_caller(tri: &mut Triangulation, input: CallerInput<'_, '_>) -> Result<(
                     p.x, p.y
                 ),
             })?;
+        ties.note_insertion(tri);
         if own.len() <= u as usize {
             own.resize(u as usize + 1, f64::INFINITY);
         }
@@ -391,7 +470,7 @@ fn apply_caller(tri: &mut Triangulation, input: CallerInput<'_, '_>) -> Result<(
         added += 1;
         hint = NO_NEIGHBOR;
     }
-    break_ties(tri);
+    break_ties(tri, ties);
     // Samples at centroids, by the centroid's bits: a triangle the last
     // round left alone is not sampled again.
     let mut sampled: HashMap<(u64, u64), Option<f64>> = HashMap::new();
@@ -473,7 +552,8 @@ fn apply_caller(tri: &mut Triangulation, input: CallerInput<'_, '_>) -> Result<(
         candidates.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
         candidates.truncate(max_samples - added);
         for (m, target, geometry, t) in candidates {
-            let Some(v) = insert_background_point(tri, m, target, t, " for the caller's field")?
+            let Some(v) =
+                insert_background_point(tri, ties, m, target, t, " for the caller's field")?
             else {
                 continue;
             };
@@ -483,7 +563,7 @@ fn apply_caller(tri: &mut Triangulation, input: CallerInput<'_, '_>) -> Result<(
             own[v as usize] = geometry;
             added += 1;
         }
-        break_ties(tri);
+        break_ties(tri, ties);
     }
     Ok(())
 }
@@ -529,10 +609,15 @@ fn morton(p: DVec2, lo: DVec2, hi: DVec2) -> u64 {
 /// centroid, with the spacing min(linear, the corners' cones), and the
 /// gradation is applied again. Each round's points are chosen on the
 /// round's table and inserted in the order of their coordinates.
-fn refine(tri: &mut Triangulation, gradation: f64, max_new: usize) -> Result<(), MeshError> {
+fn refine(
+    tri: &mut Triangulation,
+    ties: &mut Ties,
+    gradation: f64,
+    max_new: usize,
+) -> Result<(), MeshError> {
     let mut added = 0usize;
     for _ in 0..MAX_GRADINGS {
-        refine_rounds(tri, gradation, max_new, &mut added)?;
+        refine_rounds(tri, ties, gradation, max_new, &mut added)?;
         if grade_spacing(tri, gradation) == 0 || added >= max_new {
             break;
         }
@@ -544,46 +629,30 @@ fn refine(tri: &mut Triangulation, gradation: f64, max_new: usize) -> Result<(),
 /// min(linear, the corners' cones): the gradation within its triangle).
 fn refine_rounds(
     tri: &mut Triangulation,
+    ties: &mut Ties,
     gradation: f64,
     max_new: usize,
     added: &mut usize,
 ) -> Result<(), MeshError> {
+    // The test of a triangle reads its corners alone (their positions and
+    // spacings, which no round changes): a slot holding the corners it held
+    // when last tested keeps that test's outcome.
+    let mut tested: Vec<([u32; 3], Option<(DVec2, f64)>)> = Vec::new();
     for _ in 0..MAX_ROUNDS {
         let mut candidates: Vec<(DVec2, f64, u32)> = Vec::new();
+        tested.resize(tri.triangle_slots(), ([NO_NEIGHBOR; 3], None));
         for t in tri.live_triangles() {
             if tri.domain(t) == 0 {
                 continue;
             }
-            // Corners in the order of their coordinates: the centroid and
-            // the mean have the same bits however the triangle is numbered.
-            let mut v = tri.triangle(t).v;
-            v.sort_by(|&a, &b| {
-                let (p, q) = (tri.point(a), tri.point(b));
-                p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
-            });
-            let p = v.map(|u| tri.point(u));
-            let h = v.map(|u| tri.spacing(u));
-            let h_min = h[0].min(h[1]).min(h[2]);
-            let longest = p[0]
-                .distance(p[1])
-                .max(p[1].distance(p[2]))
-                .max(p[2].distance(p[0]));
-            let limit =
-                (REFINE_SIZE_OVER_GRADED * h_min / gradation).max(REFINE_SIZE_OVER_SPACING * h_min);
-            if longest <= limit {
-                continue;
+            let corners = tri.triangle(t).v;
+            let entry = &mut tested[t as usize];
+            if entry.0 != corners {
+                *entry = (corners, refinement_point(tri, corners, gradation));
             }
-            // Only where the limit bends the field: the corners' cones
-            // below the linear interpolant at the centroid.
-            let m = (p[0] + p[1] + p[2]) / 3.0;
-            let linear = (h[0] + h[1] + h[2]) / 3.0;
-            let cone = (0..3)
-                .map(|k| h[k] + gradation * m.distance(p[k]))
-                .fold(f64::INFINITY, f64::min);
-            if cone >= BENDS * linear {
-                continue;
+            if let Some((m, cone)) = entry.1 {
+                candidates.push((m, cone, t));
             }
-            candidates.push((m, cone, t));
         }
         if candidates.is_empty() || *added >= max_new {
             break;
@@ -591,14 +660,48 @@ fn refine_rounds(
         candidates.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
         candidates.truncate(max_new - *added);
         for (m, h, t) in candidates {
-            if insert_background_point(tri, m, h, t, "")?.is_none() {
+            if insert_background_point(tri, ties, m, h, t, "")?.is_none() {
                 continue;
             }
             *added += 1;
         }
-        break_ties(tri);
+        break_ties(tri, ties);
     }
     Ok(())
+}
+
+/// The point [`refine_rounds`] adds in the triangle of corners `v`, with
+/// its spacing: its centroid where it is larger than the graded spacing
+/// allows and the corners' cones bend the field there, else `None`.
+fn refinement_point(tri: &Triangulation, mut v: [u32; 3], gradation: f64) -> Option<(DVec2, f64)> {
+    // Corners in the order of their coordinates: the centroid and the mean
+    // have the same bits however the triangle is numbered.
+    v.sort_by(|&a, &b| {
+        let (p, q) = (tri.point(a), tri.point(b));
+        p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
+    });
+    let p = v.map(|u| tri.point(u));
+    let h = v.map(|u| tri.spacing(u));
+    let h_min = h[0].min(h[1]).min(h[2]);
+    let longest = p[0]
+        .distance(p[1])
+        .max(p[1].distance(p[2]))
+        .max(p[2].distance(p[0]));
+    let limit = (REFINE_SIZE_OVER_GRADED * h_min / gradation).max(REFINE_SIZE_OVER_SPACING * h_min);
+    if longest <= limit {
+        return None;
+    }
+    // Only where the limit bends the field: the corners' cones below the
+    // linear interpolant at the centroid.
+    let m = (p[0] + p[1] + p[2]) / 3.0;
+    let linear = (h[0] + h[1] + h[2]) / 3.0;
+    let cone = (0..3)
+        .map(|k| h[k] + gradation * m.distance(p[k]))
+        .fold(f64::INFINITY, f64::min);
+    if cone >= BENDS * linear {
+        return None;
+    }
+    Some((m, cone))
 }
 
 /// The compact, read-only form of a refined background.
@@ -700,6 +803,14 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
         lo = lo.min(p);
         hi = hi.max(p);
     }
+    let boxes = field
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| field.points[v as usize]);
+            [a.min(b).min(c), a.max(b).max(c)]
+        })
+        .collect();
     if field.triangles.is_empty() || !(lo.is_finite() && hi.is_finite()) {
         return StartGrid {
             lo: DVec2::ZERO,
@@ -708,6 +819,7 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
             ny: 1,
             start: vec![0, 0],
             items: Vec::new(),
+            boxes,
         };
     }
     let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
@@ -724,6 +836,7 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
         ny,
         start: vec![0; nx * ny + 1],
         items: Vec::new(),
+        boxes,
     };
     // The cells a triangle meets, row by row: its x extent within each
     // row's band (vertices inside the band, edges crossing its lines), so
@@ -796,6 +909,7 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
 /// outside every domain. `what` completes the error's message.
 fn insert_background_point(
     tri: &mut Triangulation,
+    ties: &mut Ties,
     m: DVec2,
     h: f64,
     hint: u32,
@@ -825,5 +939,6 @@ fn insert_background_point(
                 m.x, m.y
             ),
         })?;
+    ties.note_insertion(tri);
     Ok(Some(v))
 }

@@ -45,6 +45,10 @@ const NONE: u32 = u32::MAX;
 /// Most steps of a walk from a hint (then the grid cell is searched).
 const MAX_WALK_STEPS: usize = 256;
 
+/// Most steps of the walk a query of the run's own field takes from its
+/// hint, or from its cell, before it searches the cell.
+const SHORT_WALK_STEPS: usize = 48;
+
 /// The spacing field of one run, in the local frame (see
 /// [`crate::predicates::LocalFrame`]), with the change to the user's frame
 /// for queries in user coordinates.
@@ -89,6 +93,8 @@ struct StartGrid {
     ny: usize,
     start: Vec<u32>,
     items: Vec<u32>,
+    /// The box (lowest and highest corner) of every triangle, by id.
+    boxes: Vec<[DVec2; 2]>,
 }
 
 impl StartGrid {
@@ -111,6 +117,12 @@ impl StartGrid {
     fn items(&self, i: usize, j: usize) -> &[u32] {
         let c = j * self.nx + i;
         &self.items[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+
+    /// The box of triangle `t`.
+    #[inline]
+    fn box_of(&self, t: u32) -> [DVec2; 2] {
+        self.boxes[t as usize]
     }
 }
 
@@ -352,40 +364,21 @@ impl SpacingField {
         let items = self.grid.items(ci, cj);
         // Where the short walk left the background, if it did.
         let mut exit = None;
-        if !self.walks && (hint as usize) < self.triangles.len() {
+        if !self.walks {
             // A short walk from the hint (queries come in runs near each
-            // other) to a triangle holding p: p is then in that one alone,
-            // or on a side and in the one across too (not on a corner,
-            // where more meet); the first of those the cell lists is the
-            // one the search below would find.
-            const SHORT_WALK: usize = 48;
-            let mut t = hint;
+            // other), or, without one or when it runs out of steps, from
+            // the first triangle the cell lists, to a triangle holding p:
+            // p is then in that one alone, or on a side and in the one
+            // across too (not on a corner, where more meet); the first of
+            // those the cell lists is the one the search below would find.
             let mut holders = None;
-            'walk: for _ in 0..SHORT_WALK {
-                let v = self.triangles[t as usize].map(|v| self.points[v as usize]);
-                let mut on_side = None;
-                for i in 0..3 {
-                    match orient2d(v[(i + 1) % 3], v[(i + 2) % 3], p) {
-                        Orientation::Clockwise => match self.neighbors[t as usize][i] {
-                            NONE => {
-                                exit = Some(t);
-                                break 'walk;
-                            }
-                            n => {
-                                t = n;
-                                continue 'walk;
-                            }
-                        },
-                        Orientation::Collinear if on_side.is_some() => break 'walk,
-                        Orientation::Collinear => on_side = Some(i),
-                        Orientation::CounterClockwise => {}
-                    }
+            if (hint as usize) < self.triangles.len() {
+                (holders, exit) = self.short_walk(p, hint);
+            }
+            if holders.is_none() && exit.is_none() {
+                if let Some(&first) = items.first() {
+                    (holders, exit) = self.short_walk(p, first);
                 }
-                holders = Some(match on_side {
-                    Some(i) => [t, self.neighbors[t as usize][i]],
-                    None => [t, NONE],
-                });
-                break;
             }
             // A cell lists its triangles by increasing id (the grid is
             // filled triangle by triangle), so the first listed is the
@@ -400,8 +393,7 @@ impl SpacingField {
         }
         for &t in items {
             // A triangle holds p only when its box does (compared exactly).
-            let [a, b, c] = self.triangles[t as usize].map(|v| self.points[v as usize]);
-            let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
+            let [lo, hi] = self.grid.box_of(t);
             if p.x < lo.x || p.x > hi.x || p.y < lo.y || p.y > hi.y {
                 continue;
             }
@@ -434,8 +426,7 @@ impl SpacingField {
                         // A triangle whose box is farther than the best
                         // distance by more than any rounding of the two
                         // cannot win: it is passed over.
-                        let [a, b, c] = self.triangles[t as usize].map(|v| self.points[v as usize]);
-                        let (lo, hi) = (a.min(b).min(c), a.max(b).max(c));
+                        let [lo, hi] = self.grid.box_of(t);
                         if let Some((bd, _)) = best {
                             let gap = (lo - p).max(p - hi).max(DVec2::ZERO).length();
                             let size = p.abs().max(lo.abs()).max(hi.abs()).max_element();
@@ -464,6 +455,38 @@ impl SpacingField {
             }
         }
         Walk::Outside(0)
+    }
+
+    /// A walk of at most [`SHORT_WALK_STEPS`] from `start` towards `p`:
+    /// the triangles holding `p` when it reaches one (that one, and the one
+    /// across the side `p` lies on, if it does; not on a corner), or the
+    /// triangle it left the background from; neither when it runs out of
+    /// steps or reaches a corner.
+    fn short_walk(&self, p: DVec2, start: u32) -> (Option<[u32; 2]>, Option<u32>) {
+        let mut t = start;
+        'walk: for _ in 0..SHORT_WALK_STEPS {
+            let v = self.triangles[t as usize].map(|v| self.points[v as usize]);
+            let mut on_side = None;
+            for i in 0..3 {
+                match orient2d(v[(i + 1) % 3], v[(i + 2) % 3], p) {
+                    Orientation::Clockwise => match self.neighbors[t as usize][i] {
+                        NONE => return (None, Some(t)),
+                        n => {
+                            t = n;
+                            continue 'walk;
+                        }
+                    },
+                    Orientation::Collinear if on_side.is_some() => break 'walk,
+                    Orientation::Collinear => on_side = Some(i),
+                    Orientation::CounterClockwise => {}
+                }
+            }
+            return match on_side {
+                Some(i) => (Some([t, self.neighbors[t as usize][i]]), None),
+                None => (Some([t, NONE]), None),
+            };
+        }
+        (None, None)
     }
 
     /// The triangle holding `p`, walking from `start` across the side that

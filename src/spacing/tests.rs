@@ -164,3 +164,34 @@ fn the_feature_size_limits_the_spacing_between_features_that_are_not_incident() 
     let free = field_of(&tri, 0.2);
     assert_eq!(free.constant_value(), Some(1.0));
 }
+
+#[test]
+fn the_tie_breaking_after_each_round_leaves_no_tie_to_flip() {
+    // A lattice of nodes (every cell of it four cocircular nodes) and a
+    // fine well: the refinement rounds insert centroids among the ties,
+    // and each round's pass looks at the new triangles alone; under test
+    // every pass checks that no side of the table is left to flip.
+    let mut tri = square([0.5; 4], Some((DVec2::new(0.43, 0.57), 0.002)));
+    for i in 1..10 {
+        for j in 1..10 {
+            let p = DVec2::new(f64::from(i) * 0.1, f64::from(j) * 0.1);
+            let v = tri.push_vertex(p, 0.5, VertexKind::Input);
+            tri.insert_vertex(v).unwrap();
+        }
+    }
+    let live: Vec<u32> = tri.live_triangles().collect();
+    for t in live {
+        let [a, b, c] = tri.corners(t);
+        let m = (a + b + c) / 3.0;
+        let inside = m.cmpgt(DVec2::ZERO).all() && m.cmplt(DVec2::ONE).all();
+        tri.set_domain(t, i32::from(inside));
+    }
+    let field = field_of(&tri, 0.2);
+    assert!(
+        field.background_nodes() > 100,
+        "the well refines the background"
+    );
+    let mut cursor = FieldCursor::new(&field);
+    let near = cursor.at(DVec2::new(0.43, 0.57));
+    assert_eq!(near, 0.002);
+}
