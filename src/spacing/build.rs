@@ -637,7 +637,7 @@ fn refine_rounds(
     // The test of a triangle reads its corners alone (their positions and
     // spacings, which no round changes): a slot holding the corners it held
     // when last tested keeps that test's outcome.
-    let mut tested: Vec<([u32; 3], Option<(DVec2, f64)>)> = Vec::new();
+    let mut tested: Vec<([u32; 3], Option<RefinementPoint>)> = Vec::new();
     for _ in 0..MAX_ROUNDS {
         let mut candidates: Vec<(DVec2, f64, u32)> = Vec::new();
         tested.resize(tri.triangle_slots(), ([NO_NEIGHBOR; 3], None));
@@ -670,10 +670,17 @@ fn refine_rounds(
     Ok(())
 }
 
+/// A point [`refine_rounds`] adds, with its spacing.
+type RefinementPoint = (DVec2, f64);
+
 /// The point [`refine_rounds`] adds in the triangle of corners `v`, with
 /// its spacing: its centroid where it is larger than the graded spacing
 /// allows and the corners' cones bend the field there, else `None`.
-fn refinement_point(tri: &Triangulation, mut v: [u32; 3], gradation: f64) -> Option<(DVec2, f64)> {
+fn refinement_point(
+    tri: &Triangulation,
+    mut v: [u32; 3],
+    gradation: f64,
+) -> Option<RefinementPoint> {
     // Corners in the order of their coordinates: the centroid and the mean
     // have the same bits however the triangle is numbered.
     v.sort_by(|&a, &b| {
