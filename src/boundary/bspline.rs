@@ -78,6 +78,18 @@ pub const RESIDUAL_TOLERANCE: f64 = 1e-9;
 /// Most Newton/bisection steps of one arc-length inversion.
 const MAX_INVERSION_STEPS: usize = 100;
 
+/// A piece of a knot span on which one Gauss-Legendre rule measures arc
+/// length: it runs from `start` to the next panel's start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Panel {
+    /// Parameter where the panel starts.
+    start: f64,
+    /// Arc length from the domain start to `start`.
+    before: f64,
+    /// The knot span the panel lies in.
+    span: u32,
+}
+
 /// Why a B-spline could not be built.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum SplineError {
@@ -142,6 +154,15 @@ pub struct BSpline {
     /// Arc length from the domain start to the start of span `degree + i`,
     /// for `i` in `0..=control.len() - degree`.
     cumulative: Vec<f64>,
+    /// The arc-length panels of the non-empty spans, in order, then one
+    /// that starts at the domain end: on each, one 5-point Gauss-Legendre
+    /// rule gives the length from its start to any parameter in it to the
+    /// quadrature's accuracy (the halves of the adaptive quadrature's
+    /// accepted intervals).
+    panels: Vec<Panel>,
+    /// `panels[first_panel[i]..first_panel[i + 1]]` are the panels of span
+    /// `degree + i`.
+    first_panel: Vec<u32>,
     /// Last non-empty knot span in the domain.
     last_span: usize,
 }
@@ -254,6 +275,8 @@ impl BSpline {
             periodic,
             params,
             cumulative: Vec::new(),
+            panels: Vec::new(),
+            first_panel: Vec::new(),
             last_span,
         };
         let (low, high) = points.iter().fold(
@@ -273,16 +296,34 @@ impl BSpline {
         }
         let spans = spline.control.len() - degree;
         let mut cumulative = Vec::with_capacity(spans + 1);
+        let mut first_panel = Vec::with_capacity(spans + 1);
+        let mut panels = Vec::new();
         let mut total = 0.0;
-        cumulative.push(0.0);
         for span in degree..spline.control.len() {
+            cumulative.push(total);
+            first_panel.push(panels.len() as u32);
             let (a, b) = (spline.knots[span], spline.knots[span + 1]);
             if a < b {
-                total += spline.span_integral(span, a, b);
+                for (start, length) in spline.span_panels(span, a, b) {
+                    panels.push(Panel {
+                        start,
+                        before: total,
+                        span: span as u32,
+                    });
+                    total += length;
+                }
             }
-            cumulative.push(total);
         }
+        cumulative.push(total);
+        first_panel.push(panels.len() as u32);
+        panels.push(Panel {
+            start: spline.knots[spline.last_span + 1],
+            before: total,
+            span: spline.last_span as u32,
+        });
         spline.cumulative = cumulative;
+        spline.panels = panels;
+        spline.first_panel = first_panel;
         Ok(spline)
     }
 
@@ -495,48 +536,55 @@ impl BSpline {
         }
     }
 
-    /// Arc length from the domain start to `u` in the domain.
+    /// Arc length from the domain start to `u` in the domain: the length
+    /// to the start of its panel and one Gauss-Legendre rule from there.
     fn length_to(&self, u: f64) -> f64 {
         let span = self.span(u);
-        let start = self.knots[span];
-        let before = self.cumulative[span - self.degree];
-        if u > start {
-            before + self.span_integral(span, start, u)
+        let i = span - self.degree;
+        let panels = &self.panels[self.first_panel[i] as usize..self.first_panel[i + 1] as usize];
+        // The last panel of the span starting at or before u.
+        let k = panels.partition_point(|p| p.start <= u);
+        let Some(panel) = panels.get(k.wrapping_sub(1)) else {
+            return self.cumulative[i];
+        };
+        if u > panel.start {
+            panel.before + self.panel_integral(span, panel.start, u)
         } else {
-            before
+            panel.before
         }
     }
 
     /// The parameter in the domain at arc length `target` (in `[0, length]`)
-    /// from the domain start.
+    /// from the domain start: Newton's iteration, safeguarded by bisection,
+    /// in the panel that holds it.
     fn invert_length(&self, target: f64) -> f64 {
-        let k = self.degree;
-        // Last span (index into `cumulative`) starting at or before target.
-        let (mut lo, mut hi) = (0, self.last_span - k);
-        while lo < hi {
-            let mid = (lo + hi).div_ceil(2);
-            if self.cumulative[mid] <= target {
-                lo = mid;
-            } else {
-                hi = mid - 1;
-            }
+        // The last panel (the domain end's excluded) starting at or before
+        // target.
+        let last = self.panels.len().saturating_sub(1);
+        if last == 0 {
+            return self.domain().0; // no non-empty span
         }
-        let span = lo + k;
-        let (ta, tb) = (self.knots[span], self.knots[span + 1]);
-        let goal = target - self.cumulative[lo];
-        let span_length = self.cumulative[lo + 1] - self.cumulative[lo];
-        if !is_positive(span_length) || !is_positive(goal) {
+        let k = self.panels[..last]
+            .partition_point(|p| p.before <= target)
+            .max(1)
+            - 1;
+        let (panel, next) = (self.panels[k], self.panels[k + 1]);
+        let span = panel.span as usize;
+        let (ta, tb) = (panel.start, next.start);
+        let goal = target - panel.before;
+        let panel_length = next.before - panel.before;
+        if !is_positive(panel_length) || !is_positive(goal) {
             return ta;
         }
-        if goal >= span_length {
+        if goal >= panel_length {
             return tb;
         }
         let tolerance = 4.0 * f64::EPSILON * self.length().max(f64::MIN_POSITIVE);
         let (mut low, mut high) = (ta, tb);
-        let mut u = ta + (tb - ta) * (goal / span_length);
+        let mut u = ta + (tb - ta) * (goal / panel_length);
         // f(u) = length from ta to u minus the goal, updated by the length of
-        // each step (short steps near convergence are integrated cheaply).
-        let mut f = self.span_integral(span, ta, u) - goal;
+        // each step.
+        let mut f = self.panel_integral(span, ta, u) - goal;
         for _ in 0..MAX_INVERSION_STEPS {
             if f.abs() <= tolerance {
                 break;
@@ -557,9 +605,9 @@ impl BSpline {
                 0.5 * (low + high)
             };
             f += if next >= u {
-                self.span_integral(span, u, next)
+                self.panel_integral(span, u, next)
             } else {
-                -self.span_integral(span, next, u)
+                -self.panel_integral(span, next, u)
             };
             u = next;
         }
@@ -606,32 +654,42 @@ impl BSpline {
         }
     }
 
-    /// Speed `|P'(u)|` on knot span `span`.
+    /// Speed `|P'(u)|` on knot span `span` (the square root of the squared
+    /// length: within an ulp of `hypot`, far below the quadrature's
+    /// accuracy, and the local frame's derivatives neither overflow nor
+    /// underflow when squared).
     fn speed_in_span(&self, span: usize, u: f64) -> f64 {
-        let d1 = self.first_derivative_in_span(span, u);
-        d1.x.hypot(d1.y)
+        self.first_derivative_in_span(span, u).length()
     }
 
-    /// Integral of the speed over `[a, b]` inside knot span `span`, by
-    /// adaptive 5-point Gauss-Legendre quadrature with bounded subdivision.
-    fn span_integral(&self, span: usize, a: f64, b: f64) -> f64 {
-        let whole = gauss_legendre_5(|u| self.speed_in_span(span, u), a, b);
+    /// The arc length over `[a, b]` inside one panel of span `span`: one
+    /// 5-point Gauss-Legendre rule.
+    fn panel_integral(&self, span: usize, a: f64, b: f64) -> f64 {
+        gauss_legendre_5(|u| self.speed_in_span(span, u), a, b)
+    }
+
+    /// The panels of `[a, b]` inside knot span `span`, in order, each as
+    /// its start and its length: adaptive 5-point Gauss-Legendre quadrature
+    /// with bounded subdivision, each accepted interval giving its two
+    /// halves (whose rules its own checked).
+    fn span_panels(&self, span: usize, a: f64, b: f64) -> Vec<(f64, f64)> {
+        let whole = self.panel_integral(span, a, b);
         let width = b - a;
         if !whole.is_finite() || !is_positive(width) {
-            return whole;
+            return vec![(a, whole)];
         }
         let scale = whole.abs().max(f64::MIN_POSITIVE);
         let mut stack = [(0.0, 0.0, 0.0, 0usize); MAX_QUADRATURE_DEPTH + 1];
         let mut top = 1;
         stack[0] = (a, b, whole, 0);
-        let mut total = 0.0;
+        let mut panels = Vec::new();
         let mut intervals = 0;
         while top > 0 {
             top -= 1;
             let (lo, hi, estimate, depth) = stack[top];
             let mid = 0.5 * (lo + hi);
-            let left = gauss_legendre_5(|u| self.speed_in_span(span, u), lo, mid);
-            let right = gauss_legendre_5(|u| self.speed_in_span(span, u), mid, hi);
+            let left = self.panel_integral(span, lo, mid);
+            let right = self.panel_integral(span, mid, hi);
             intervals += 1;
             let refined = left + right;
             let allowed = QUADRATURE_TOLERANCE * scale * ((hi - lo) / width).max(1e-3);
@@ -641,14 +699,18 @@ impl BSpline {
                 || top + 2 > stack.len()
                 || !(mid > lo && mid < hi);
             if done {
-                total += refined;
+                if mid > lo && mid < hi {
+                    panels.extend([(lo, left), (mid, right)]);
+                } else {
+                    panels.push((lo, refined));
+                }
             } else {
                 stack[top] = (mid, hi, right, depth + 1);
                 stack[top + 1] = (lo, mid, left, depth + 1);
                 top += 2;
             }
         }
-        total
+        panels
     }
 }
 
