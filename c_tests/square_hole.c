@@ -188,7 +188,7 @@ int main(void) {
 
     CHECK(psm_abi_version() == PSM_ABI_VERSION);
     CHECK(strlen(psm_version()) > 0);
-    CHECK(sizeof(psm_report) == 26 * 8 + 2 * 4 + 7 * 8); /* same layout as Rust and Fortran */
+    CHECK(sizeof(psm_report) == 26 * 8 + 2 * 4 + 8 * 8); /* same layout as Rust and Fortran */
 
     geometry = build_square_with_hole();
     mesh0 = mesh_with_base(geometry, 0);

@@ -113,7 +113,7 @@ static void ring_touching_itself(void) {
 int main(void) {
     CHECK(psm_abi_version() == PSM_ABI_VERSION);
     CHECK(PSM_ABI_VERSION == 3);
-    CHECK(sizeof(psm_report) == 26 * 8 + 2 * 4 + 7 * 8);
+    CHECK(sizeof(psm_report) == 26 * 8 + 2 * 4 + 8 * 8);
     repaired_model();
     ring_touching_itself();
     if (failures != 0) {

@@ -117,6 +117,7 @@ module psmesh
      real(c_double) :: time_validation
      real(c_double) :: time_boundary
      real(c_double) :: time_recovery
+     real(c_double) :: time_field
      real(c_double) :: time_interior
      real(c_double) :: time_smoothing
      real(c_double) :: time_output

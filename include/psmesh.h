@@ -365,6 +365,10 @@ typedef struct psm_report {
    */
   double time_recovery;
   /**
+   * Seconds spent building the spacing field.
+   */
+  double time_field;
+  /**
    * Seconds spent inserting interior points.
    */
   double time_interior;

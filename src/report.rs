@@ -13,6 +13,9 @@ pub struct StageTimes {
     pub boundary: f64,
     /// Lost edges, pseudo-points, exterior removal, pseudo-point removal.
     pub recovery: f64,
+    /// Building the spacing field (the feature size, the gradation and the
+    /// background's refinement), every time the boundary is placed.
+    pub field: f64,
     /// Interior points.
     pub interior: f64,
     /// Laplacian smoothing and Delaunay flips.

@@ -98,7 +98,7 @@ program groundwater
   n = size(xy, 2)
   call check(size(spacing) == n, 'one spacing per node')
   call check(all(spacing > 0.0_c_double), 'spacing positive')
-  call check(c_sizeof(report) == 26 * 8 + 2 * 4 + 7 * 8, 'psm_report_t has the C layout')
+  call check(c_sizeof(report) == 26 * 8 + 2 * 4 + 8 * 8, 'psm_report_t has the C layout')
   call check(report%nodes == n, 'report counts nodes')
   call check(report%triangles == size(triangles, 2), 'report counts triangles')
   call check(size(domains) == size(triangles, 2), 'one domain per triangle')

@@ -1059,10 +1059,11 @@ fn print_human_summary(run: &Run<'_>) {
         );
     }
     println!(
-        "  stage times      validation {}, boundary {}, recovery {}, interior {}, smoothing {}, output {}",
+        "  stage times      validation {}, boundary {}, recovery {}, field {}, interior {}, smoothing {}, output {}",
         duration(times.validation),
         duration(times.boundary),
         duration(times.recovery),
+        duration(times.field),
         duration(times.interior),
         duration(times.smoothing),
         duration(times.output)

@@ -107,6 +107,8 @@ pub struct psm_report {
     pub time_boundary: f64,
     /// Seconds spent recovering lost edges and removing exterior triangles.
     pub time_recovery: f64,
+    /// Seconds spent building the spacing field.
+    pub time_field: f64,
     /// Seconds spent inserting interior points.
     pub time_interior: f64,
     /// Seconds spent smoothing and flipping.
@@ -152,6 +154,7 @@ impl From<&Report> for psm_report {
             time_validation: report.times.validation,
             time_boundary: report.times.boundary,
             time_recovery: report.times.recovery,
+            time_field: report.times.field,
             time_interior: report.times.interior,
             time_smoothing: report.times.smoothing,
             time_output: report.times.output,

@@ -182,7 +182,7 @@ fn version_strings() {
 #[test]
 fn report_layout_has_no_hidden_padding() {
     // 26 int64 counts, 2 int32, 7 doubles: the C and Fortran drivers check the same size.
-    assert_eq!(std::mem::size_of::<psm_report>(), 26 * 8 + 2 * 4 + 7 * 8);
+    assert_eq!(std::mem::size_of::<psm_report>(), 26 * 8 + 2 * 4 + 8 * 8);
     assert_eq!(std::mem::align_of::<psm_report>(), 8);
 }
 

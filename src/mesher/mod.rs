@@ -94,6 +94,9 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     // edges and pseudo-points of every run are counted; the ones left are
     // those of the run that stays.
     let mut stage = boundary_stage(valid, &frame, &settings, max_nodes, None, &mut report)?;
+    // The field's time: every build, the check of the boundary against it
+    // and the spacings it limits (not the boundary stages run again).
+    let mut field_clock = Instant::now();
     // The node budget, before the field is built (it only lowers spacings).
     output::check_node_budget(
         output::expected_nodes_of_table(&stage.tri),
@@ -118,6 +121,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         earlier.pseudo_points_added += stage.recovery.pseudo_points_added;
         earlier.pseudo_points_removed += stage.recovery.pseudo_points_removed;
         drop(stage);
+        report.times.field += lap(&mut field_clock);
         stage = boundary_stage(
             valid,
             &frame,
@@ -126,6 +130,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
             Some(&field),
             &mut report,
         )?;
+        field_clock = Instant::now();
         field = field::build(
             &stage.tri,
             &stage.boundary,
@@ -144,6 +149,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     recovery.pseudo_points_added += earlier.pseudo_points_added;
     recovery.pseudo_points_removed += earlier.pseudo_points_removed;
     field::limit_spacings(&mut tri, &field);
+    report.times.field += lap(&mut field_clock);
     report.input_points = tri.count_kind(VertexKind::Input);
     report.boundary_points = boundary.boundary_points;
     report.lost_edges = recovery.lost_edges;
