@@ -199,7 +199,6 @@ impl Ties {
 /// reaches it (which queues it again), so the same flips are made in the
 /// same order and the table ends the same, to the slot.
 fn break_ties(tri: &mut Triangulation, ties: &mut Ties) -> usize {
-    let live = tri.live_triangles().count();
     let incremental = ties.settled;
     let mut work: Vec<(u32, usize)> = if incremental {
         let mut around: Vec<u32> = Vec::with_capacity(4 * ties.touched.len());
@@ -227,10 +226,18 @@ fn break_ties(tri: &mut Triangulation, ties: &mut Ties) -> usize {
             .collect()
     };
     ties.touched.clear();
-    let limit = MAX_TIE_FLIPS_PER_SIDE.saturating_mul(3 * live) + 64;
+    // The bound counts every side of the table; a pass that looks at some
+    // of them counts the table only if its flips reach the bound of those.
+    let mut limit = MAX_TIE_FLIPS_PER_SIDE.saturating_mul(work.len()) + 64;
+    let mut limit_counts_all = !incremental;
     let mut flips = 0usize;
     let mut finished = true;
     while let Some((t, i)) = work.pop() {
+        if flips >= limit && !limit_counts_all {
+            let live = tri.live_triangles().count();
+            limit = MAX_TIE_FLIPS_PER_SIDE.saturating_mul(3 * live) + 64;
+            limit_counts_all = true;
+        }
         if flips >= limit {
             finished = false;
             break;
@@ -810,13 +817,17 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
         lo = lo.min(p);
         hi = hi.max(p);
     }
-    let boxes = field
+    let boxes: Vec<[DVec2; 2]> = field
         .triangles
         .iter()
         .map(|t| {
             let [a, b, c] = t.map(|v| field.points[v as usize]);
             [a.min(b).min(c), a.max(b).max(c)]
         })
+        .collect();
+    let magnitudes = boxes
+        .iter()
+        .map(|[lo, hi]| lo.abs().max(hi.abs()).max_element())
         .collect();
     if field.triangles.is_empty() || !(lo.is_finite() && hi.is_finite()) {
         return StartGrid {
@@ -827,6 +838,7 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
             start: vec![0, 0],
             items: Vec::new(),
             boxes,
+            magnitudes,
         };
     }
     let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
@@ -844,6 +856,7 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
         start: vec![0; nx * ny + 1],
         items: Vec::new(),
         boxes,
+        magnitudes,
     };
     // The cells a triangle meets, row by row: its x extent within each
     // row's band (vertices inside the band, edges crossing its lines), so

@@ -95,6 +95,8 @@ struct StartGrid {
     items: Vec<u32>,
     /// The box (lowest and highest corner) of every triangle, by id.
     boxes: Vec<[DVec2; 2]>,
+    /// The largest absolute coordinate of every triangle's box, by id.
+    magnitudes: Vec<f64>,
 }
 
 impl StartGrid {
@@ -404,6 +406,7 @@ impl SpacingField {
         // Outside the background: the nearest triangle of the nearest ring
         // of cells that lists one.
         let rings = self.grid.nx.max(self.grid.ny);
+        let p_magnitude = p.abs().max_element();
         // `distance_to` of a triangle known not to hold p.
         let sides = |t: u32| self.distance_to_sides(t, p);
         for r in 0..=rings {
@@ -429,7 +432,7 @@ impl SpacingField {
                         let [lo, hi] = self.grid.box_of(t);
                         if let Some((bd, _)) = best {
                             let gap = (lo - p).max(p - hi).max(DVec2::ZERO).length();
-                            let size = p.abs().max(lo.abs()).max(hi.abs()).max_element();
+                            let size = p_magnitude.max(self.grid.magnitudes[t as usize]);
                             if gap > bd + 64.0 * f64::EPSILON * (size + bd) {
                                 continue;
                             }
