@@ -339,8 +339,8 @@ typedef struct psm_report {
   /**
    * Triangles the quality guarantee left below the angle bar away from
    * sharp corners (a feature below 1/64 of the spacing, an interface
-   * segment one domain may not split, a tie the user frame's rounding
-   * tipped); 0 almost always.
+   * segment the interface passes could not split on both sides, a tie the
+   * user frame's rounding tipped); 0 almost always.
    */
   int64_t guarantee_left;
   /**

@@ -8,11 +8,14 @@
 //! independently, in parallel on scoped threads ([`for_each`]), and
 //! [`join`] puts the tables back together on their shared nodes.
 //!
-//! Every domain's table depends only on the boundary stage and the domain,
-//! so the result is bitwise the same for any number of threads, and a run
-//! over a subset of the domains meshes those domains exactly as the
-//! whole-model run does, with the same nodes along every shared edge: an
-//! MPI rank can mesh its own domains without talking to the others.
+//! Every domain's table depends only on the boundary stage and the domain
+//! (and, for the quality guarantee's interface passes,
+//! `mesher::interfaces`, on the meshes of the domains up to two interfaces
+//! away, which a subset run meshes too without output), so the result is
+//! bitwise the same for any number of threads, and a run over a subset of
+//! the domains meshes those domains exactly as the whole-model run does,
+//! with the same nodes along every shared edge: an MPI rank can mesh its
+//! own domains without talking to the others.
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -42,9 +45,29 @@ pub struct DomainTable {
     /// [`own_segments`]), by their ends' boundary-stage ids, lower first:
     /// the domain may split them; a piece of a curve names it.
     pub own_segments: OwnSegments,
-    /// The vertices the domain put on its own segments.
+    /// The vertices the domain put on its own segments, and those the
+    /// interface passes put on its interface segments (see [`Interface`]).
     pub segment_nodes: Vec<SegmentNode>,
+    /// The interface segments (ends' boundary-stage ids, lower first,
+    /// sorted) that the last guarantee run could not split for a triangle
+    /// it left below the bar (`SplitSegments::blocked`).
+    pub blocked: Vec<[u32; 2]>,
 }
+
+/// A constrained segment two domains share: a piece of a ring edge both
+/// use. The quality guarantee of either may not split it; the interface
+/// passes (`mesher::interfaces`) split it in both, from both domains'
+/// meshes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interface {
+    /// The two domains, lower id first.
+    pub domains: [i32; 2],
+    /// Its curve, when it is a piece of a curved edge.
+    pub piece: Option<CurvePiece>,
+}
+
+/// Interface segments by their ends' boundary-stage ids, lower first.
+pub type Interfaces = BTreeMap<(u32, u32), Interface>;
 
 /// Per curved segment piece (its ends' boundary-stage ids, lower first):
 /// the nodes a domain put on it, as (position along it, parameter on the
@@ -110,6 +133,7 @@ pub fn split(
                 budget,
                 own_segments: own_segments.remove(&id).unwrap_or_default(),
                 segment_nodes: Vec::new(),
+                blocked: Vec::new(),
             }
         })
         .collect()
@@ -150,6 +174,68 @@ pub fn own_segments(
         }
     }
     own
+}
+
+/// The interface segments: the pieces of the ring edges two different
+/// domains use, with their curves.
+pub fn interfaces(boundary: &Boundary, valid: &ValidGeometry) -> Interfaces {
+    let mut out = Interfaces::new();
+    for chain in &boundary.chains {
+        let edge = &valid.edges[chain.edge as usize];
+        let (EdgeKind::Ring, [first, second]) = (edge.kind, edge.uses.as_slice()) else {
+            continue;
+        };
+        if first.domain == second.domain {
+            continue;
+        }
+        let domains = [
+            first.domain.min(second.domain),
+            first.domain.max(second.domain),
+        ];
+        for (k, w) in chain.vertices.windows(2).enumerate() {
+            let piece = chain.curve.as_ref().map(|(curve, parameters)| {
+                let (ua, ub) = (parameters[k], parameters[k + 1]);
+                CurvePiece {
+                    curve: *curve,
+                    parameters: if w[0] < w[1] { [ua, ub] } else { [ub, ua] },
+                }
+            });
+            out.insert(
+                (w[0].min(w[1]), w[0].max(w[1])),
+                Interface { domains, piece },
+            );
+        }
+    }
+    out
+}
+
+/// The domains not among `ids` that a chain of at most `radius` interface
+/// segments' domains joins to one of them, with the length of the
+/// shortest such chain (1 for a direct neighbour), in increasing order of
+/// id: the interface passes need their meshes to decide the splits of the
+/// interfaces of `ids` (`mesher::interfaces`).
+pub fn neighbourhood(interfaces: &Interfaces, ids: &[i32], radius: usize) -> Vec<(i32, usize)> {
+    let mut pairs: Vec<[i32; 2]> = interfaces.values().map(|i| i.domains).collect();
+    pairs.sort_unstable();
+    pairs.dedup();
+    let mut distance: BTreeMap<i32, usize> = ids.iter().map(|&id| (id, 0)).collect();
+    for step in 1..=radius {
+        let mut next = Vec::new();
+        for [a, b] in &pairs {
+            for (from, to) in [(a, b), (b, a)] {
+                if distance.get(from) == Some(&(step - 1)) && !distance.contains_key(to) {
+                    next.push(*to);
+                }
+            }
+        }
+        if next.is_empty() {
+            break;
+        }
+        for id in next {
+            distance.entry(id).or_insert(step);
+        }
+    }
+    distance.into_iter().filter(|&(_, d)| d > 0).collect()
 }
 
 /// The number of worker threads `threads` asks for (0: one per core).
@@ -270,11 +356,21 @@ pub fn join(
     valid: &ValidGeometry,
     chain_domains: &[Option<i32>],
 ) -> Result<(Mesh, Vec<u32>, CurveSplits), MeshError> {
-    // Node ids of the boundary stage's vertices.
-    let mut node_of_global = vec![NO_VERTEX; boundary_vertices];
+    // Node ids of the boundary stage's vertices, and of the interface
+    // pass's vertices (ids from `boundary_vertices` on, numbered in the
+    // order of their segments, so in the same order in any run).
+    let shared_len = domains
+        .iter()
+        .flat_map(|d| d.global.iter())
+        .filter(|&&g| g != NO_VERTEX)
+        .map(|&g| g as usize + 1)
+        .max()
+        .unwrap_or(0)
+        .max(boundary_vertices);
+    let mut node_of_global = vec![NO_VERTEX; shared_len];
     for domain in &domains {
         for &g in &domain.global {
-            if g != NO_VERTEX && (g as usize) < boundary_vertices {
+            if g != NO_VERTEX {
                 node_of_global[g as usize] = 0;
             }
         }
@@ -323,7 +419,7 @@ pub fn join(
             if g == NO_VERTEX {
                 node_of_local[v] = next_node;
                 next_node += 1;
-            } else if (g as usize) < boundary_vertices {
+            } else {
                 node_of_local[v] = node_of_global[g as usize];
             }
         }
@@ -404,8 +500,10 @@ pub fn join(
             ));
         }
     }
+    // A node on an interface is in both domains' lists: once here.
     for list in curve_splits.values_mut() {
-        list.sort_by(|a, b| a.0.total_cmp(&b.0));
+        list.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
+        list.dedup_by_key(|n| n.2);
     }
     boundary_edges(
         &mut mesh,

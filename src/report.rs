@@ -77,9 +77,12 @@ pub struct Report {
     /// [`crate::Options::min_angle`], away from sharp corners: every point
     /// it tried there was refused, because the geometry has a feature
     /// below its refinement floor (1/64 of the spacing field; a well a
-    /// rounding error from an edge) or the triangle rests on an interface
-    /// segment, which one domain may not split, or the last flips in the
-    /// user's frame tipped a tie of four cocircular nodes.
+    /// rounding error from an edge), or the triangle rests on an interface
+    /// segment that the interface passes could not split on both sides
+    /// (its pieces would be below the floor, or a side's triangles would
+    /// turn), or would have to split twice (each is split once at most),
+    /// or that only a third pass would split (two run), or the last flips
+    /// in the user's frame tipped a tie of four cocircular nodes.
     pub guarantee_left: usize,
     /// Nodes in the mesh.
     pub nodes: usize,

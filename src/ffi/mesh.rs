@@ -93,8 +93,8 @@ pub struct psm_report {
     pub mid_edge_nodes_pulled: i64,
     /// Triangles the quality guarantee left below the angle bar away from
     /// sharp corners (a feature below 1/64 of the spacing, an interface
-    /// segment one domain may not split, a tie the user frame's rounding
-    /// tipped); 0 almost always.
+    /// segment the interface passes could not split on both sides, a tie the
+    /// user frame's rounding tipped); 0 almost always.
     pub guarantee_left: i64,
     /// 1 when the node budget (max nodes) stopped interior-point insertion,
     /// else 0 (a budget too small for the boundary fails `psm_generate` instead).

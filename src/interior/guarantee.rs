@@ -32,16 +32,19 @@
 //! curved edge, the point of its B-spline at that fraction of the piece's
 //! parameters, when the triangles on both sides stay counter-clockwise.
 //! A segment whose pieces would be shorter than [`MIN_SPLIT_OVER_FIELD`]
-//! x the field is not split. Interface segments are not split: a split of an
-//! interface would have to be made on both sides, and the subset guarantee
-//! forbids one domain deciding it for its neighbour (the boundary stage
-//! has already placed them at the field's spacing, feature size included).
-//! There, and when no segment may be split, the circumcentre, then the
-//! centroid, is tried under the same rules (no encroachment, inside the
-//! cavity, not too close to a node); a triangle whose every candidate is
-//! refused is counted and left. The splits are recorded in
-//! [`SplitSegments::added`] for the join, which puts the new nodes into the
-//! boundary's edge lists.
+//! x the field is not split. A domain does not split an interface segment
+//! itself: a split of an interface is made on both sides, and the subset
+//! guarantee forbids one domain deciding it for its neighbour alone. There,
+//! and when no segment may be split, the circumcentre, then the centroid,
+//! is tried under the same rules (no encroachment, inside the cavity, not
+//! too close to a node); a triangle whose every candidate is refused is
+//! counted and left, and the interface segment its candidates met is noted
+//! in [`SplitSegments::blocked`]: the interface passes
+//! (`mesher::interfaces`) split the noted segments in both domains, at
+//! the point [`split_fraction`] gives (the same rule as here, so both
+//! sides find the same node), and run the guarantee again in each. The
+//! splits are recorded in [`SplitSegments::added`] for the join, which
+//! puts the new nodes into the boundary's edge lists.
 //!
 //! The work is bounded by a budget of new points and visits, whose end is
 //! an error, never a silent stop; the node budget ends it as it ends every
@@ -74,7 +77,7 @@ pub struct GuaranteeCounts {
     /// Triangles still below the bar at the end, not excused: every
     /// candidate for them was refused (a feature below the refinement
     /// floor, [`MIN_EDGE_OVER_FIELD`] x the field, or an interface segment
-    /// the domain may not split).
+    /// the domain may not split itself: see [`SplitSegments::blocked`]).
     pub left: usize,
     /// True when the node budget (`max_nodes`) stopped the refinement (the
     /// run reports it, as every stage does).
@@ -191,6 +194,11 @@ pub struct SplitSegments<'a> {
     pub curves: &'a [BSpline],
     /// The vertices put on segments, in the order they were added.
     pub added: Vec<SegmentNode>,
+    /// The segments the domain may not split (by the boundary stage's ids
+    /// of their ends, lower first, sorted) that a point refused for a
+    /// triangle left below the bar met: the interface passes
+    /// (`mesher::interfaces`) split those on both sides.
+    pub blocked: Vec<[u32; 2]>,
     /// Index into `added` by vertex.
     index: HashMap<u32, usize>,
 }
@@ -216,6 +224,7 @@ impl<'a> SplitSegments<'a> {
             splittable,
             curves,
             added: known,
+            blocked: Vec::new(),
             index,
         }
     }
@@ -227,6 +236,14 @@ impl<'a> SplitSegments<'a> {
     /// The original segment (boundary-stage ends, lower first) the table's
     /// segment (x, y) is part of, when it may be split.
     fn segment_of(&self, x: u32, y: u32) -> Option<[u32; 2]> {
+        self.original_of(x, y)
+            .filter(|ends| self.splittable.contains_key(&(ends[0], ends[1])))
+    }
+
+    /// The original segment (boundary-stage ends, lower first) the table's
+    /// constrained segment (x, y) is part of, whether or not it may be
+    /// split (`None` for a segment the domain made itself).
+    fn original_of(&self, x: u32, y: u32) -> Option<[u32; 2]> {
         for v in [x, y] {
             if let Some(&k) = self.index.get(&v) {
                 return Some(self.added[k].ends);
@@ -236,8 +253,7 @@ impl<'a> SplitSegments<'a> {
         if gx == NO_VERTEX || gy == NO_VERTEX {
             return None;
         }
-        let key = (gx.min(gy), gx.max(gy));
-        self.splittable.contains_key(&key).then_some([key.0, key.1])
+        Some([gx.min(gy), gx.max(gy)])
     }
 
     /// For a piece (x, y) of the curved segment `ends`: the curve and the
@@ -288,7 +304,7 @@ pub fn guarantee(
         .saturating_add(EXTRA_POINTS);
     let visit_bound = 8 * stack.len() + 8 * max_new + 16;
     let mut visits = 0usize;
-    let mut given_up: Vec<u32> = Vec::new();
+    let mut given_up: Vec<(u32, Option<(u32, u32)>)> = Vec::new();
     while let Some(t) = stack.pop() {
         visits += 1;
         if !is_bad(tri, t) || excuse.is_excused(tri, t) {
@@ -378,7 +394,7 @@ pub fn guarantee(
             }
             Outcome::Refused => {
                 counts.refused += 1;
-                given_up.push(t);
+                given_up.push((t, met));
                 continue;
             }
         }
@@ -394,12 +410,28 @@ pub fn guarantee(
     }
     // What is left below the bar (later insertions may have fixed or
     // removed a triangle given up on), said in the report, never silent.
+    // The segments the domain may not split that their refusals met go to
+    // `blocked`.
     given_up.sort_unstable();
     given_up.dedup();
-    counts.left = given_up
-        .into_iter()
-        .filter(|&t| is_bad(tri, t) && !excuse.is_excused(tri, t))
-        .count();
+    let mut blocked = Vec::new();
+    let mut last = None;
+    for (t, met) in given_up {
+        if is_bad(tri, t) && !excuse.is_excused(tri, t) {
+            if last != Some(t) {
+                counts.left += 1;
+                last = Some(t);
+            }
+            if let Some((x, y)) = met {
+                if segments.segment_of(x, y).is_none() {
+                    blocked.extend(segments.original_of(x, y));
+                }
+            }
+        }
+    }
+    blocked.sort_unstable();
+    blocked.dedup();
+    segments.blocked = blocked;
     Ok(counts)
 }
 
@@ -516,21 +548,7 @@ fn split_segment(
     if !(len.is_finite() && len > 0.0) {
         return Ok(false);
     }
-    // From x, the fraction of the segment where the split goes.
-    let (x_input, y_input) = (
-        tri.kind(x) == VertexKind::Input,
-        tri.kind(y) == VertexKind::Input,
-    );
-    let fraction = if x_input != y_input {
-        let d = power_of_two_near(0.5 * len) / len;
-        if x_input {
-            d
-        } else {
-            1.0 - d
-        }
-    } else {
-        0.5
-    };
+    let fraction = split_fraction(tri, x, y);
     // On a curve, the point at that fraction of the parameters, on the
     // curve (the pieces then follow the curve more closely than the chord).
     let curve = segments.curve_of(ends, x, y);
@@ -545,30 +563,9 @@ fn split_segment(
     if !p.is_finite() || piece < MIN_SPLIT_OVER_FIELD * field.at(p) || p == px || p == py {
         return Ok(false);
     }
-    let Some((t, i)) = tri.find_edge(x, y).or_else(|| tri.find_edge(y, x)) else {
+    let Some((t, i)) = side_for_split(tri, x, y, p) else {
         return Ok(false);
     };
-    // The four (or two) triangles the split makes must turn
-    // counter-clockwise (p is on the segment up to rounding, or on its
-    // curve: then p lies in the two triangles' quadrilateral, and no other
-    // triangle is crossed).
-    let tr = tri.triangle(t);
-    let (a, b, apex) = (tr.v[(i + 1) % 3], tr.v[(i + 2) % 3], tr.v[i]);
-    let ccw =
-        |u: u32, w: u32| orient2d(p, tri.point(u), tri.point(w)) == Orientation::CounterClockwise;
-    if !(ccw(b, apex) && ccw(apex, a)) {
-        return Ok(false);
-    }
-    let across = tr.n[i];
-    if across != NO_NEIGHBOR {
-        let Some(j) = tri.triangle(across).side_towards(t) else {
-            return Ok(false);
-        };
-        let apex2 = tri.triangle(across).v[j];
-        if !(ccw(a, apex2) && ccw(apex2, b)) {
-            return Ok(false);
-        }
-    }
     let at_of = |v: u32, segments: &SplitSegments<'_>| -> f64 {
         match segments.index.get(&v) {
             Some(&k) => segments.added[k].at,
@@ -577,13 +574,7 @@ fn split_segment(
         }
     };
     let (at_x, at_y) = (at_of(x, segments), at_of(y, segments));
-    let spacing = field.at(p);
-    let v = tri.push_vertex(p, spacing, VertexKind::Boundary);
-    tri.split_side(v, t, i)
-        .map_err(|e| MeshError::LimitReached {
-            stage: "quality guarantee",
-            detail: format!("a segment split did not settle: {e:?}"),
-        })?;
+    let v = split_side_at(tri, t, i, p, field.at(p))?;
     segments.index.insert(v, segments.added.len());
     segments.added.push(SegmentNode {
         vertex: v,
@@ -592,6 +583,73 @@ fn split_segment(
         parameter,
     });
     Ok(true)
+}
+
+/// Where the constrained segment (x, y) of `tri` is split, as the fraction
+/// of it from x: the midpoint, or, when exactly one end is an input point,
+/// the point at the power of two nearest half the length from that end
+/// (concentric shells). It depends on the segment alone, so both domains
+/// of an interface find the same point.
+pub fn split_fraction(tri: &Triangulation, x: u32, y: u32) -> f64 {
+    let len = tri.point(x).distance(tri.point(y));
+    let (x_input, y_input) = (
+        tri.kind(x) == VertexKind::Input,
+        tri.kind(y) == VertexKind::Input,
+    );
+    if x_input != y_input && len.is_finite() && len > 0.0 {
+        let d = power_of_two_near(0.5 * len) / len;
+        if x_input {
+            d
+        } else {
+            1.0 - d
+        }
+    } else {
+        0.5
+    }
+}
+
+/// The side (t, i) of `tri` on the constrained segment (x, y) when a
+/// vertex at `p` may split it: the four (or two) triangles the split makes
+/// turn counter-clockwise (p is on the segment up to rounding, or on its
+/// curve: then p lies in the two triangles' quadrilateral, and no other
+/// triangle is crossed).
+pub fn side_for_split(tri: &Triangulation, x: u32, y: u32, p: DVec2) -> Option<(u32, usize)> {
+    let (t, i) = tri.find_edge(x, y).or_else(|| tri.find_edge(y, x))?;
+    let tr = tri.triangle(t);
+    let (a, b, apex) = (tr.v[(i + 1) % 3], tr.v[(i + 2) % 3], tr.v[i]);
+    let ccw =
+        |u: u32, w: u32| orient2d(p, tri.point(u), tri.point(w)) == Orientation::CounterClockwise;
+    if !(ccw(b, apex) && ccw(apex, a)) {
+        return None;
+    }
+    let across = tr.n[i];
+    if across != NO_NEIGHBOR {
+        let j = tri.triangle(across).side_towards(t)?;
+        let apex2 = tri.triangle(across).v[j];
+        if !(ccw(a, apex2) && ccw(apex2, b)) {
+            return None;
+        }
+    }
+    Some((t, i))
+}
+
+/// Splits side `i` of triangle `t` (from [`side_for_split`]) at a new
+/// boundary vertex at `p` with `spacing`, the flips after it made; the new
+/// vertex.
+pub fn split_side_at(
+    tri: &mut Triangulation,
+    t: u32,
+    i: usize,
+    p: DVec2,
+    spacing: f64,
+) -> Result<u32, MeshError> {
+    let v = tri.push_vertex(p, spacing, VertexKind::Boundary);
+    tri.split_side(v, t, i)
+        .map_err(|e| MeshError::LimitReached {
+            stage: "quality guarantee",
+            detail: format!("a segment split did not settle: {e:?}"),
+        })?;
+    Ok(v)
 }
 
 /// The power of two nearest `x` (> 0) on a logarithmic scale, exactly.

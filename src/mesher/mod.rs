@@ -4,6 +4,7 @@
 //! order (Fig. 1) and fills the report.
 
 mod field;
+mod interfaces;
 mod options;
 mod output;
 mod per_domain;
@@ -164,13 +165,28 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     let budgets = output::interior_budgets(&tri, &field, valid, max_nodes);
     let chain_domains = domains::embedded_chain_domains(&tri, &boundary, valid)?;
     let own = domains::own_segments(&boundary, valid, &chain_domains);
-    let mut tables = domains::split(&tri, &ids, &budgets, own);
+    // The quality guarantee's interface passes (`interfaces`) decide the
+    // splits of an interface from the meshes of both its domains: a subset
+    // run meshes the domains around it too, as far as those need.
+    let guaranteed = options.method == InteriorMethod::Quality && options.min_angle > 0.0;
+    let interface_segments = if guaranteed {
+        domains::interfaces(&boundary, valid)
+    } else {
+        domains::Interfaces::new()
+    };
+    let around = domains::neighbourhood(&interface_segments, &ids, interfaces::PASSES);
+    let mut meshed = ids.clone();
+    meshed.extend(around.iter().map(|&(id, _)| id));
+    let mut distance = vec![0; ids.len()];
+    distance.extend(around.iter().map(|&(_, d)| d));
+    let mut tables = domains::split(&tri, &meshed, &budgets, own);
+    let selected = ids.len();
 
     // III.F.1-3: interior points.
     let counts = domains::for_each(options.threads, &mut tables, |d| {
         per_domain::interior_points(d, options, &field)
     })?;
-    for c in &counts {
+    for c in &counts[..selected] {
         report.interior_points += c.inserted;
         report.interior_rejected_near_boundary += c.rejected_near_boundary;
         report.interior_rejected_too_close += c.rejected_too_close;
@@ -179,9 +195,32 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     report.times.interior = lap(&mut clock);
 
     // III.F.4: smoothing and flips (and the quality method's clean-up).
-    let smoothed = domains::for_each(options.threads, &mut tables, |d| {
+    let mut smoothed = domains::for_each(options.threads, &mut tables, |d| {
         per_domain::smoothing(d, options, &field, &boundary.curves)
     })?;
+    // The interface passes and the guarantee's later rounds; the
+    // neighbours' tables served their purpose.
+    let boundary_vertices = tri.vertex_count();
+    if guaranteed {
+        let again = interfaces::interface_passes(
+            &mut tables,
+            &distance,
+            &interface_segments,
+            boundary_vertices,
+            options,
+            &field,
+            &boundary.curves,
+        )?;
+        for ((_, cleaned), again) in smoothed.iter_mut().zip(again) {
+            if let Some(again) = again {
+                cleaned.inserted += again.inserted;
+                cleaned.budget_exhausted |= again.budget_exhausted;
+                cleaned.left_below_bar = again.left;
+            }
+        }
+    }
+    tables.truncate(selected);
+    smoothed.truncate(selected);
     for (s, cleaned) in &smoothed {
         report.smoothing_moves += s.moves;
         report.smoothing_refused += s.refused;
@@ -193,7 +232,6 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
 
     // Into the user's frame (see `output::to_user_frame`), flips once more
     // there, and the flat arrays.
-    let boundary_vertices = tri.vertex_count();
     let flips = domains::for_each(options.threads, &mut tables, |d| {
         let local = d.local_of_global(boundary_vertices);
         output::to_user_frame(&mut d.tri, &local, &boundary, valid, &frame, &field)?;

@@ -110,6 +110,10 @@ pub struct Options {
     /// some domains gives exactly the nodes along every shared edge, and
     /// exactly the triangles of those domains, that the whole-model run
     /// gives: MPI ranks can mesh their own domains without communicating.
+    /// With the quality guarantee, whose interface splits are decided from
+    /// the meshes of both domains of an interface, the domains up to two
+    /// interfaces away are meshed too, as far as those decisions need, and
+    /// not output.
     pub domains: Vec<i32>,
     /// Spacing gradation g, a limit of the spacing field
     /// (`crate::spacing`, ARCHITECTURE.md "The spacing field"): the

@@ -127,8 +127,9 @@ pub(super) fn smoothing(
 
 /// The guarantee refinement (`interior::guarantee`) of the domain's table
 /// at `bar_deg`, its segment splits recorded (those of an earlier run
-/// known to it) and the new vertices numbered.
-fn guarantee_in(
+/// known to it) and the new vertices numbered; the interface segments it
+/// could not split for a triangle it left go to `d.blocked`.
+pub(super) fn guarantee_in(
     d: &mut DomainTable,
     cursor: &mut FieldCursor<'_>,
     bar_deg: f64,
@@ -139,6 +140,7 @@ fn guarantee_in(
     let mut segments = SplitSegments::with_known(&d.global, &d.own_segments, curves, known);
     let counts = guarantee(&mut d.tri, cursor, bar_deg, d.budget, &mut segments)?;
     let added = segments.added.split_off(first_new);
+    d.blocked = std::mem::take(&mut segments.blocked);
     drop(segments);
     d.segment_nodes.extend(added);
     d.renumber_appended();
@@ -147,7 +149,7 @@ fn guarantee_in(
 
 /// Every interior node's spacing becomes the field's at its position
 /// (smoothing moved them since they were placed).
-fn respace_interior(tri: &mut Triangulation, cursor: &mut FieldCursor<'_>) {
+pub(super) fn respace_interior(tri: &mut Triangulation, cursor: &mut FieldCursor<'_>) {
     for v in 0..tri.vertex_count() as u32 {
         if tri.kind(v) == VertexKind::Interior {
             let h = cursor.at(tri.point(v));

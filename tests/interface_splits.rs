@@ -1,0 +1,156 @@
+//! The quality guarantee's interface passes: an interface segment that a
+//! domain's guarantee could not split is split on both sides, from the
+//! meshes of its two domains, and the guarantee runs again there.
+//!
+//! - `ratio_nested` (nested domains whose interface segments are longer
+//!   than the finer side's spacing) has no triangle below 30 degrees away
+//!   from sharp corners, the report says none is left, the mesh is valid
+//!   and conforming (every open triangle edge a listed outer edge, every
+//!   input edge a chain of mesh edges; the minimum node distance is left
+//!   to `tests/field_guarantee.rs`, which knows the one short edge the
+//!   guarantee makes there), and it has more interface nodes than the
+//!   mesh without the guarantee;
+//! - a run over one domain, or two, gives the whole-model run's nodes
+//!   along every ring edge of its domains, bitwise and in order, and its
+//!   triangles, although the decisions take the neighbours' meshes;
+//! - one and two threads give bitwise the same mesh.
+
+mod common;
+
+use common::{shared_case, verify_mesh_with};
+use psmesh::quality::quality_summary;
+use psmesh::{generate, Geometry, Mesh, Options};
+
+fn mesh_with(geometry: &Geometry, options: &Options) -> Mesh {
+    generate(geometry, options).unwrap_or_else(|e| panic!("{}: {e}", geometry.name))
+}
+
+/// The bits of the node coordinates along one ring edge, keyed by (ring, edge).
+type RingEdgeNodes = ((u32, u32), Vec<[u64; 2]>);
+
+/// The node coordinates along every ring edge of `domain`, by (ring, edge).
+fn ring_edge_nodes(mesh: &Mesh, domain: i32) -> Vec<RingEdgeNodes> {
+    let mut out: Vec<RingEdgeNodes> = Vec::new();
+    for e in mesh.boundary_edges.iter().filter(|e| e.domain == domain) {
+        let xy = |n: u32| mesh.nodes[n as usize].map(f64::to_bits);
+        match out.last_mut() {
+            Some((key, nodes)) if *key == (e.ring, e.edge) => nodes.push(xy(e.nodes[1])),
+            _ => out.push(((e.ring, e.edge), vec![xy(e.nodes[0]), xy(e.nodes[1])])),
+        }
+    }
+    out
+}
+
+/// The nodes that `domain`'s ring edges share with another domain's: the
+/// interface nodes, which grow by one for each interface segment split
+/// (the boundary stage's are the same with and without the guarantee).
+fn interface_nodes(mesh: &Mesh, domain: i32) -> usize {
+    use std::collections::{HashMap, HashSet};
+    let mut domains_of: HashMap<u32, HashSet<i32>> = HashMap::new();
+    for e in &mesh.boundary_edges {
+        for n in e.nodes {
+            domains_of.entry(n).or_default().insert(e.domain);
+        }
+    }
+    domains_of
+        .values()
+        .filter(|d| d.contains(&domain) && d.len() >= 2)
+        .count()
+}
+
+#[test]
+fn ratio_nested_keeps_the_bar_away_from_sharp_corners_and_conforms() {
+    let geometry = shared_case("ratio_nested.json");
+    let mesh = mesh_with(&geometry, &Options::default());
+    verify_mesh_with(&mesh, &geometry, false).unwrap_or_else(|e| panic!("{e}"));
+    let summary = quality_summary(&mesh, 0);
+    assert_eq!(
+        summary.triangles_below_bar_away_from_sharp_corners, 0,
+        "smallest angle away from sharp corners {:.2}",
+        summary.min_angle_away_from_sharp_corners_deg
+    );
+    assert_eq!(mesh.report.guarantee_left, 0);
+    // Without the guarantee no interface is split: the guarantee's run has
+    // more nodes on interfaces.
+    let plain = mesh_with(
+        &geometry,
+        &Options {
+            min_angle: 0.0,
+            ..Options::default()
+        },
+    );
+    let count = |m: &Mesh| -> usize {
+        geometry
+            .domains
+            .iter()
+            .map(|d| interface_nodes(m, d.id))
+            .sum()
+    };
+    assert!(
+        count(&mesh) > count(&plain),
+        "interface nodes: {} with the guarantee, {} without",
+        count(&mesh),
+        count(&plain)
+    );
+}
+
+#[test]
+fn a_subset_run_matches_the_whole_run_where_interfaces_are_split() {
+    let geometry = shared_case("ratio_nested.json");
+    let whole = mesh_with(&geometry, &Options::default());
+    let mut subsets: Vec<Vec<i32>> = geometry.domains.iter().map(|d| vec![d.id]).collect();
+    subsets.push(vec![geometry.domains[0].id, geometry.domains[1].id]);
+    for ids in subsets {
+        let part = mesh_with(
+            &geometry,
+            &Options {
+                domains: ids.clone(),
+                ..Options::default()
+            },
+        );
+        assert!(part.triangle_domain.iter().all(|d| ids.contains(d)));
+        for &id in &ids {
+            assert_eq!(
+                ring_edge_nodes(&part, id),
+                ring_edge_nodes(&whole, id),
+                "{ids:?}: domain {id} differs along its rings"
+            );
+            let (a, w) = (
+                part.domain_mesh(id).unwrap(),
+                whole.domain_mesh(id).unwrap(),
+            );
+            let bits = |m: &psmesh::DomainMesh| -> Vec<[u64; 2]> {
+                m.nodes.iter().map(|p| p.map(f64::to_bits)).collect()
+            };
+            assert_eq!(bits(&a), bits(&w), "{ids:?}: domain {id} nodes");
+            assert_eq!(a.triangles, w.triangles, "{ids:?}: domain {id} triangles");
+        }
+    }
+}
+
+#[test]
+fn one_and_two_threads_give_the_same_mesh() {
+    let geometry = shared_case("ratio_nested.json");
+    let run = |threads: usize| {
+        mesh_with(
+            &geometry,
+            &Options {
+                threads,
+                ..Options::default()
+            },
+        )
+    };
+    let (one, two) = (run(1), run(2));
+    let bits = |m: &Mesh| -> Vec<u64> {
+        m.nodes
+            .iter()
+            .flat_map(|p| p.map(f64::to_bits))
+            .chain(m.node_spacing.iter().map(|s| s.to_bits()))
+            .collect()
+    };
+    assert!(bits(&one) == bits(&two), "nodes differ");
+    assert_eq!(one.triangles, two.triangles);
+    assert_eq!(one.neighbors, two.neighbors);
+    assert_eq!(one.triangle_domain, two.triangle_domain);
+    assert_eq!(one.boundary_edges, two.boundary_edges);
+}
