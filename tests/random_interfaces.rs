@@ -1,6 +1,7 @@
-//! The angle guarantee across interfaces on random geometries: 200 nested
+//! The angle guarantee across interfaces on random geometries: 300 nested
 //! star-shaped domains from a fixed seed (an outer domain with one or two
-//! inner domains, the second inside the first), the inner rings' spacings
+//! inner domains, the second inside the first; one interface in twelve
+//! curved), the inner rings' spacings
 //! up to 1e3 finer than the outer ring's, so that the interfaces carry the
 //! jump of the field, each meshed with the default options.
 //!
@@ -19,11 +20,11 @@ use psmesh::quality::quality_summary;
 use psmesh::{generate, Geometry, Mesh, Options};
 
 /// Geometries per run.
-const CASES: usize = 200;
+const CASES: usize = 300;
 
 /// Triangles below 30 degrees away from sharp corners, over every mesh,
-/// as reached: none (without the interface passes, 12 in 12 meshes; with
-/// one pass, 1).
+/// as reached: none (without the interface passes, two, in cases 182 and
+/// 278, at 29.85 and 16.68 degrees, both on an interface segment).
 const BELOW_BAR_REACHED: usize = 0;
 
 struct Rng(u64);
@@ -71,8 +72,9 @@ fn clearance(points: &[[f64; 2]]) -> f64 {
 
 /// Case `k`: domain 1 a star of radii in [5, 10] with a hole, the ring of
 /// domain 2, a star of radii in [0.3, 0.8] x the outer ring's clearance
-/// (so inside it), and one case in two a domain 3 inside domain 2 (radii
-/// in [0.3, 0.8] x domain 2's clearance); the outer ring at the base
+/// (so inside it; curved one case in twelve), and one case in two a domain 3
+/// inside domain 2 (radii in [0.3, 0.8] x domain 2's clearance); the outer
+/// ring at the base
 /// spacing, each inner ring finer by the case's ratio raised to a uniform
 /// power per point.
 fn case(k: usize) -> Geometry {
@@ -101,11 +103,15 @@ fn case(k: usize) -> Geometry {
     let outer_ids = ring_of(&mut g, &mut rng, &outer, false);
     let middle_ids = ring_of(&mut g, &mut rng, &middle, true);
     let reversed = |ids: &[u32]| ids.iter().rev().copied().collect::<Vec<u32>>();
+    // One case in twelve: the interface is curved (a B-spline through the
+    // middle ring's points; no domain 3 inside it then).
+    let curved = vec![true; middle_ids.len()];
+    let curved = (k % 12 == 6).then_some(curved.as_slice());
     g.add_domain(1).unwrap();
     g.add_ring(1, &outer_ids, None).unwrap();
-    g.add_ring(1, &reversed(&middle_ids), None).unwrap();
+    g.add_ring(1, &reversed(&middle_ids), curved).unwrap();
     g.add_domain(2).unwrap();
-    g.add_ring(2, &middle_ids, None).unwrap();
+    g.add_ring(2, &middle_ids, curved).unwrap();
     if k % 2 == 1 {
         let n = 4 + (rng.next() * 8.0) as usize;
         let c = clearance(&middle);
@@ -159,6 +165,17 @@ fn nested_random_domains_keep_the_angle_across_their_interfaces() {
         meshed += 1;
         if let Err(e) = verify_mesh_with(&mesh, &geometry, false) {
             failures.push(format!("case {k}: {e}"));
+        }
+        if k % 12 == 6 {
+            // On the curved interface the mid-edge nodes of its split
+            // pieces go on the curve, once for both sides.
+            let order2 = Options {
+                element_order: 2,
+                ..options.clone()
+            };
+            if let Err(e) = generate(&geometry, &order2) {
+                failures.push(format!("case {k}, order 2: {e}"));
+            }
         }
         if mesh.report.budget_exhausted {
             continue;
