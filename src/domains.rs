@@ -22,7 +22,7 @@ use std::collections::{BTreeMap, HashMap};
 use std::sync::Mutex;
 
 pub use crate::boundary::SegmentNode;
-use crate::boundary::{Boundary, CurvePiece, OwnSegments};
+use crate::boundary::{Boundary, Chain, CurvePiece, OwnSegments};
 use crate::error::MeshError;
 use crate::geometry::{EdgeKind, GeometryError, ValidGeometry};
 use crate::mesh::{BoundaryEdge, Mesh};
@@ -160,20 +160,26 @@ pub fn own_segments(
             _ => None,
         };
         if let Some(domain) = domain {
-            let set = own.entry(domain).or_default();
-            for (k, w) in chain.vertices.windows(2).enumerate() {
-                let piece = chain.curve.as_ref().map(|(curve, parameters)| {
-                    let (ua, ub) = (parameters[k], parameters[k + 1]);
-                    CurvePiece {
-                        curve: *curve,
-                        parameters: if w[0] < w[1] { [ua, ub] } else { [ub, ua] },
-                    }
-                });
-                set.insert((w[0].min(w[1]), w[0].max(w[1])), piece);
-            }
+            own.entry(domain).or_default().extend(chain_pieces(chain));
         }
     }
     own
+}
+
+/// The pieces of a boundary chain, keyed by their ends' boundary-stage ids
+/// (lower first), each with its curve and its ends' parameters in that
+/// order when the chain is curved.
+fn chain_pieces(chain: &Chain) -> impl Iterator<Item = ((u32, u32), Option<CurvePiece>)> + '_ {
+    chain.vertices.windows(2).enumerate().map(|(k, w)| {
+        let piece = chain.curve.as_ref().map(|(curve, parameters)| {
+            let (ua, ub) = (parameters[k], parameters[k + 1]);
+            CurvePiece {
+                curve: *curve,
+                parameters: if w[0] < w[1] { [ua, ub] } else { [ub, ua] },
+            }
+        });
+        ((w[0].min(w[1]), w[0].max(w[1])), piece)
+    })
 }
 
 /// The interface segments: the pieces of the ring edges two different
@@ -192,18 +198,8 @@ pub fn interfaces(boundary: &Boundary, valid: &ValidGeometry) -> Interfaces {
             first.domain.min(second.domain),
             first.domain.max(second.domain),
         ];
-        for (k, w) in chain.vertices.windows(2).enumerate() {
-            let piece = chain.curve.as_ref().map(|(curve, parameters)| {
-                let (ua, ub) = (parameters[k], parameters[k + 1]);
-                CurvePiece {
-                    curve: *curve,
-                    parameters: if w[0] < w[1] { [ua, ub] } else { [ub, ua] },
-                }
-            });
-            out.insert(
-                (w[0].min(w[1]), w[0].max(w[1])),
-                Interface { domains, piece },
-            );
+        for (key, piece) in chain_pieces(chain) {
+            out.insert(key, Interface { domains, piece });
         }
     }
     out

@@ -15,26 +15,10 @@
 
 mod common;
 
-use common::{shared_case, verify_mesh};
+use common::{ring_edge_nodes, shared_case, verify_mesh};
 use psmesh::{
     generate, BackgroundMesh, Geometry, GeometryError, Mesh, MeshError, Options, SpacingRaster,
 };
-
-/// The bits of the node coordinates along every ring edge of `domain`,
-/// in order, keyed by (ring, edge).
-type RingEdgeNodes = ((u32, u32), Vec<[u64; 2]>);
-
-fn ring_edge_nodes_of(mesh: &Mesh, domain: i32) -> Vec<RingEdgeNodes> {
-    let mut out: Vec<RingEdgeNodes> = Vec::new();
-    for e in mesh.boundary_edges.iter().filter(|e| e.domain == domain) {
-        let xy = |n: u32| mesh.nodes[n as usize].map(f64::to_bits);
-        match out.last_mut() {
-            Some((key, nodes)) if *key == (e.ring, e.edge) => nodes.push(xy(e.nodes[1])),
-            _ => out.push(((e.ring, e.edge), vec![xy(e.nodes[0]), xy(e.nodes[1])])),
-        }
-    }
-    out
-}
 
 /// The unit square with spacing `h` at its corners.
 fn unit_square(h: f64) -> Geometry {
@@ -357,8 +341,8 @@ fn what_the_user_fixed_is_kept_with_a_caller_field() {
         .unwrap();
         assert!(alone.triangle_domain.iter().all(|&d| d == domain));
         assert_eq!(
-            ring_edge_nodes_of(&alone, domain),
-            ring_edge_nodes_of(&whole, domain),
+            ring_edge_nodes(&alone, domain),
+            ring_edge_nodes(&whole, domain),
             "domain {domain} alone differs along its rings"
         );
         let (x, w) = (

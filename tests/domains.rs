@@ -102,22 +102,6 @@ fn two_four_and_eight_worker_threads_on_every_multi_domain_case() {
     assert!(cases >= 3, "only {cases} multi-domain cases");
 }
 
-/// The bits of the node coordinates along one ring edge, keyed by (ring, edge).
-type RingEdgeNodes = ((u32, u32), Vec<[u64; 2]>);
-
-/// The node coordinates along every ring edge of `domain`, by (ring, edge).
-fn ring_edge_nodes(mesh: &Mesh, domain: i32) -> Vec<RingEdgeNodes> {
-    let mut out: Vec<RingEdgeNodes> = Vec::new();
-    for e in mesh.boundary_edges.iter().filter(|e| e.domain == domain) {
-        let xy = |n: u32| mesh.nodes[n as usize].map(f64::to_bits);
-        match out.last_mut() {
-            Some((key, nodes)) if *key == (e.ring, e.edge) => nodes.push(xy(e.nodes[1])),
-            _ => out.push(((e.ring, e.edge), vec![xy(e.nodes[0]), xy(e.nodes[1])])),
-        }
-    }
-    out
-}
-
 #[test]
 fn each_domain_meshed_alone_matches_the_whole_model_run() {
     for file in [

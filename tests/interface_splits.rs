@@ -17,28 +17,12 @@
 
 mod common;
 
-use common::{shared_case, verify_mesh_with};
+use common::{ring_edge_nodes, shared_case, verify_mesh_with};
 use psmesh::quality::quality_summary;
 use psmesh::{generate, Geometry, Mesh, Options};
 
 fn mesh_with(geometry: &Geometry, options: &Options) -> Mesh {
     generate(geometry, options).unwrap_or_else(|e| panic!("{}: {e}", geometry.name))
-}
-
-/// The bits of the node coordinates along one ring edge, keyed by (ring, edge).
-type RingEdgeNodes = ((u32, u32), Vec<[u64; 2]>);
-
-/// The node coordinates along every ring edge of `domain`, by (ring, edge).
-fn ring_edge_nodes(mesh: &Mesh, domain: i32) -> Vec<RingEdgeNodes> {
-    let mut out: Vec<RingEdgeNodes> = Vec::new();
-    for e in mesh.boundary_edges.iter().filter(|e| e.domain == domain) {
-        let xy = |n: u32| mesh.nodes[n as usize].map(f64::to_bits);
-        match out.last_mut() {
-            Some((key, nodes)) if *key == (e.ring, e.edge) => nodes.push(xy(e.nodes[1])),
-            _ => out.push(((e.ring, e.edge), vec![xy(e.nodes[0]), xy(e.nodes[1])])),
-        }
-    }
-    out
 }
 
 /// The nodes that `domain`'s ring edges share with another domain's: the

@@ -14,7 +14,7 @@
 
 mod common;
 
-use common::verify_mesh_at_corners;
+use common::{verify_mesh_at_corners, Rng};
 use psmesh::quality::quality_summary;
 use psmesh::{generate, Geometry, InteriorMethod, MeshError, Options};
 
@@ -29,20 +29,6 @@ const BELOW_BAR_REACHED: usize = 1;
 /// Meshes (of every method) whose only broken invariant is the minimum
 /// node distance, as reached.
 const TOO_CLOSE_REACHED: usize = 120;
-
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 /// A star around `centre`: one corner per sector at a random angle inside
 /// it, random radii in [r_min, r_max]; counter-clockwise.

@@ -15,7 +15,7 @@
 
 mod common;
 
-use common::verify_mesh_with;
+use common::{verify_mesh_with, Rng};
 use psmesh::quality::quality_summary;
 use psmesh::{generate, Geometry, Mesh, Options};
 
@@ -26,20 +26,6 @@ const CASES: usize = 300;
 /// as reached: none (without the interface passes, two, in cases 182 and
 /// 278, at 29.85 and 16.68 degrees, both on an interface segment).
 const BELOW_BAR_REACHED: usize = 0;
-
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 /// A star around the origin: one corner per sector at a random angle
 /// inside it, random radii in [r_min, r_max]; counter-clockwise.

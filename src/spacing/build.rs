@@ -514,18 +514,7 @@ fn apply_caller(
             if tri.domain(t) == 0 {
                 continue;
             }
-            let mut v = tri.triangle(t).v;
-            v.sort_by(|&a, &b| {
-                let (p, q) = (tri.point(a), tri.point(b));
-                p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
-            });
-            let p = v.map(|u| tri.point(u));
-            let h = v.map(|u| tri.spacing(u));
-            let h_min = h[0].min(h[1]).min(h[2]);
-            let longest = p[0]
-                .distance(p[1])
-                .max(p[1].distance(p[2]))
-                .max(p[2].distance(p[0]));
+            let (v, p, h, h_min, longest) = sorted_triangle(tri, tri.triangle(t).v);
             if longest <= CALLER_REFINE_OVER_SPACING * h_min * (1.0 - CALLER_TOLERANCE) {
                 continue; // cannot pass the test below: no sample
             }
@@ -680,16 +669,14 @@ fn refine_rounds(
 /// A point [`refine_rounds`] adds, with its spacing.
 type RefinementPoint = (DVec2, f64);
 
-/// The point [`refine_rounds`] adds in the triangle of corners `v`, with
-/// its spacing: its centroid where it is larger than the graded spacing
-/// allows and the corners' cones bend the field there, else `None`.
-fn refinement_point(
+/// A triangle's corners in the order of their coordinates (so that sums
+/// over them have the same bits however the triangle is numbered), their
+/// points and spacings, the smallest spacing and the longest side.
+#[allow(clippy::type_complexity)]
+fn sorted_triangle(
     tri: &Triangulation,
     mut v: [u32; 3],
-    gradation: f64,
-) -> Option<RefinementPoint> {
-    // Corners in the order of their coordinates: the centroid and the mean
-    // have the same bits however the triangle is numbered.
+) -> ([u32; 3], [DVec2; 3], [f64; 3], f64, f64) {
     v.sort_by(|&a, &b| {
         let (p, q) = (tri.point(a), tri.point(b));
         p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
@@ -701,6 +688,16 @@ fn refinement_point(
         .distance(p[1])
         .max(p[1].distance(p[2]))
         .max(p[2].distance(p[0]));
+    (v, p, h, h_min, longest)
+}
+
+/// The point [`refine_rounds`] adds in the triangle of corners `v`, with
+/// its spacing: its centroid where it is larger than the graded spacing
+/// allows and the corners' cones bend the field there, else `None`.
+fn refinement_point(tri: &Triangulation, v: [u32; 3], gradation: f64) -> Option<RefinementPoint> {
+    // Corners in the order of their coordinates: the centroid and the mean
+    // have the same bits however the triangle is numbered.
+    let (_, p, h, h_min, longest) = sorted_triangle(tri, v);
     let limit = (REFINE_SIZE_OVER_GRADED * h_min / gradation).max(REFINE_SIZE_OVER_SPACING * h_min);
     if longest <= limit {
         return None;

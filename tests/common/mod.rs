@@ -1005,3 +1005,38 @@ pub fn connectivity_difference(a: &Mesh, b: &Mesh) -> Option<String> {
     }
     None
 }
+
+/// The bits of the node coordinates along one ring edge, keyed by (ring, edge).
+pub type RingEdgeNodes = ((u32, u32), Vec<[u64; 2]>);
+
+/// The bits of the node coordinates along every ring edge of `domain`, in
+/// order, keyed by (ring, edge): what a subset run must reproduce exactly.
+pub fn ring_edge_nodes(mesh: &Mesh, domain: i32) -> Vec<RingEdgeNodes> {
+    let mut out: Vec<RingEdgeNodes> = Vec::new();
+    for e in mesh.boundary_edges.iter().filter(|e| e.domain == domain) {
+        let xy = |n: u32| mesh.nodes[n as usize].map(f64::to_bits);
+        match out.last_mut() {
+            Some((key, nodes)) if *key == (e.ring, e.edge) => nodes.push(xy(e.nodes[1])),
+            _ => out.push(((e.ring, e.edge), vec![xy(e.nodes[0]), xy(e.nodes[1])])),
+        }
+    }
+    out
+}
+
+/// A xorshift generator for the seeded random-geometry tests: the same
+/// seed gives the same geometries on every machine.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [0, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
