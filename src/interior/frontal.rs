@@ -96,12 +96,12 @@ pub(crate) fn creates_flat(tri: &Triangulation, p: DVec2, min_height: f64) -> bo
 /// generation of its slot), the largest first, ties to the lower id.
 type Entry = (u64, Reverse<u32>, u32);
 
-/// Buckets of [`Queue`] per doubling of the quantised size ratio.
-const BUCKETS_PER_OCTAVE: f64 = 256.0;
+/// Buckets of [`Queue`] per doubling of the quantised size ratio: 2^8.
+const OCTAVE_BITS: u32 = 8;
 
 /// The active triangles, in the order of one max-heap of [`Entry`] but
 /// split by size class: bucket k holds the entries whose key has
-/// floor(log2(key) x [`BUCKETS_PER_OCTAVE`]) = k, each bucket a heap of its
+/// about floor(log2(key) x 256) = k ([`Queue::bucket`]), each bucket a heap of its
 /// own. Equal keys share a bucket and a larger key never sits in a lower
 /// one, so the largest entry is the top of the highest bucket that is not
 /// empty. Every pop works on one bucket's heap, a small part of the queue
@@ -116,12 +116,20 @@ struct Queue {
 }
 
 impl Queue {
+    /// The bucket of `key`: floor(log2(key) x 2^[`OCTAVE_BITS`]) up to
+    /// the linear interpolation between powers of two, read off the bits
+    /// of `key` as a double (its exponent and the top mantissa bits): it
+    /// never decreases as the key grows, which is all the order needs.
+    fn bucket(key: u64) -> usize {
+        if key == 0 {
+            return 0;
+        }
+        let bits = (key as f64).to_bits();
+        ((bits >> (52 - OCTAVE_BITS)) - (1023 << OCTAVE_BITS)) as usize
+    }
+
     fn push(&mut self, entry: Entry) {
-        let k = if entry.0 == 0 {
-            0
-        } else {
-            ((entry.0 as f64).log2() * BUCKETS_PER_OCTAVE) as usize
-        };
+        let k = Self::bucket(entry.0);
         if self.buckets.len() <= k {
             self.buckets.resize_with(k + 1, BinaryHeap::new);
         }
@@ -148,19 +156,42 @@ impl Queue {
 /// The bit of [`Front::state`] that marks an accepted triangle.
 const ACCEPTED: u32 = 1 << 31;
 
+/// The bit of [`Front::state`] that marks a triangle with an entry of its
+/// current generation in the queue: pushing it again would only add an
+/// equal entry, which pops right after the first one and finds the
+/// triangle taken or as the first left it.
+const QUEUED: u32 = 1 << 30;
+
+/// The bits of [`Front::state`] that hold the generation.
+const GENERATION: u32 = QUEUED - 1;
+
 /// Per-slot state of the front.
 struct Front {
     /// Per slot: the generation of the triangle in it (bumped each time the
-    /// slot gets a new triangle), with [`ACCEPTED`] once it is accepted: one
-    /// array, so that checking a queued entry reads one place.
+    /// slot gets a new triangle), with [`ACCEPTED`] once it is accepted and
+    /// [`QUEUED`] while it waits in the queue: one array, so that checking
+    /// a queued entry reads one place.
     state: Vec<u32>,
+    /// Per slot: the queue key of the triangle in it (its quantised size
+    /// ratio, [`queue_key`]), set when the slot gets the triangle: the
+    /// triangle is queued again each time a neighbour is accepted, and its
+    /// corners do not move.
+    keys: Vec<u64>,
     queue: Queue,
+}
+
+/// The queue key of a triangle of size ratio `ratio`: quantised to 2^-16,
+/// so that rounding noise (the same geometry translated far from the
+/// origin) does not reorder near-equal triangles; ties go to the lower id.
+fn queue_key(ratio: f64) -> u64 {
+    (ratio.min(1e12) * 65536.0) as u64
 }
 
 impl Front {
     fn grow(&mut self, slots: usize) {
         if self.state.len() < slots {
             self.state.resize(slots, 0);
+            self.keys.resize(slots, 0);
         }
     }
 
@@ -172,10 +203,23 @@ impl Front {
         self.state[t as usize] |= ACCEPTED;
     }
 
-    /// Slot `t` holds a new triangle, accepted or not.
-    fn renew(&mut self, t: u32, accepted: bool) {
-        let generation = self.state[t as usize].wrapping_add(1) & !ACCEPTED;
-        self.state[t as usize] = generation | if accepted { ACCEPTED } else { 0 };
+    /// Slot `t` holds a new triangle of size ratio `ratio`.
+    fn renew(&mut self, t: u32, ratio: f64) {
+        let generation = self.state[t as usize].wrapping_add(1) & GENERATION;
+        let accepted = if ratio < ACCEPT_RATIO { ACCEPTED } else { 0 };
+        self.state[t as usize] = generation | accepted;
+        self.keys[t as usize] = queue_key(ratio);
+    }
+
+    /// True when the queue entry (`t`, `generation`) just popped is `t`'s
+    /// current one, not accepted since; it then no longer waits.
+    fn take(&mut self, t: u32, generation: u32) -> bool {
+        let state = &mut self.state[t as usize];
+        if *state & !QUEUED != generation {
+            return false;
+        }
+        *state = generation;
+        true
     }
 
     /// True when side `i` of `t` is a front edge.
@@ -184,21 +228,16 @@ impl Front {
         tri.edge_flags(t, i) & CONSTRAINED != 0 || nb == NO_NEIGHBOR || self.is_accepted(nb)
     }
 
+    /// Queues `t` when it is active (not accepted, with a front edge) and
+    /// not queued already.
     fn push_if_active(&mut self, tri: &Triangulation, t: u32) {
-        self.push_if_active_with(tri, t, None);
-    }
-
-    /// [`Front::push_if_active`] with `t`'s size ratio when it is known.
-    fn push_if_active_with(&mut self, tri: &Triangulation, t: u32, ratio: Option<f64>) {
-        if self.is_accepted(t) || !(0..3).any(|i| self.is_front_edge(tri, t, i)) {
+        let state = self.state[t as usize];
+        if state & (ACCEPTED | QUEUED) != 0 || !(0..3).any(|i| self.is_front_edge(tri, t, i)) {
             return;
         }
-        // Quantised to 2^-16, so that rounding noise (the same geometry
-        // translated far from the origin) does not reorder near-equal
-        // triangles; ties go to the lower id.
-        let ratio = ratio.unwrap_or_else(|| size_ratio(tri, t));
-        let key = (ratio.min(1e12) * 65536.0) as u64;
-        self.queue.push((key, Reverse(t), self.state[t as usize]));
+        self.state[t as usize] = state | QUEUED;
+        self.queue
+            .push((self.keys[t as usize], Reverse(t), state & GENERATION));
     }
 }
 
@@ -284,12 +323,19 @@ pub fn insert_frontal(
     let slots = tri.triangle_slots();
     let mut front = Front {
         state: vec![0; slots],
+        keys: vec![0; slots],
         queue: Queue::default(),
     };
     let live: Vec<u32> = tri.live_triangles().collect();
     for &t in &live {
-        if tri.domain(t) == 0 || size_ratio(tri, t) < ACCEPT_RATIO {
+        if tri.domain(t) == 0 {
             front.accept(t);
+        } else {
+            let ratio = size_ratio(tri, t);
+            front.keys[t as usize] = queue_key(ratio);
+            if ratio < ACCEPT_RATIO {
+                front.accept(t);
+            }
         }
     }
     for &t in &live {
@@ -301,7 +347,6 @@ pub fn insert_frontal(
         .saturating_add(4 * front.queue.len);
     let mut pops = 0usize;
     let sqrt3 = 3f64.sqrt();
-    let mut created: Vec<(u32, f64)> = Vec::new();
     let mut cursors = Cursors::new(tri, field);
     // Per vertex: where the field's walk for it ended (NO_HINT: not
     // known), the start for a point placed next to it.
@@ -315,7 +360,7 @@ pub fn insert_frontal(
         // Queued with this generation and not accepted since (an entry
         // queued with ACCEPTED never passes: entries are only queued for
         // triangles not accepted).
-        if front.state[t as usize] != generation {
+        if !front.take(t, generation) {
             continue;
         }
         let tr = tri.triangle(t);
@@ -409,20 +454,19 @@ pub fn insert_frontal(
         }
         hints[v as usize] = ended;
         front.grow(tri.triangle_slots());
-        created.clear();
-        created.extend(tri.new_triangles().iter().map(|&n| (n, size_ratio(tri, n))));
-        for &(n, ratio) in &created {
-            front.renew(n, ratio < ACCEPT_RATIO);
+        for &n in tri.new_triangles() {
+            front.renew(n, size_ratio(tri, n));
         }
-        for &(n, ratio) in &created {
-            front.push_if_active_with(tri, n, Some(ratio));
+        for &n in tri.new_triangles() {
+            debug_assert_eq!(tri.triangle(n).v[0], v);
+            front.push_if_active(tri, n);
+            // A new accepted triangle (v, a, b) may make the triangle
+            // across (a, b) active; its other two neighbours are new
+            // triangles, queued by this loop anyway.
             if front.is_accepted(n) {
-                let nt = tri.triangle(n);
-                for k in 0..3 {
-                    let nb = nt.n[k];
-                    if nb != NO_NEIGHBOR && tri.domain(nb) != 0 {
-                        front.push_if_active(tri, nb);
-                    }
+                let outside = tri.triangle(n).n[0];
+                if outside != NO_NEIGHBOR && tri.domain(outside) != 0 {
+                    front.push_if_active(tri, outside);
                 }
             }
         }
