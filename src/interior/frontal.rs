@@ -35,7 +35,7 @@ use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
 use crate::shape::min_angle_deg;
 use crate::spacing::FieldCursor;
-use crate::triangulation::{Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR};
+use crate::triangulation::{CavityEdgeView, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR};
 use glam::DVec2;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -81,15 +81,17 @@ pub(crate) fn creates_sliver(tri: &Triangulation, p: DVec2, limit_deg: f64) -> b
 /// the long thin triangles of the first cavities are fine.)
 pub const MIN_HEIGHT_FACTOR: f64 = 0.01;
 
-/// True when one of the triangles (p, a, b) that committing the cavity last
-/// prepared would make has a height below `min_height`.
-pub(crate) fn creates_flat(tri: &Triangulation, p: DVec2, min_height: f64) -> bool {
-    tri.cavity_edges().any(|(a, b, _)| {
-        let (pa, pb) = (tri.point(a), tri.point(b));
-        let twice_area = (pa - p).perp_dot(pb - p).abs();
-        let longest = pa.distance(pb).max(pa.distance(p)).max(pb.distance(p));
-        twice_area < min_height * longest
-    })
+/// True when the triangle (p, a, b) has a height below `min_height`.
+fn is_flat(p: DVec2, a: DVec2, b: DVec2, min_height: f64) -> bool {
+    let twice_area = (a - p).perp_dot(b - p).abs();
+    // The longest side, one square root (the root of the largest square is
+    // the largest root: both are rounded correctly).
+    let longest = a
+        .distance_squared(b)
+        .max(a.distance_squared(p))
+        .max(b.distance_squared(p))
+        .sqrt();
+    twice_area < min_height * longest
 }
 
 /// An entry of the front's queue: (quantised size ratio, triangle,
@@ -413,24 +415,24 @@ pub fn insert_frontal(
                 }
             }
         }
+        // Declined when a node it would connect to is too close, a new
+        // triangle too flat, or a constrained edge it would connect to too
+        // near; tested edge by edge as the cavity grows.
+        let min_height = MIN_HEIGHT_FACTOR * spacing;
+        let declines = |e: &CavityEdgeView| {
+            let limit = TOO_CLOSE_FACTOR * spacing.min(e.spacing_a);
+            p.distance_squared(e.a) < limit * limit
+                || is_flat(p, e.a, e.b, min_height)
+                || e.flags & CONSTRAINED != 0
+                    && (e.b - e.a).perp_dot(p - e.a).abs()
+                        < NEAR_BOUNDARY_FACTOR * spacing * e.a.distance(e.b)
+        };
         let placed = height > 0.0
             && p.is_finite()
             && orient2d(a, b, p) == Orientation::CounterClockwise
             && tri.vertex_count() < max_nodes
-            && tri.prepare_cavity(p, t)
-            && !tri.cavity_splits_constrained()
-            && !tri.cavity_vertices().any(|u| {
-                let limit = TOO_CLOSE_FACTOR * spacing.min(tri.spacing(u));
-                p.distance_squared(tri.point(u)) < limit * limit
-            })
-            && !creates_flat(tri, p, MIN_HEIGHT_FACTOR * spacing)
-            && !tri.cavity_edges().any(|(a, b, flags)| {
-                flags & CONSTRAINED != 0 && {
-                    let (pa, pb) = (tri.point(a), tri.point(b));
-                    (pb - pa).perp_dot(p - pa).abs()
-                        < NEAR_BOUNDARY_FACTOR * spacing * pa.distance(pb)
-                }
-            });
+            && tri.prepare_cavity_unless(p, t, declines)
+            && !tri.cavity_splits_constrained();
         if !placed {
             if tri.vertex_count() >= max_nodes {
                 counts.budget_exhausted = true;

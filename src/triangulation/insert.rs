@@ -24,7 +24,7 @@
 //! (Lawson), which is always valid.
 
 use super::ops::Focus;
-use super::{ccw, cw, Location, Triangulation, CONSTRAINED, NO_NEIGHBOR};
+use super::{ccw, cw, Location, Triangle, Triangulation, CONSTRAINED, NO_NEIGHBOR};
 use crate::error::MeshError;
 use crate::predicates::{incircle, orient2d, CircleSide, Orientation};
 use glam::DVec2;
@@ -56,6 +56,22 @@ pub(crate) struct CavityEdge {
     pub outside: u32,
     pub flags: u8,
     pub domain: i32,
+}
+
+/// A side of a cavity triangle that may be a boundary edge of the cavity,
+/// as [`Triangulation::prepare_cavity_unless`] shows it to its caller:
+/// the new triangle would be (p, a, b).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CavityEdgeView {
+    /// Position of the edge's first end (counter-clockwise from inside).
+    pub a: DVec2,
+    /// Position of its second end.
+    pub b: DVec2,
+    /// Point spacing of the first end (each vertex of the cavity's
+    /// boundary is the first end of one of its edges).
+    pub spacing_a: f64,
+    /// The edge's flags.
+    pub flags: u8,
 }
 
 /// Cavities with at most this many boundary edges are searched linearly on
@@ -131,6 +147,26 @@ impl Triangulation {
     /// contain it) without changing the table. Returns false when the cavity
     /// is not star-shaped from `p` (possible only next to constrained edges).
     pub(crate) fn prepare_cavity(&mut self, p: DVec2, t: u32) -> bool {
+        self.prepare_cavity_unless(p, t, |_| false)
+    }
+
+    /// [`Triangulation::prepare_cavity`] for a caller that declines `p`
+    /// when one of the cavity's boundary edges fails a test of its own:
+    /// `declines` sees every edge that can end on the boundary as soon as
+    /// the growth meets it, and the first one it declines stops the growth
+    /// (then false, with the cavity left unfinished). Each boundary edge of
+    /// a cavity that is star-shaped is seen (once); an edge seen may yet
+    /// turn out inside a cavity that is not (a constrained edge reached
+    /// from both sides), which the caller declines anyway. So the answer
+    /// is `prepare_cavity(p, t)` and no boundary edge declined, without
+    /// growing to the end a cavity that a near edge already rules out: a
+    /// point in the circumcircles of a long fan of thin triangles.
+    pub(crate) fn prepare_cavity_unless(
+        &mut self,
+        p: DVec2,
+        t: u32,
+        mut declines: impl FnMut(&CavityEdgeView) -> bool,
+    ) -> bool {
         if self.mark.len() < self.triangles.len() {
             self.mark.resize(self.triangles.len(), 0); // after release_scratch
         }
@@ -141,85 +177,117 @@ impl Triangulation {
         }
         let inside = self.stamp;
         let outside = self.stamp + 1;
-        let mut sc = std::mem::take(&mut self.scratch);
+        let sc = &mut self.scratch;
         sc.cavity.clear();
         sc.stack.clear();
         sc.boundary.clear();
         sc.split_ends.clear();
-        self.mark[t as usize] = inside;
+        // The table's arrays as slices, read once: the loops below touch
+        // them a few dozen times per point.
+        let triangles = &self.triangles[..];
+        let flags = &self.flags[..];
+        let points = &self.points[..];
+        let spacing = &self.spacing[..];
+        let mark = &mut self.mark[..];
+        let point = |v: u32| points[v as usize];
+        // Side `i` of `tri` as the caller's test sees it.
+        let view = |tri: &Triangle, i: usize, f: u8| {
+            let (a, b) = (tri.v[ccw(i)], tri.v[cw(i)]);
+            CavityEdgeView {
+                a: point(a),
+                b: point(b),
+                spacing_a: spacing[a as usize],
+                flags: f,
+            }
+        };
+        mark[t as usize] = inside;
         sc.cavity.push(t);
         sc.stack.push(t);
         let mut ok = true;
         // Phase 1: grow the cavity across unconstrained edges (and across a
         // constrained edge only when p lies on it, which splits it).
         while let Some(c) = sc.stack.pop() {
-            let tri = self.triangles[c as usize];
+            let tri = triangles[c as usize];
+            let side_flags = flags[c as usize];
             for i in 0..3 {
                 let nb = tri.n[i];
+                let f = side_flags[i];
                 if nb == NO_NEIGHBOR {
+                    if declines(&view(&tri, i, f)) {
+                        return false;
+                    }
                     continue;
                 }
-                let m = self.mark[nb as usize];
-                if m == inside || m == outside {
+                let m = mark[nb as usize];
+                if m == inside {
                     continue;
                 }
-                let flags = self.flags[c as usize][i];
-                if flags & CONSTRAINED != 0 {
-                    let a = self.point(tri.v[ccw(i)]);
-                    let b = self.point(tri.v[cw(i)]);
-                    if orient2d(a, b, p) != Orientation::Collinear {
+                if m == outside {
+                    if declines(&view(&tri, i, f)) {
+                        return false;
+                    }
+                    continue;
+                }
+                if f & CONSTRAINED != 0 {
+                    let (a, b) = (tri.v[ccw(i)], tri.v[cw(i)]);
+                    if orient2d(point(a), point(b), p) != Orientation::Collinear {
+                        if declines(&view(&tri, i, f)) {
+                            return false;
+                        }
                         continue;
                     }
                     // p lies on this constrained edge: it is split in two.
-                    sc.split_ends.push((tri.v[ccw(i)], flags));
-                    sc.split_ends.push((tri.v[cw(i)], flags));
+                    sc.split_ends.push((a, f));
+                    sc.split_ends.push((b, f));
                 } else {
-                    let [a, b, cc] = self.corners(nb);
-                    if incircle(a, b, cc, p) != CircleSide::Inside {
-                        self.mark[nb as usize] = outside;
+                    let v = triangles[nb as usize].v;
+                    if incircle(point(v[0]), point(v[1]), point(v[2]), p) != CircleSide::Inside {
+                        mark[nb as usize] = outside;
+                        if declines(&view(&tri, i, f)) {
+                            return false;
+                        }
                         continue;
                     }
                 }
-                self.mark[nb as usize] = inside;
+                mark[nb as usize] = inside;
                 sc.cavity.push(nb);
                 sc.stack.push(nb);
             }
         }
         // Phase 2: the boundary edges, each checked to face p.
         for &c in &sc.cavity {
-            let tri = self.triangles[c as usize];
+            let tri = triangles[c as usize];
+            let side_flags = flags[c as usize];
+            let domain = self.domain[c as usize];
             for i in 0..3 {
                 let nb = tri.n[i];
-                let flags = self.flags[c as usize][i];
-                let a = tri.v[ccw(i)];
-                let b = tri.v[cw(i)];
-                let internal = nb != NO_NEIGHBOR && self.mark[nb as usize] == inside;
+                let f = side_flags[i];
+                let (a, b) = (tri.v[ccw(i)], tri.v[cw(i)]);
+                let internal = nb != NO_NEIGHBOR && mark[nb as usize] == inside;
                 if internal {
-                    if flags & CONSTRAINED != 0 {
-                        let on =
-                            orient2d(self.point(a), self.point(b), p) == Orientation::Collinear;
+                    if f & CONSTRAINED != 0 {
+                        let on = orient2d(point(a), point(b), p) == Orientation::Collinear;
                         if !on {
                             ok = false; // a constrained edge would be swallowed
                         }
                     }
                     continue;
                 }
-                if orient2d(self.point(a), self.point(b), p) != Orientation::CounterClockwise {
+                if orient2d(point(a), point(b), p) != Orientation::CounterClockwise {
                     ok = false;
                 }
                 sc.boundary.push(CavityEdge {
                     a,
                     b,
                     outside: nb,
-                    flags,
-                    domain: self.domain[c as usize],
+                    flags: f,
+                    domain,
                 });
             }
         }
         if sc.boundary.len() != sc.cavity.len() + 2 {
             ok = false; // not a topological disc
         }
-        self.scratch = sc;
         ok
     }
 

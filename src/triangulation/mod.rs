@@ -28,6 +28,7 @@ mod remove;
 mod reorder;
 mod verify;
 
+pub(crate) use insert::CavityEdgeView;
 #[cfg(test)]
 use insert::InsertError;
 pub use locate::Location;
