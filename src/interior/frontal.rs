@@ -420,6 +420,9 @@ pub fn insert_frontal(
         // near; tested edge by edge as the cavity grows.
         let min_height = MIN_HEIGHT_FACTOR * spacing;
         let declines = |e: &CavityEdgeView| {
+            if e.splits {
+                return true; // only interior points here
+            }
             let limit = TOO_CLOSE_FACTOR * spacing.min(e.spacing_a);
             p.distance_squared(e.a) < limit * limit
                 || is_flat(p, e.a, e.b, min_height)
@@ -431,8 +434,7 @@ pub fn insert_frontal(
             && p.is_finite()
             && orient2d(a, b, p) == Orientation::CounterClockwise
             && tri.vertex_count() < max_nodes
-            && tri.prepare_cavity_unless(p, t, declines)
-            && !tri.cavity_splits_constrained();
+            && tri.prepare_cavity_unless(p, t, declines);
         if !placed {
             if tri.vertex_count() >= max_nodes {
                 counts.budget_exhausted = true;

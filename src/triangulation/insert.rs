@@ -72,6 +72,9 @@ pub(crate) struct CavityEdgeView {
     pub spacing_a: f64,
     /// The edge's flags.
     pub flags: u8,
+    /// True for a constrained edge on whose line p lies: the cavity grows
+    /// across it and splits it ([`Triangulation::cavity_splits_constrained`]).
+    pub splits: bool,
 }
 
 /// Cavities with at most this many boundary edges are searched linearly on
@@ -151,16 +154,18 @@ impl Triangulation {
     }
 
     /// [`Triangulation::prepare_cavity`] for a caller that declines `p`
-    /// when one of the cavity's boundary edges fails a test of its own:
-    /// `declines` sees every edge that can end on the boundary as soon as
-    /// the growth meets it, and the first one it declines stops the growth
-    /// (then false, with the cavity left unfinished). Each boundary edge of
-    /// a cavity that is star-shaped is seen (once); an edge seen may yet
-    /// turn out inside a cavity that is not (a constrained edge reached
-    /// from both sides), which the caller declines anyway. So the answer
-    /// is `prepare_cavity(p, t)` and no boundary edge declined, without
-    /// growing to the end a cavity that a near edge already rules out: a
-    /// point in the circumcircles of a long fan of thin triangles.
+    /// when one of the cavity's boundary edges fails a test of its own, or
+    /// when the cavity splits a constrained edge: `declines` sees every edge
+    /// that can end on the boundary, and every constrained edge the growth
+    /// crosses (`splits`), as soon as the growth meets it, and the first
+    /// one it declines stops the growth (then false, with the cavity left
+    /// unfinished). Each boundary edge of a cavity that is star-shaped is
+    /// seen (once); an edge seen may yet turn out inside a cavity that is
+    /// not (a constrained edge reached from both sides), which the caller
+    /// declines anyway. So the answer is `prepare_cavity(p, t)` and no edge
+    /// declined, without growing to the end a cavity that a near edge
+    /// already rules out: a point in the circumcircles of a long fan of
+    /// thin triangles, or on the line of a row of constrained edges.
     pub(crate) fn prepare_cavity_unless(
         &mut self,
         p: DVec2,
@@ -198,6 +203,7 @@ impl Triangulation {
                 b: point(b),
                 spacing_a: spacing[a as usize],
                 flags: f,
+                splits: false,
             }
         };
         mark[t as usize] = inside;
@@ -237,6 +243,11 @@ impl Triangulation {
                         continue;
                     }
                     // p lies on this constrained edge: it is split in two.
+                    let mut split = view(&tri, i, f);
+                    split.splits = true;
+                    if declines(&split) {
+                        return false;
+                    }
                     sc.split_ends.push((a, f));
                     sc.split_ends.push((b, f));
                 } else {
