@@ -112,7 +112,9 @@ const OCTAVE_BITS: u32 = 8;
 #[derive(Default)]
 struct Queue {
     buckets: Vec<BinaryHeap<Entry>>,
-    /// No bucket above this one holds an entry.
+    /// Bit k % 64 of word k / 64: bucket k holds an entry.
+    occupied: Vec<u64>,
+    /// The highest bucket that holds an entry (0 when none does).
     top: usize,
     len: usize,
 }
@@ -134,24 +136,40 @@ impl Queue {
         let k = Self::bucket(entry.0);
         if self.buckets.len() <= k {
             self.buckets.resize_with(k + 1, BinaryHeap::new);
+            self.occupied.resize(k / 64 + 1, 0);
         }
         self.buckets[k].push(entry);
+        self.occupied[k / 64] |= 1 << (k % 64);
         self.top = self.top.max(k);
         self.len += 1;
     }
 
     fn pop(&mut self) -> Option<Entry> {
-        if self.len == 0 {
-            return None;
+        let k = self.top;
+        let entry = self.buckets.get_mut(k)?.pop()?;
+        self.len -= 1;
+        if self.buckets[k].is_empty() {
+            self.occupied[k / 64] &= !(1 << (k % 64));
+            self.top = self.highest_occupied(k);
         }
-        // Bounded: `len` entries lie in buckets 0..=top.
-        loop {
-            if let Some(entry) = self.buckets[self.top].pop() {
-                self.len -= 1;
-                return Some(entry);
-            }
-            self.top -= 1;
+        Some(entry)
+    }
+
+    /// The highest bucket at most `k` that holds an entry, or 0: a scan of
+    /// the occupied bits, word by word, where one bucket after the other
+    /// would probe every empty size class between two entries.
+    fn highest_occupied(&self, k: usize) -> usize {
+        let w = k / 64;
+        let first = self.occupied[w] & (u64::MAX >> (63 - k % 64));
+        if first != 0 {
+            return w * 64 + 63 - first.leading_zeros() as usize;
         }
+        (0..w)
+            .rev()
+            .find(|&i| self.occupied[i] != 0)
+            .map_or(0, |i| {
+                i * 64 + 63 - self.occupied[i].leading_zeros() as usize
+            })
     }
 }
 
