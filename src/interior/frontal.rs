@@ -341,11 +341,15 @@ pub fn insert_frontal(
 ) -> Result<FrontalCounts, MeshError> {
     let mut counts = FrontalCounts::default();
     let slots = tri.triangle_slots();
+    // The arrays in step with the table are reserved as large as it is
+    // (for its expected size), so that they do not move as they grow.
+    let (slot_room, vertex_room) = tri.capacity();
     let mut front = Front {
-        state: vec![0; slots],
-        keys: vec![0; slots],
+        state: Vec::with_capacity(slot_room),
+        keys: Vec::with_capacity(slot_room),
         queue: Queue::default(),
     };
+    front.grow(slots);
     let live: Vec<u32> = tri.live_triangles().collect();
     for &t in &live {
         if tri.domain(t) == 0 {
@@ -370,7 +374,8 @@ pub fn insert_frontal(
     let mut cursors = Cursors::new(tri, field);
     // Per vertex: where the field's walk for it ended (NO_HINT: not
     // known), the start for a point placed next to it.
-    let mut hints: Vec<u32> = vec![NO_HINT; tri.vertex_count()];
+    let mut hints: Vec<u32> = Vec::with_capacity(vertex_room);
+    hints.resize(tri.vertex_count(), NO_HINT);
     while let Some((_, Reverse(t), generation)) = front.queue.pop() {
         pops += 1;
         if pops > pop_bound {

@@ -313,6 +313,14 @@ impl Triangulation {
         self.kind.iter().filter(|&&k| k == kind).count()
     }
 
+    /// Triangle slots and vertices the table has room for without growing
+    /// (after [`Triangulation::reserve`]): a stage that keeps arrays in
+    /// step with the table reserves them as large.
+    #[inline]
+    pub(crate) fn capacity(&self) -> (usize, usize) {
+        (self.triangles.capacity(), self.points.capacity())
+    }
+
     /// Number of triangle slots (live and dead); triangle ids are below it.
     #[inline]
     pub fn triangle_slots(&self) -> usize {
