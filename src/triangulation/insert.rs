@@ -215,9 +215,8 @@ impl Triangulation {
         while let Some(c) = sc.stack.pop() {
             let tri = triangles[c as usize];
             let side_flags = flags[c as usize];
-            for i in 0..3 {
+            for (i, &f) in side_flags.iter().enumerate() {
                 let nb = tri.n[i];
-                let f = side_flags[i];
                 if nb == NO_NEIGHBOR {
                     if declines(&view(&tri, i, f)) {
                         return false;
@@ -270,9 +269,8 @@ impl Triangulation {
             let tri = triangles[c as usize];
             let side_flags = flags[c as usize];
             let domain = self.domain[c as usize];
-            for i in 0..3 {
+            for (i, &f) in side_flags.iter().enumerate() {
                 let nb = tri.n[i];
-                let f = side_flags[i];
                 let (a, b) = (tri.v[ccw(i)], tri.v[cw(i)]);
                 let internal = nb != NO_NEIGHBOR && mark[nb as usize] == inside;
                 if internal {
