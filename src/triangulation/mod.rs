@@ -28,6 +28,7 @@ mod remove;
 mod reorder;
 mod verify;
 
+pub(crate) use insert::CavityEdgeView;
 #[cfg(test)]
 use insert::InsertError;
 pub use locate::Location;
@@ -310,6 +311,14 @@ impl Triangulation {
     /// Number of vertices of kind `kind`.
     pub fn count_kind(&self, kind: VertexKind) -> usize {
         self.kind.iter().filter(|&&k| k == kind).count()
+    }
+
+    /// Triangle slots and vertices the table has room for without growing
+    /// (after [`Triangulation::reserve`]): a stage that keeps arrays in
+    /// step with the table reserves them as large.
+    #[inline]
+    pub(crate) fn capacity(&self) -> (usize, usize) {
+        (self.triangles.capacity(), self.points.capacity())
     }
 
     /// Number of triangle slots (live and dead); triangle ids are below it.
