@@ -16,7 +16,7 @@
 
 mod common;
 
-use common::{awkward, shared_case, shared_case_names, verify_mesh_at_corners, verify_mesh_with};
+use common::{awkward, shared_case, shared_case_names, verify_mesh_by_design};
 use psmesh::quality::{quality_summary, ANGLE_BAR_DEG};
 use psmesh::{generate, Geometry, Mesh, Options};
 
@@ -80,17 +80,7 @@ fn figures(mesh: &Mesh) -> Figures {
 /// Meshes `geometry` with the default options and checks every bar.
 fn check(name: &str, geometry: &Geometry) -> Figures {
     let mesh = generate(geometry, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
-    match CLOSE_BY_DESIGN.iter().find(|c| c.0 == name) {
-        Some(&(_, reached)) => {
-            verify_mesh_with(&mesh, geometry, false).unwrap_or_else(|e| panic!("{name}: {e}"));
-            let short = edges_too_short(&mesh);
-            assert!(
-                short <= reached,
-                "{name}: {short} edges shorter than a quarter of their spacing"
-            );
-        }
-        None => verify_mesh_at_corners(&mesh, geometry).unwrap_or_else(|e| panic!("{name}: {e}")),
-    }
+    verify_mesh_by_design(&mesh, geometry, name).unwrap_or_else(|e| panic!("{name}: {e}"));
     let f = figures(&mesh);
     println!(
         "{name:>20}: {:>8} triangles, ideal {:>9.0}, ratio {:.3}, band {:.1} %, min angle {:.2} (away from sharp corners), {} below {ANGLE_BAR_DEG}, mean 2r/R {:.4}",
@@ -113,36 +103,6 @@ fn check(name: &str, geometry: &Geometry) -> Figures {
 ///   triangles than the field's integral asks (1.201).
 const NOT_YET: &[(&str, usize, f64)] = &[("comb", 0, 1.21)];
 
-/// Cases where the guarantee put two nodes closer than a quarter of their
-/// spacing (it may, by design, where the angle needs it: down to half the
-/// refined triangle's shortest side), with the count of such mesh edges
-/// reached; every invariant but the minimum node distance is checked on
-/// them, and the count may not grow.
-/// - `ratio_nested`: one edge of 0.197 x the spacing, where the second
-///   guarantee round refines next to an interface segment it split, in a
-///   patch of 4e-5 wide triangles the field's feature size made.
-const CLOSE_BY_DESIGN: &[(&str, usize)] = &[("ratio_nested.json", 1)];
-
-/// The triangle edges shorter than a quarter of the smaller spacing of
-/// their nodes (`common::check_min_node_distance`'s rule, on edges).
-fn edges_too_short(mesh: &Mesh) -> usize {
-    let mut edges = std::collections::HashSet::new();
-    for t in &mesh.triangles {
-        for k in 0..3 {
-            let (u, v) = (t[k], t[(k + 1) % 3]);
-            edges.insert((u.min(v), u.max(v)));
-        }
-    }
-    edges
-        .into_iter()
-        .filter(|&(u, v)| {
-            let (p, q) = (mesh.nodes[u as usize], mesh.nodes[v as usize]);
-            let length = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
-            let s = mesh.node_spacing[u as usize].min(mesh.node_spacing[v as usize]);
-            length < 0.25 * s
-        })
-        .count()
-}
 
 fn assert_bars(name: &str, f: &Figures) {
     let ratio = f.triangles as f64 / f.ideal;

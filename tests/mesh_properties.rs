@@ -28,7 +28,7 @@ fn mesh_and_verify(geometry: &Geometry) -> Mesh {
         geometry.name,
         min_angle_histogram(&mesh, 6)
     );
-    if let Err(text) = common::verify_mesh_at_corners(&mesh, geometry) {
+    if let Err(text) = common::verify_mesh_by_design(&mesh, geometry, &geometry.name) {
         panic!("{text}");
     }
     assert_eq!(quality.degenerate_triangles, 0);
