@@ -211,7 +211,40 @@ impl Triangulation {
                 stack.extend_from_slice(&[(t, 0), (t, 1), (t, 2)]);
             }
         }
+        self.drop_repeated_sides(&mut stack);
         self.settle(&mut stack, stage)
+    }
+
+    /// Keeps, of the entries of a Lawson stack that name one side (from
+    /// either of its triangles), only the one popped first, and drops the
+    /// sides no pass could flip (constrained or on the boundary). The pass
+    /// then makes the same flips in the same order: when a dropped copy would
+    /// have been popped, either neither triangle of its side has changed and
+    /// the kept copy has already found the side legal, or one has, and every
+    /// side of a triangle a flip rewrites is pushed again by that flip and
+    /// settled before the pass gets back down the stack to the copy.
+    fn drop_repeated_sides(&self, stack: &mut Vec<(u32, u8)>) {
+        let mut seen = vec![0u8; self.triangles.len()];
+        let mut kept = stack.len();
+        for k in (0..stack.len()).rev() {
+            let (t, i) = stack[k];
+            let bit = 1u8 << i;
+            if seen[t as usize] & bit != 0 {
+                continue;
+            }
+            let tri = &self.triangles[t as usize];
+            let u = tri.n[i as usize];
+            seen[t as usize] |= bit;
+            if u == NO_NEIGHBOR || self.flags[t as usize][i as usize] & CONSTRAINED != 0 {
+                continue;
+            }
+            if let Some(j) = self.triangles[u as usize].side_towards(t) {
+                seen[u as usize] |= 1u8 << j;
+            }
+            kept -= 1;
+            stack[kept] = (t, i);
+        }
+        stack.drain(..kept);
     }
 
     /// [`Triangulation::lawson`] over every side of `stack`, a flip budget
