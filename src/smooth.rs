@@ -197,7 +197,8 @@ fn degrees_of_sine(sine: f64) -> f64 {
 /// spacing. So no move inverts or flattens a triangle, and no move makes the
 /// worst triangle of a star worse. The first sweep tries the nodes of the
 /// triangles below [`GOOD_STAR_DEG`] (or, with `only`, those nodes and
-/// their neighbours), each later one the nodes next to a node that moved.
+/// their neighbours), each later one the nodes whose star has changed (a
+/// node of it moved) since their last trial.
 /// Delaunay flips follow, around the nodes that moved. Without `only`, the
 /// nodes of the triangles below [`OPTIMIZE_BELOW_DEG`] at the start are
 /// appended to `seeds` (the start of [`optimize_angles`], found in the same
@@ -264,6 +265,10 @@ pub fn smooth_worst(
             if tri.kind(v).is_fixed() || !due[v as usize] {
                 continue;
             }
+            // Tried now: the next sweep tries it again only when its star
+            // changes from here on (a trial of an unchanged star would be
+            // refused again).
+            due_next[v as usize] = false;
             tri.fan_into(v, &mut fan);
             if !fan.closed || fan.triangles.len() < 3 {
                 continue;
