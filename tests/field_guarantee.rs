@@ -98,10 +98,8 @@ fn check(name: &str, geometry: &Geometry) -> Figures {
 /// Cases where a bar is not reached yet: (name, triangles below the bar
 /// away from sharp corners reached, largest count ratio reached). The test
 /// asserts the figure reached, so a regression fails; everything else is
-/// held to the bar.
-/// - `comb`: a tooth 0.02 wide meshed at a spacing of 0.02 has more
-///   triangles than the field's integral asks (1.201).
-const NOT_YET: &[(&str, usize, f64)] = &[("comb", 0, 1.21)];
+/// held to the bar. Every case reaches the bars now.
+const NOT_YET: &[(&str, usize, f64)] = &[];
 
 
 fn assert_bars(name: &str, f: &Figures) {
@@ -260,4 +258,53 @@ fn a_uniform_field_is_its_spacing_exactly() {
     );
     let field = mesh.spacing_field.unwrap();
     assert_eq!(field.at_user(0.123, 0.456), wanted);
+}
+
+/// A strip `width` wide and 1.0 long, turned by `turn` radians, spacing
+/// 0.02 at its corners.
+fn strip(width: f64, turn: f64) -> Geometry {
+    let mut g = Geometry::new();
+    let (c, s) = (turn.cos(), turn.sin());
+    let ids: Vec<u32> = [(0.0, 0.0), (1.0, 0.0), (1.0, width), (0.0, width)]
+        .iter()
+        .map(|&(x, y)| g.add_point(c * x - s * y, s * x + c * y, 0.02))
+        .collect();
+    g.add_domain(1).unwrap();
+    g.add_ring(1, &ids, None).unwrap();
+    g
+}
+
+#[test]
+fn a_strip_narrower_than_the_spacing_is_meshed_wall_to_wall() {
+    for (width, turn) in [
+        (0.018, 0.0),
+        (0.02, 0.0),
+        (0.023, 0.0),
+        (0.02, 0.5),
+        (0.023, 1.1),
+    ] {
+        let geometry = strip(width, turn);
+        let mesh = generate(&geometry, &Options::default()).unwrap();
+        verify_mesh_at_corners(&mesh, &geometry).unwrap();
+        let field = mesh.spacing_field.as_ref().unwrap();
+        let (c, s) = (turn.cos(), turn.sin());
+        let h = field.at_user(c * 0.5 - s * 0.5 * width, s * 0.5 + c * 0.5 * width);
+        assert!(width < 1.2 * h, "{width}: the strip is {} x h", width / h);
+        // Nodes off the two walls and the two ends, in the strip's frame.
+        let off_wall = mesh
+            .nodes
+            .iter()
+            .filter(|p| {
+                let (x, y) = (c * p[0] + s * p[1], -s * p[0] + c * p[1]);
+                y.abs().min((y - width).abs()) > 1e-9 && x.abs().min((x - 1.0).abs()) > 1e-9
+            })
+            .count();
+        assert_eq!(off_wall, 0, "{width} at {turn}: nodes off the walls");
+        let summary = quality_summary(&mesh, 0);
+        assert!(
+            summary.min_angle_away_from_sharp_corners_deg >= ANGLE_BAR_DEG,
+            "{width} at {turn}: smallest angle {:.2}",
+            summary.min_angle_away_from_sharp_corners_deg
+        );
+    }
 }

@@ -24,8 +24,11 @@
 //! The point is inserted by Bowyer-Watson only when its cavity is
 //! star-shaped (so it lies inside the domain, across no constrained edge),
 //! does not split a constrained edge, and keeps every new edge at least
-//! [`TOO_CLOSE_FACTOR`] x the spacing long; otherwise the triangle is
-//! accepted as it is. The triangles the insertion creates are measured and
+//! [`TOO_CLOSE_FACTOR`] x the spacing long, and does not land in a strip
+//! narrower than 2 x [`STRIP_FACTOR`] x the spacing (two constrained edges
+//! it would connect to, facing each other, both nearer than that): such a
+//! strip is meshed wall to wall. Otherwise the triangle is accepted as it
+//! is. The triangles the insertion creates are measured and
 //! queued. Every pop removes a triangle or accepts one, and a node budget
 //! bounds the loop. The order is that of a max-heap keyed by (ratio,
 //! triangle id), so the result is deterministic.
@@ -52,6 +55,34 @@ pub const TOO_CLOSE_FACTOR: f64 = 0.55;
 /// would connect to is declined (the front edge itself puts its point at
 /// 0.87 x the spacing).
 pub const NEAR_BOUNDARY_FACTOR: f64 = 0.4;
+
+/// A new point closer than this times its spacing to two constrained edges
+/// it would connect to, on opposite sides of it, is declined: it would lie in
+/// a strip narrower than about twice this times the spacing, which is
+/// meshed best wall to wall (triangles with one side on a wall and their
+/// apex on the other), not with a middle row of nodes that halves the
+/// triangles' size.
+pub const STRIP_FACTOR: f64 = 0.65;
+
+/// Two constrained edges are on opposite sides of a point when the unit
+/// vectors from their nearest points to it have a dot product below this
+/// (they face each other within 60 degrees).
+const OPPOSITE_COS: f64 = -0.5;
+
+/// The unit vector from the point of segment (a, b) nearest to `p` towards
+/// `p`, and the distance, or `None` when `p` is on the segment.
+fn away_from_segment(p: DVec2, a: DVec2, b: DVec2) -> Option<(DVec2, f64)> {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    let s = if len2 > 0.0 {
+        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let d = p - (a + s * ab);
+    let dist = d.length();
+    (dist > 0.0 && dist.is_finite()).then(|| (d / dist, dist))
+}
 
 /// Counts of the frontal stage.
 pub type FrontalCounts = InteriorCounts;
@@ -439,19 +470,47 @@ pub fn insert_frontal(
             }
         }
         // Declined when a node it would connect to is too close, a new
-        // triangle too flat, or a constrained edge it would connect to too
-        // near; tested edge by edge as the cavity grows.
+        // triangle too flat, a constrained edge it would connect to too
+        // near, or two such edges facing each other both nearer than
+        // STRIP_FACTOR x its spacing (a strip to mesh wall to wall); tested
+        // edge by edge as the cavity grows, the directions from the near
+        // constrained edges seen so far kept (a few suffice).
         let min_height = MIN_HEIGHT_FACTOR * spacing;
+        let strip = STRIP_FACTOR * spacing;
+        let mut walls = [DVec2::ZERO; 4];
+        let mut wall_count = 0usize;
         let declines = |e: &CavityEdgeView| {
             if e.splits {
                 return true; // only interior points here
             }
             let limit = TOO_CLOSE_FACTOR * spacing.min(e.spacing_a);
-            p.distance_squared(e.a) < limit * limit
-                || is_flat(p, e.a, e.b, min_height)
-                || e.flags & CONSTRAINED != 0
-                    && (e.b - e.a).perp_dot(p - e.a).abs()
-                        < NEAR_BOUNDARY_FACTOR * spacing * e.a.distance(e.b)
+            if p.distance_squared(e.a) < limit * limit || is_flat(p, e.a, e.b, min_height) {
+                return true;
+            }
+            if e.flags & CONSTRAINED == 0 {
+                return false;
+            }
+            if (e.b - e.a).perp_dot(p - e.a).abs()
+                < NEAR_BOUNDARY_FACTOR * spacing * e.a.distance(e.b)
+            {
+                return true;
+            }
+            match away_from_segment(p, e.a, e.b) {
+                Some((dir, dist)) if dist < strip => {
+                    if walls[..wall_count]
+                        .iter()
+                        .any(|w| w.dot(dir) < OPPOSITE_COS)
+                    {
+                        return true;
+                    }
+                    if wall_count < walls.len() {
+                        walls[wall_count] = dir;
+                        wall_count += 1;
+                    }
+                    false
+                }
+                _ => false,
+            }
         };
         let placed = height > 0.0
             && p.is_finite()
