@@ -101,7 +101,6 @@ fn check(name: &str, geometry: &Geometry) -> Figures {
 /// held to the bar. Every case reaches the bars now.
 const NOT_YET: &[(&str, usize, f64)] = &[];
 
-
 fn assert_bars(name: &str, f: &Figures) {
     let ratio = f.triangles as f64 / f.ideal;
     let (below, most) = NOT_YET
@@ -285,7 +284,7 @@ fn a_strip_narrower_than_the_spacing_is_meshed_wall_to_wall() {
     ] {
         let geometry = strip(width, turn);
         let mesh = generate(&geometry, &Options::default()).unwrap();
-        verify_mesh_at_corners(&mesh, &geometry).unwrap();
+        verify_mesh_by_design(&mesh, &geometry, "strip").unwrap();
         let field = mesh.spacing_field.as_ref().unwrap();
         let (c, s) = (turn.cos(), turn.sin());
         let h = field.at_user(c * 0.5 - s * 0.5 * width, s * 0.5 + c * 0.5 * width);
