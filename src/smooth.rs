@@ -269,17 +269,7 @@ pub fn smooth_worst(
             // changes from here on (a trial of an unchanged star would be
             // refused again).
             due_next[v as usize] = false;
-            tri.fan_into(v, &mut fan);
-            if !fan.closed || fan.triangles.len() < 3 {
-                continue;
-            }
-            ring.clear();
-            for &t in &fan.triangles {
-                let tr = tri.triangle(t);
-                let Some(k) = tr.index_of(v) else { break };
-                ring.push(tr.v[(k + 1) % 3]);
-            }
-            if ring.len() != fan.triangles.len() {
+            if !star_ring(tri, v, &mut fan, &mut ring) {
                 continue;
             }
             let p0 = tri.point(v);

@@ -84,6 +84,22 @@ pub struct GuaranteeCounts {
     pub budget_exhausted: bool,
 }
 
+impl GuaranteeCounts {
+    /// These counts followed by those of a later run on the same table:
+    /// the insertions add up, the budget is exhausted when either run
+    /// exhausted it, and what is left (refused, below the bar) is the later
+    /// run's.
+    pub fn then(self, later: GuaranteeCounts) -> GuaranteeCounts {
+        GuaranteeCounts {
+            inserted: self.inserted + later.inserted,
+            segment_splits: self.segment_splits + later.segment_splits,
+            refused: later.refused,
+            left: later.left,
+            budget_exhausted: self.budget_exhausted || later.budget_exhausted,
+        }
+    }
+}
+
 /// A guarantee point keeps at least this times the field's spacing from
 /// every node it connects to: the field's own resolution of features
 /// smaller than the spacing (the feature size lowers it by at most 64),

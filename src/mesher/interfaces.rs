@@ -37,7 +37,6 @@ use crate::interior::guarantee::{
     side_for_split, split_fraction, split_side_at, GuaranteeCounts, MIN_SPLIT_OVER_FIELD,
 };
 use crate::mesher::Options;
-use crate::smooth::optimize_angles;
 use crate::spacing::{FieldCursor, SpacingField};
 use crate::triangulation::NO_VERTEX;
 use glam::DVec2;
@@ -168,11 +167,7 @@ pub(super) fn interface_passes(
         })?;
         for (slot, counts) in results.iter_mut().zip(rounds) {
             let Some(counts) = counts else { continue };
-            let total = slot.get_or_insert_with(GuaranteeCounts::default);
-            total.inserted += counts.inserted;
-            total.segment_splits += counts.segment_splits;
-            total.budget_exhausted |= counts.budget_exhausted;
-            total.left = counts.left;
+            *slot = Some(slot.unwrap_or_default().then(counts));
         }
     }
     Ok(results)
@@ -239,9 +234,9 @@ fn decide(
 }
 
 /// A later guarantee round of `d` after its interface splits (its
-/// vertices from `first_new` on): the guarantee, then as in the first
-/// round the max-min optimisation around the new points and the
-/// guarantee again where anything moved, and the interior nodes' spacings.
+/// vertices from `first_new` on): as in the first round, the guarantee,
+/// the max-min optimisation around the new points, the guarantee again
+/// where anything moved, and the interior nodes' spacings.
 fn round(
     d: &mut DomainTable,
     first_new: u32,
@@ -249,19 +244,14 @@ fn round(
     field: &SpacingField,
     curves: &[BSpline],
 ) -> Result<GuaranteeCounts, MeshError> {
-    let bar_deg = options.min_angle;
     let mut cursor = FieldCursor::new(field);
-    let mut counts = super::per_domain::guarantee_in(d, &mut cursor, bar_deg, curves)?;
-    if options.smoothing_iterations > 0 {
-        let optimized = optimize_angles(&mut d.tri, bar_deg, Vec::new(), first_new)?;
-        if optimized.moves > 0 {
-            let again = super::per_domain::guarantee_in(d, &mut cursor, bar_deg, curves)?;
-            counts.inserted += again.inserted;
-            counts.segment_splits += again.segment_splits;
-            counts.budget_exhausted |= again.budget_exhausted;
-            counts.left = again.left;
-        }
-    }
-    super::per_domain::respace_interior(&mut d.tri, &mut cursor);
+    let (counts, _) = super::per_domain::guarantee_and_optimize(
+        d,
+        &mut cursor,
+        options,
+        Vec::new(),
+        first_new,
+        curves,
+    )?;
     Ok(counts)
 }

@@ -87,26 +87,8 @@ pub(super) fn smoothing(
         Some(&added),
         &mut Vec::new(),
     )?;
-    let mut guaranteed = guarantee_in(d, &mut cursor, options.min_angle, curves)?;
-    // Max-min optimisation of the worst stars: those smooth_worst found,
-    // and around every point the clean-up and the guarantee added. Its
-    // moves keep every triangle at the bar that was, but a flip after them
-    // can move a bad angle off a sharp corner, so the guarantee runs again
-    // where anything moved (an empty pass when nothing is below the bar).
-    // `smoothing_iterations` = 0 asks for no moves at all.
-    let optimized = if options.smoothing_iterations > 0 {
-        optimize_angles(&mut d.tri, options.min_angle, seeds, before)?
-    } else {
-        SmoothCounts::default()
-    };
-    if optimized.moves > 0 {
-        let again = guarantee_in(d, &mut cursor, options.min_angle, curves)?;
-        guaranteed.inserted += again.inserted;
-        guaranteed.segment_splits += again.segment_splits;
-        guaranteed.budget_exhausted |= again.budget_exhausted;
-        guaranteed.left = again.left;
-    }
-    respace_interior(&mut d.tri, &mut cursor);
+    let (guaranteed, optimized) =
+        guarantee_and_optimize(d, &mut cursor, options, seeds, before, curves)?;
     let smoothed = SmoothCounts {
         moves: first.moves + polished.moves + optimized.moves,
         refused: first.refused + polished.refused + optimized.refused,
@@ -123,6 +105,36 @@ pub(super) fn smoothing(
             ..InteriorCounts::default()
         },
     ))
+}
+
+/// The quality method's last steps on `d`: the guarantee at
+/// `options.min_angle`, then the max-min optimisation of the worst stars
+/// (`seeds`, and around every vertex from `first_new` on), the guarantee
+/// again where anything moved, and every interior node's spacing from the
+/// field. The optimisation's moves keep every triangle at the bar that
+/// was, but a flip after them can move a bad angle off a sharp corner,
+/// hence the second guarantee (an empty pass when nothing is below the
+/// bar). `smoothing_iterations` = 0 asks for no moves at all. Returns the
+/// guarantee's counts (both runs) and the optimisation's.
+pub(super) fn guarantee_and_optimize(
+    d: &mut DomainTable,
+    cursor: &mut FieldCursor<'_>,
+    options: &Options,
+    seeds: Vec<u32>,
+    first_new: u32,
+    curves: &[BSpline],
+) -> Result<(GuaranteeCounts, SmoothCounts), MeshError> {
+    let mut guaranteed = guarantee_in(d, cursor, options.min_angle, curves)?;
+    let optimized = if options.smoothing_iterations > 0 {
+        optimize_angles(&mut d.tri, options.min_angle, seeds, first_new)?
+    } else {
+        SmoothCounts::default()
+    };
+    if optimized.moves > 0 {
+        guaranteed = guaranteed.then(guarantee_in(d, cursor, options.min_angle, curves)?);
+    }
+    respace_interior(&mut d.tri, cursor);
+    Ok((guaranteed, optimized))
 }
 
 /// The guarantee refinement (`interior::guarantee`) of the domain's table
