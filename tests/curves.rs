@@ -30,7 +30,8 @@ fn curve_of(valid: &ValidGeometry, segment: &CurvedSegment) -> BSpline {
 }
 
 /// Distance from `p` to `curve`: the nearest of dense samples, refined by
-/// Newton steps on (C(u) - p) . C'(u) = 0.
+/// Newton steps on (C(u) - p) . C'(u) = 0 (across the seam of a closed
+/// curve).
 fn distance_to_curve(curve: &BSpline, p: glam::DVec2) -> f64 {
     let (lo, hi) = curve.domain();
     let samples = 64 * curve.parameters().len();
@@ -51,7 +52,13 @@ fn distance_to_curve(curve: &BSpline, p: glam::DVec2) -> f64 {
             break;
         }
         let step = f / df;
-        u = (u - step).clamp(lo, hi);
+        // A closed curve wraps at its seam (the first data point): a point
+        // just before it is reached from a sample just after it.
+        u = if curve.is_periodic() {
+            lo + (u - step - lo).rem_euclid(hi - lo)
+        } else {
+            (u - step).clamp(lo, hi)
+        };
         if step.abs() < 1e-16 * (hi - lo) {
             break;
         }
@@ -298,12 +305,10 @@ fn nine_domains_curved_top_meets_its_special_corner_points_sharply() {
     }
 }
 
-#[test]
-fn curved_interface_has_the_same_nodes_and_edges_on_both_sides() {
-    let geometry = shared_case("curved_two_domains.json");
-    let mesh = mesh_default(&geometry);
-    verify_mesh(&mesh, &geometry).unwrap();
-    assert_nodes_on_curves(&mesh, &geometry, 1e-12);
+/// Every ring edge that two domains share is the same chain of mesh edges
+/// seen from both sides (one reversed); returns the count of mesh edges on
+/// shared ring edges.
+fn assert_sides_agree(mesh: &Mesh, geometry: &Geometry) -> usize {
     let valid = geometry.validate().unwrap();
     let mut shared = 0;
     for edge in valid.edges.iter().filter(|e| e.uses.len() == 2) {
@@ -323,12 +328,52 @@ fn curved_interface_has_the_same_nodes_and_edges_on_both_sides() {
         assert!(!first.is_empty());
         assert_eq!(
             first, second,
-            "edge {}-{}: the two sides differ",
-            edge.a, edge.b
+            "{}: edge {}-{}: the two sides differ",
+            geometry.name, edge.a, edge.b
         );
         shared += first.len();
     }
+    shared
+}
+
+#[test]
+fn curved_interface_has_the_same_nodes_and_edges_on_both_sides() {
+    let geometry = shared_case("curved_two_domains.json");
+    let mesh = mesh_default(&geometry);
+    verify_mesh(&mesh, &geometry).unwrap();
+    assert_nodes_on_curves(&mesh, &geometry, 1e-12);
+    let shared = assert_sides_agree(&mesh, &geometry);
     assert!(shared > 20, "{shared}");
+}
+
+/// Nested random stars whose curved interface carries a spacing jump of
+/// 1e3, in cases where the quality guarantee's interface passes split an
+/// interface segment: the split node is the B-spline's point, not the
+/// chord's midpoint, and both domains have it.
+#[test]
+fn a_curved_interface_split_by_the_guarantee_keeps_its_nodes_on_the_curve() {
+    let mut split = 0;
+    for k in [23, 151, 379] {
+        let geometry = common::nested::nested_stars(k, true);
+        let mesh = mesh_default(&geometry);
+        verify_mesh_with(&mesh, &geometry, false).unwrap_or_else(|e| panic!("case {k}: {e}"));
+        assert_nodes_on_curves(&mesh, &geometry, 1e-12);
+        let shared = assert_sides_agree(&mesh, &geometry);
+        let plain = psmesh::generate(
+            &geometry,
+            &Options {
+                min_angle: 0.0,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        let plain_shared = assert_sides_agree(&plain, &geometry);
+        assert!(shared >= plain_shared, "case {k}: {shared} < {plain_shared}");
+        split += usize::from(shared > plain_shared);
+    }
+    // Each case split an interface segment when this test was written;
+    // fewer than two would leave the curved split untested.
+    assert!(split >= 2, "{split} of 3 cases split their curved interface");
 }
 
 #[test]

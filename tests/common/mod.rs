@@ -11,6 +11,7 @@
 #![allow(dead_code)] // each test binary uses a different subset
 
 pub mod awkward;
+pub mod nested;
 
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
