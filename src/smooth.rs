@@ -158,28 +158,83 @@ pub const GOOD_STAR_DEG: f64 = 57.0;
 const MIN_RATIO_GAIN: f64 = 1e-6;
 
 /// The sine of the smallest angle and the sum of the radius ratios of the
-/// triangles (v, ring[k], ring[k+1]) with `v` at `p`, or `None` when one of
-/// them is not strictly counter-clockwise (exact orient2d) or has a
-/// smallest angle whose sine is below `floor_sine` (a trial stops at the
-/// first such triangle).
-fn star_shape(tri: &Triangulation, p: DVec2, ring: &[u32], floor_sine: f64) -> Option<(f64, f64)> {
+/// triangles (v, ring[k], ring[k+1]) with `v` at `p`, `ring` given by its
+/// positions `pts` and its edge lengths `edges` (`edges[k]` from `pts[k]`
+/// to the next), and the index of the triangle with the smallest angle; or
+/// `None` when one of them is not strictly counter-clockwise (exact
+/// orient2d) or has a smallest angle whose sine is below `floor_sine`. The
+/// triangles are taken from `start` on, so that a trial stops at its first
+/// triangle below the floor, the one most likely to fail first; each side
+/// from `p` is measured once for its two triangles, and the ratios go
+/// through `ratios` to be summed in ring order. The same figures, bit for
+/// bit, as `sine_min_angle_and_radius_ratio` of each triangle.
+fn star_shape(
+    p: DVec2,
+    pts: &[DVec2],
+    edges: &[f64],
+    floor_sine: f64,
+    start: usize,
+    ratios: &mut [f64],
+) -> Option<(f64, f64, usize)> {
+    let m = pts.len();
     let mut worst_sine = f64::INFINITY;
-    let mut ratio_sum = 0.0;
-    for k in 0..ring.len() {
-        let a = tri.point(ring[k]);
-        let b = tri.point(ring[(k + 1) % ring.len()]);
-        if orient2d(p, a, b) != Orientation::CounterClockwise {
+    let mut worst_k = start;
+    let mut k = start;
+    // |pts[k] - p|, the side of triangle k from `p` to `pts[k]`.
+    let mut la = (pts[k] - p).length();
+    for _ in 0..m {
+        let next = if k + 1 == m { 0 } else { k + 1 };
+        let (a, b) = (pts[k], pts[next]);
+        // As in `sine_min_angle_and_radius_ratio(p, a, b)`.
+        let (ab, ca) = (a - p, p - b);
+        let pb = -ca;
+        let (left, right) = (ab.x * pb.y, ab.y * pb.x);
+        let det = left - right; // ab.perp_dot(pb)
+        // Counter-clockwise for certain when the determinant clears the
+        // rounding bound of its own evaluation (Shewchuk's A bound, a cyclic
+        // turn of orient2d's); else the exact test decides.
+        if det <= ORIENT_BOUND * (left.abs() + right.abs())
+            && orient2d(p, a, b) != Orientation::CounterClockwise
+        {
             return None;
         }
-        let (sine, ratio) = sine_min_angle_and_radius_ratio(p, a, b);
+        let twice_area = det.abs();
+        let (l0, l1, l2) = (la, edges[k], ca.length());
+        let product = l0 * l1 * l2;
+        let shortest = min_of(min_of(l0, l1), l2);
+        let sine = min_of(twice_area * shortest / product, 1.0);
         if sine < floor_sine {
             return None;
         }
-        worst_sine = worst_sine.min(sine);
-        ratio_sum += ratio;
+        ratios[k] = min_of(4.0 * twice_area * twice_area / ((l0 + l1 + l2) * product), 1.0);
+        if sine < worst_sine {
+            worst_sine = sine;
+            worst_k = k;
+        }
+        la = l2;
+        k = next;
     }
-    Some((worst_sine, ratio_sum))
+    let ratio_sum = ratios[..m].iter().fold(0.0, |sum, &r| sum + r);
+    Some((worst_sine, ratio_sum, worst_k))
 }
+
+/// `a.min(b)` for the figures of the hot loops, one compare: the same
+/// value whenever `b` is not NaN and the two are not zeros of opposite
+/// signs (lengths, squared lengths and sines here; a NaN `a` gives `b`, as
+/// `f64::min` does).
+#[inline]
+fn min_of(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// Shewchuk's first error bound of orient2d, (3 + 16 eps) eps: a
+/// determinant evaluated in floating point above this times the sum of
+/// its two products' magnitudes has the sign of the exact one.
+const ORIENT_BOUND: f64 = (3.0 + 16.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
 
 /// Degrees of a smallest angle from its sine (at most 60 degrees, where
 /// the sine is monotone).
@@ -226,6 +281,23 @@ pub fn smooth_worst(
     }
     let mut ring: Vec<u32> = Vec::with_capacity(16);
     let mut fan = Fan::default();
+    let mut pts: Vec<DVec2> = Vec::with_capacity(16);
+    let mut edges: Vec<f64> = Vec::with_capacity(16);
+    let mut ratios: Vec<f64> = Vec::with_capacity(16);
+    let mut limits2: Vec<f64> = Vec::with_capacity(16);
+    // The smallest sine whose degrees_of_sine is at least GOOD_STAR_DEG
+    // (found from the rounded sine by unit steps: bounded, a few at most),
+    // so that the test needs no asin and decides as it would with one.
+    let mut good_star_sine = GOOD_STAR_DEG.to_radians().sin();
+    for _ in 0..64 {
+        if degrees_of_sine(good_star_sine) < GOOD_STAR_DEG {
+            good_star_sine = good_star_sine.next_up();
+        } else if degrees_of_sine(good_star_sine.next_down()) >= GOOD_STAR_DEG {
+            good_star_sine = good_star_sine.next_down();
+        } else {
+            break;
+        }
+    }
     // The nodes to try in this sweep: at first every node of a triangle
     // below GOOD_STAR_DEG (one pass over the triangles: a star with none is
     // left alone anyway), or those of `only` and their neighbours; then
@@ -269,37 +341,56 @@ pub fn smooth_worst(
             // changes from here on (a trial of an unchanged star would be
             // refused again).
             due_next[v as usize] = false;
-            if !star_ring(tri, v, &mut fan, &mut ring) {
+            if !star_ring(tri, v, &mut ring) {
                 continue;
             }
             let p0 = tri.point(v);
-            let Some((sine0, sum0)) = star_shape(tri, p0, &ring, f64::NEG_INFINITY) else {
+            // The ring's positions and edges, gathered once for every trial.
+            let m = ring.len();
+            pts.clear();
+            pts.extend(ring.iter().map(|&u| tri.point(u)));
+            edges.clear();
+            edges.extend((0..m).map(|k| (pts[if k + 1 == m { 0 } else { k + 1 }] - pts[k]).length()));
+            ratios.resize(m.max(ratios.len()), 0.0);
+            let Some((sine0, sum0, worst_k)) =
+                star_shape(p0, &pts, &edges, f64::NEG_INFINITY, 0, &mut ratios)
+            else {
                 continue;
             };
-            let worst0 = degrees_of_sine(sine0);
-            if worst0 >= GOOD_STAR_DEG {
+            // degrees_of_sine(sine0) >= GOOD_STAR_DEG, without the asin.
+            if sine0 >= good_star_sine {
                 continue;
             }
-            let mean = ring.iter().map(|&u| tri.point(u)).sum::<DVec2>() / ring.len() as f64;
+            let mean = pts.iter().copied().sum::<DVec2>() / m as f64;
+            limits2.clear();
+            limits2.extend(ring.iter().map(|&u| {
+                let limit = MIN_DISTANCE_FACTOR * tri.spacing(v).min(tri.spacing(u));
+                limit * limit
+            }));
             let mut best = None;
             for step in [1.0, 0.5] {
                 let p = p0 + step * (mean - p0);
                 if p == p0 || !p.is_finite() {
                     continue;
                 }
-                let short = ring.iter().any(|&u| {
-                    let limit = MIN_DISTANCE_FACTOR * tri.spacing(v).min(tri.spacing(u));
-                    p.distance_squared(tri.point(u)) < limit * limit
-                });
+                let short = pts
+                    .iter()
+                    .zip(&limits2)
+                    .any(|(&q, &limit2)| p.distance_squared(q) < limit2);
                 if short {
                     continue;
                 }
                 // A trial whose smallest angle is below the star's is refused
-                // at its first such triangle.
-                if let Some((sine, sum)) = star_shape(tri, p, &ring, sine0) {
-                    let worst = degrees_of_sine(sine);
-                    if worst > worst0 + MIN_GAIN_DEG
-                        || (worst >= worst0 && sum > sum0 + MIN_RATIO_GAIN)
+                // at its first such triangle, the worst at p0 tried first.
+                if let Some((sine, sum, _)) =
+                    star_shape(p, &pts, &edges, sine0, worst_k, &mut ratios)
+                {
+                    // sine >= sine0, so the smallest angle has not shrunk
+                    // (the asin is monotone): the summed ratio decides, or
+                    // a gain of the angle itself.
+                    if sum > sum0 + MIN_RATIO_GAIN
+                        || (sine > sine0
+                            && degrees_of_sine(sine) > degrees_of_sine(sine0) + MIN_GAIN_DEG)
                     {
                         best = Some(p);
                         break;
@@ -395,17 +486,55 @@ const OPTIMIZE_LAST_STEP: f64 = 1.0 / 1024.0;
 /// that side over the product of the three: no square root, and a trial
 /// stops at its first triangle below `best`. Plain floating point: the
 /// search's objective; the point it keeps is checked exactly.
-fn star_objective(x: DVec2, s: &StarScratch, cap2: f64, best: (f64, f64)) -> Option<(f64, f64)> {
+fn star_objective(
+    x: DVec2,
+    s: &StarScratch,
+    cap2: f64,
+    best: (f64, f64, usize),
+) -> Option<(f64, f64, usize)> {
     // The sum decides only at the cap: while the best so far is below it,
     // the sum is computed once a trial reaches it.
     let at_cap = best.0 >= cap2;
+    let m = s.corners.len();
     let mut worst2 = cap2;
-    let mut sum = 0.0;
-    let mut u = s.q[s.q.len() - 1] - x;
+    let mut worst_k = best.2;
+    if at_cap {
+        let mut sum = 0.0;
+        let mut u = s.q[m - 1] - x;
+        let mut lu = u.length_squared();
+        let mut ru = lu.sqrt();
+        // The triangle (x, q[k - 1], q[k]), `c` the corner of q[k].
+        for c in &s.corners {
+            let w = c.q - x;
+            let cross = u.perp_dot(w);
+            let lw = w.length_squared();
+            if cross <= 0.0 || lw < c.limit2 {
+                return None;
+            }
+            let product2 = lu * lw * c.edge2;
+            let sine2 = cross * cross * min_of(min_of(lu, lw), c.edge2) / product2;
+            if sine2 < best.0 {
+                return None;
+            }
+            let rw = lw.sqrt();
+            sum += radius_ratio(cross, ru, rw, c.edge);
+            ru = rw;
+            u = w;
+            lu = lw;
+        }
+        // Every triangle is at or above best.0 >= cap2: the capped smallest
+        // angle is the cap, and it does not beat the best's; the sum decides.
+        return (sum > best.1).then_some((worst2, sum, worst_k));
+    }
+    // Below the cap the smallest angle alone decides: the triangles from
+    // the one that limited the best so far (`best.2`), where a trial that
+    // does not beat it most likely fails first.
+    let mut k = best.2;
+    let mut tightest = f64::INFINITY;
+    let mut u = s.q[if k == 0 { m - 1 } else { k - 1 }] - x;
     let mut lu = u.length_squared();
-    let mut ru = if at_cap { lu.sqrt() } else { 0.0 };
-    // The triangle (x, q[k - 1], q[k]), `c` the corner of q[k].
-    for c in &s.corners {
+    for _ in 0..m {
+        let c = &s.corners[k];
         let w = c.q - x;
         let cross = u.perp_dot(w);
         let lw = w.length_squared();
@@ -413,44 +542,42 @@ fn star_objective(x: DVec2, s: &StarScratch, cap2: f64, best: (f64, f64)) -> Opt
             return None;
         }
         let product2 = lu * lw * c.edge2;
-        let sine2 = cross * cross * lu.min(lw).min(c.edge2) / product2;
+        let sine2 = cross * cross * min_of(min_of(lu, lw), c.edge2) / product2;
         if sine2 < best.0 {
             return None;
         }
-        worst2 = worst2.min(sine2);
-        if at_cap {
-            let rw = lw.sqrt();
-            sum += radius_ratio(cross, ru, rw, c.edge);
-            ru = rw;
+        worst2 = min_of(sine2, worst2);
+        if sine2 < tightest {
+            tightest = sine2;
+            worst_k = k;
         }
         u = w;
         lu = lw;
+        k = if k + 1 == m { 0 } else { k + 1 };
     }
     if worst2 < cap2 {
         // Below the cap a tie of the smallest angle decides nothing.
-        return (worst2 > best.0).then_some((worst2, 0.0));
+        return (worst2 > best.0).then_some((worst2, 0.0, worst_k));
     }
-    if !at_cap {
-        // The first trial at the cap beats the best whatever its sum.
-        let mut u = s.q[s.q.len() - 1] - x;
-        let mut ru = u.length();
-        for c in &s.corners {
-            let w = c.q - x;
-            let rw = w.length();
-            sum += radius_ratio(u.perp_dot(w), ru, rw, c.edge);
-            u = w;
-            ru = rw;
-        }
-        return Some((worst2, sum));
+    // The first trial at the cap beats the best whatever its sum.
+    let mut sum = 0.0;
+    let mut u = s.q[m - 1] - x;
+    let mut ru = u.length();
+    for c in &s.corners {
+        let w = c.q - x;
+        let rw = w.length();
+        sum += radius_ratio(u.perp_dot(w), ru, rw, c.edge);
+        u = w;
+        ru = rw;
     }
-    (worst2 > best.0 || sum > best.1).then_some((worst2, sum))
+    Some((worst2, sum, worst_k))
 }
 
 /// 2r/R of a triangle of twice the area `cross` and sides `l0`, `l1`, `l2`:
 /// 4 (2A)^2 / (perimeter l0 l1 l2), as in `sine_min_angle_and_radius_ratio`.
 #[inline]
 fn radius_ratio(cross: f64, l0: f64, l1: f64, l2: f64) -> f64 {
-    (4.0 * cross * cross / ((l0 + l1 + l2) * (l0 * l1 * l2))).min(1.0)
+    min_of(4.0 * cross * cross / ((l0 + l1 + l2) * (l0 * l1 * l2)), 1.0)
 }
 
 /// The gradient at `x` of the summed radius ratio of [`star_objective`]'s
@@ -486,21 +613,8 @@ fn ratio_gradient(x: DVec2, s: &StarScratch) -> DVec2 {
 /// The ring of `v`'s star in counter-clockwise order (the other corners of
 /// its triangles, `ring[k]` and `ring[k + 1]` with `v` forming one), or
 /// false when `v` is fixed or its fan is not closed.
-fn star_ring(tri: &Triangulation, v: u32, fan: &mut Fan, ring: &mut Vec<u32>) -> bool {
-    if tri.kind(v).is_fixed() {
-        return false;
-    }
-    tri.fan_into(v, fan);
-    if !fan.closed || fan.triangles.len() < 3 {
-        return false;
-    }
-    ring.clear();
-    for &t in &fan.triangles {
-        let tr = tri.triangle(t);
-        let Some(k) = tr.index_of(v) else { break };
-        ring.push(tr.v[(k + 1) % 3]);
-    }
-    ring.len() == fan.triangles.len()
+fn star_ring(tri: &Triangulation, v: u32, ring: &mut Vec<u32>) -> bool {
+    !tri.kind(v).is_fixed() && tri.ring_into(v, ring)
 }
 
 /// A ring node of [`star_objective`]'s star: its position `q` (relative to
@@ -519,7 +633,6 @@ struct Corner {
 /// thresholds as squared sines and what the last search found.
 #[derive(Default)]
 struct StarScratch {
-    fan: Fan,
     ring: Vec<u32>,
     q: Vec<DVec2>,
     corners: Vec<Corner>,
@@ -557,7 +670,7 @@ fn best_position(
     floor_sine: f64,
     s: &mut StarScratch,
 ) -> Option<DVec2> {
-    if !star_ring(tri, v, &mut s.fan, &mut s.ring) {
+    if !star_ring(tri, v, &mut s.ring) {
         return None;
     }
     let p0 = tri.point(v);
@@ -565,11 +678,21 @@ fn best_position(
     s.q.clear();
     s.q.extend(s.ring.iter().map(|&u| tri.point(u) - p0));
     let m = s.q.len();
+    // The old sines, as `sine_min_angle_and_radius_ratio(0, q[k], q[k + 1])`
+    // gives them (bit for bit), each spoke measured once; and the sum of
+    // the spokes' lengths, in ring order.
     s.old_sines.clear();
+    let mut len_sum = 0.0;
+    let mut la = s.q[0].length();
     for k in 0..m {
-        let (a, b) = (s.q[k], s.q[(k + 1) % m]);
-        s.old_sines
-            .push(sine_min_angle_and_radius_ratio(DVec2::ZERO, a, b).0);
+        let (a, b) = (s.q[k], s.q[if k + 1 == m { 0 } else { k + 1 }]);
+        let lb = b.length();
+        let (l0, l1, l2) = (la, (b - a).length(), lb);
+        let twice_area = a.perp_dot(b).abs();
+        let sine = min_of(twice_area * min_of(min_of(l0, l1), l2) / (l0 * l1 * l2), 1.0);
+        s.old_sines.push(sine);
+        len_sum += la;
+        la = lb;
     }
     // A star whose triangles are all above the pass's threshold is left.
     if s.old_sines.iter().all(|&x| x >= s.below_sine) {
@@ -577,20 +700,23 @@ fn best_position(
     }
     s.corners.clear();
     for k in 0..m {
-        let limit = MIN_DISTANCE_FACTOR * tri.spacing(v).min(tri.spacing(s.ring[k]));
-        let edge2 = s.q[(k + m - 1) % m].distance_squared(s.q[k]);
+        let edge2 = s.q[if k == 0 { m - 1 } else { k - 1 }].distance_squared(s.q[k]);
         s.corners.push(Corner {
             q: s.q[k],
             edge2,
             edge: edge2.sqrt(),
-            limit2: limit * limit,
+            limit2: 0.0,
         });
     }
+    for (c, &u) in s.corners.iter_mut().zip(&s.ring) {
+        let limit = MIN_DISTANCE_FACTOR * tri.spacing(v).min(tri.spacing(u));
+        c.limit2 = limit * limit;
+    }
     let cap2 = s.cap2;
-    let f0 = star_objective(DVec2::ZERO, s, cap2, (f64::NEG_INFINITY, f64::NEG_INFINITY))?;
+    let f0 = star_objective(DVec2::ZERO, s, cap2, (f64::NEG_INFINITY, f64::NEG_INFINITY, 0))?;
     let mut best = DVec2::ZERO;
     let mut f_best = f0;
-    let try_point = |x: DVec2, best: &mut DVec2, f_best: &mut (f64, f64)| -> bool {
+    let try_point = |x: DVec2, best: &mut DVec2, f_best: &mut (f64, f64, usize)| -> bool {
         match star_objective(x, s, cap2, *f_best) {
             Some(f) => {
                 *best = x;
@@ -602,13 +728,11 @@ fn best_position(
     };
     let half_sqrt3 = 0.5 * 3f64.sqrt();
     let angle_at_stake = f0.0 < cap2;
-    let mut mean_len = 0.0;
     let mut centre = DVec2::ZERO;
     let mut apices = DVec2::ZERO;
     for k in 0..m {
-        let (a, b) = (s.q[k], s.q[(k + 1) % m]);
+        let (a, b) = (s.q[k], s.q[if k + 1 == m { 0 } else { k + 1 }]);
         centre += a;
-        mean_len += a.length();
         let apex = 0.5 * (a + b) + half_sqrt3 * (b - a).perp();
         apices += apex;
         if angle_at_stake {
@@ -619,7 +743,7 @@ fn best_position(
     // of equal triangles would put the node).
     try_point(centre / m as f64, &mut best, &mut f_best);
     try_point(apices / m as f64, &mut best, &mut f_best);
-    mean_len /= m as f64;
+    let mean_len = len_sum / m as f64;
     let mut evaluations = m + 2;
     let mut step = OPTIMIZE_FIRST_STEP * mean_len;
     let last = OPTIMIZE_LAST_STEP * mean_len;
@@ -696,7 +820,7 @@ fn best_position(
         return None;
     }
     for k in 0..m {
-        let (a, b) = (tri.point(s.ring[k]), tri.point(s.ring[(k + 1) % m]));
+        let (a, b) = (tri.point(s.ring[k]), tri.point(s.ring[if k + 1 == m { 0 } else { k + 1 }]));
         if orient2d(p, a, b) != Orientation::CounterClockwise {
             return None;
         }

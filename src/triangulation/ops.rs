@@ -173,6 +173,39 @@ impl Triangulation {
         fan.triangles.rotate_right(cw_part);
     }
 
+    /// The ring of an interior vertex `v`: the other corners of its
+    /// triangles, counter-clockwise from its first triangle (`ring[k]` and
+    /// `ring[k + 1]` with `v` forming one, as [`Triangulation::fan_into`]
+    /// orders them), into a reused buffer. False when `v`'s fan is not
+    /// closed or has fewer than three triangles. One walk, no list of the
+    /// triangles.
+    pub fn ring_into(&self, v: u32, ring: &mut Vec<u32>) -> bool {
+        ring.clear();
+        let start = self.vertex_triangle[v as usize];
+        if start == NO_NEIGHBOR {
+            return false;
+        }
+        let bound = self.triangles.len() + 1;
+        let mut t = start;
+        for _ in 0..bound {
+            let tri = &self.triangles[t as usize];
+            let Some(k) = tri.index_of(v) else {
+                return false;
+            };
+            let k = ccw(k);
+            ring.push(tri.v[k]);
+            let next = tri.n[k];
+            if next == start {
+                return ring.len() >= 3;
+            }
+            if next == NO_NEIGHBOR {
+                return false;
+            }
+            t = next;
+        }
+        false
+    }
+
     /// Restores the Delaunay property of every unconstrained edge by Lawson
     /// flips. Returns the number of flips; a flip budget of
     /// [`FLIPS_PER_TRIANGLE`] per triangle that runs out (which would be a
