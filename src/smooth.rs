@@ -350,8 +350,11 @@ pub fn smooth_worst(
             pts.clear();
             pts.extend(ring.iter().map(|&u| tri.point(u)));
             edges.clear();
-            edges.extend((0..m).map(|k| (pts[if k + 1 == m { 0 } else { k + 1 }] - pts[k]).length()));
-            ratios.resize(m.max(ratios.len()), 0.0);
+            edges.extend(pts.windows(2).map(|w| (w[1] - w[0]).length()));
+            edges.push((pts[0] - pts[m - 1]).length());
+            if ratios.len() < m {
+                ratios.resize(m, 0.0);
+            }
             let Some((sine0, sum0, worst_k)) =
                 star_shape(p0, &pts, &edges, f64::NEG_INFINITY, 0, &mut ratios)
             else {
@@ -362,9 +365,10 @@ pub fn smooth_worst(
                 continue;
             }
             let mean = pts.iter().copied().sum::<DVec2>() / m as f64;
+            let spacing = tri.spacing(v);
             limits2.clear();
             limits2.extend(ring.iter().map(|&u| {
-                let limit = MIN_DISTANCE_FACTOR * tri.spacing(v).min(tri.spacing(u));
+                let limit = MIN_DISTANCE_FACTOR * spacing.min(tri.spacing(u));
                 limit * limit
             }));
             let mut best = None;
@@ -423,7 +427,7 @@ pub fn smooth_worst(
     drop((due, due_next));
     let moved: Vec<u32> = (0..n).filter(|&v| was_moved[v as usize]).collect();
     drop(was_moved);
-    counts.flips += tri.legalize_around(&moved, "smoothing")?;
+    counts.flips += tri.legalize_around(&moved, "smoothing", None)?;
     Ok(counts)
 }
 
@@ -884,16 +888,30 @@ pub fn optimize_angles(
     };
     let mut moved_round: Vec<u32> = Vec::new();
     let mut next = vec![false; n];
+    // `judged[v]`: v's last search found nothing and its star (ring, its
+    // order, every position in it) has not changed since; a search of it
+    // again would find nothing again, so it counts as refused unsearched.
+    // A move clears it for the node's ring, a flip for the corners of the
+    // two triangles it rewrites.
+    let mut judged = vec![false; n];
+    let mut flipped: Vec<u32> = Vec::new();
     for _ in 0..OPTIMIZE_ROUNDS {
         moved_round.clear();
         for v in RECTANGLE_VERTICES..n as u32 {
             if !due[v as usize] {
                 continue;
             }
+            if judged[v as usize] {
+                counts.refused += 1;
+                continue;
+            }
             match best_position(tri, v, floor_sine, &mut scratch) {
                 Some(p) => {
                     tri.set_position(v, p);
                     moved_round.push(v);
+                    for &u in &scratch.ring {
+                        judged[u as usize] = false;
+                    }
                     if scratch.at_stake || scratch.ratio_gain >= OPTIMIZE_PROPAGATE_GAIN {
                         next[v as usize] = true;
                         for &u in &scratch.ring {
@@ -901,14 +919,23 @@ pub fn optimize_angles(
                         }
                     }
                 }
-                None => counts.refused += 1,
+                None => {
+                    counts.refused += 1;
+                    judged[v as usize] = true;
+                }
             }
         }
         counts.moves += moved_round.len();
         if moved_round.is_empty() {
             break;
         }
-        counts.flips += tri.legalize_around(&moved_round, "smoothing")?;
+        flipped.clear();
+        counts.flips += tri.legalize_around(&moved_round, "smoothing", Some(&mut flipped))?;
+        for &t in &flipped {
+            for u in tri.triangle(t).v {
+                judged[u as usize] = false;
+            }
+        }
         std::mem::swap(&mut due, &mut next);
         next.iter_mut().for_each(|d| *d = false);
     }

@@ -189,10 +189,16 @@ impl Triangulation {
         let mut t = start;
         for _ in 0..bound {
             let tri = &self.triangles[t as usize];
-            let Some(k) = tri.index_of(v) else {
+            // ccw of v's corner.
+            let k = if tri.v[0] == v {
+                1
+            } else if tri.v[1] == v {
+                2
+            } else if tri.v[2] == v {
+                0
+            } else {
                 return false;
             };
-            let k = ccw(k);
             ring.push(tri.v[k]);
             let next = tri.n[k];
             if next == start {
@@ -230,11 +236,13 @@ impl Triangulation {
 
     /// [`Triangulation::legalize`] for a Delaunay table in which only the
     /// vertices `moved` have moved: the sides of their triangles are the
-    /// only ones whose Delaunay test can have changed.
+    /// only ones whose Delaunay test can have changed. With `touched`, the
+    /// triangles the flips rewrote are appended to it (each flip's two).
     pub fn legalize_around(
         &mut self,
         moved: &[u32],
         stage: &'static str,
+        touched: Option<&mut Vec<u32>>,
     ) -> Result<usize, MeshError> {
         let mut stack: Vec<(u32, u8)> = Vec::with_capacity(moved.len() * 18);
         let mut fan = Fan::default();
@@ -245,7 +253,11 @@ impl Triangulation {
             }
         }
         self.drop_repeated_sides(&mut stack);
-        self.settle(&mut stack, stage)
+        self.lawson(&mut stack, Focus::All, touched)
+            .map_err(|flips| MeshError::LimitReached {
+                stage,
+                detail: format!("Delaunay flips did not settle after {flips} flips"),
+            })
     }
 
     /// Keeps, of the entries of a Lawson stack that name one side (from
