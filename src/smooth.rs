@@ -190,9 +190,9 @@ fn star_shape(
         let pb = -ca;
         let (left, right) = (ab.x * pb.y, ab.y * pb.x);
         let det = left - right; // ab.perp_dot(pb)
-        // Counter-clockwise for certain when the determinant clears the
-        // rounding bound of its own evaluation (Shewchuk's A bound, a cyclic
-        // turn of orient2d's); else the exact test decides.
+                                // Counter-clockwise for certain when the determinant clears the
+                                // rounding bound of its own evaluation (Shewchuk's A bound, a cyclic
+                                // turn of orient2d's); else the exact test decides.
         if det <= ORIENT_BOUND * (left.abs() + right.abs())
             && orient2d(p, a, b) != Orientation::CounterClockwise
         {
@@ -206,7 +206,10 @@ fn star_shape(
         if sine < floor_sine {
             return None;
         }
-        ratios[k] = min_of(4.0 * twice_area * twice_area / ((l0 + l1 + l2) * product), 1.0);
+        ratios[k] = min_of(
+            4.0 * twice_area * twice_area / ((l0 + l1 + l2) * product),
+            1.0,
+        );
         if sine < worst_sine {
             worst_sine = sine;
             worst_k = k;
@@ -286,14 +289,15 @@ pub fn smooth_worst(
     let mut ratios: Vec<f64> = Vec::with_capacity(16);
     let mut limits2: Vec<f64> = Vec::with_capacity(16);
     // The smallest sine whose degrees_of_sine is at least GOOD_STAR_DEG
-    // (found from the rounded sine by unit steps: bounded, a few at most),
+    // (found from the rounded sine by steps of one unit in the last place, on
+    // the bits of a positive double: bounded, a few at most),
     // so that the test needs no asin and decides as it would with one.
     let mut good_star_sine = GOOD_STAR_DEG.to_radians().sin();
     for _ in 0..64 {
         if degrees_of_sine(good_star_sine) < GOOD_STAR_DEG {
-            good_star_sine = good_star_sine.next_up();
-        } else if degrees_of_sine(good_star_sine.next_down()) >= GOOD_STAR_DEG {
-            good_star_sine = good_star_sine.next_down();
+            good_star_sine = f64::from_bits(good_star_sine.to_bits() + 1);
+        } else if degrees_of_sine(f64::from_bits(good_star_sine.to_bits() - 1)) >= GOOD_STAR_DEG {
+            good_star_sine = f64::from_bits(good_star_sine.to_bits() - 1);
         } else {
             break;
         }
@@ -693,7 +697,10 @@ fn best_position(
         let lb = b.length();
         let (l0, l1, l2) = (la, (b - a).length(), lb);
         let twice_area = a.perp_dot(b).abs();
-        let sine = min_of(twice_area * min_of(min_of(l0, l1), l2) / (l0 * l1 * l2), 1.0);
+        let sine = min_of(
+            twice_area * min_of(min_of(l0, l1), l2) / (l0 * l1 * l2),
+            1.0,
+        );
         s.old_sines.push(sine);
         len_sum += la;
         la = lb;
@@ -717,7 +724,12 @@ fn best_position(
         c.limit2 = limit * limit;
     }
     let cap2 = s.cap2;
-    let f0 = star_objective(DVec2::ZERO, s, cap2, (f64::NEG_INFINITY, f64::NEG_INFINITY, 0))?;
+    let f0 = star_objective(
+        DVec2::ZERO,
+        s,
+        cap2,
+        (f64::NEG_INFINITY, f64::NEG_INFINITY, 0),
+    )?;
     let mut best = DVec2::ZERO;
     let mut f_best = f0;
     let try_point = |x: DVec2, best: &mut DVec2, f_best: &mut (f64, f64, usize)| -> bool {
@@ -824,7 +836,10 @@ fn best_position(
         return None;
     }
     for k in 0..m {
-        let (a, b) = (tri.point(s.ring[k]), tri.point(s.ring[if k + 1 == m { 0 } else { k + 1 }]));
+        let (a, b) = (
+            tri.point(s.ring[k]),
+            tri.point(s.ring[if k + 1 == m { 0 } else { k + 1 }]),
+        );
         if orient2d(p, a, b) != Orientation::CounterClockwise {
             return None;
         }
