@@ -173,6 +173,45 @@ impl Triangulation {
         fan.triangles.rotate_right(cw_part);
     }
 
+    /// The ring of an interior vertex `v`: the other corners of its
+    /// triangles, counter-clockwise from its first triangle (`ring[k]` and
+    /// `ring[k + 1]` with `v` forming one, as [`Triangulation::fan_into`]
+    /// orders them), into a reused buffer. False when `v`'s fan is not
+    /// closed or has fewer than three triangles. One walk, no list of the
+    /// triangles.
+    pub fn ring_into(&self, v: u32, ring: &mut Vec<u32>) -> bool {
+        ring.clear();
+        let start = self.vertex_triangle[v as usize];
+        if start == NO_NEIGHBOR {
+            return false;
+        }
+        let bound = self.triangles.len() + 1;
+        let mut t = start;
+        for _ in 0..bound {
+            let tri = &self.triangles[t as usize];
+            // ccw of v's corner.
+            let k = if tri.v[0] == v {
+                1
+            } else if tri.v[1] == v {
+                2
+            } else if tri.v[2] == v {
+                0
+            } else {
+                return false;
+            };
+            ring.push(tri.v[k]);
+            let next = tri.n[k];
+            if next == start {
+                return ring.len() >= 3;
+            }
+            if next == NO_NEIGHBOR {
+                return false;
+            }
+            t = next;
+        }
+        false
+    }
+
     /// Restores the Delaunay property of every unconstrained edge by Lawson
     /// flips. Returns the number of flips; a flip budget of
     /// [`FLIPS_PER_TRIANGLE`] per triangle that runs out (which would be a
@@ -197,11 +236,13 @@ impl Triangulation {
 
     /// [`Triangulation::legalize`] for a Delaunay table in which only the
     /// vertices `moved` have moved: the sides of their triangles are the
-    /// only ones whose Delaunay test can have changed.
+    /// only ones whose Delaunay test can have changed. With `touched`, the
+    /// triangles the flips rewrote are appended to it (each flip's two).
     pub fn legalize_around(
         &mut self,
         moved: &[u32],
         stage: &'static str,
+        touched: Option<&mut Vec<u32>>,
     ) -> Result<usize, MeshError> {
         let mut stack: Vec<(u32, u8)> = Vec::with_capacity(moved.len() * 18);
         let mut fan = Fan::default();
@@ -212,7 +253,11 @@ impl Triangulation {
             }
         }
         self.drop_repeated_sides(&mut stack);
-        self.settle(&mut stack, stage)
+        self.lawson(&mut stack, Focus::All, touched)
+            .map_err(|flips| MeshError::LimitReached {
+                stage,
+                detail: format!("Delaunay flips did not settle after {flips} flips"),
+            })
     }
 
     /// Keeps, of the entries of a Lawson stack that name one side (from
