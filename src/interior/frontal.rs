@@ -280,7 +280,10 @@ impl Front {
     }
 
     /// Queues `t` when it is active (not accepted, with a front edge) and
-    /// not queued already.
+    /// not queued already. A triangle outside the domains (domain 0) is
+    /// accepted from the start and no cavity reaches it (its edges to the
+    /// domains are constrained), so a caller need not read its domain: one
+    /// array fewer to miss in for every neighbour it queues.
     fn push_if_active(&mut self, tri: &Triangulation, t: u32) {
         let state = self.state[t as usize];
         if state & (ACCEPTED | QUEUED) != 0 || !(0..3).any(|i| self.is_front_edge(tri, t, i)) {
@@ -526,7 +529,7 @@ pub fn insert_frontal(
             front.accept(t);
             for k in 0..3 {
                 let nb = tr.n[k];
-                if nb != NO_NEIGHBOR && tri.domain(nb) != 0 {
+                if nb != NO_NEIGHBOR {
                     front.push_if_active(tri, nb);
                 }
             }
@@ -551,7 +554,7 @@ pub fn insert_frontal(
             // triangles, queued by this loop anyway.
             if front.is_accepted(n) {
                 let outside = tri.triangle(n).n[0];
-                if outside != NO_NEIGHBOR && tri.domain(outside) != 0 {
+                if outside != NO_NEIGHBOR {
                     front.push_if_active(tri, outside);
                 }
             }

@@ -151,12 +151,12 @@ impl SpacingField {
         if self.triangles.is_empty() || !p.is_finite() {
             return self.values.iter().copied().fold(f64::INFINITY, f64::min);
         }
-        let t = match self.locate(p, *hint) {
-            Walk::Inside(t) => t,
-            Walk::Outside(t) => t,
+        let (t, inside) = match self.locate(p, *hint) {
+            Walk::Inside(t) => (t, true),
+            Walk::Outside(t) => (t, false),
         };
         *hint = t;
-        self.interpolate(t, p)
+        self.interpolate(t, p, inside)
     }
 
     /// The spacing at `(x, y)` in the user's coordinates, in user units:
@@ -269,13 +269,13 @@ impl SpacingField {
         if p.x < lo.x - slack || p.y < lo.y - slack || p.x > hi.x + slack || p.y > hi.y + slack {
             return None;
         }
-        let t = match self.locate(p, *hint) {
-            Walk::Inside(t) => t,
-            Walk::Outside(t) if self.distance_to(t, p) <= slack => t,
+        let (t, inside) = match self.locate(p, *hint) {
+            Walk::Inside(t) => (t, true),
+            Walk::Outside(t) if self.distance_to(t, p) <= slack => (t, false),
             Walk::Outside(_) => return None,
         };
         *hint = t;
-        Some(self.interpolate(t, p))
+        Some(self.interpolate(t, p, inside))
     }
 
     /// The background's node positions (local frame).
@@ -298,13 +298,22 @@ impl SpacingField {
     /// how the triangle is numbered. A point outside `t` (a boundary point a
     /// rounding error outside, a curve bulging past its chord) or in a
     /// triangle too flat for its barycentric weights takes the value at the
-    /// nearest point of `t`'s sides, linear along that side.
-    fn interpolate(&self, t: u32, p: DVec2) -> f64 {
+    /// nearest point of `t`'s sides, linear along that side. `inside`:
+    /// `p` is known to lie in the closed triangle `t` ([`Walk::Inside`]),
+    /// so the test need not be made again.
+    fn interpolate(&self, t: u32, p: DVec2, inside: bool) -> f64 {
         let mut corners = self.triangles[t as usize];
-        corners.sort_by(|&u, &v| {
+        // Sorted by (x, y), stably: a bubble sort of three, which swaps only
+        // a pair out of order, is the order `sort_by` gives, with no call.
+        let after = |u: u32, v: u32| {
             let (a, b) = (self.points[u as usize], self.points[v as usize]);
-            a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y))
-        });
+            a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)) == std::cmp::Ordering::Greater
+        };
+        for k in [0, 1, 0] {
+            if after(corners[k], corners[k + 1]) {
+                corners.swap(k, k + 1);
+            }
+        }
         let q = corners.map(|v| self.points[v as usize]);
         let h = corners.map(|v| self.values[v as usize]);
         if h[0].to_bits() == h[1].to_bits() && h[1].to_bits() == h[2].to_bits() {
@@ -319,7 +328,7 @@ impl SpacingField {
             .distance_squared(b)
             .max(b.distance_squared(c))
             .max(c.distance_squared(a));
-        if total.abs() > 1e-9 * longest && self.contains(t, p) {
+        if total.abs() > 1e-9 * longest && (inside || self.contains(t, p)) {
             let w = [
                 (b - p).perp_dot(c - p) / total,
                 (c - p).perp_dot(a - p) / total,
