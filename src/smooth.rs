@@ -18,7 +18,7 @@
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
 use crate::shape::sine_min_angle_and_radius_ratio;
-use crate::triangulation::{Fan, Triangulation, RECTANGLE_VERTICES};
+use crate::triangulation::{Fan, Triangulation, CONSTRAINED, RECTANGLE_VERTICES};
 use glam::DVec2;
 
 /// A smoothing move may not bring two nodes closer than this times the
@@ -789,4 +789,166 @@ pub fn optimize_angles(
         next.iter_mut().for_each(|d| *d = false);
     }
     Ok(counts)
+}
+
+/// A boundary node whose angle in its domain is within this many degrees
+/// of 180 lies on a straight stretch, for [`mend_boundary_fans`].
+pub const STRAIGHT_TOLERANCE_DEG: f64 = 30.0;
+
+/// The boundary row of the quality method, after its optimisation: a node
+/// on a straight stretch of the boundary is best met by three triangles
+/// (one interior neighbour per 60 degrees). Where the first row of
+/// interior nodes has one too many for it, the node has four, its middle
+/// interior edge b-i2 between neighbours i1, i2, i3; no move of i2 mends
+/// that. This pass flips b-i2 to i1-i3 and moves i2 off the row to the
+/// best position of its new star ([`best_position`]), and keeps the change
+/// only when the triangles of b's fan and i2's star gain summed radius
+/// ratio, their smallest angle stays at least min(before, `floor_deg`), the
+/// new edge i1-i3 is locally Delaunay and the triangle (b, i1, i3) is
+/// better than the worse of the two it replaces; otherwise flip and move
+/// are undone. One visit per boundary node in index order (deterministic),
+/// Delaunay flips around the nodes moved. Returns the counts and the nodes
+/// moved with their neighbours (sorted), for the optimisation to continue
+/// from.
+///
+/// ```text
+///   i1   i2   i3          i1---i2---i3        i2 moved off the row:
+///     \   |   /      ->     \       /         its star's best position
+///   b0-\--b--/-b2         b0-\--b--/-b2
+/// ```
+pub fn mend_boundary_fans(
+    tri: &mut Triangulation,
+    floor_deg: f64,
+) -> Result<(SmoothCounts, Vec<u32>), MeshError> {
+    let mut counts = SmoothCounts::default();
+    let floor_sine = floor_deg.to_radians().sin();
+    let cap = OPTIMIZE_CAP_DEG.to_radians().sin();
+    let mut scratch = StarScratch {
+        below_sine: OPTIMIZE_BELOW_DEG.to_radians().sin(),
+        cap2: cap * cap,
+        ..StarScratch::default()
+    };
+    let mut fan = Fan::default();
+    let mut region: Vec<u32> = Vec::new();
+    let mut moved: Vec<u32> = Vec::new();
+    for b in RECTANGLE_VERTICES..tri.vertex_count() as u32 {
+        if !tri.kind(b).is_fixed() {
+            continue;
+        }
+        tri.fan_into(b, &mut fan);
+        if fan.closed || fan.triangles.len() != 4 || !straight_open_fan(tri, b, &fan) {
+            continue;
+        }
+        match mend_fan(tri, b, &mut fan, &mut region, floor_sine, &mut scratch) {
+            Some(i2) => moved.push(i2),
+            None => counts.refused += 1,
+        }
+    }
+    counts.moves = moved.len();
+    counts.flips = moved.len();
+    if moved.is_empty() {
+        return Ok((counts, moved));
+    }
+    counts.flips += tri.legalize_around(&moved, "smoothing")?;
+    let changed = moved.len();
+    for j in 0..changed {
+        tri.fan_into(moved[j], &mut fan);
+        for &t in &fan.triangles {
+            moved.extend(tri.triangle(t).v);
+        }
+    }
+    moved.retain(|&v| !tri.kind(v).is_fixed());
+    moved.sort_unstable();
+    moved.dedup();
+    Ok((counts, moved))
+}
+
+/// True when `b`'s open fan lies in its domain, its end sides are
+/// constrained (or the mesh boundary) and its inner sides are not, and its
+/// angles sum to within [`STRAIGHT_TOLERANCE_DEG`] of 180 degrees.
+fn straight_open_fan(tri: &Triangulation, b: u32, fan: &Fan) -> bool {
+    let m = fan.triangles.len();
+    let mut sum = 0.0;
+    for (j, &t) in fan.triangles.iter().enumerate() {
+        if tri.domain(t) == 0 {
+            return false;
+        }
+        let tr = tri.triangle(t);
+        let Some(k) = tr.index_of(b) else {
+            return false;
+        };
+        let [p, a, c] = [tr.v[k], tr.v[(k + 1) % 3], tr.v[(k + 2) % 3]].map(|u| tri.point(u));
+        let (u, w) = (a - p, c - p);
+        sum += u.perp_dot(w).abs().atan2(u.dot(w)).to_degrees();
+        // The side (b, c) is shared with the next triangle of the fan: it
+        // is opposite a, index k + 1.
+        let side = (k + 1) % 3;
+        let cut = tri.edge_flags(t, side) & CONSTRAINED != 0 || tr.n[side] == crate::NO_NEIGHBOR;
+        if (j + 1 < m) == cut {
+            return false;
+        }
+    }
+    (sum - 180.0).abs() <= STRAIGHT_TOLERANCE_DEG
+}
+
+/// [`mend_boundary_fans`] at boundary node `b` with its four-triangle fan:
+/// the flip and the move, kept (returns i2) or undone.
+fn mend_fan(
+    tri: &mut Triangulation,
+    b: u32,
+    fan: &mut Fan,
+    region: &mut Vec<u32>,
+    floor_sine: f64,
+    s: &mut StarScratch,
+) -> Option<u32> {
+    let t = fan.triangles[1];
+    let tr = tri.triangle(t);
+    let k = tr.index_of(b)?;
+    let (i1, i2) = (tr.v[(k + 1) % 3], tr.v[(k + 2) % 3]);
+    let side = (k + 1) % 3;
+    let next = tri.triangle(fan.triangles[2]);
+    let i3 = next.v[(next.index_of(b)? + 2) % 3];
+    if tri.kind(i2).is_fixed() || tri.edge_flags(t, side) & CONSTRAINED != 0 {
+        return None;
+    }
+    let ratio = |tri: &Triangulation, a: u32, c: u32, d: u32| {
+        sine_min_angle_and_radius_ratio(tri.point(a), tri.point(c), tri.point(d)).1
+    };
+    if ratio(tri, b, i1, i3) <= ratio(tri, b, i1, i2).min(ratio(tri, b, i2, i3)) {
+        return None;
+    }
+    // The region: b's fan and i2's star (the flip reuses its two slots).
+    region.clear();
+    region.extend_from_slice(&fan.triangles);
+    tri.fan_into(i2, fan);
+    region.extend_from_slice(&fan.triangles);
+    region.sort_unstable();
+    region.dedup();
+    let measure = |tri: &Triangulation, region: &[u32]| {
+        region
+            .iter()
+            .fold((f64::INFINITY, 0.0), |(worst, sum), &t| {
+                let [a, c, d] = tri.corners(t);
+                let (sine, r) = sine_min_angle_and_radius_ratio(a, c, d);
+                (worst.min(sine), sum + r)
+            })
+    };
+    let (worst0, sum0) = measure(tri, region);
+    let p0 = tri.point(i2);
+    tri.flip(t, side)?;
+    if let Some(p) = best_position(tri, i2, floor_sine, s) {
+        tri.set_position(i2, p);
+        let (worst1, sum1) = measure(tri, region);
+        let legal = tri
+            .find_edge(i1, i3)
+            .is_some_and(|(e, j)| !tri.edge_is_illegal(e, j));
+        if legal && sum1 > sum0 + OPTIMIZE_RATIO_GAIN && worst1 >= worst0.min(floor_sine) {
+            return Some(i2);
+        }
+        tri.set_position(i2, p0);
+    }
+    // Undo: the flip back restores b-i2 (the quadrilateral was convex).
+    let (e, j) = tri.find_edge(i1, i3)?;
+    tri.flip(e, j);
+    None
 }

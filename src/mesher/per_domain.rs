@@ -11,7 +11,7 @@ use crate::interior::{
     InteriorCounts,
 };
 use crate::mesher::{InteriorMethod, Options};
-use crate::smooth::{optimize_angles, smooth, smooth_worst, SmoothCounts};
+use crate::smooth::{mend_boundary_fans, optimize_angles, smooth, smooth_worst, SmoothCounts};
 use crate::spacing::{FieldCursor, SpacingField};
 use crate::triangulation::{Triangulation, VertexKind};
 
@@ -89,10 +89,11 @@ pub(super) fn smoothing(
     )?;
     let (guaranteed, optimized) =
         guarantee_and_optimize(d, &mut cursor, options, seeds, before, curves)?;
+    let (mended, guaranteed) = mend_row(d, &mut cursor, options, curves, guaranteed)?;
     let smoothed = SmoothCounts {
-        moves: first.moves + polished.moves + optimized.moves,
-        refused: first.refused + polished.refused + optimized.refused,
-        flips: first.flips + polished.flips + optimized.flips,
+        moves: first.moves + polished.moves + optimized.moves + mended.moves,
+        refused: first.refused + polished.refused + optimized.refused + mended.refused,
+        flips: first.flips + polished.flips + optimized.flips + mended.flips,
     };
     let exhausted = (cleaned.budget_exhausted && d.tri.vertex_count() >= d.budget)
         || guaranteed.budget_exhausted;
@@ -105,6 +106,42 @@ pub(super) fn smoothing(
             ..InteriorCounts::default()
         },
     ))
+}
+
+/// The boundary row mended (`smooth::mend_boundary_fans`: a straight
+/// boundary node with four triangles gets its middle edge flipped where
+/// that gains), then the max-min optimisation from the changed nodes, the
+/// guarantee again where it moved anything, and the interior spacings.
+/// Returns the mending's and the optimisation's counts together, and the
+/// guarantee's counts (`guaranteed` and this run's).
+fn mend_row(
+    d: &mut DomainTable,
+    cursor: &mut FieldCursor<'_>,
+    options: &Options,
+    curves: &[BSpline],
+    guaranteed: GuaranteeCounts,
+) -> Result<(SmoothCounts, GuaranteeCounts), MeshError> {
+    if options.smoothing_iterations == 0 || options.min_angle == 0.0 {
+        return Ok((SmoothCounts::default(), guaranteed));
+    }
+    let (mended, touched) = mend_boundary_fans(&mut d.tri, options.min_angle)?;
+    if touched.is_empty() {
+        return Ok((mended, guaranteed));
+    }
+    let first_new = d.tri.vertex_count() as u32;
+    let optimized = optimize_angles(&mut d.tri, options.min_angle, touched, first_new)?;
+    let guaranteed = if optimized.moves > 0 {
+        guaranteed.then(guarantee_in(d, cursor, options.min_angle, curves)?)
+    } else {
+        guaranteed
+    };
+    respace_interior(&mut d.tri, cursor);
+    let counts = SmoothCounts {
+        moves: mended.moves + optimized.moves,
+        refused: mended.refused + optimized.refused,
+        flips: mended.flips + optimized.flips,
+    };
+    Ok((counts, guaranteed))
 }
 
 /// The quality method's last steps on `d`: the guarantee at

@@ -1,0 +1,44 @@
+//! The boundary row of the quality method (`smooth::mend_boundary_fans`):
+//! where the first row of interior nodes has one node too many for a
+//! boundary node on a straight stretch, its middle interior edge is flipped
+//! and the node moved off the row when that gains. The floors are psmesh's
+//! own mean radius ratios 2r/R with the mending (without it: disk 0.997116,
+//! nine_domains 0.972868, ratio_nested 0.981621), so a change that loses
+//! the mending's gain fails.
+
+mod common;
+
+use common::{shared_case, verify_mesh_with};
+use psmesh::quality::quality_summary;
+
+/// `spacing_check`: as `interface_splits` does, the node-distance check of
+/// `verify_mesh` is left out on ratio_nested (its guarantee's splits).
+fn mean_ratio_at_least(file: &str, floor: f64, spacing_check: bool) {
+    let geometry = shared_case(file);
+    let mesh = psmesh::generate(&geometry, &psmesh::Options::default())
+        .unwrap_or_else(|e| panic!("{file}: {e}"));
+    verify_mesh_with(&mesh, &geometry, spacing_check).unwrap_or_else(|e| panic!("{e}"));
+    let s = quality_summary(&mesh, 0);
+    let mean = s.mesh.mean_radius_ratio;
+    println!("{file}: mean 2r/R {mean:.6} (floor {floor})");
+    assert!(mean >= floor, "{file}: mean 2r/R {mean} < {floor}");
+    assert!(
+        s.min_angle_away_from_sharp_corners_deg >= 30.0,
+        "{file}: {s}"
+    );
+}
+
+#[test]
+fn disk_mean_radius_ratio_holds_the_mended_row() {
+    mean_ratio_at_least("disk.json", 0.99715, true);
+}
+
+#[test]
+fn nine_domains_mean_radius_ratio_holds_the_mended_row() {
+    mean_ratio_at_least("nine_domains.json", 0.97300, true);
+}
+
+#[test]
+fn ratio_nested_mean_radius_ratio_holds_the_mended_row() {
+    mean_ratio_at_least("ratio_nested.json", 0.98164, false);
+}
