@@ -795,26 +795,30 @@ pub fn optimize_angles(
 /// of 180 lies on a straight stretch, for [`mend_boundary_fans`].
 pub const STRAIGHT_TOLERANCE_DEG: f64 = 30.0;
 
+/// Sweeps of moves after a flip of [`mend_boundary_fans`] (over i2, i1, i3
+/// and i2's star; fewer when a sweep moves nothing).
+const MEND_SWEEPS: usize = 3;
+
 /// The boundary row of the quality method, after its optimisation: a node
 /// on a straight stretch of the boundary is best met by three triangles
 /// (one interior neighbour per 60 degrees). Where the first row of
 /// interior nodes has one too many for it, the node has four, its middle
 /// interior edge b-i2 between neighbours i1, i2, i3; no move of i2 mends
-/// that. This pass flips b-i2 to i1-i3 and moves i2 off the row to the
-/// best position of its new star ([`best_position`]), and keeps the change
-/// only when the triangles of b's fan and i2's star gain summed radius
-/// ratio, their smallest angle stays at least min(before, `floor_deg`), the
-/// new edge i1-i3 is locally Delaunay and the triangle (b, i1, i3) is
-/// better than the worse of the two it replaces; otherwise flip and move
-/// are undone. One visit per boundary node in index order (deterministic),
-/// Delaunay flips around the nodes moved. Returns the counts and the nodes
-/// moved with their neighbours (sorted), for the optimisation to continue
-/// from.
+/// that. This pass flips b-i2 to i1-i3, then moves i2, i1, i3 and the other
+/// free nodes of i2's star to their stars' best positions
+/// ([`best_position`], [`MEND_SWEEPS`] Gauss-Seidel sweeps at most), and
+/// keeps the change only when the triangles of b's fan and of those stars
+/// gain summed radius ratio, their smallest angle stays at least
+/// min(before, `floor_deg`) and the new edge i1-i3 is locally Delaunay;
+/// otherwise flip and moves are undone. One visit per boundary node in
+/// index order (deterministic), Delaunay flips around the nodes moved.
+/// Returns the counts and the nodes moved with their neighbours (sorted),
+/// for the optimisation to continue from.
 ///
 /// ```text
-///   i1   i2   i3          i1---i2---i3        i2 moved off the row:
-///     \   |   /      ->     \       /         its star's best position
-///   b0-\--b--/-b2         b0-\--b--/-b2
+///   i1   i2   i3          i1---i2---i3        then i2 (and its star's
+///     \   |   /      ->     \       /         free nodes) to their best
+///   b0-\--b--/-b2         b0-\--b--/-b2       positions: i2 off the row
 /// ```
 pub fn mend_boundary_fans(
     tri: &mut Triangulation,
@@ -829,8 +833,9 @@ pub fn mend_boundary_fans(
         ..StarScratch::default()
     };
     let mut fan = Fan::default();
-    let mut region: Vec<u32> = Vec::new();
+    let mut work = MendScratch::default();
     let mut moved: Vec<u32> = Vec::new();
+    let mut mended = 0;
     for b in RECTANGLE_VERTICES..tri.vertex_count() as u32 {
         if !tri.kind(b).is_fixed() {
             continue;
@@ -839,13 +844,17 @@ pub fn mend_boundary_fans(
         if fan.closed || fan.triangles.len() != 4 || !straight_open_fan(tri, b, &fan) {
             continue;
         }
-        match mend_fan(tri, b, &mut fan, &mut region, floor_sine, &mut scratch) {
-            Some(i2) => moved.push(i2),
-            None => counts.refused += 1,
+        if mend_fan(tri, b, &mut fan, &mut work, floor_sine, &mut scratch) {
+            mended += 1;
+            moved.extend_from_slice(&work.nodes);
+        } else {
+            counts.refused += 1;
         }
     }
+    moved.sort_unstable();
+    moved.dedup();
     counts.moves = moved.len();
-    counts.flips = moved.len();
+    counts.flips = mended;
     if moved.is_empty() {
         return Ok((counts, moved));
     }
@@ -892,38 +901,58 @@ fn straight_open_fan(tri: &Triangulation, b: u32, fan: &Fan) -> bool {
 }
 
 /// [`mend_boundary_fans`] at boundary node `b` with its four-triangle fan:
-/// the flip and the move, kept (returns i2) or undone.
+/// the flip, then [`MEND_SWEEPS`] sweeps of moves of the free nodes among
+/// i2, i1, i3 and i2's star to their stars' best positions; kept (returns
+/// true, the nodes in `work.nodes`) or undone.
 fn mend_fan(
     tri: &mut Triangulation,
     b: u32,
     fan: &mut Fan,
-    region: &mut Vec<u32>,
+    work: &mut MendScratch,
     floor_sine: f64,
     s: &mut StarScratch,
-) -> Option<u32> {
+) -> bool {
     let t = fan.triangles[1];
     let tr = tri.triangle(t);
-    let k = tr.index_of(b)?;
+    let Some(k) = tr.index_of(b) else {
+        return false;
+    };
     let (i1, i2) = (tr.v[(k + 1) % 3], tr.v[(k + 2) % 3]);
     let side = (k + 1) % 3;
     let next = tri.triangle(fan.triangles[2]);
-    let i3 = next.v[(next.index_of(b)? + 2) % 3];
-    if tri.kind(i2).is_fixed() || tri.edge_flags(t, side) & CONSTRAINED != 0 {
-        return None;
-    }
-    let ratio = |tri: &Triangulation, a: u32, c: u32, d: u32| {
-        sine_min_angle_and_radius_ratio(tri.point(a), tri.point(c), tri.point(d)).1
+    let Some(kn) = next.index_of(b) else {
+        return false;
     };
-    if ratio(tri, b, i1, i3) <= ratio(tri, b, i1, i2).min(ratio(tri, b, i2, i3)) {
-        return None;
+    let i3 = next.v[(kn + 2) % 3];
+    if tri.kind(i2).is_fixed() || tri.edge_flags(t, side) & CONSTRAINED != 0 {
+        return false;
     }
-    // The region: b's fan and i2's star (the flip reuses its two slots).
-    region.clear();
-    region.extend_from_slice(&fan.triangles);
+    // The region: b's fan and the stars of the nodes that may move (the
+    // flip reuses its two slots, a move changes its node's star only).
+    work.nodes.clear();
+    work.nodes.extend(
+        [i2, i1, i3]
+            .into_iter()
+            .filter(|&v| !tri.kind(v).is_fixed()),
+    );
+    work.region.clear();
+    work.region.extend_from_slice(&fan.triangles);
     tri.fan_into(i2, fan);
-    region.extend_from_slice(&fan.triangles);
-    region.sort_unstable();
-    region.dedup();
+    for &t in &fan.triangles {
+        for u in tri.triangle(t).v {
+            if !tri.kind(u).is_fixed() && !work.nodes.contains(&u) {
+                work.nodes.push(u);
+            }
+        }
+    }
+    work.old.clear();
+    for &v in &work.nodes {
+        tri.fan_into(v, fan);
+        work.region.extend_from_slice(&fan.triangles);
+        work.old.push(tri.point(v));
+    }
+    work.region.sort_unstable();
+    work.region.dedup();
     let measure = |tri: &Triangulation, region: &[u32]| {
         region
             .iter()
@@ -933,22 +962,48 @@ fn mend_fan(
                 (worst.min(sine), sum + r)
             })
     };
-    let (worst0, sum0) = measure(tri, region);
-    let p0 = tri.point(i2);
-    tri.flip(t, side)?;
-    if let Some(p) = best_position(tri, i2, floor_sine, s) {
-        tri.set_position(i2, p);
-        let (worst1, sum1) = measure(tri, region);
+    let (worst0, sum0) = measure(tri, &work.region);
+    if tri.flip(t, side).is_none() {
+        return false;
+    }
+    let mut moved = false;
+    for _ in 0..MEND_SWEEPS {
+        let mut any = false;
+        for &v in &work.nodes {
+            if let Some(p) = best_position(tri, v, floor_sine, s) {
+                tri.set_position(v, p);
+                any = true;
+            }
+        }
+        moved |= any;
+        if !any {
+            break;
+        }
+    }
+    if moved {
+        let (worst1, sum1) = measure(tri, &work.region);
         let legal = tri
             .find_edge(i1, i3)
             .is_some_and(|(e, j)| !tri.edge_is_illegal(e, j));
         if legal && sum1 > sum0 + OPTIMIZE_RATIO_GAIN && worst1 >= worst0.min(floor_sine) {
-            return Some(i2);
+            return true;
         }
-        tri.set_position(i2, p0);
+        for (&v, &p) in work.nodes.iter().zip(&work.old) {
+            tri.set_position(v, p);
+        }
     }
     // Undo: the flip back restores b-i2 (the quadrilateral was convex).
-    let (e, j) = tri.find_edge(i1, i3)?;
-    tri.flip(e, j);
-    None
+    if let Some((e, j)) = tri.find_edge(i1, i3) {
+        tri.flip(e, j);
+    }
+    false
+}
+
+/// Scratch of [`mend_fan`]: the nodes that may move, their old positions
+/// and the triangles whose shapes the change is measured on.
+#[derive(Default)]
+struct MendScratch {
+    nodes: Vec<u32>,
+    old: Vec<DVec2>,
+    region: Vec<u32>,
 }

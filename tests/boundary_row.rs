@@ -1,10 +1,10 @@
 //! The boundary row of the quality method (`smooth::mend_boundary_fans`):
 //! where the first row of interior nodes has one node too many for a
 //! boundary node on a straight stretch, its middle interior edge is flipped
-//! and the node moved off the row when that gains. The floors are psmesh's
-//! own mean radius ratios 2r/R with the mending (without it: disk 0.997116,
-//! nine_domains 0.972868, ratio_nested 0.981621), so a change that loses
-//! the mending's gain fails.
+//! and the nodes around moved when that gains. The floors are just below
+//! psmesh's own mean radius ratios 2r/R with the mending (disk 0.997528,
+//! nine_domains 0.973271, ratio_nested 0.981737; without it 0.997116,
+//! 0.972868 and 0.981621), so a change that loses the mending's gain fails.
 
 mod common;
 
@@ -30,15 +30,15 @@ fn mean_ratio_at_least(file: &str, floor: f64, spacing_check: bool) {
 
 #[test]
 fn disk_mean_radius_ratio_holds_the_mended_row() {
-    mean_ratio_at_least("disk.json", 0.99715, true);
+    mean_ratio_at_least("disk.json", 0.99750, true);
 }
 
 #[test]
 fn nine_domains_mean_radius_ratio_holds_the_mended_row() {
-    mean_ratio_at_least("nine_domains.json", 0.97300, true);
+    mean_ratio_at_least("nine_domains.json", 0.97325, true);
 }
 
 #[test]
 fn ratio_nested_mean_radius_ratio_holds_the_mended_row() {
-    mean_ratio_at_least("ratio_nested.json", 0.98164, false);
+    mean_ratio_at_least("ratio_nested.json", 0.98170, false);
 }

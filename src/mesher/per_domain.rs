@@ -89,11 +89,10 @@ pub(super) fn smoothing(
     )?;
     let (guaranteed, optimized) =
         guarantee_and_optimize(d, &mut cursor, options, seeds, before, curves)?;
-    let (mended, guaranteed) = mend_row(d, &mut cursor, options, curves, guaranteed)?;
     let smoothed = SmoothCounts {
-        moves: first.moves + polished.moves + optimized.moves + mended.moves,
-        refused: first.refused + polished.refused + optimized.refused + mended.refused,
-        flips: first.flips + polished.flips + optimized.flips + mended.flips,
+        moves: first.moves + polished.moves + optimized.moves,
+        refused: first.refused + polished.refused + optimized.refused,
+        flips: first.flips + polished.flips + optimized.flips,
     };
     let exhausted = (cleaned.budget_exhausted && d.tri.vertex_count() >= d.budget)
         || guaranteed.budget_exhausted;
@@ -108,45 +107,10 @@ pub(super) fn smoothing(
     ))
 }
 
-/// The boundary row mended (`smooth::mend_boundary_fans`: a straight
-/// boundary node with four triangles gets its middle edge flipped where
-/// that gains), then the max-min optimisation from the changed nodes, the
-/// guarantee again where it moved anything, and the interior spacings.
-/// Returns the mending's and the optimisation's counts together, and the
-/// guarantee's counts (`guaranteed` and this run's).
-fn mend_row(
-    d: &mut DomainTable,
-    cursor: &mut FieldCursor<'_>,
-    options: &Options,
-    curves: &[BSpline],
-    guaranteed: GuaranteeCounts,
-) -> Result<(SmoothCounts, GuaranteeCounts), MeshError> {
-    if options.smoothing_iterations == 0 || options.min_angle == 0.0 {
-        return Ok((SmoothCounts::default(), guaranteed));
-    }
-    let (mended, touched) = mend_boundary_fans(&mut d.tri, options.min_angle)?;
-    if touched.is_empty() {
-        return Ok((mended, guaranteed));
-    }
-    let first_new = d.tri.vertex_count() as u32;
-    let optimized = optimize_angles(&mut d.tri, options.min_angle, touched, first_new)?;
-    let guaranteed = if optimized.moves > 0 {
-        guaranteed.then(guarantee_in(d, cursor, options.min_angle, curves)?)
-    } else {
-        guaranteed
-    };
-    respace_interior(&mut d.tri, cursor);
-    let counts = SmoothCounts {
-        moves: mended.moves + optimized.moves,
-        refused: mended.refused + optimized.refused,
-        flips: mended.flips + optimized.flips,
-    };
-    Ok((counts, guaranteed))
-}
-
 /// The quality method's last steps on `d`: the guarantee at
 /// `options.min_angle`, then the max-min optimisation of the worst stars
-/// (`seeds`, and around every vertex from `first_new` on), the guarantee
+/// (`seeds`, and around every vertex from `first_new` on) and the boundary
+/// row's mending with the optimisation from there (`mend_row`), the guarantee
 /// again where anything moved, and every interior node's spacing from the
 /// field. The optimisation's moves keep every triangle at the bar that
 /// was, but a flip after them can move a bad angle off a sharp corner,
@@ -162,16 +126,44 @@ pub(super) fn guarantee_and_optimize(
     curves: &[BSpline],
 ) -> Result<(GuaranteeCounts, SmoothCounts), MeshError> {
     let mut guaranteed = guarantee_in(d, cursor, options.min_angle, curves)?;
-    let optimized = if options.smoothing_iterations > 0 {
+    let mut optimized = if options.smoothing_iterations > 0 {
         optimize_angles(&mut d.tri, options.min_angle, seeds, first_new)?
     } else {
         SmoothCounts::default()
     };
+    if options.smoothing_iterations > 0 && options.min_angle > 0.0 {
+        optimized = add_counts(optimized, mend_row(&mut d.tri, options.min_angle)?);
+    }
     if optimized.moves > 0 {
         guaranteed = guaranteed.then(guarantee_in(d, cursor, options.min_angle, curves)?);
     }
     respace_interior(&mut d.tri, cursor);
     Ok((guaranteed, optimized))
+}
+
+/// The boundary row mended (`smooth::mend_boundary_fans`: a straight
+/// boundary node with four triangles gets its middle edge flipped where
+/// that gains), then the max-min optimisation from the changed nodes.
+/// Returns both passes' counts together.
+fn mend_row(tri: &mut Triangulation, bar_deg: f64) -> Result<SmoothCounts, MeshError> {
+    let (mended, touched) = mend_boundary_fans(tri, bar_deg)?;
+    if touched.is_empty() {
+        return Ok(mended);
+    }
+    let first_new = tri.vertex_count() as u32;
+    Ok(add_counts(
+        mended,
+        optimize_angles(tri, bar_deg, touched, first_new)?,
+    ))
+}
+
+/// The sum of two smoothing counts.
+fn add_counts(a: SmoothCounts, b: SmoothCounts) -> SmoothCounts {
+    SmoothCounts {
+        moves: a.moves + b.moves,
+        refused: a.refused + b.refused,
+        flips: a.flips + b.flips,
+    }
 }
 
 /// The guarantee refinement (`interior::guarantee`) of the domain's table
