@@ -11,7 +11,7 @@ use crate::interior::{
     InteriorCounts,
 };
 use crate::mesher::{InteriorMethod, Options};
-use crate::smooth::{optimize_angles, smooth, smooth_worst, SmoothCounts};
+use crate::smooth::{mend_boundary_fans, optimize_angles, smooth, smooth_worst, SmoothCounts};
 use crate::spacing::{FieldCursor, SpacingField};
 use crate::triangulation::{Triangulation, VertexKind};
 
@@ -109,7 +109,8 @@ pub(super) fn smoothing(
 
 /// The quality method's last steps on `d`: the guarantee at
 /// `options.min_angle`, then the max-min optimisation of the worst stars
-/// (`seeds`, and around every vertex from `first_new` on), the guarantee
+/// (`seeds`, and around every vertex from `first_new` on) and the boundary
+/// row's mending with the optimisation from there (`mend_row`), the guarantee
 /// again where anything moved, and every interior node's spacing from the
 /// field. The optimisation's moves keep every triangle at the bar that
 /// was, but a flip after them can move a bad angle off a sharp corner,
@@ -125,16 +126,44 @@ pub(super) fn guarantee_and_optimize(
     curves: &[BSpline],
 ) -> Result<(GuaranteeCounts, SmoothCounts), MeshError> {
     let mut guaranteed = guarantee_in(d, cursor, options.min_angle, curves)?;
-    let optimized = if options.smoothing_iterations > 0 {
+    let mut optimized = if options.smoothing_iterations > 0 {
         optimize_angles(&mut d.tri, options.min_angle, seeds, first_new)?
     } else {
         SmoothCounts::default()
     };
+    if options.smoothing_iterations > 0 && options.min_angle > 0.0 {
+        optimized = add_counts(optimized, mend_row(&mut d.tri, options.min_angle)?);
+    }
     if optimized.moves > 0 {
         guaranteed = guaranteed.then(guarantee_in(d, cursor, options.min_angle, curves)?);
     }
     respace_interior(&mut d.tri, cursor);
     Ok((guaranteed, optimized))
+}
+
+/// The boundary row mended (`smooth::mend_boundary_fans`: a straight
+/// boundary node with four triangles gets its middle edge flipped where
+/// that gains), then the max-min optimisation from the changed nodes.
+/// Returns both passes' counts together.
+fn mend_row(tri: &mut Triangulation, bar_deg: f64) -> Result<SmoothCounts, MeshError> {
+    let (mended, touched) = mend_boundary_fans(tri, bar_deg)?;
+    if touched.is_empty() {
+        return Ok(mended);
+    }
+    let first_new = tri.vertex_count() as u32;
+    Ok(add_counts(
+        mended,
+        optimize_angles(tri, bar_deg, touched, first_new)?,
+    ))
+}
+
+/// The sum of two smoothing counts.
+fn add_counts(a: SmoothCounts, b: SmoothCounts) -> SmoothCounts {
+    SmoothCounts {
+        moves: a.moves + b.moves,
+        refused: a.refused + b.refused,
+        flips: a.flips + b.flips,
+    }
 }
 
 /// The guarantee refinement (`interior::guarantee`) of the domain's table
