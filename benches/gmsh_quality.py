@@ -156,10 +156,47 @@ def containing_domain(geom, x, y):
     return best
 
 
-def gmsh_mesh(geom, factor, kernel="geo"):
+class MeshField:
+    """The linear interpolation of a spacing per node over a triangle mesh
+    (psmesh's field, read from its .node file), for Gmsh's size callback:
+    triangles bucketed on a uniform grid; a point outside every triangle
+    takes the nearest node's spacing."""
+
+    def __init__(self, nodes, tris, spacing):
+        self.nodes, self.tris, self.spacing = nodes, tris, spacing
+        self.lo = nodes.min(axis=0)
+        extent = float((nodes.max(axis=0) - self.lo).max()) or 1.0
+        self.n = max(1, int(math.sqrt(len(tris))))
+        self.cell = extent / self.n * (1 + 1e-9)
+        corners = nodes[tris]
+        a = np.floor((corners.min(axis=1) - self.lo) / self.cell).astype(int)
+        b = np.floor((corners.max(axis=1) - self.lo) / self.cell).astype(int)
+        self.cells = {}
+        for t in range(len(tris)):
+            for i in range(a[t, 0], b[t, 0] + 1):
+                for j in range(a[t, 1], b[t, 1] + 1):
+                    self.cells.setdefault((i, j), []).append(t)
+
+    def __call__(self, x, y):
+        key = tuple(np.floor((np.array([x, y]) - self.lo) / self.cell).astype(int))
+        for t in self.cells.get(key, ()):
+            p0, p1, p2 = self.nodes[self.tris[t]]
+            d = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0])
+            l1 = ((x - p0[0]) * (p2[1] - p0[1]) - (y - p0[1]) * (p2[0] - p0[0])) / d
+            l2 = ((p1[0] - p0[0]) * (y - p0[1]) - (p1[1] - p0[1]) * (x - p0[0])) / d
+            if l1 >= -1e-9 and l2 >= -1e-9 and l1 + l2 <= 1 + 1e-9:
+                h = self.spacing[self.tris[t]]
+                return float((1 - l1 - l2) * h[0] + l1 * h[1] + l2 * h[2])
+        k = int(np.argmin(np.hypot(self.nodes[:, 0] - x, self.nodes[:, 1] - y)))
+        return float(self.spacing[k])
+
+
+def gmsh_mesh(geom, factor, kernel="geo", field=None):
     """Mesh `geom` with Gmsh's Frontal-Delaunay, in Gmsh's built-in kernel
     (`geo`) or OpenCASCADE (`occ`); returns the common mesh form (nodes,
-    triangles, domain per triangle, constraint edges, data point nodes)."""
+    triangles, domain per triangle, constraint edges, data point nodes).
+    With `field` (a callable of x, y), Gmsh takes its sizes from it alone
+    (a size callback; no sizes from the points or the boundary)."""
     import gmsh
 
     gmsh.initialize(["-noenv"])
@@ -218,6 +255,10 @@ def gmsh_mesh(geom, factor, kernel="geo"):
         for i, tags in emb_curves.items():
             gmsh.model.mesh.embed(1, [abs(t) for t in tags], 2, surfaces[i][1])
         gmsh.option.setNumber("Mesh.Algorithm", 6)
+        if field is not None:
+            gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
+            gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+            gmsh.model.mesh.setSizeCallback(lambda dim, tag, x, y, z, lc: field(x, y))
         t0 = time.perf_counter()
         gmsh.model.mesh.generate(2)
         seconds = time.perf_counter() - t0
@@ -282,6 +323,7 @@ def psmesh_mesh(binary, case_path, factor, geom):
         n, _, _, _ = (int(v) for v in node_rows[0][:4])
         first = int(node_rows[1][0])
         nodes = np.array([[float(r[1]), float(r[2])] for r in node_rows[1 : 1 + n]])
+        spacing = np.array([float(r[3]) for r in node_rows[1 : 1 + n]])
         ele_rows = read_table(os.path.join(tmp, "mesh.ele"))
         ne, per, attrs = (int(v) for v in ele_rows[0][:3])
         tris = np.array(
@@ -316,6 +358,7 @@ def psmesh_mesh(binary, case_path, factor, geom):
         "segments": segs,
         "data_nodes": data_nodes,
         "seconds": seconds,
+        "spacing": spacing,
     }
 
 
@@ -414,6 +457,14 @@ def main():
     ap.add_argument("--psmesh", default=os.path.join(root, "target", "release", "psmesh"))
     ap.add_argument("--spacing-factor", type=float, default=1.0)
     ap.add_argument("--kernel", choices=["geo", "occ"], default="geo")
+    ap.add_argument(
+        "--sizes",
+        choices=["points", "field"],
+        default="points",
+        help="Gmsh's sizes: from the data points (its default extension), or "
+        "psmesh's spacing field (interpolated over psmesh's mesh of the case, "
+        "from the .node file's spacing per node)",
+    )
     ap.add_argument("--json", help="also write the figures to this file")
     ap.add_argument("cases", nargs="*", default=CASES)
     args = ap.parse_args()
@@ -430,8 +481,14 @@ def main():
         path = os.path.join(args.geometries, case + ".json")
         with open(path) as f:
             geom = json.load(f)
-        g = measure(gmsh_mesh(geom, args.spacing_factor, args.kernel))
-        p = measure(psmesh_mesh(args.psmesh, path, args.spacing_factor, geom))
+        pm = psmesh_mesh(args.psmesh, path, args.spacing_factor, geom)
+        field = (
+            MeshField(pm["nodes"], pm["triangles"], pm["spacing"])
+            if args.sizes == "field"
+            else None
+        )
+        g = measure(gmsh_mesh(geom, args.spacing_factor, args.kernel, field))
+        p = measure(pm)
         rows.append({"case": case, "gmsh": g, "psmesh": p})
         flag = lambda a, b: " " if a >= b else "<"  # noqa: E731
         print(

@@ -1024,7 +1024,7 @@ pub fn mend_boundary_fans(
     if moved.is_empty() {
         return Ok((counts, moved));
     }
-    counts.flips += tri.legalize_around(&moved, "smoothing")?;
+    counts.flips += tri.legalize_around(&moved, "smoothing", None)?;
     let changed = moved.len();
     for j in 0..changed {
         tri.fan_into(moved[j], &mut fan);

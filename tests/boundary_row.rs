@@ -8,16 +8,17 @@
 
 mod common;
 
-use common::{shared_case, verify_mesh_with};
+use common::{shared_case, verify_mesh_by_design};
 use psmesh::quality::quality_summary;
 
-/// `spacing_check`: as `interface_splits` does, the node-distance check of
-/// `verify_mesh` is left out on ratio_nested (its guarantee's splits).
-fn mean_ratio_at_least(file: &str, floor: f64, spacing_check: bool) {
+/// Every invariant holds (on ratio_nested, the node distances its guarantee
+/// made by design, `common::CLOSE_BY_DESIGN`), and the mean 2r/R is at
+/// least `floor`.
+fn mean_ratio_at_least(file: &str, floor: f64) {
     let geometry = shared_case(file);
     let mesh = psmesh::generate(&geometry, &psmesh::Options::default())
         .unwrap_or_else(|e| panic!("{file}: {e}"));
-    verify_mesh_with(&mesh, &geometry, spacing_check).unwrap_or_else(|e| panic!("{e}"));
+    verify_mesh_by_design(&mesh, &geometry, file).unwrap_or_else(|e| panic!("{file}: {e}"));
     let s = quality_summary(&mesh, 0);
     let mean = s.mesh.mean_radius_ratio;
     println!("{file}: mean 2r/R {mean:.6} (floor {floor})");
@@ -30,15 +31,15 @@ fn mean_ratio_at_least(file: &str, floor: f64, spacing_check: bool) {
 
 #[test]
 fn disk_mean_radius_ratio_holds_the_mended_row() {
-    mean_ratio_at_least("disk.json", 0.99750, true);
+    mean_ratio_at_least("disk.json", 0.99750);
 }
 
 #[test]
 fn nine_domains_mean_radius_ratio_holds_the_mended_row() {
-    mean_ratio_at_least("nine_domains.json", 0.97325, true);
+    mean_ratio_at_least("nine_domains.json", 0.97325);
 }
 
 #[test]
 fn ratio_nested_mean_radius_ratio_holds_the_mended_row() {
-    mean_ratio_at_least("ratio_nested.json", 0.98170, false);
+    mean_ratio_at_least("ratio_nested.json", 0.98170);
 }
