@@ -37,7 +37,13 @@ angle over all triangles, the mean radius ratio 2r/R over all triangles, and
 the triangle count.
 
 Usage: python3 benches/gmsh_quality.py [--geometries DIR] [--psmesh BIN]
-       [--spacing-factor F] [--kernel geo|occ] [--json OUT.json] [CASE ...]
+       [--spacing-factor F] [--kernel geo|occ] [--sizes points|field]
+       [--json OUT.json] [CASE ...]
+With --sizes field, Gmsh takes its sizes from psmesh's spacing field (a size
+callback interpolating the spacing per node of psmesh's mesh of the case)
+instead of from the data points: Gmsh's splines take no size from their
+interior data points, so on curved cases the point sizes are not the same
+sizes.
 Build the binary first: cargo build --release --features cli
 """
 
