@@ -206,13 +206,13 @@ const GMSH_FRONTAL_DELAUNAY: [(&str, f64, f64); 8] = [
     ("disk.json", 38.8007, 0.99759),
 ];
 
-/// The cases whose mean 2r/R is not yet at Gmsh's (measured: nine_domains
-/// 0.9727 to 0.9731, within 0.0004 of Gmsh's either way as the field
-/// changes; curved_two_domains 0.9778, with 2971 triangles to Gmsh's 1298:
-/// psmesh's field is finer along the curves; disk 0.9971): for them the
-/// test asserts the smallest angle only.
-const MEAN_RATIO_BELOW_GMSH: [&str; 3] =
-    ["nine_domains.json", "curved_two_domains.json", "disk.json"];
+/// The cases whose mean 2r/R is not yet at Gmsh's (measured:
+/// curved_two_domains 0.9782, with 2971 triangles to Gmsh's 1298: Gmsh's
+/// splines take no size from their interior data points, and with
+/// psmesh's field as its sizes (`gmsh_quality.py --sizes field`) Gmsh gets
+/// 0.9770; disk 0.99753 to Gmsh's 0.99758): for them the test asserts the
+/// smallest angle only.
+const MEAN_RATIO_BELOW_GMSH: [&str; 2] = ["curved_two_domains.json", "disk.json"];
 
 /// psmesh's default method against Gmsh's Frontal-Delaunay on every shared
 /// case: a smallest angle (away from sharp corners) at least Gmsh's, and a
