@@ -368,12 +368,18 @@ fn a_curved_interface_split_by_the_guarantee_keeps_its_nodes_on_the_curve() {
         )
         .unwrap();
         let plain_shared = assert_sides_agree(&plain, &geometry);
-        assert!(shared >= plain_shared, "case {k}: {shared} < {plain_shared}");
+        assert!(
+            shared >= plain_shared,
+            "case {k}: {shared} < {plain_shared}"
+        );
         split += usize::from(shared > plain_shared);
     }
     // Each case split an interface segment when this test was written;
     // fewer than two would leave the curved split untested.
-    assert!(split >= 2, "{split} of 3 cases split their curved interface");
+    assert!(
+        split >= 2,
+        "{split} of 3 cases split their curved interface"
+    );
 }
 
 #[test]

@@ -88,4 +88,3 @@ pub fn nested_stars(k: usize, curved: bool) -> Geometry {
     g.name = format!("nested stars {k}");
     g
 }
-
