@@ -36,6 +36,17 @@ pub struct SmoothCounts {
     pub flips: usize,
 }
 
+impl SmoothCounts {
+    /// The counts of this run and `other` together.
+    pub fn plus(self, other: SmoothCounts) -> SmoothCounts {
+        SmoothCounts {
+            moves: self.moves + other.moves,
+            refused: self.refused + other.refused,
+            flips: self.flips + other.flips,
+        }
+    }
+}
+
 /// Passes over the triangles that undo moves which broke a triangle; each
 /// pass undoes at least one move, and practice needs two or three.
 const MAX_UNDO_PASSES: usize = 64;
@@ -189,10 +200,10 @@ fn star_shape(
         let (ab, ca) = (a - p, p - b);
         let pb = -ca;
         let (left, right) = (ab.x * pb.y, ab.y * pb.x);
-        let det = left - right; // ab.perp_dot(pb)
-                                // Counter-clockwise for certain when the determinant clears the
-                                // rounding bound of its own evaluation (Shewchuk's A bound, a cyclic
-                                // turn of orient2d's); else the exact test decides.
+        // ab.perp_dot(pb): counter-clockwise for certain when it clears
+        // the rounding bound of its own evaluation (Shewchuk's A bound, a
+        // cyclic turn of orient2d's); else the exact test decides.
+        let det = left - right;
         if det <= ORIENT_BOUND * (left.abs() + right.abs())
             && orient2d(p, a, b) != Orientation::CounterClockwise
         {

@@ -89,11 +89,7 @@ pub(super) fn smoothing(
     )?;
     let (guaranteed, optimized) =
         guarantee_and_optimize(d, &mut cursor, options, seeds, before, curves)?;
-    let smoothed = SmoothCounts {
-        moves: first.moves + polished.moves + optimized.moves,
-        refused: first.refused + polished.refused + optimized.refused,
-        flips: first.flips + polished.flips + optimized.flips,
-    };
+    let smoothed = first.plus(polished).plus(optimized);
     let exhausted = (cleaned.budget_exhausted && d.tri.vertex_count() >= d.budget)
         || guaranteed.budget_exhausted;
     Ok((
@@ -132,7 +128,7 @@ pub(super) fn guarantee_and_optimize(
         SmoothCounts::default()
     };
     if options.smoothing_iterations > 0 && options.min_angle > 0.0 {
-        optimized = add_counts(optimized, mend_row(&mut d.tri, options.min_angle)?);
+        optimized = optimized.plus(mend_row(&mut d.tri, options.min_angle)?);
     }
     if optimized.moves > 0 {
         guaranteed = guaranteed.then(guarantee_in(d, cursor, options.min_angle, curves)?);
@@ -151,19 +147,7 @@ fn mend_row(tri: &mut Triangulation, bar_deg: f64) -> Result<SmoothCounts, MeshE
         return Ok(mended);
     }
     let first_new = tri.vertex_count() as u32;
-    Ok(add_counts(
-        mended,
-        optimize_angles(tri, bar_deg, touched, first_new)?,
-    ))
-}
-
-/// The sum of two smoothing counts.
-fn add_counts(a: SmoothCounts, b: SmoothCounts) -> SmoothCounts {
-    SmoothCounts {
-        moves: a.moves + b.moves,
-        refused: a.refused + b.refused,
-        flips: a.flips + b.flips,
-    }
+    Ok(mended.plus(optimize_angles(tri, bar_deg, touched, first_new)?))
 }
 
 /// The guarantee refinement (`interior::guarantee`) of the domain's table

@@ -231,7 +231,7 @@ impl Triangulation {
                 }
             }
         }
-        self.settle(&mut stack, stage)
+        self.settle(&mut stack, stage, None)
     }
 
     /// [`Triangulation::legalize`] for a Delaunay table in which only the
@@ -253,11 +253,7 @@ impl Triangulation {
             }
         }
         self.drop_repeated_sides(&mut stack);
-        self.lawson(&mut stack, Focus::All, touched)
-            .map_err(|flips| MeshError::LimitReached {
-                stage,
-                detail: format!("Delaunay flips did not settle after {flips} flips"),
-            })
+        self.settle(&mut stack, stage, touched)
     }
 
     /// Keeps, of the entries of a Lawson stack that name one side (from
@@ -298,8 +294,9 @@ impl Triangulation {
         &mut self,
         stack: &mut Vec<(u32, u8)>,
         stage: &'static str,
+        touched: Option<&mut Vec<u32>>,
     ) -> Result<usize, MeshError> {
-        self.lawson(stack, Focus::All, None)
+        self.lawson(stack, Focus::All, touched)
             .map_err(|flips| MeshError::LimitReached {
                 stage,
                 detail: format!("Delaunay flips did not settle after {flips} flips"),
