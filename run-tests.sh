@@ -27,6 +27,14 @@ cd "$(dirname "${BASH_SOURCE[0]}")"
 
 have() { command -v "$1" >/dev/null 2>&1; }
 
+# The shared geometry cases the tests mesh live beside the checkout, in
+# ../shared/geometries (the team's shared folder); without them most tests
+# would fail on a missing file, so stop and say so.
+if [ ! -f ../shared/geometries/square.json ]; then
+  echo "run-tests: ../shared/geometries (the shared geometry cases) not found beside this checkout ($(pwd)); clone psmesh next to the shared folder" >&2
+  exit 1
+fi
+
 missing=()
 { have cc && have gcc; } || missing+=(gcc)
 have g++ || missing+=(g++)
