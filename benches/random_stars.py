@@ -15,8 +15,9 @@ spacing.  Every build meshes every geometry with the default options
 (`psmesh mesh FILE --json`); the script prints, per build, the average of
 the meshes' mean 2r/R and smallest angle, the lowest smallest angle, the
 total triangle count and the summed meshing time, and, for two builds, the
-average and the spread of the per-geometry difference of the mean 2r/R and
-on how many geometries the second build is higher.  A geometry that any
+average and the spread of the per-geometry difference of the mean 2r/R, on
+how many geometries the second build is higher and lower, and the largest
+fall.  A geometry that any
 build fails to mesh is left out of the figures and counted.
 
 It asserts nothing; the times are those of one run each, so compare the
@@ -112,7 +113,8 @@ def main():
         d = [results[second][i][0] - results[first][i][0] for i in both]
         print(
             f"mean 2r/R, second minus first: {statistics.mean(d):+.2e} on average, "
-            f"spread {statistics.pstdev(d):.2e}, higher on {sum(x > 0 for x in d)} of {len(d)}"
+            f"spread {statistics.pstdev(d):.2e}, higher on {sum(x > 0 for x in d)}, "
+            f"lower on {sum(x < 0 for x in d)} of {len(d)} (lowest {min(d):+.2e})"
         )
 
 

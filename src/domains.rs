@@ -441,7 +441,8 @@ pub fn join(
             ..
         } = part;
         for (t, tr) in triangles.iter().enumerate() {
-            let corners = tr.v.map(|v| node_of_local[v as usize]);
+            let corners =
+                tr.v.map(|v| node_of_local.get(v as usize).copied().unwrap_or(NO_VERTEX));
             if !tr.is_alive() || tags[t] == 0 || corners.contains(&NO_VERTEX) {
                 return Err(MeshError::Internal {
                     stage: "output",

@@ -18,7 +18,9 @@
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation};
 use crate::shape::sine_min_angle_and_radius_ratio;
-use crate::triangulation::{Fan, Triangulation, CONSTRAINED, RECTANGLE_VERTICES};
+use crate::triangulation::{
+    Fan, NewTriangle, Triangulation, VertexKind, CONSTRAINED, RECTANGLE_VERTICES,
+};
 use glam::DVec2;
 
 /// A smoothing move may not bring two nodes closer than this times the
@@ -34,6 +36,8 @@ pub struct SmoothCounts {
     pub refused: usize,
     /// Edge flips.
     pub flips: usize,
+    /// Nodes inserted (the boundary row's, [`grow_short_rows`]).
+    pub inserted: usize,
 }
 
 impl SmoothCounts {
@@ -43,6 +47,7 @@ impl SmoothCounts {
             moves: self.moves + other.moves,
             refused: self.refused + other.refused,
             flips: self.flips + other.flips,
+            inserted: self.inserted + other.inserted,
         }
     }
 }
@@ -1176,6 +1181,269 @@ fn mend_fan(
     false
 }
 
+/// Sweeps of moves after an insertion of [`grow_short_rows`].
+const GROW_SWEEPS: usize = 3;
+
+/// The boundary row's other defect, after [`mend_boundary_fans`]'s: a
+/// boundary node b on a straight stretch with two triangles, its one
+/// interior neighbour i about 90 degrees from either boundary edge, where
+/// the first row of interior nodes has one node too few (no move of i
+/// mends it: b needs a third triangle). This pass inserts a node n in the
+/// triangle of the longer of b's two boundary edges, (b, c, i), at
+/// 0.1 b + 0.45 c + 0.45 i (inside it, off the circumcentre on c-i, away
+/// from b), then moves n, i, the free nodes of i's ring and of the
+/// insertion's cavity to their stars' best positions ([`best_position`],
+/// [`GROW_SWEEPS`] Gauss-Seidel sweeps at most), and keeps the change only
+/// when the summed 2r/R of the triangles there rises by more than one per
+/// triangle added (so that the mesh's mean 2r/R, at most 1, rises) and
+/// their smallest angle stays at least min(before, `floor_deg`);
+/// otherwise the moves are undone and the cavity's triangles restored in
+/// place of n's fan. One visit per boundary node in index order
+/// (deterministic), no node past `max_nodes`; Delaunay flips around the
+/// nodes moved. Returns the counts (with the nodes inserted) and the nodes
+/// moved with their neighbours (sorted), for the optimisation to continue
+/// from.
+///
+/// ```text
+///        i                  i     n          n: inserted, then i and n
+///      /   \               /  \ /  \         (and their neighbours) to
+///   b0------b------c     b0----b-----c       their best positions
+/// ```
+pub fn grow_short_rows(
+    tri: &mut Triangulation,
+    floor_deg: f64,
+    max_nodes: usize,
+) -> Result<(SmoothCounts, Vec<u32>), MeshError> {
+    let mut counts = SmoothCounts::default();
+    let floor_sine = floor_deg.to_radians().sin();
+    let cap = OPTIMIZE_CAP_DEG.to_radians().sin();
+    let mut scratch = StarScratch {
+        below_sine: OPTIMIZE_BELOW_DEG.to_radians().sin(),
+        cap2: cap * cap,
+        ..StarScratch::default()
+    };
+    let mut fan = Fan::default();
+    let mut work = GrowScratch::default();
+    let mut moved: Vec<u32> = Vec::new();
+    let mut grown = 0;
+    let mut undone = false;
+    let boundary_nodes = tri.vertex_count() as u32;
+    for b in RECTANGLE_VERTICES..boundary_nodes {
+        if !tri.kind(b).is_fixed() {
+            continue;
+        }
+        tri.fan_into(b, &mut fan);
+        if fan.closed || fan.triangles.len() != 2 || !straight_open_fan(tri, b, &fan) {
+            continue;
+        }
+        if tri.vertex_count() >= max_nodes {
+            break;
+        }
+        // The triangle of the longer boundary edge first, then the other.
+        let mut kept = false;
+        for longer in [true, false] {
+            tri.fan_into(b, &mut fan);
+            match grow_row(
+                tri,
+                b,
+                longer,
+                &mut fan,
+                &mut work,
+                floor_sine,
+                &mut scratch,
+            ) {
+                Grown::Kept => {
+                    kept = true;
+                    break;
+                }
+                Grown::Undone => undone = true,
+                Grown::NotTried => {}
+            }
+        }
+        if kept {
+            grown += 1;
+            moved.extend_from_slice(&work.nodes);
+        } else {
+            counts.refused += 1;
+        }
+    }
+    if undone {
+        // An undone insertion leaves the two slots its fan had more than
+        // the cavity dead; the stages after this one expect none.
+        tri.fill_free_slots();
+    }
+    moved.sort_unstable();
+    moved.dedup();
+    counts.moves = moved.len();
+    counts.inserted = grown;
+    if moved.is_empty() {
+        return Ok((counts, moved));
+    }
+    counts.flips = tri.legalize_around(&moved, "smoothing", None)?;
+    let changed = moved.len();
+    for j in 0..changed {
+        tri.fan_into(moved[j], &mut fan);
+        for &t in &fan.triangles {
+            moved.extend(tri.triangle(t).v);
+        }
+    }
+    moved.retain(|&v| !tri.kind(v).is_fixed());
+    moved.sort_unstable();
+    moved.dedup();
+    Ok((counts, moved))
+}
+
+/// [`grow_short_rows`] at boundary node `b` with its two-triangle fan:
+/// the insertion, the moves, and the change kept (the nodes in
+/// `work.nodes`, the new one first) or undone.
+fn grow_row(
+    tri: &mut Triangulation,
+    b: u32,
+    longer: bool,
+    fan: &mut Fan,
+    work: &mut GrowScratch,
+    floor_sine: f64,
+    s: &mut StarScratch,
+) -> Grown {
+    // The fan runs counter-clockwise: (b, a, i) then (b, i, c), a and c on
+    // the boundary, i the one interior neighbour.
+    let corners_from_b = |tri: &Triangulation, t: u32| {
+        let tr = tri.triangle(t);
+        tr.index_of(b)
+            .map(|k| (tr.v[(k + 1) % 3], tr.v[(k + 2) % 3]))
+    };
+    let (Some((a, i)), Some((i2, c))) = (
+        corners_from_b(tri, fan.triangles[0]),
+        corners_from_b(tri, fan.triangles[1]),
+    ) else {
+        return Grown::NotTried;
+    };
+    if i != i2 || tri.kind(i).is_fixed() {
+        return Grown::NotTried;
+    }
+    let pb = tri.point(b);
+    let a_longer = pb.distance_squared(tri.point(a)) > pb.distance_squared(tri.point(c));
+    let (t, far) = if a_longer == longer {
+        (fan.triangles[0], a)
+    } else {
+        (fan.triangles[1], c)
+    };
+    let p = 0.1 * pb + 0.45 * tri.point(far) + 0.45 * tri.point(i);
+    let spacing = tri.spacing(i);
+    if !p.is_finite() || !tri.prepare_cavity(p, t) || tri.cavity_splits_constrained() {
+        return Grown::NotTried;
+    }
+    let limit = MIN_DISTANCE_FACTOR * spacing;
+    if tri.cavity_vertices().any(|u| {
+        p.distance_squared(tri.point(u)) < (limit.min(MIN_DISTANCE_FACTOR * tri.spacing(u))).powi(2)
+    }) {
+        return Grown::NotTried;
+    }
+    // The nodes that may move: i, the free nodes of its ring and of the
+    // cavity; the region: the cavity and their stars, before and after.
+    work.cavity.clear();
+    work.cavity
+        .extend(tri.cavity_triangles().iter().map(|&t| NewTriangle {
+            v: tri.triangle(t).v,
+            domain: tri.domain(t),
+        }));
+    let cavity: Vec<u32> = tri.cavity_triangles().to_vec();
+    work.nodes.clear();
+    work.nodes.push(i);
+    let mut ring = Vec::new();
+    if !tri.ring_into(i, &mut ring) {
+        return Grown::NotTried;
+    }
+    for u in ring
+        .into_iter()
+        .chain(tri.cavity_vertices().collect::<Vec<_>>())
+    {
+        if !tri.kind(u).is_fixed() && !work.nodes.contains(&u) {
+            work.nodes.push(u);
+        }
+    }
+    work.old.clear();
+    work.region.clear();
+    work.region.extend_from_slice(&cavity);
+    for &v in &work.nodes {
+        tri.fan_into(v, fan);
+        work.region.extend_from_slice(&fan.triangles);
+        work.old.push(tri.point(v));
+    }
+    work.region.sort_unstable();
+    work.region.dedup();
+    let (worst0, sum0) = region_shapes(tri, &work.region);
+    let before = work.region.len();
+    let n = tri.push_vertex(p, spacing, VertexKind::Interior);
+    tri.commit_cavity(n);
+    let mut moved = false;
+    for _ in 0..GROW_SWEEPS {
+        let mut any = false;
+        for &v in std::iter::once(&n).chain(work.nodes.iter()) {
+            if let Some(q) = best_position(tri, v, floor_sine, s) {
+                tri.set_position(v, q);
+                any = true;
+            }
+        }
+        moved |= any;
+        if !any {
+            break;
+        }
+    }
+    work.region.clear();
+    for &v in std::iter::once(&n).chain(work.nodes.iter()) {
+        tri.fan_into(v, fan);
+        work.region.extend_from_slice(&fan.triangles);
+    }
+    work.region.sort_unstable();
+    work.region.dedup();
+    let (worst1, sum1) = region_shapes(tri, &work.region);
+    let added = work.region.len() as f64 - before as f64;
+    if moved && sum1 > sum0 + added + OPTIMIZE_RATIO_GAIN && worst1 >= worst0.min(floor_sine) {
+        work.nodes.insert(0, n);
+        return Grown::Kept;
+    }
+    for (&v, &q) in work.nodes.iter().zip(&work.old) {
+        tri.set_position(v, q);
+    }
+    tri.fan_into(n, fan);
+    tri.replace_region(&fan.triangles, &work.cavity, &[]);
+    let popped = tri.pop_vertex(n);
+    debug_assert!(popped, "the inserted node is the last and unused");
+    Grown::Undone
+}
+
+/// What [`grow_row`] did.
+enum Grown {
+    /// The node inserted and the moves kept.
+    Kept,
+    /// Inserted and moved, then undone.
+    Undone,
+    /// Nothing changed (no room for the node, or not such a fan).
+    NotTried,
+}
+
+/// The smallest sine of an angle and the summed 2r/R of triangles `region`.
+fn region_shapes(tri: &Triangulation, region: &[u32]) -> (f64, f64) {
+    region
+        .iter()
+        .fold((f64::INFINITY, 0.0), |(worst, sum), &t| {
+            let [a, c, d] = tri.corners(t);
+            let (sine, r) = sine_min_angle_and_radius_ratio(a, c, d);
+            (worst.min(sine), sum + r)
+        })
+}
+
+/// Scratch of [`grow_row`]: the nodes that may move, their old positions,
+/// the region measured, and the cavity's triangles (to restore).
+#[derive(Default)]
+struct GrowScratch {
+    nodes: Vec<u32>,
+    old: Vec<DVec2>,
+    region: Vec<u32>,
+    cavity: Vec<NewTriangle>,
+}
+
 /// Scratch of [`mend_fan`]: the nodes that may move, their old positions
 /// and the triangles whose shapes the change is measured on.
 #[derive(Default)]
@@ -1183,4 +1451,174 @@ struct MendScratch {
     nodes: Vec<u32>,
     old: Vec<DVec2>,
     region: Vec<u32>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::triangulation::VertexKind;
+
+    /// A strip [0, 6] x [0, h] of domain 1, its ring constrained, boundary
+    /// nodes 1 apart along the bottom and the top and at the sides' thirds,
+    /// and interior nodes at `rows` ((y, xs): the nodes (x, y)).
+    fn strip(h: f64, rows: &[(f64, Vec<f64>)]) -> Triangulation {
+        let mut tri = Triangulation::with_bounds(DVec2::new(-1.0, -1.0), DVec2::new(7.0, h + 1.0));
+        let mut ring = Vec::new();
+        for x in 0..=6 {
+            ring.push(DVec2::new(x as f64, 0.0));
+        }
+        ring.push(DVec2::new(6.0, h / 3.0));
+        ring.push(DVec2::new(6.0, 2.0 * h / 3.0));
+        for x in (0..=6).rev() {
+            ring.push(DVec2::new(x as f64, h));
+        }
+        ring.push(DVec2::new(0.0, 2.0 * h / 3.0));
+        ring.push(DVec2::new(0.0, h / 3.0));
+        let ids: Vec<u32> = ring
+            .iter()
+            .map(|&p| tri.push_vertex(p, 1.0, VertexKind::Boundary))
+            .collect();
+        for &v in &ids {
+            tri.insert_vertex(v).unwrap();
+        }
+        for (y, xs) in rows {
+            for &x in xs {
+                let v = tri.push_vertex(DVec2::new(x, *y), 1.0, VertexKind::Interior);
+                tri.insert_vertex(v).unwrap();
+            }
+        }
+        for k in 0..ids.len() {
+            let (t, i) = tri.find_edge(ids[k], ids[(k + 1) % ids.len()]).unwrap();
+            tri.set_edge_flags(t, i, CONSTRAINED);
+            if let Some((u, j)) = tri.find_edge(ids[(k + 1) % ids.len()], ids[k]) {
+                tri.set_edge_flags(u, j, CONSTRAINED);
+            }
+        }
+        let inside: Vec<u32> = tri
+            .live_triangles()
+            .filter(|&t| {
+                let [a, b, c] = tri.corners(t);
+                let m = (a + b + c) / 3.0;
+                m.x > 0.0 && m.x < 6.0 && m.y > 0.0 && m.y < h
+            })
+            .collect();
+        for t in inside {
+            tri.set_domain(t, 1);
+        }
+        let outside: Vec<u32> = tri
+            .live_triangles()
+            .filter(|&t| tri.domain(t) == 0)
+            .collect();
+        tri.delete_triangles(&outside);
+        tri.compact();
+        tri
+    }
+
+    /// A triangle's corners from the lowest, its domain and its side flags.
+    type Record = ([u32; 3], i32, [u8; 3]);
+
+    /// The domain's triangles, each as its corners from the lowest, with
+    /// its domain and side flags in that order; sorted (the table's state
+    /// whatever the slots).
+    fn snapshot(tri: &Triangulation) -> (Vec<DVec2>, Vec<Record>) {
+        let points = (0..tri.vertex_count() as u32)
+            .map(|v| tri.point(v))
+            .collect();
+        let mut triangles: Vec<Record> = tri
+            .live_triangles()
+            .map(|t| {
+                let v = tri.triangle(t).v;
+                let k = (0..3).min_by_key(|&k| v[k]).unwrap();
+                let at = |j: usize| (k + j) % 3;
+                (
+                    [v[at(0)], v[at(1)], v[at(2)]],
+                    tri.domain(t),
+                    [0, 1, 2].map(|j| tri.edge_flags(t, at(j))),
+                )
+            })
+            .collect();
+        triangles.sort_unstable_by_key(|x| (x.0, x.1));
+        (points, triangles)
+    }
+
+    /// (smallest sine of an angle, summed 2r/R, count) of the domain's triangles.
+    fn shapes(tri: &Triangulation) -> (f64, f64, usize) {
+        let live: Vec<u32> = tri.live_triangles().collect();
+        for &t in &live {
+            let [a, b, c] = tri.corners(t);
+            assert_eq!(orient2d(a, b, c), Orientation::CounterClockwise);
+        }
+        let (worst, sum) = region_shapes(tri, &live);
+        (worst, sum, live.len())
+    }
+
+    fn two_triangle_fan(tri: &Triangulation, b: u32) -> usize {
+        let mut fan = Fan::default();
+        tri.fan_into(b, &mut fan);
+        assert!(!fan.closed);
+        fan.triangles.len()
+    }
+
+    /// The node at (3, 0) of the strip: its interior row, at 0.866, has a
+    /// gap of 1.5 above it.
+    const B: u32 = RECTANGLE_VERTICES + 3;
+    const GAP: [f64; 5] = [0.5, 1.5, 3.0, 4.5, 5.5];
+
+    #[test]
+    fn a_row_with_a_node_too_few_gets_one_and_the_mean_radius_ratio_rises() {
+        // Three rows of triangles: the row with the gap, then full ones.
+        let rows = [
+            (0.866, GAP.to_vec()),
+            (1.732, vec![1.0, 2.0, 3.0, 4.0, 5.0]),
+            (2.598, vec![0.5, 1.5, 2.5, 3.5, 4.5, 5.5]),
+        ];
+        let mut tri = strip(3.464, &rows);
+        assert_eq!(two_triangle_fan(&tri, B), 2);
+        let (worst0, sum0, n0) = shapes(&tri);
+        let vertices = tri.vertex_count();
+        let (counts, touched) = grow_short_rows(&mut tri, 30.0, usize::MAX).unwrap();
+        tri.verify_mesh().unwrap();
+        assert_eq!(counts.inserted, 1, "{counts:?}");
+        assert_eq!(tri.vertex_count(), vertices + 1);
+        assert_eq!(tri.kind(vertices as u32), VertexKind::Interior);
+        assert!(touched.contains(&(vertices as u32)));
+        assert_eq!(two_triangle_fan(&tri, B), 3);
+        let (worst1, sum1, n1) = shapes(&tri);
+        assert_eq!(n1, n0 + 2);
+        assert!(
+            sum1 / n1 as f64 > sum0 / n0 as f64,
+            "{sum0}/{n0} -> {sum1}/{n1}"
+        );
+        assert!(worst1 >= worst0.min(0.5), "{worst0} -> {worst1}");
+    }
+
+    #[test]
+    fn an_insertion_that_does_not_gain_is_undone_exactly() {
+        // One row of triangles each side of the row with the gap: a node
+        // added there gains 1.64 of summed 2r/R for two more triangles.
+        let mut tri = strip(1.732, &[(0.866, GAP.to_vec())]);
+        assert_eq!(two_triangle_fan(&tri, B), 2);
+        let before = snapshot(&tri);
+        let (counts, touched) = grow_short_rows(&mut tri, 30.0, usize::MAX).unwrap();
+        tri.verify_mesh().unwrap();
+        assert_eq!(counts.inserted, 0, "{counts:?}");
+        assert!(counts.refused >= 1, "{counts:?}");
+        assert!(touched.is_empty());
+        assert_eq!(snapshot(&tri), before);
+    }
+
+    #[test]
+    fn no_node_is_added_past_the_budget() {
+        let rows = [
+            (0.866, GAP.to_vec()),
+            (1.732, vec![1.0, 2.0, 3.0, 4.0, 5.0]),
+            (2.598, vec![0.5, 1.5, 2.5, 3.5, 4.5, 5.5]),
+        ];
+        let mut tri = strip(3.464, &rows);
+        let before = snapshot(&tri);
+        let room = tri.vertex_count();
+        let (counts, _) = grow_short_rows(&mut tri, 30.0, room).unwrap();
+        assert_eq!(counts.inserted, 0);
+        assert_eq!(snapshot(&tri), before);
+    }
 }

@@ -1,10 +1,13 @@
-//! The boundary row of the quality method (`smooth::mend_boundary_fans`):
-//! where the first row of interior nodes has one node too many for a
-//! boundary node on a straight stretch, its middle interior edge is flipped
-//! and the nodes around moved when that gains. The floors are just below
-//! psmesh's own mean radius ratios 2r/R with the mending (disk 0.997528,
-//! nine_domains 0.973271, ratio_nested 0.981737; without it 0.997116,
-//! 0.972868 and 0.981621), so a change that loses the mending's gain fails.
+//! The boundary row of the quality method, where the first row of interior
+//! nodes has one node too many or too few for a boundary node on a
+//! straight stretch: `smooth::grow_short_rows` inserts a node beside a
+//! boundary node with two triangles, `smooth::mend_boundary_fans` flips the
+//! middle edge of one with four, and the nodes around move; each change is
+//! kept only where it gains. The floors are just below psmesh's own mean
+//! radius ratios 2r/R with both (disk 0.997788, nine_domains 0.973381,
+//! ratio_nested 0.981750; with the mending alone 0.997528, 0.973271 and
+//! 0.981737; with neither 0.997116, 0.972868 and 0.981621), so a change
+//! that loses the disk's gain from either fails.
 
 mod common;
 
@@ -31,12 +34,12 @@ fn mean_ratio_at_least(file: &str, floor: f64) {
 
 #[test]
 fn disk_mean_radius_ratio_holds_the_mended_row() {
-    mean_ratio_at_least("disk.json", 0.99750);
+    mean_ratio_at_least("disk.json", 0.99775);
 }
 
 #[test]
 fn nine_domains_mean_radius_ratio_holds_the_mended_row() {
-    mean_ratio_at_least("nine_domains.json", 0.97325);
+    mean_ratio_at_least("nine_domains.json", 0.97335);
 }
 
 #[test]

@@ -210,9 +210,8 @@ const GMSH_FRONTAL_DELAUNAY: [(&str, f64, f64); 8] = [
 /// curved_two_domains 0.9782, with 2971 triangles to Gmsh's 1298: Gmsh's
 /// splines take no size from their interior data points, and with
 /// psmesh's field as its sizes (`gmsh_quality.py --sizes field`) Gmsh gets
-/// 0.9770; disk 0.99753 to Gmsh's 0.99758): for them the test asserts the
-/// smallest angle only.
-const MEAN_RATIO_BELOW_GMSH: [&str; 2] = ["curved_two_domains.json", "disk.json"];
+/// 0.9770): for them the test asserts the smallest angle only.
+const MEAN_RATIO_BELOW_GMSH: [&str; 1] = ["curved_two_domains.json"];
 
 /// psmesh's default method against Gmsh's Frontal-Delaunay on every shared
 /// case: a smallest angle (away from sharp corners) at least Gmsh's, and a

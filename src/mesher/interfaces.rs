@@ -235,8 +235,9 @@ fn decide(
 
 /// A later guarantee round of `d` after its interface splits (its
 /// vertices from `first_new` on): as in the first round, the guarantee,
-/// the max-min optimisation around the new points, the guarantee again
-/// where anything moved, and the interior nodes' spacings.
+/// the max-min optimisation around the new points, the boundary row, the
+/// guarantee again where anything moved, and the interior nodes' spacings.
+/// The nodes the boundary row adds count as inserted.
 fn round(
     d: &mut DomainTable,
     first_new: u32,
@@ -245,7 +246,7 @@ fn round(
     curves: &[BSpline],
 ) -> Result<GuaranteeCounts, MeshError> {
     let mut cursor = FieldCursor::new(field);
-    let (counts, _) = super::per_domain::guarantee_and_optimize(
+    let (mut counts, smoothed) = super::per_domain::guarantee_and_optimize(
         d,
         &mut cursor,
         options,
@@ -253,5 +254,7 @@ fn round(
         first_new,
         curves,
     )?;
+    // The boundary row's nodes count with the guarantee's.
+    counts.inserted += smoothed.inserted;
     Ok(counts)
 }

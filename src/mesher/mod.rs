@@ -231,7 +231,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         report.smoothing_moves += s.moves;
         report.smoothing_refused += s.refused;
         report.flips += s.flips;
-        report.interior_points += cleaned.inserted;
+        report.interior_points += cleaned.inserted + s.inserted;
         report.budget_exhausted |= cleaned.budget_exhausted;
     }
     report.times.smoothing = lap(&mut clock);

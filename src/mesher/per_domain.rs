@@ -11,7 +11,9 @@ use crate::interior::{
     InteriorCounts,
 };
 use crate::mesher::{InteriorMethod, Options};
-use crate::smooth::{mend_boundary_fans, optimize_angles, smooth, smooth_worst, SmoothCounts};
+use crate::smooth::{
+    grow_short_rows, mend_boundary_fans, optimize_angles, smooth, smooth_worst, SmoothCounts,
+};
 use crate::spacing::{FieldCursor, SpacingField};
 use crate::triangulation::{Triangulation, VertexKind};
 
@@ -128,7 +130,8 @@ pub(super) fn guarantee_and_optimize(
         SmoothCounts::default()
     };
     if options.smoothing_iterations > 0 && options.min_angle > 0.0 {
-        optimized = optimized.plus(mend_row(&mut d.tri, options.min_angle)?);
+        optimized = optimized.plus(mend_row(&mut d.tri, options.min_angle, d.budget)?);
+        d.renumber_appended();
     }
     if optimized.moves > 0 {
         guaranteed = guaranteed.then(guarantee_in(d, cursor, options.min_angle, curves)?);
@@ -137,17 +140,28 @@ pub(super) fn guarantee_and_optimize(
     Ok((guaranteed, optimized))
 }
 
-/// The boundary row mended (`smooth::mend_boundary_fans`: a straight
-/// boundary node with four triangles gets its middle edge flipped where
-/// that gains), then the max-min optimisation from the changed nodes.
-/// Returns both passes' counts together.
-fn mend_row(tri: &mut Triangulation, bar_deg: f64) -> Result<SmoothCounts, MeshError> {
-    let (mended, touched) = mend_boundary_fans(tri, bar_deg)?;
-    if touched.is_empty() {
-        return Ok(mended);
-    }
+/// The boundary row mended: a straight boundary node with two triangles
+/// gets a node inserted beside it (`smooth::grow_short_rows`, at most up
+/// to `max_nodes` vertices), one with four its middle edge flipped
+/// (`smooth::mend_boundary_fans`), each where that gains; then the
+/// max-min optimisation from the changed nodes and around the new ones.
+/// Returns the passes' counts together.
+fn mend_row(
+    tri: &mut Triangulation,
+    bar_deg: f64,
+    max_nodes: usize,
+) -> Result<SmoothCounts, MeshError> {
     let first_new = tri.vertex_count() as u32;
-    Ok(mended.plus(optimize_angles(tri, bar_deg, touched, first_new)?))
+    let (grown, mut touched) = grow_short_rows(tri, bar_deg, max_nodes)?;
+    let (mended, more) = mend_boundary_fans(tri, bar_deg)?;
+    touched.extend(more);
+    touched.sort_unstable();
+    touched.dedup();
+    let counts = grown.plus(mended);
+    if touched.is_empty() {
+        return Ok(counts);
+    }
+    Ok(counts.plus(optimize_angles(tri, bar_deg, touched, first_new)?))
 }
 
 /// The guarantee refinement (`interior::guarantee`) of the domain's table

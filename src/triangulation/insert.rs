@@ -312,6 +312,12 @@ impl Triangulation {
         !self.scratch.split_ends.is_empty()
     }
 
+    /// The triangles of the cavity last prepared (before a commit: the
+    /// triangles the new point's fan replaces).
+    pub(crate) fn cavity_triangles(&self) -> &[u32] {
+        &self.scratch.cavity
+    }
+
     /// The boundary edges (a, b) of the cavity last prepared, with their
     /// flags: each becomes the triangle (p, a, b) on commit.
     pub(crate) fn cavity_edges(&self) -> impl Iterator<Item = (u32, u32, u8)> + '_ {

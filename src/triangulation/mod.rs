@@ -241,6 +241,20 @@ impl Triangulation {
         (self.points.len() - 1) as u32
     }
 
+    /// Takes back the last vertex pushed, `v`, which no triangle uses any
+    /// more; false (and nothing changed) when `v` is not the last vertex
+    /// or a triangle still names it.
+    pub(crate) fn pop_vertex(&mut self, v: u32) -> bool {
+        if v as usize + 1 != self.points.len() || self.vertex_triangle[v as usize] != NO_NEIGHBOR {
+            return false;
+        }
+        self.points.pop();
+        self.spacing.pop();
+        self.kind.pop();
+        self.vertex_triangle.pop();
+        true
+    }
+
     /// Reserves room for `extra_vertices` more vertices and about twice as many triangles.
     pub fn reserve(&mut self, extra_vertices: usize) {
         self.points.reserve(extra_vertices);
@@ -468,6 +482,83 @@ impl Triangulation {
         }
         self.last = if w > 0 { 0 } else { NO_NEIGHBOR };
         self.repair_vertex_triangles();
+    }
+
+    /// Moves the last live triangles into the free slots and drops the dead
+    /// slots at the end, so that none is dead: the triangles of
+    /// [`Triangulation::compact`] in another order, in time proportional to
+    /// the free slots (where `compact` reads the whole table). The lowest
+    /// free slot takes the last live triangle, and so on. No vertex may name
+    /// a dead slot as its triangle (a vertex whose triangles all went names
+    /// none, as `replace_region` leaves it).
+    pub(crate) fn fill_free_slots(&mut self) {
+        let mut holes = std::mem::take(&mut self.free);
+        holes.sort_unstable();
+        holes.dedup();
+        let mut next = 0usize;
+        loop {
+            while self.triangles.last().is_some_and(|t| !t.is_alive()) {
+                self.pop_slot();
+            }
+            let Some(&hole) = holes.get(next) else {
+                break;
+            };
+            next += 1;
+            let from = self.triangles.len().wrapping_sub(1);
+            if hole as usize >= from || self.triangles[hole as usize].is_alive() {
+                continue; // gone with the end, or the last slot itself
+            }
+            self.move_slot(from as u32, hole);
+            self.pop_slot();
+        }
+        if self.last as usize >= self.triangles.len() {
+            self.last = if self.triangles.is_empty() {
+                NO_NEIGHBOR
+            } else {
+                0
+            };
+        }
+    }
+
+    /// Triangle `from` moved into the dead slot `to`: its record, flags,
+    /// domain and mark, its neighbours' links and its corners' triangle.
+    fn move_slot(&mut self, from: u32, to: u32) {
+        let (f, t) = (from as usize, to as usize);
+        let tr = self.triangles[f];
+        self.triangles[t] = tr;
+        self.flags[t] = self.flags[f];
+        self.domain[t] = self.domain[f];
+        if f < self.mark.len() && t < self.mark.len() {
+            self.mark[t] = self.mark[f];
+        }
+        for nb in tr.n {
+            if nb != NO_NEIGHBOR {
+                for link in self.triangles[nb as usize].n.iter_mut() {
+                    if *link == from {
+                        *link = to;
+                    }
+                }
+            }
+        }
+        for v in tr.v {
+            if self.vertex_triangle[v as usize] == from {
+                self.vertex_triangle[v as usize] = to;
+            }
+        }
+        if self.last == from {
+            self.last = to;
+        }
+    }
+
+    /// Drops the last slot (dead, or moved away by `move_slot`).
+    fn pop_slot(&mut self) {
+        self.triangles.pop();
+        self.flags.pop();
+        self.domain.pop();
+        let len = self.triangles.len();
+        if self.mark.len() > len {
+            self.mark.truncate(len);
+        }
     }
 
     /// Takes the table apart array by array, so that the output can be built

@@ -150,6 +150,53 @@ fn flips_and_legalize_restore_delaunay() {
 }
 
 #[test]
+fn filling_free_slots_keeps_the_triangles_and_their_links() {
+    let mut tr = random_triangulation(200, 9);
+    let live: Vec<u32> = tr.live_triangles().collect();
+    let mut kept = Vec::new();
+    for &t in &live {
+        let tri = tr.triangles[t as usize];
+        if tri.v.iter().any(|&v| v < RECTANGLE_VERTICES) {
+            for k in 0..3 {
+                let nb = tri.n[k];
+                tr.relink(nb, t, NO_NEIGHBOR);
+            }
+            tr.kill_triangle(t);
+        } else {
+            let mut v = tri.v;
+            let k = (0..3).min_by_key(|&k| v[k]).unwrap();
+            v.rotate_left(k);
+            kept.push(v);
+        }
+    }
+    assert!(kept.len() < live.len());
+    // No vertex names a dead slot (the corners none).
+    tr.repair_vertex_triangles();
+    tr.fill_free_slots();
+    tr.verify_topology().unwrap();
+    assert!(tr.triangles.iter().all(|t| t.is_alive()));
+    assert!(tr.free.is_empty());
+    let mut now: Vec<[u32; 3]> = tr
+        .triangles
+        .iter()
+        .map(|tri| {
+            let mut v = tri.v;
+            let k = (0..3).min_by_key(|&k| v[k]).unwrap();
+            v.rotate_left(k);
+            v
+        })
+        .collect();
+    kept.sort_unstable();
+    now.sort_unstable();
+    assert_eq!(now, kept);
+    for v in RECTANGLE_VERTICES..tr.vertex_count() as u32 {
+        let t = tr.vertex_triangle[v as usize];
+        assert!(t != NO_NEIGHBOR && tr.triangles[t as usize].v.contains(&v));
+    }
+    assert!((tr.last as usize) < tr.triangles.len());
+}
+
+#[test]
 fn compact_keeps_topology() {
     let mut tr = random_triangulation(200, 9);
     let live: Vec<u32> = tr.live_triangles().collect();
