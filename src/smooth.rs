@@ -671,6 +671,19 @@ struct StarScratch {
     ratio_gain: f64,
 }
 
+impl StarScratch {
+    /// The scratch of [`optimize_angles`]' thresholds (those of the
+    /// boundary row's passes too).
+    fn for_optimisation() -> Self {
+        let cap = OPTIMIZE_CAP_DEG.to_radians().sin();
+        StarScratch {
+            below_sine: OPTIMIZE_BELOW_DEG.to_radians().sin(),
+            cap2: cap * cap,
+            ..StarScratch::default()
+        }
+    }
+}
+
 /// The best position found for free node `v`, by the objective of
 /// [`star_objective`]: the star's smallest angle (max-min) up to
 /// [`OPTIMIZE_CAP_DEG`], then the star's summed radius ratio; `None` when
@@ -911,12 +924,7 @@ pub fn optimize_angles(
         }
     }
     let floor_sine = floor_deg.to_radians().sin();
-    let cap = OPTIMIZE_CAP_DEG.to_radians().sin();
-    let mut scratch = StarScratch {
-        below_sine: OPTIMIZE_BELOW_DEG.to_radians().sin(),
-        cap2: cap * cap,
-        ..StarScratch::default()
-    };
+    let mut scratch = StarScratch::for_optimisation();
     let mut moved_round: Vec<u32> = Vec::new();
     let mut next = vec![false; n];
     // `judged[v]`: v's last search found nothing and its star (ring, its
@@ -1008,12 +1016,7 @@ pub fn mend_boundary_fans(
 ) -> Result<(SmoothCounts, Vec<u32>), MeshError> {
     let mut counts = SmoothCounts::default();
     let floor_sine = floor_deg.to_radians().sin();
-    let cap = OPTIMIZE_CAP_DEG.to_radians().sin();
-    let mut scratch = StarScratch {
-        below_sine: OPTIMIZE_BELOW_DEG.to_radians().sin(),
-        cap2: cap * cap,
-        ..StarScratch::default()
-    };
+    let mut scratch = StarScratch::for_optimisation();
     let mut fan = Fan::default();
     let mut work = MendScratch::default();
     let mut moved: Vec<u32> = Vec::new();
@@ -1036,14 +1039,27 @@ pub fn mend_boundary_fans(
     moved.sort_unstable();
     moved.dedup();
     counts.moves = moved.len();
-    counts.flips = mended;
+    let (flips, touched) = settle_row(tri, moved, &mut fan)?;
+    counts.flips = mended + flips;
+    Ok((counts, touched))
+}
+
+/// The nodes a boundary-row pass moved (sorted, no repeats): Delaunay
+/// flips around them, then they and the nodes of their triangles, the
+/// free ones, sorted: where the optimisation continues. Returns the flips
+/// and those nodes (none when none moved).
+fn settle_row(
+    tri: &mut Triangulation,
+    mut moved: Vec<u32>,
+    fan: &mut Fan,
+) -> Result<(usize, Vec<u32>), MeshError> {
     if moved.is_empty() {
-        return Ok((counts, moved));
+        return Ok((0, moved));
     }
-    counts.flips += tri.legalize_around(&moved, "smoothing", None)?;
+    let flips = tri.legalize_around(&moved, "smoothing", None)?;
     let changed = moved.len();
     for j in 0..changed {
-        tri.fan_into(moved[j], &mut fan);
+        tri.fan_into(moved[j], fan);
         for &t in &fan.triangles {
             moved.extend(tri.triangle(t).v);
         }
@@ -1051,7 +1067,7 @@ pub fn mend_boundary_fans(
     moved.retain(|&v| !tri.kind(v).is_fixed());
     moved.sort_unstable();
     moved.dedup();
-    Ok((counts, moved))
+    Ok((flips, moved))
 }
 
 /// True when `b`'s open fan lies in its domain, its end sides are
@@ -1135,16 +1151,7 @@ fn mend_fan(
     }
     work.region.sort_unstable();
     work.region.dedup();
-    let measure = |tri: &Triangulation, region: &[u32]| {
-        region
-            .iter()
-            .fold((f64::INFINITY, 0.0), |(worst, sum), &t| {
-                let [a, c, d] = tri.corners(t);
-                let (sine, r) = sine_min_angle_and_radius_ratio(a, c, d);
-                (worst.min(sine), sum + r)
-            })
-    };
-    let (worst0, sum0) = measure(tri, &work.region);
+    let (worst0, sum0) = region_shapes(tri, &work.region);
     if tri.flip(t, side).is_none() {
         return false;
     }
@@ -1163,7 +1170,7 @@ fn mend_fan(
         }
     }
     if moved {
-        let (worst1, sum1) = measure(tri, &work.region);
+        let (worst1, sum1) = region_shapes(tri, &work.region);
         let legal = tri
             .find_edge(i1, i3)
             .is_some_and(|(e, j)| !tri.edge_is_illegal(e, j));
@@ -1216,12 +1223,7 @@ pub fn grow_short_rows(
 ) -> Result<(SmoothCounts, Vec<u32>), MeshError> {
     let mut counts = SmoothCounts::default();
     let floor_sine = floor_deg.to_radians().sin();
-    let cap = OPTIMIZE_CAP_DEG.to_radians().sin();
-    let mut scratch = StarScratch {
-        below_sine: OPTIMIZE_BELOW_DEG.to_radians().sin(),
-        cap2: cap * cap,
-        ..StarScratch::default()
-    };
+    let mut scratch = StarScratch::for_optimisation();
     let mut fan = Fan::default();
     let mut work = GrowScratch::default();
     let mut moved: Vec<u32> = Vec::new();
@@ -1276,21 +1278,9 @@ pub fn grow_short_rows(
     moved.dedup();
     counts.moves = moved.len();
     counts.inserted = grown;
-    if moved.is_empty() {
-        return Ok((counts, moved));
-    }
-    counts.flips = tri.legalize_around(&moved, "smoothing", None)?;
-    let changed = moved.len();
-    for j in 0..changed {
-        tri.fan_into(moved[j], &mut fan);
-        for &t in &fan.triangles {
-            moved.extend(tri.triangle(t).v);
-        }
-    }
-    moved.retain(|&v| !tri.kind(v).is_fixed());
-    moved.sort_unstable();
-    moved.dedup();
-    Ok((counts, moved))
+    let (flips, touched) = settle_row(tri, moved, &mut fan)?;
+    counts.flips = flips;
+    Ok((counts, touched))
 }
 
 /// [`grow_short_rows`] at boundary node `b` with its two-triangle fan:

@@ -206,6 +206,22 @@ const GMSH_FRONTAL_DELAUNAY: [(&str, f64, f64); 8] = [
     ("disk.json", 38.8007, 0.99759),
 ];
 
+/// Gmsh's mean 2r/R on the same cases with psmesh's spacing field as its
+/// sizes (`benches/gmsh_quality.py --sizes field`: a size callback that
+/// interpolates the spacing of psmesh's nodes over psmesh's mesh), each
+/// rounded up: the comparison at the same sizes where Gmsh's splines would
+/// otherwise take none from their interior data points.
+const GMSH_WITH_PSMESH_FIELD: [(&str, f64); 8] = [
+    ("square.json", 0.98902),
+    ("concave_slots.json", 0.97708),
+    ("flange.json", 0.98147),
+    ("nine_domains.json", 0.97178),
+    ("aquifer_utm.json", 0.97977),
+    ("nested_three.json", 0.98202),
+    ("curved_two_domains.json", 0.97697),
+    ("disk.json", 0.99770),
+];
+
 /// The cases whose mean 2r/R is not yet at Gmsh's (measured:
 /// curved_two_domains 0.9782, with 2971 triangles to Gmsh's 1298: Gmsh's
 /// splines take no size from their interior data points, and with
@@ -214,9 +230,10 @@ const GMSH_FRONTAL_DELAUNAY: [(&str, f64, f64); 8] = [
 const MEAN_RATIO_BELOW_GMSH: [&str; 1] = ["curved_two_domains.json"];
 
 /// psmesh's default method against Gmsh's Frontal-Delaunay on every shared
-/// case: a smallest angle (away from sharp corners) at least Gmsh's, and a
-/// mean radius ratio at least Gmsh's except on the cases of
-/// [`MEAN_RATIO_BELOW_GMSH`].
+/// case: a smallest angle (away from sharp corners) at least Gmsh's, a
+/// mean radius ratio at least Gmsh's with the point sizes except on the
+/// cases of [`MEAN_RATIO_BELOW_GMSH`], and at least Gmsh's with psmesh's
+/// field as the sizes on every case ([`GMSH_WITH_PSMESH_FIELD`]).
 #[test]
 fn at_least_gmsh_frontal_delaunay() {
     let options = psmesh::Options::default();
@@ -237,6 +254,16 @@ fn at_least_gmsh_frontal_delaunay() {
         }
         if !MEAN_RATIO_BELOW_GMSH.contains(&file) && ratio < gmsh_ratio {
             below.push(format!("{file}: mean 2r/R {ratio} < {gmsh_ratio}"));
+        }
+        let (_, field_ratio) = GMSH_WITH_PSMESH_FIELD
+            .iter()
+            .find(|(f, _)| *f == file)
+            .copied()
+            .unwrap_or_else(|| panic!("{file}: no figure with field sizes"));
+        if ratio < field_ratio {
+            below.push(format!(
+                "{file}: mean 2r/R {ratio} < {field_ratio} (Gmsh with psmesh's field)"
+            ));
         }
     }
     assert!(below.is_empty(), "{below:#?}");

@@ -149,9 +149,18 @@ fn flips_and_legalize_restore_delaunay() {
     assert_delaunay(&tr);
 }
 
-#[test]
-fn filling_free_slots_keeps_the_triangles_and_their_links() {
-    let mut tr = random_triangulation(200, 9);
+/// The corners `v` from the lowest vertex (the same triangle whatever
+/// corner its record starts at).
+fn from_lowest(mut v: [u32; 3]) -> [u32; 3] {
+    let k = (0..3).min_by_key(|&k| v[k]).unwrap();
+    v.rotate_left(k);
+    v
+}
+
+/// Deletes the triangles that touch the rectangle corners (their
+/// neighbours relinked to the outside); returns the corners, from the
+/// lowest, of the triangles left.
+fn delete_corner_triangles(tr: &mut Triangulation) -> Vec<[u32; 3]> {
     let live: Vec<u32> = tr.live_triangles().collect();
     let mut kept = Vec::new();
     for &t in &live {
@@ -163,29 +172,24 @@ fn filling_free_slots_keeps_the_triangles_and_their_links() {
             }
             tr.kill_triangle(t);
         } else {
-            let mut v = tri.v;
-            let k = (0..3).min_by_key(|&k| v[k]).unwrap();
-            v.rotate_left(k);
-            kept.push(v);
+            kept.push(from_lowest(tri.v));
         }
     }
     assert!(kept.len() < live.len());
+    kept
+}
+
+#[test]
+fn filling_free_slots_keeps_the_triangles_and_their_links() {
+    let mut tr = random_triangulation(200, 9);
+    let mut kept = delete_corner_triangles(&mut tr);
     // No vertex names a dead slot (the corners none).
     tr.repair_vertex_triangles();
     tr.fill_free_slots();
     tr.verify_topology().unwrap();
     assert!(tr.triangles.iter().all(|t| t.is_alive()));
     assert!(tr.free.is_empty());
-    let mut now: Vec<[u32; 3]> = tr
-        .triangles
-        .iter()
-        .map(|tri| {
-            let mut v = tri.v;
-            let k = (0..3).min_by_key(|&k| v[k]).unwrap();
-            v.rotate_left(k);
-            v
-        })
-        .collect();
+    let mut now: Vec<[u32; 3]> = tr.triangles.iter().map(|tri| from_lowest(tri.v)).collect();
     kept.sort_unstable();
     now.sort_unstable();
     assert_eq!(now, kept);
@@ -199,18 +203,7 @@ fn filling_free_slots_keeps_the_triangles_and_their_links() {
 #[test]
 fn compact_keeps_topology() {
     let mut tr = random_triangulation(200, 9);
-    let live: Vec<u32> = tr.live_triangles().collect();
-    // delete triangles touching the rectangle corners
-    for &t in &live {
-        let tri = tr.triangles[t as usize];
-        if tri.v.iter().any(|&v| v < RECTANGLE_VERTICES) {
-            for k in 0..3 {
-                let nb = tri.n[k];
-                tr.relink(nb, t, NO_NEIGHBOR);
-            }
-            tr.kill_triangle(t);
-        }
-    }
+    delete_corner_triangles(&mut tr);
     tr.compact();
     tr.verify_topology().unwrap();
     assert!(tr.triangles.iter().all(|t| t.is_alive()));
