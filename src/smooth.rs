@@ -1244,7 +1244,6 @@ pub fn grow_short_rows(
         // The triangle of the longer boundary edge first, then the other.
         let mut kept = false;
         for longer in [true, false] {
-            tri.fan_into(b, &mut fan);
             match grow_row(
                 tri,
                 b,
@@ -1258,7 +1257,12 @@ pub fn grow_short_rows(
                     kept = true;
                     break;
                 }
-                Grown::Undone => undone = true,
+                Grown::Undone => {
+                    // The undo put b's fan in other slots (and `fan` served
+                    // as scratch): read it again for the other triangle.
+                    undone = true;
+                    tri.fan_into(b, &mut fan);
+                }
                 Grown::NotTried => {}
             }
         }
@@ -1337,24 +1341,19 @@ fn grow_row(
             v: tri.triangle(t).v,
             domain: tri.domain(t),
         }));
-    let cavity: Vec<u32> = tri.cavity_triangles().to_vec();
     work.nodes.clear();
     work.nodes.push(i);
-    let mut ring = Vec::new();
-    if !tri.ring_into(i, &mut ring) {
+    if !tri.ring_into(i, &mut work.ring) {
         return Grown::NotTried;
     }
-    for u in ring
-        .into_iter()
-        .chain(tri.cavity_vertices().collect::<Vec<_>>())
-    {
+    for u in work.ring.iter().copied().chain(tri.cavity_vertices()) {
         if !tri.kind(u).is_fixed() && !work.nodes.contains(&u) {
             work.nodes.push(u);
         }
     }
     work.old.clear();
     work.region.clear();
-    work.region.extend_from_slice(&cavity);
+    work.region.extend_from_slice(tri.cavity_triangles());
     for &v in &work.nodes {
         tri.fan_into(v, fan);
         work.region.extend_from_slice(&fan.triangles);
@@ -1425,10 +1424,11 @@ fn region_shapes(tri: &Triangulation, region: &[u32]) -> (f64, f64) {
 }
 
 /// Scratch of [`grow_row`]: the nodes that may move, their old positions,
-/// the region measured, and the cavity's triangles (to restore).
+/// the region measured, the cavity's triangles (to restore) and a ring.
 #[derive(Default)]
 struct GrowScratch {
     nodes: Vec<u32>,
+    ring: Vec<u32>,
     old: Vec<DVec2>,
     region: Vec<u32>,
     cavity: Vec<NewTriangle>,
