@@ -349,13 +349,22 @@ fn curved_interface_has_the_same_nodes_and_edges_on_both_sides() {
 /// Nested random stars whose curved interface carries a spacing jump of
 /// 1e3, in cases where the quality guarantee's interface passes split an
 /// interface segment: the split node is the B-spline's point, not the
-/// chord's midpoint, and both domains have it.
+/// chord's midpoint, and both domains have it. The bar is 32 degrees: at
+/// the default 30 the frontal stage's triangles along these interfaces
+/// need no split (none of the first 600 cases splits one).
 #[test]
 fn a_curved_interface_split_by_the_guarantee_keeps_its_nodes_on_the_curve() {
     let mut split = 0;
-    for k in [23, 151, 379] {
+    for k in [11, 23, 39] {
         let geometry = common::nested::nested_stars(k, true);
-        let mesh = mesh_default(&geometry);
+        let mesh = psmesh::generate(
+            &geometry,
+            &Options {
+                min_angle: 32.0,
+                ..Options::default()
+            },
+        )
+        .unwrap_or_else(|e| panic!("case {k}: {e}"));
         verify_mesh_with(&mesh, &geometry, false).unwrap_or_else(|e| panic!("case {k}: {e}"));
         assert_nodes_on_curves(&mesh, &geometry, 1e-12);
         let shared = assert_sides_agree(&mesh, &geometry);

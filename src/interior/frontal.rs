@@ -35,7 +35,7 @@
 
 use super::InteriorCounts;
 use crate::error::MeshError;
-use crate::predicates::{orient2d, Orientation};
+use crate::predicates::{orient2d, Orientation, GRID_BITS};
 use crate::shape::min_angle_deg;
 use crate::spacing::FieldCursor;
 use crate::triangulation::{CavityEdgeView, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR};
@@ -109,8 +109,18 @@ pub(crate) fn creates_sliver(tri: &Triangulation, p: DVec2, limit_deg: f64) -> b
 /// A new point is declined when a triangle it would make has a height below
 /// this times its spacing: such a nearly flat triangle could tip over when
 /// the mesh moves to the user's frame. (A height test, not an angle test:
-/// the long thin triangles of the first cavities are fine.)
-pub const MIN_HEIGHT_FACTOR: f64 = 0.01;
+/// the long thin triangles of the first cavities are fine.) No larger: a
+/// fine boundary faced by a far node makes a fan of thin triangles, and the
+/// cavity of a point placed next to that boundary reaches along it for
+/// tens of spacings; its triangles' heights over the longest side fall to
+/// about one over that reach, and at 1/100 the points along a fine wall
+/// were declined there, leaving the thin triangles in place (a quarter of
+/// the triangles the field asks for, and slivers for the guarantee).
+pub const MIN_HEIGHT_FACTOR: f64 = 1e-4;
+
+/// ... and below this in the local frame's units, whatever the spacing:
+/// 2^12 cells of its grid ([`GRID_BITS`]).
+const MIN_HEIGHT_LOCAL: f64 = 1.0 / (1u64 << (GRID_BITS - 12)) as f64;
 
 /// True when the triangle (p, a, b) has a height below `min_height`.
 fn is_flat(p: DVec2, a: DVec2, b: DVec2, min_height: f64) -> bool {
@@ -478,7 +488,7 @@ pub fn insert_frontal(
         // STRIP_FACTOR x its spacing (a strip to mesh wall to wall); tested
         // edge by edge as the cavity grows, the directions from the near
         // constrained edges seen so far kept (a few suffice).
-        let min_height = MIN_HEIGHT_FACTOR * spacing;
+        let min_height = (MIN_HEIGHT_FACTOR * spacing).max(MIN_HEIGHT_LOCAL);
         let strip = STRIP_FACTOR * spacing;
         let mut walls = [DVec2::ZERO; 4];
         let mut wall_count = 0usize;

@@ -509,7 +509,7 @@ fn apply_caller(
             let s = caller(m)?;
             sampled.insert(key, s);
         }
-        let mut candidates: Vec<(DVec2, f64, f64, u32)> = Vec::new();
+        let mut candidates: Vec<(DVec2, f64, f64, u32, [u32; 3])> = Vec::new();
         for t in tri.live_triangles() {
             if tri.domain(t) == 0 {
                 continue;
@@ -540,16 +540,23 @@ fn apply_caller(
             {
                 continue;
             }
-            candidates.push((m, target, geometry, t));
+            candidates.push((m, target, geometry, t, tri.triangle(t).v));
         }
         if candidates.is_empty() || added >= max_samples {
             break;
         }
-        candidates.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
+        insertion_order(tri, &mut candidates, |c| c.0);
         candidates.truncate(max_samples - added);
-        for (m, target, geometry, t) in candidates {
-            let Some(v) =
-                insert_background_point(tri, ties, m, target, t, " for the caller's field")?
+        for (m, target, geometry, t, corners) in candidates {
+            let Some(v) = insert_background_point(
+                tri,
+                ties,
+                m,
+                target,
+                t,
+                corners,
+                " for the caller's field",
+            )?
             else {
                 continue;
             };
@@ -600,6 +607,43 @@ fn morton(p: DVec2, lo: DVec2, hi: DVec2) -> u64 {
     spread(q.x as u64) | (spread(q.y as u64) << 1)
 }
 
+/// Puts a round's points in their order of insertion, a function of their
+/// coordinates alone: a biased randomised order (levels of a hash of the
+/// coordinates' bits, each level about half the size of the one after it,
+/// and the points of a level along a Morton curve). The table after the
+/// round is the same in any order (the constrained Delaunay triangulation
+/// of its points, its ties broken after the round); the order sets the
+/// work. Along a coordinate sweep, a fine boundary faced by a far coarse
+/// node (a fan of thin triangles) is split one thin triangle after the
+/// other, each insertion making the fan anew, so the work grows with the
+/// square of the fan; in a randomised order the expected work per point
+/// is about the logarithm of it, and the Morton order keeps the walks
+/// short within a level.
+fn insertion_order<T>(tri: &Triangulation, points: &mut [T], at: impl Fn(&T) -> DVec2) {
+    let (lo, hi) = bounding_box(tri);
+    let level = |p: DVec2| {
+        let mut z = p.x.to_bits() ^ p.y.to_bits().rotate_left(32);
+        // splitmix64's finaliser.
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        z.trailing_zeros().min(MAX_INSERTION_LEVEL)
+    };
+    points.sort_by_cached_key(|c| {
+        let p = at(c);
+        (
+            std::cmp::Reverse(level(p)),
+            morton(p, lo, hi),
+            p.x.to_bits(),
+            p.y.to_bits(),
+        )
+    });
+}
+
+/// Levels of [`insertion_order`] (the top one holds about 2^-24 of the
+/// points).
+const MAX_INSERTION_LEVEL: u32 = 24;
+
 /// Refines the background in rounds: every triangle larger than the
 /// graded spacing allows (see [`REFINE_SIZE_OVER_GRADED`]) gets its
 /// centroid, with the spacing min(linear, the corners' cones), and the
@@ -635,7 +679,7 @@ fn refine_rounds(
     // when last tested keeps that test's outcome.
     let mut tested: Vec<([u32; 3], Option<RefinementPoint>)> = Vec::new();
     for _ in 0..MAX_ROUNDS {
-        let mut candidates: Vec<(DVec2, f64, u32)> = Vec::new();
+        let mut candidates: Vec<(DVec2, f64, u32, [u32; 3])> = Vec::new();
         tested.resize(tri.triangle_slots(), ([NO_NEIGHBOR; 3], None));
         for t in tri.live_triangles() {
             if tri.domain(t) == 0 {
@@ -647,16 +691,16 @@ fn refine_rounds(
                 *entry = (corners, refinement_point(tri, corners, gradation));
             }
             if let Some((m, cone)) = entry.1 {
-                candidates.push((m, cone, t));
+                candidates.push((m, cone, t, corners));
             }
         }
         if candidates.is_empty() || *added >= max_new {
             break;
         }
-        candidates.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
+        insertion_order(tri, &mut candidates, |c| c.0);
         candidates.truncate(max_new - *added);
-        for (m, h, t) in candidates {
-            if insert_background_point(tri, ties, m, h, t, "")?.is_none() {
+        for (m, h, t, corners) in candidates {
+            if insert_background_point(tri, ties, m, h, t, corners, "")?.is_none() {
                 continue;
             }
             *added += 1;
@@ -822,10 +866,23 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
             [a.min(b).min(c), a.max(b).max(c)]
         })
         .collect();
-    let magnitudes = boxes
+    let magnitudes: Vec<f64> = boxes
         .iter()
         .map(|[lo, hi]| lo.abs().max(hi.abs()).max_element())
         .collect();
+    let largest_magnitude = magnitudes.iter().copied().fold(0.0, f64::max);
+    let mut boundary_sides = vec![0u8; field.points.len()];
+    for (t, corners) in field.triangles.iter().enumerate() {
+        for i in 0..3 {
+            if field.neighbors[t][i] == NONE {
+                for v in [corners[(i + 1) % 3], corners[(i + 2) % 3]] {
+                    let count = &mut boundary_sides[v as usize];
+                    *count = count.saturating_add(1);
+                }
+            }
+        }
+    }
+    let pinched: Vec<bool> = boundary_sides.iter().map(|&c| c > 2).collect();
     if field.triangles.is_empty() || !(lo.is_finite() && hi.is_finite()) {
         return StartGrid {
             lo: DVec2::ZERO,
@@ -836,6 +893,8 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
             items: Vec::new(),
             boxes,
             magnitudes,
+            largest_magnitude,
+            pinched,
         };
     }
     let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
@@ -854,6 +913,8 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
         items: Vec::new(),
         boxes,
         magnitudes,
+        largest_magnitude,
+        pinched,
     };
     // The cells a triangle meets, row by row: its x extent within each
     // row's band (vertices inside the band, edges crossing its lines), so
@@ -922,7 +983,8 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
 
 /// Inserts the background point `m` with spacing `h`, found from triangle
 /// `hint` (it lies there unless an earlier point of the round changed it:
-/// the walk starts there); `None` when it is not finite, on a vertex, or
+/// the walk starts there, or next to the first of `corners`, its
+/// corners when it was chosen, when it is gone); `None` when it is not finite, on a vertex, or
 /// outside every domain. `what` completes the error's message.
 fn insert_background_point(
     tri: &mut Triangulation,
@@ -930,15 +992,25 @@ fn insert_background_point(
     m: DVec2,
     h: f64,
     hint: u32,
+    corners: [u32; 3],
     what: &str,
 ) -> Result<Option<u32>, MeshError> {
     if !m.is_finite() {
         return Ok(None);
     }
-    let location = if tri.triangle(hint).is_alive() {
-        tri.locate_from(m, hint)
+    // From the triangle the point was chosen in, or, when an earlier point
+    // of the round took it (its slot may hold another triangle by now),
+    // from a triangle at one of its corners (a walk from the table's last
+    // insertion could cross a whole fan of thin triangles).
+    let chosen = tri.triangle(hint);
+    let start = if chosen.is_alive() {
+        Some(hint)
     } else {
-        tri.locate(m)
+        tri.triangle_at(corners[0])
+    };
+    let location = match start {
+        Some(t) => tri.locate_from(m, t),
+        None => tri.locate(m),
     };
     let found = match location {
         Location::Inside(u) | Location::OnEdge(u, _) => u,

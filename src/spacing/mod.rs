@@ -42,6 +42,14 @@ use crate::predicates::{orient2d, LocalFrame, Orientation};
 /// No triangle (a link on the background's boundary).
 const NONE: u32 = u32::MAX;
 
+/// A point this near the background, local units (16 rounding units of
+/// the frame's largest coordinates, 0.5), lies on its boundary but for
+/// rounding: see [`SpacingField::nearest_by_rounding`].
+const HUG: f64 = 1.0 / (1u64 << 50) as f64;
+
+/// Most triangles [`SpacingField::nearest_by_rounding`] looks at.
+const MAX_NEAR_TRIANGLES: usize = 64;
+
 /// Most steps of a walk from a hint (then the grid cell is searched).
 const MAX_WALK_STEPS: usize = 256;
 
@@ -97,6 +105,12 @@ struct StartGrid {
     boxes: Vec<[DVec2; 2]>,
     /// The largest absolute coordinate of every triangle's box, by id.
     magnitudes: Vec<f64>,
+    /// The largest of `magnitudes`.
+    largest_magnitude: f64,
+    /// Per background node: true where more than two sides of the
+    /// background's boundary meet (its triangles are two fans or more, not
+    /// linked across a side).
+    pinched: Vec<bool>,
 }
 
 impl StartGrid {
@@ -401,6 +415,13 @@ impl SpacingField {
                     }
                 }
             }
+            // A point of the background's boundary that rounding put just
+            // outside it (a point along a boundary edge, as the boundary
+            // stage queries): the triangle the walk left by, without the
+            // search of the cell.
+            if let Some(t) = exit.and_then(|t| self.nearest_by_rounding(p, t)) {
+                return Walk::Outside(t);
+            }
         }
         for &t in items {
             // A triangle holds p only when its box does (compared exactly).
@@ -416,6 +437,7 @@ impl SpacingField {
         // of cells that lists one.
         let rings = self.grid.nx.max(self.grid.ny);
         let p_magnitude = p.abs().max_element();
+        let largest = p_magnitude.max(self.grid.largest_magnitude);
         // `distance_to` of a triangle known not to hold p.
         let sides = |t: u32| self.distance_to_sides(t, p);
         for r in 0..=rings {
@@ -440,7 +462,15 @@ impl SpacingField {
                         // cannot win: it is passed over.
                         let [lo, hi] = self.grid.box_of(t);
                         if let Some((bd, _)) = best {
-                            let gap = (lo - p).max(p - hi).max(DVec2::ZERO).length();
+                            let gap = (lo - p).max(p - hi).max(DVec2::ZERO);
+                            // First without the root and with the largest
+                            // rounding of any box: a box that fails this
+                            // fails the exact test below.
+                            let loose = bd + 64.0 * f64::EPSILON * (largest + bd);
+                            if gap.x > loose || gap.y > loose {
+                                continue;
+                            }
+                            let gap = gap.length();
                             let size = p_magnitude.max(self.grid.magnitudes[t as usize]);
                             if gap > bd + 64.0 * f64::EPSILON * (size + bd) {
                                 continue;
@@ -523,6 +553,63 @@ impl SpacingField {
             }
         }
         None
+    }
+
+    /// The triangle the search of the cell below finds for `p` (the
+    /// nearest, ties by the corners), found among the triangles around
+    /// `exit`, the one a walk left the background by, when `p` lies within
+    /// [`HUG`] of it: a point of the background's boundary that rounding
+    /// put just outside it (a point along a boundary edge, or a boundary
+    /// node of an earlier placement, as the boundary stage queries). The
+    /// triangles that near `p` are those of a side or of the fan of a node
+    /// within that distance, linked across their sides; `None` (the search
+    /// decides) when they are more than [`MAX_NEAR_TRIANGLES`], or one has
+    /// a corner where the background is pinched (two fans meet at one
+    /// node, not linked). Another part of the background within [`HUG`]
+    /// would be a feature far below the local grid's cell, 2^-48, under
+    /// which validation refuses a geometry.
+    fn nearest_by_rounding(&self, p: DVec2, exit: u32) -> Option<u32> {
+        let first = self.distance_to_sides(exit, p);
+        if first.is_nan() || first > HUG {
+            return None;
+        }
+        let largest = p.abs().max_element().max(self.grid.largest_magnitude);
+        let reach = first + 64.0 * f64::EPSILON * (largest + first);
+        let pinched = |t: u32| {
+            self.triangles[t as usize]
+                .iter()
+                .any(|&v| self.grid.pinched.get(v as usize).copied().unwrap_or(true))
+        };
+        if pinched(exit) {
+            return None;
+        }
+        let mut near = [NONE; MAX_NEAR_TRIANGLES];
+        near[0] = exit;
+        let (mut count, mut next) = (1usize, 0usize);
+        let mut best = (first, exit);
+        while next < count {
+            let t = near[next];
+            next += 1;
+            for n in self.neighbors[t as usize] {
+                if n == NONE || near[..count].contains(&n) {
+                    continue;
+                }
+                let d = self.distance_to(n, p);
+                if d.is_nan() || d > reach {
+                    continue;
+                }
+                if d == 0.0 || count == MAX_NEAR_TRIANGLES || pinched(n) {
+                    return None;
+                }
+                near[count] = n;
+                count += 1;
+                let (bd, bt) = best;
+                if d < bd || (d == bd && self.sorted_corners(n) < self.sorted_corners(bt)) {
+                    best = (d, n);
+                }
+            }
+        }
+        Some(best.1)
     }
 
     /// True when `p` lies in the closed triangle `t`.
