@@ -998,10 +998,13 @@ fn insert_background_point(
     if !m.is_finite() {
         return Ok(None);
     }
-    // From the triangle the point was chosen in, or, when an earlier point
-    // of the round took it (its slot may hold another triangle by now),
-    // from a triangle at one of its corners (a walk from the table's last
-    // insertion could cross a whole fan of thin triangles).
+    // From the triangle the point was chosen in while its slot is alive,
+    // else from a triangle at one of its corners (a walk from the table's
+    // last insertion could cross a whole fan of thin triangles). A slot
+    // that holds another triangle by now is walked from as well: starting
+    // at the corners there too changed which side of a near-tie the table
+    // took on ratio_holes, and its field then followed the input's order
+    // at 47 of 1,000 points.
     let chosen = tri.triangle(hint);
     let start = if chosen.is_alive() {
         Some(hint)

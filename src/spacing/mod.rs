@@ -433,6 +433,15 @@ impl SpacingField {
                 return Walk::Inside(t);
             }
         }
+        self.nearest_in_cells(p, (ci, cj), exit)
+    }
+
+    /// The nearest triangle to `p`, outside every triangle of its cell
+    /// `(ci, cj)` (ties by the corners), from the nearest ring of cells
+    /// that lists any; `exit`, the triangle a walk left the background
+    /// by, starts the search of the cell when the cell lists it.
+    fn nearest_in_cells(&self, p: DVec2, (ci, cj): (usize, usize), exit: Option<u32>) -> Walk {
+        let items = self.grid.items(ci, cj);
         // Outside the background: the nearest triangle of the nearest ring
         // of cells that lists one.
         let rings = self.grid.nx.max(self.grid.ny);

@@ -195,3 +195,71 @@ fn the_tie_breaking_after_each_round_leaves_no_tie_to_flip() {
     let near = cursor.at(DVec2::new(0.43, 0.57));
     assert_eq!(near, 0.002);
 }
+
+/// A fine wall along y = 0 (`n` nodes) under a strip 0.3 high whose top
+/// corners are coarse: the table's triangles fan from the top corners to
+/// the wall.
+fn fine_wall(n: usize) -> Triangulation {
+    let mut tri = Triangulation::with_bounds(DVec2::ZERO, DVec2::new(1.0, 0.3));
+    let wall: Vec<u32> = (0..=n)
+        .map(|i| {
+            tri.push_vertex(
+                DVec2::new(i as f64 / n as f64, 0.0),
+                1e-3,
+                VertexKind::Input,
+            )
+        })
+        .collect();
+    let top = [DVec2::new(1.0, 0.3), DVec2::new(0.0, 0.3)]
+        .map(|p| tri.push_vertex(p, 0.2, VertexKind::Input));
+    for &v in wall.iter().chain(&top) {
+        tri.insert_vertex(v).unwrap();
+    }
+    let ring: Vec<u32> = wall.iter().copied().chain(top).collect();
+    for k in 0..ring.len() {
+        let (t, i) = tri.find_edge(ring[k], ring[(k + 1) % ring.len()]).unwrap();
+        tri.set_edge_flags(t, i, CONSTRAINED);
+    }
+    let live: Vec<u32> = tri.live_triangles().collect();
+    for t in live {
+        let [a, b, c] = tri.corners(t);
+        let m = (a + b + c) / 3.0;
+        let inside = m.cmpgt(DVec2::ZERO).all() && m.cmplt(DVec2::new(1.0, 0.3)).all();
+        tri.set_domain(t, i32::from(inside));
+    }
+    tri
+}
+
+#[test]
+fn a_point_rounded_off_the_boundary_finds_the_triangle_the_cell_search_finds() {
+    let n = 400;
+    let field = field_of(&fine_wall(n), 0.2);
+    let triangle = |w: &Walk| match *w {
+        Walk::Inside(t) | Walk::Outside(t) => t,
+    };
+    let mut shortcut = 0;
+    let mut points = 0;
+    for i in 0..n {
+        // Just below the wall: inside a piece, and at a wall node.
+        for x in [(i as f64 + 0.37) / n as f64, i as f64 / n as f64] {
+            let p = DVec2::new(x, -1e-17);
+            points += 1;
+            let mut hint = NONE;
+            field.at(DVec2::new(x, 1e-3), &mut hint);
+            let (holders, exit) = field.short_walk(p, hint);
+            assert!(holders.is_none(), "({x}, -1e-17) is outside the background");
+            let searched = field.nearest_in_cells(p, field.grid.cell_coords(p), None);
+            if let Some(near) = exit.and_then(|t| field.nearest_by_rounding(p, t)) {
+                shortcut += 1;
+                assert_eq!(near, triangle(&searched), "at ({x}, -1e-17)");
+            }
+            // The value, whichever way the query goes.
+            let mut from_hint = hint;
+            let value = field.at(p, &mut from_hint);
+            let expected = field.interpolate(triangle(&searched), p, false);
+            assert_eq!(value.to_bits(), expected.to_bits(), "at ({x}, -1e-17)");
+        }
+    }
+    // The shortcut answers for most such points (700 of 800 here).
+    assert!(shortcut * 4 >= points * 3, "{shortcut} of {points}");
+}
