@@ -12,7 +12,8 @@
 //! over its field's ideal count within the range reached (the figures are
 //! printed with `--nocapture`); a mesh the node budget stopped (its report
 //! says so) is not held to the angle. The paper's methods are held to
-//! valid meshes only.
+//! valid meshes only. `PSMESH_RANDOM_CASES` and `PSMESH_RANDOM_MAX_NODES`
+//! change the count (2,000) and the node budget (20,000) for a longer run.
 
 mod common;
 
