@@ -36,10 +36,10 @@ const BELOW_BAR_REACHED: usize = 3;
 /// its field (`SpacingField::ideal_triangles`), as on the shared cases.
 const COUNT_RATIO: (f64, f64) = (0.85, 1.2);
 
-/// The range of that ratio reached over every default mesh: 3 % of the
-/// meshes are above the bar, small ones (under 2,000 triangles) where the
-/// angle guarantee refines below the field around features smaller than
-/// the spacing, up to 2.1 x.
+/// The range of that ratio reached over every default mesh: 61 of 1,671
+/// meshes are above the bar; the 11 above 1.4 (up to 2.1) are small, at
+/// most 3,887 triangles, and the three highest sit at the angle bar, where
+/// the guarantee refines below the field.
 const COUNT_RATIO_REACHED: (f64, f64) = (0.94, 2.11);
 
 /// Meshes (of every method) whose only broken invariant is the minimum
