@@ -509,7 +509,7 @@ fn apply_caller(
             let s = caller(m)?;
             sampled.insert(key, s);
         }
-        let mut candidates: Vec<(DVec2, f64, f64, u32, [u32; 3])> = Vec::new();
+        let mut candidates: Vec<(DVec2, f64, f64, u32, u32)> = Vec::new();
         for t in tri.live_triangles() {
             if tri.domain(t) == 0 {
                 continue;
@@ -540,21 +540,21 @@ fn apply_caller(
             {
                 continue;
             }
-            candidates.push((m, target, geometry, t, tri.triangle(t).v));
+            candidates.push((m, target, geometry, t, v[0]));
         }
         if candidates.is_empty() || added >= max_samples {
             break;
         }
         insertion_order(tri, &mut candidates, |c| c.0);
         candidates.truncate(max_samples - added);
-        for (m, target, geometry, t, corners) in candidates {
+        for (m, target, geometry, t, corner) in candidates {
             let Some(v) = insert_background_point(
                 tri,
                 ties,
                 m,
                 target,
                 t,
-                corners,
+                corner,
                 " for the caller's field",
             )?
             else {
@@ -679,7 +679,7 @@ fn refine_rounds(
     // when last tested keeps that test's outcome.
     let mut tested: Vec<([u32; 3], Option<RefinementPoint>)> = Vec::new();
     for _ in 0..MAX_ROUNDS {
-        let mut candidates: Vec<(DVec2, f64, u32, [u32; 3])> = Vec::new();
+        let mut candidates: Vec<(DVec2, f64, u32, u32)> = Vec::new();
         tested.resize(tri.triangle_slots(), ([NO_NEIGHBOR; 3], None));
         for t in tri.live_triangles() {
             if tri.domain(t) == 0 {
@@ -691,7 +691,7 @@ fn refine_rounds(
                 *entry = (corners, refinement_point(tri, corners, gradation));
             }
             if let Some((m, cone)) = entry.1 {
-                candidates.push((m, cone, t, corners));
+                candidates.push((m, cone, t, corners[0]));
             }
         }
         if candidates.is_empty() || *added >= max_new {
@@ -699,8 +699,8 @@ fn refine_rounds(
         }
         insertion_order(tri, &mut candidates, |c| c.0);
         candidates.truncate(max_new - *added);
-        for (m, h, t, corners) in candidates {
-            if insert_background_point(tri, ties, m, h, t, corners, "")?.is_none() {
+        for (m, h, t, corner) in candidates {
+            if insert_background_point(tri, ties, m, h, t, corner, "")?.is_none() {
                 continue;
             }
             *added += 1;
@@ -983,16 +983,17 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
 
 /// Inserts the background point `m` with spacing `h`, found from triangle
 /// `hint` (it lies there unless an earlier point of the round changed it:
-/// the walk starts there, or next to the first of `corners`, its
-/// corners when it was chosen, when it is gone); `None` when it is not finite, on a vertex, or
-/// outside every domain. `what` completes the error's message.
+/// the walk starts there while the slot is alive, else next to `corner`,
+/// a corner of that triangle when it was chosen); `None` when it is not
+/// finite, on a vertex, or outside every domain. `what` completes the
+/// error's message.
 fn insert_background_point(
     tri: &mut Triangulation,
     ties: &mut Ties,
     m: DVec2,
     h: f64,
     hint: u32,
-    corners: [u32; 3],
+    corner: u32,
     what: &str,
 ) -> Result<Option<u32>, MeshError> {
     if !m.is_finite() {
@@ -1009,7 +1010,7 @@ fn insert_background_point(
     let start = if chosen.is_alive() {
         Some(hint)
     } else {
-        tri.triangle_at(corners[0])
+        tri.triangle_at(corner)
     };
     let location = match start {
         Some(t) => tri.locate_from(m, t),
