@@ -338,7 +338,7 @@ typedef struct psm_report {
   int64_t mid_edge_nodes_pulled;
   /**
    * Triangles the quality guarantee left below the angle bar away from
-   * sharp corners (a feature below 1/64 of the spacing, an interface
+   * sharp corners (a feature below 1/1024 of the spacing, an interface
    * segment the interface passes could not split on both sides, a tie the
    * user frame's rounding tipped); 0 almost always.
    */

@@ -79,7 +79,7 @@ pub struct Report {
     /// Triangles the quality guarantee left below
     /// [`crate::Options::min_angle`], away from sharp corners: every point
     /// it tried there was refused, because the geometry has a feature
-    /// below its refinement floor (1/64 of the spacing field; a well a
+    /// below its refinement floor (1/1024 of the spacing field; a well a
     /// rounding error from an edge), or the triangle rests on an interface
     /// segment that the interface passes could not split on both sides
     /// (its pieces would be below the floor, or a side's triangles would

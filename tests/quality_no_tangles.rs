@@ -40,7 +40,7 @@ fn no_method_and_no_sweep_count_inverts_or_flattens_a_triangle() {
                 let mesh = psmesh::generate(&geometry, &options)
                     .unwrap_or_else(|e| panic!("{name} {method:?} {sweeps}: {e}"));
                 // The quality guarantee may refine below the field (down
-                // to its resolution, 1/64 of it) where the angle needs it,
+                // to its floor, 1/1024 of it) where the angle needs it,
                 // so the minimum node distance is the paper's methods' rule.
                 let min_distance =
                     method != InteriorMethod::Quality && sharpest_corner_deg(&geometry) >= 30.0;

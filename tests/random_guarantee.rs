@@ -8,7 +8,7 @@
 //! minimum node distance left out at corners sharper than 30 degrees); the
 //! triangles below 30 degrees that neither touch a sharp corner nor span
 //! its wedge are counted over all of them and must stay within the figure
-//! reached, three in one mesh, and every default mesh's triangle count
+//! reached, none, and every default mesh's triangle count
 //! over its field's ideal count within the range reached (the figures are
 //! printed with `--nocapture`); a mesh the node budget stopped (its report
 //! says so) is not held to the angle. The paper's methods are held to
@@ -25,12 +25,11 @@ use psmesh::{generate, Geometry, InteriorMethod, MeshError, Options};
 const CASES: usize = 2000;
 
 /// Triangles below 30 degrees away from sharp corners, over every default
-/// mesh, as reached: three, down to 26.4 degrees, in one mesh, where the
-/// guarantee stops at its floor of 1/64 of the field (`interior::guarantee`):
-/// beside a hole's corner whose spacing is 1e-5 of its neighbours', where
-/// the field rises from 7.5e-6 to 1.5e-3 within 7.6e-5 of the corner,
-/// twenty times as fast as the gradation allows.
-const BELOW_BAR_REACHED: usize = 3;
+/// mesh, as reached: none. (The last three, in one mesh at 26.4 degrees
+/// beside a hole's corner whose spacing is 1e-5 of its neighbours', went
+/// when the guarantee's floor fell from 1/64 to 1/1024 of the field:
+/// `interior::guarantee::MIN_EDGE_OVER_FIELD`.)
+const BELOW_BAR_REACHED: usize = 0;
 
 /// The bar for a default mesh's triangle count over the ideal count of
 /// its field (`SpacingField::ideal_triangles`), as on the shared cases.

@@ -118,7 +118,7 @@ fn check(name: &str, build: fn(f64) -> Geometry) {
                 assert!(!points.is_empty(), "{name}, height {h:e}: {detail}");
                 println!("{name}, height {h:e}: refused, points {points:?}: {detail}");
             }
-            // A sliver far below the field's resolution (1/64 of the
+            // A sliver far below the guarantee's floor (1/1024 of the
             // spacing) asks the angle guarantee for more points than its
             // work budget: refused, by name, never a silent stop.
             Err(MeshError::LimitReached {

@@ -975,7 +975,7 @@ fn print_human_summary(run: &Run<'_>) {
     );
     if report.guarantee_left > 0 {
         println!(
-            "  guarantee        {} triangles left below the angle bar: a feature below 1/64 of the spacing, or an interface segment that could not be split on both sides",
+            "  guarantee        {} triangles left below the angle bar: a feature below 1/1024 of the spacing, or an interface segment that could not be split on both sides",
             report.guarantee_left
         );
     }

@@ -92,7 +92,7 @@ pub struct psm_report {
     /// triangle's scaled Jacobian falls below 0.2.
     pub mid_edge_nodes_pulled: i64,
     /// Triangles the quality guarantee left below the angle bar away from
-    /// sharp corners (a feature below 1/64 of the spacing, an interface
+    /// sharp corners (a feature below 1/1024 of the spacing, an interface
     /// segment the interface passes could not split on both sides, a tie the
     /// user frame's rounding tipped); 0 almost always.
     pub guarantee_left: i64,

@@ -101,10 +101,16 @@ impl GuaranteeCounts {
 }
 
 /// A guarantee point keeps at least this times the field's spacing from
-/// every node it connects to: the field's own resolution of features
-/// smaller than the spacing (the feature size lowers it by at most 64),
-/// below which a sliver of a domain is meshed, not resolved.
-pub const MIN_EDGE_OVER_FIELD: f64 = 1.0 / 64.0;
+/// every node it connects to; below it a sliver of a domain is meshed, not
+/// resolved, and what is left is counted. Sixteen times below the feature
+/// size's own floor (1/64 of the spacing), because the field can be coarser
+/// than the geometry asks for where a long background triangle passes a
+/// fine corner that is not one of its own: on one random geometry the field
+/// beside a hole's corner of spacing 7.5e-6 is 1e-3, sixty times what the
+/// gradation allows, and a floor of 1/64 left three triangles there at 26
+/// to 29 degrees; at 1/1024 none are left, and no shared case's mesh
+/// changes (none comes near the floor).
+pub const MIN_EDGE_OVER_FIELD: f64 = 1.0 / 1024.0;
 
 /// ... and at least this times the shortest side of the triangle it
 /// refines (an off-centre or a circumcentre is that far by construction; a

@@ -139,7 +139,7 @@ pub struct Options {
     /// one of the domain's own straight segments splits the segment
     /// instead (interface segments are never split, so that a domain
     /// meshed alone keeps its interface nodes). It refines below the
-    /// spacing field where the angle needs it, down to 1/64 of it. 0 turns
+    /// spacing field where the angle needs it, down to 1/1024 of it. 0 turns
     /// the guarantee off; otherwise in [20, 34]. Default: 30.
     pub min_angle: f64,
     /// How the nodes are numbered once the mesh is made (the same mesh in

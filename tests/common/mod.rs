@@ -782,7 +782,7 @@ pub fn check_min_node_distance(mesh: &Mesh) -> Result<(), String> {
     // The interior methods keep 0.55-0.6 x the spacing and smoothing 0.5 x
     // (of the spacing when the node moved; a node's spacing is the field at
     // its final position); the quality guarantee may refine below that
-    // where the angle needs it (down to 1/64 of the field), so a quality
+    // where the angle needs it (down to 1/1024 of the field), so a quality
     // mesh can break this rule by design where the guarantee worked.
     let mut p = Problems::new("no two nodes closer than 0.25 x the smaller spacing");
     let s = &mesh.node_spacing;
