@@ -239,7 +239,8 @@ fn random_geometries_keep_the_angle_and_every_method_meshes() {
     println!(
         "{cases} random geometries (spacing ratios 1 to 1e7): {meshed} meshed with the default \
          options; {below} triangles below 30 degrees away from sharp corners, in {meshes_below} \
-         meshes ({unreported} of them not in the report's guarantee_left); smallest angle          away from sharp corners {smallest:.2}"
+         meshes ({unreported} of them not in the report's guarantee_left); smallest angle \
+         away from sharp corners {smallest:.2}"
     );
     println!(
         "{stopped} meshes stopped by the node budget (not held to the angle); {too_close} meshes \
