@@ -509,7 +509,7 @@ fn apply_caller(
             let s = caller(m)?;
             sampled.insert(key, s);
         }
-        let mut candidates: Vec<(DVec2, f64, f64, u32, u32)> = Vec::new();
+        let mut candidates: Vec<(DVec2, f64, f64, u32)> = Vec::new();
         for t in tri.live_triangles() {
             if tri.domain(t) == 0 {
                 continue;
@@ -540,21 +540,21 @@ fn apply_caller(
             {
                 continue;
             }
-            candidates.push((m, target, geometry, t, v[0]));
+            candidates.push((m, target, geometry, walk_corner(tri, v, m)));
         }
         if candidates.is_empty() || added >= max_samples {
             break;
         }
         insertion_order(tri, &mut candidates, |c| c.0);
         candidates.truncate(max_samples - added);
-        for (m, target, geometry, t, corner) in candidates {
+        let mut last = None;
+        for (m, target, geometry, corner) in candidates {
             let Some(v) = insert_background_point(
                 tri,
                 ties,
                 m,
                 target,
-                t,
-                corner,
+                (last, corner),
                 " for the caller's field",
             )?
             else {
@@ -565,6 +565,7 @@ fn apply_caller(
             }
             own[v as usize] = geometry;
             added += 1;
+            last = Some(v);
         }
         break_ties(tri, ties);
     }
@@ -679,7 +680,7 @@ fn refine_rounds(
     // when last tested keeps that test's outcome.
     let mut tested: Vec<([u32; 3], Option<RefinementPoint>)> = Vec::new();
     for _ in 0..MAX_ROUNDS {
-        let mut candidates: Vec<(DVec2, f64, u32, u32)> = Vec::new();
+        let mut candidates: Vec<(DVec2, f64, u32)> = Vec::new();
         tested.resize(tri.triangle_slots(), ([NO_NEIGHBOR; 3], None));
         for t in tri.live_triangles() {
             if tri.domain(t) == 0 {
@@ -691,7 +692,7 @@ fn refine_rounds(
                 *entry = (corners, refinement_point(tri, corners, gradation));
             }
             if let Some((m, cone)) = entry.1 {
-                candidates.push((m, cone, t, corners[0]));
+                candidates.push((m, cone, walk_corner(tri, corners, m)));
             }
         }
         if candidates.is_empty() || *added >= max_new {
@@ -699,10 +700,12 @@ fn refine_rounds(
         }
         insertion_order(tri, &mut candidates, |c| c.0);
         candidates.truncate(max_new - *added);
-        for (m, h, t, corner) in candidates {
-            if insert_background_point(tri, ties, m, h, t, corner, "")?.is_none() {
+        let mut last = None;
+        for (m, h, corner) in candidates {
+            let Some(v) = insert_background_point(tri, ties, m, h, (last, corner), "")? else {
                 continue;
-            }
+            };
+            last = Some(v);
             *added += 1;
         }
         break_ties(tri, ties);
@@ -981,41 +984,57 @@ pub(super) fn start_grid(field: &SpacingField) -> StartGrid {
     grid
 }
 
-/// Inserts the background point `m` with spacing `h`, found from triangle
-/// `hint` (it lies there unless an earlier point of the round changed it:
-/// the walk starts there while the slot is alive, else next to `corner`,
-/// a corner of that triangle when it was chosen); `None` when it is not
-/// finite, on a vertex, or outside every domain. `what` completes the
-/// error's message.
+/// The corner of `v` nearest to `m` (the first in the order of the
+/// coordinates among equals), where [`insert_background_point`]'s walk
+/// starts: a choice of the geometry alone, not of the triangle's numbering.
+fn walk_corner(tri: &Triangulation, v: [u32; 3], m: DVec2) -> u32 {
+    let key = |u: u32| {
+        let p = tri.point(u);
+        (p.distance_squared(m), p.x, p.y)
+    };
+    let mut best = v[0];
+    for &u in &v[1..] {
+        let (a, b) = (key(u), key(best));
+        if a.0
+            .total_cmp(&b.0)
+            .then(a.1.total_cmp(&b.1))
+            .then(a.2.total_cmp(&b.2))
+            .is_lt()
+        {
+            best = u;
+        }
+    }
+    best
+}
+
+/// Inserts the background point `m` with spacing `h`, found by the walk
+/// along the segment from `corner` (the corner nearest to `m` of the
+/// triangle it was chosen in: [`walk_corner`]) to `m`. That segment lies
+/// in the triangle, whose region the round's earlier points only divide,
+/// so the walk never meets the boundary of the background (which is not
+/// convex: a visibility walk from a far triangle can stop there), and it is
+/// short, whatever triangles the round has made since. `None` when `m` is
+/// not finite, on a vertex, or outside every domain (a sliver's centroid
+/// that rounding put beyond its long side). `what` completes the error's
+/// message.
 fn insert_background_point(
     tri: &mut Triangulation,
     ties: &mut Ties,
     m: DVec2,
     h: f64,
-    hint: u32,
-    corner: u32,
+    (near, corner): (Option<u32>, u32),
     what: &str,
 ) -> Result<Option<u32>, MeshError> {
     if !m.is_finite() {
         return Ok(None);
     }
-    // From the triangle the point was chosen in while its slot is alive,
-    // else from a triangle at one of its corners (a walk from the table's
-    // last insertion could cross a whole fan of thin triangles). A slot
-    // that holds another triangle by now is walked from as well: starting
-    // at the corners there too changed which side of a near-tie the table
-    // took on ratio_holes, and its field then followed the input's order
-    // at 47 of 1,000 points.
-    let chosen = tri.triangle(hint);
-    let start = if chosen.is_alive() {
-        Some(hint)
-    } else {
-        tri.triangle_at(corner)
-    };
-    let location = match start {
-        Some(t) => tri.locate_from(m, t),
-        None => tri.locate(m),
-    };
+    let mut location = Location::Outside;
+    if let Some(near) = near {
+        location = tri.locate_along(near, m);
+    }
+    if location == Location::Outside {
+        location = tri.locate_along(corner, m);
+    }
     let found = match location {
         Location::Inside(u) | Location::OnEdge(u, _) => u,
         Location::OnVertex(_) | Location::Outside => return Ok(None),

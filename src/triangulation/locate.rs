@@ -64,6 +64,133 @@ impl Triangulation {
         self.locate_by_scan(p)
     }
 
+    /// Locates `p` by walking the segment from vertex `from` to `p`: from
+    /// the triangle of `from`'s fan whose corner holds the segment's
+    /// direction, across each side the segment crosses, and on from a
+    /// vertex the segment passes exactly. Exact and free of random choices,
+    /// so the triangle found depends on the table and the segment alone
+    /// (not on the table's slot order or an earlier walk); and, unlike the
+    /// visibility walk, never stopped at the boundary of a table that is
+    /// not convex while the segment lies inside the table. `Outside` when
+    /// the segment leaves the table (or, as a guard, after more steps than
+    /// the table has triangles, which a segment cannot take).
+    pub(crate) fn locate_along(&self, from: u32, p: DVec2) -> Location {
+        let bound = 4 * self.triangles.len() + 64;
+        let mut steps = 0usize;
+        let mut v = from;
+        'vertex: while steps < bound {
+            let q = self.point(v);
+            if q == p {
+                return Location::OnVertex(v);
+            }
+            let Some(start) = self.triangle_at(v) else {
+                return Location::Outside;
+            };
+            // Around v: counter-clockwise from `start`, then, when the fan
+            // is open, clockwise from it.
+            let mut t = start;
+            let mut clockwise = false;
+            let (mut right, mut left, mut across) = loop {
+                steps += 1;
+                if steps > bound {
+                    return Location::Outside;
+                }
+                let tri = self.triangles[t as usize];
+                let Some(k) = tri.index_of(v) else {
+                    return Location::Outside;
+                };
+                let (a, b) = (tri.v[ccw(k)], tri.v[cw(k)]);
+                let (pa, pb) = (self.point(a), self.point(b));
+                let (oa, ob) = (orient2d(q, pa, p), orient2d(q, pb, p));
+                // Along the side (v, u): p on it, at u, or beyond u.
+                for (u, pu, o, side) in [(a, pa, oa, cw(k)), (b, pb, ob, ccw(k))] {
+                    if o != Orientation::Collinear || (pu - q).dot(p - q) <= 0.0 {
+                        continue;
+                    }
+                    if pu == p {
+                        return Location::OnVertex(u);
+                    }
+                    let d = pu - q;
+                    let before = if d.x.abs() >= d.y.abs() {
+                        (p.x - q.x).abs() < d.x.abs() && (p.x > q.x) == (pu.x > q.x)
+                    } else {
+                        (p.y - q.y).abs() < d.y.abs() && (p.y > q.y) == (pu.y > q.y)
+                    };
+                    if before {
+                        return Location::OnEdge(t, side);
+                    }
+                    v = u;
+                    continue 'vertex;
+                }
+                if oa == Orientation::CounterClockwise && ob == Orientation::Clockwise {
+                    if orient2d(pa, pb, p) != Orientation::Clockwise {
+                        return self.classify(t, p);
+                    }
+                    break (a, b, tri.n[k]);
+                }
+                let next = if clockwise {
+                    tri.n[cw(k)]
+                } else {
+                    tri.n[ccw(k)]
+                };
+                if next == start {
+                    return Location::Outside;
+                }
+                if next != NO_NEIGHBOR {
+                    t = next;
+                } else if !clockwise {
+                    clockwise = true;
+                    let first = self.triangles[start as usize];
+                    let Some(k0) = first.index_of(v) else {
+                        return Location::Outside;
+                    };
+                    t = first.n[cw(k0)];
+                    if t == NO_NEIGHBOR {
+                        return Location::Outside;
+                    }
+                } else {
+                    return Location::Outside;
+                }
+            };
+            // Across sides: `right` and `left` are the ends of the side just
+            // crossed, on the right and on the left of the segment.
+            loop {
+                steps += 1;
+                if across == NO_NEIGHBOR || steps > bound {
+                    return Location::Outside;
+                }
+                let t = across;
+                let tri = self.triangles[t as usize];
+                let (Some(ir), Some(il)) = (tri.index_of(right), tri.index_of(left)) else {
+                    return Location::Outside;
+                };
+                let iz = 3 - ir - il;
+                let z = tri.v[iz];
+                let (pr, pl, pz) = (self.point(right), self.point(left), self.point(z));
+                if orient2d(pr, pz, p) != Orientation::Clockwise
+                    && orient2d(pz, pl, p) != Orientation::Clockwise
+                {
+                    return self.classify(t, p);
+                }
+                match orient2d(q, p, pz) {
+                    Orientation::Collinear => {
+                        v = z;
+                        continue 'vertex;
+                    }
+                    Orientation::CounterClockwise => {
+                        left = z;
+                        across = tri.n[il];
+                    }
+                    Orientation::Clockwise => {
+                        right = z;
+                        across = tri.n[ir];
+                    }
+                }
+            }
+        }
+        Location::Outside
+    }
+
     /// Classifies `p`, known to be inside or on the closed triangle `t`.
     fn classify(&self, t: u32, p: DVec2) -> Location {
         let tri = self.triangles[t as usize];

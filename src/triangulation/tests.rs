@@ -213,3 +213,119 @@ fn compact_keeps_topology() {
         CircleSide::Inside
     );
 }
+
+/// Where `p` lies in the closed live triangles of `tr`, by a scan: the
+/// triangles that hold it and whether it is a vertex of one.
+fn holders(tr: &Triangulation, p: DVec2) -> Vec<u32> {
+    use crate::predicates::{orient2d, Orientation};
+    tr.live_triangles()
+        .filter(|&t| {
+            let [a, b, c] = tr.corners(t);
+            [(a, b), (b, c), (c, a)]
+                .iter()
+                .all(|&(x, y)| orient2d(x, y, p) != Orientation::Clockwise)
+        })
+        .collect()
+}
+
+#[test]
+fn the_walk_along_a_segment_finds_the_triangle_in_a_table_that_is_not_convex() {
+    // An integer grid (collinear rows, cocircular squares: segments pass
+    // through vertices and run along sides), with a hole cut through its
+    // middle and the rectangle's corner triangles gone: not convex.
+    let mut tr = Triangulation::with_bounds(DVec2::splat(-1.0), DVec2::splat(11.0));
+    for i in 0..=10 {
+        for j in 0..=10 {
+            let v = tr.push_vertex(
+                DVec2::new(f64::from(i), f64::from(j)),
+                1.0,
+                VertexKind::Input,
+            );
+            tr.insert_vertex(v).unwrap();
+        }
+    }
+    delete_corner_triangles(&mut tr);
+    let hole: Vec<u32> = tr
+        .live_triangles()
+        .filter(|&t| {
+            let [a, b, c] = tr.corners(t);
+            let m = (a + b + c) / 3.0;
+            m.x > 3.0 && m.x < 7.0 && m.y > 2.0 && m.y < 9.0
+        })
+        .collect();
+    tr.delete_triangles(&hole);
+    tr.repair_vertex_triangles();
+    tr.verify_topology().unwrap();
+    let vertices: Vec<u32> = (RECTANGLE_VERTICES..tr.vertex_count() as u32)
+        .filter(|&v| tr.triangle_at(v).is_some())
+        .collect();
+    let mut s = 11u64;
+    let (mut found, mut outside, mut visibility_lost) = (0, 0, 0);
+    let (mut on_edge, mut on_vertex) = (0, 0);
+    for k in 0..3000 {
+        // Random points, and every eighth a grid point or a side's midpoint.
+        let mut p = DVec2::new(lcg(&mut s) * 12.0 - 1.0, lcg(&mut s) * 12.0 - 1.0);
+        if k % 8 == 0 {
+            p = (p * 2.0).round() * 0.5;
+        }
+        let from = vertices[(lcg(&mut s) * vertices.len() as f64) as usize % vertices.len()];
+        let held = holders(&tr, p);
+        match tr.locate_along(from, p) {
+            Location::Inside(t) => {
+                assert_eq!(held, vec![t], "{p} from {from}");
+                found += 1;
+            }
+            Location::OnEdge(t, i) => {
+                // Two triangles hold it, or one where the side bounds the table.
+                assert!(
+                    held.len() <= 2 && held.contains(&t),
+                    "{p} from {from}: {held:?}"
+                );
+                let tri = tr.triangle(t);
+                let (a, b) = (tr.point(tri.v[ccw(i)]), tr.point(tri.v[cw(i)]));
+                assert_eq!(
+                    crate::predicates::orient2d(a, b, p),
+                    crate::predicates::Orientation::Collinear
+                );
+                found += 1;
+                on_edge += 1;
+            }
+            Location::OnVertex(v) => {
+                assert_eq!(tr.point(v), p);
+                found += 1;
+                on_vertex += 1;
+            }
+            Location::Outside => {
+                // The segment leaves the table somewhere: a point on it
+                // that no live triangle holds.
+                let q = tr.point(from);
+                let leaves = (0..=1000)
+                    .any(|j| holders(&tr, q + (p - q) * (f64::from(j) / 1000.0)).is_empty());
+                assert!(leaves, "{p} from {from}: lost inside the table");
+                outside += 1;
+            }
+        }
+        // From a corner of the triangle that holds p, the segment lies in
+        // it: always found.
+        if let Some(&t) = held.first() {
+            for corner in tr.triangle(t).v {
+                assert_ne!(
+                    tr.locate_along(corner, p),
+                    Location::Outside,
+                    "{p} from {corner}"
+                );
+            }
+            let far = tr.triangle_at(from).unwrap();
+            if tr.locate_from(p, far) == Location::Outside {
+                visibility_lost += 1;
+            }
+        }
+    }
+    assert!(
+        found > 500 && outside > 100 && on_edge > 10 && on_vertex > 10,
+        "{found} found ({on_edge} on a side, {on_vertex} on a vertex), {outside} outside"
+    );
+    // The case the walk along a segment is for: the visibility walk from a
+    // far triangle stops at the hole for some points inside the table.
+    assert!(visibility_lost > 0);
+}
