@@ -295,7 +295,7 @@ fn random_geometries_keep_the_angle_and_every_method_meshes() {
         "the guarantee left triangles below the bar that the report does not count"
     );
     assert!(
-        below <= BELOW_BAR_REACHED,
+        below == BELOW_BAR_REACHED,
         "{below} triangles below the bar away from sharp corners, in {meshes_below} meshes \
          (smallest {smallest:.2} degrees)"
     );
