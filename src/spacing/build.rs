@@ -1007,13 +1007,16 @@ fn walk_corner(tri: &Triangulation, v: [u32; 3], m: DVec2) -> u32 {
     best
 }
 
-/// Inserts the background point `m` with spacing `h`, found by the walk
-/// along the segment from `corner` (the corner nearest to `m` of the
-/// triangle it was chosen in: [`walk_corner`]) to `m`. That segment lies
-/// in the triangle, whose region the round's earlier points only divide,
-/// so the walk never meets the boundary of the background (which is not
-/// convex: a visibility walk from a far triangle can stop there), and it is
-/// short, whatever triangles the round has made since. `None` when `m` is
+/// Inserts the background point `m` with spacing `h`, found by a walk
+/// along a segment (`Triangulation::locate_along`) from `near`, the
+/// round's last point (the round's order keeps consecutive points close),
+/// or, where that segment leaves the background (which is not convex:
+/// holes, concave boundaries), from `corner`, the corner nearest to `m` of
+/// the triangle it was chosen in ([`walk_corner`]). That second segment
+/// lies in the triangle's region, which the round's earlier points only
+/// divide, so the point is never lost. (From the corner alone, the walk
+/// crossed the thin triangles that a fan's other points had made: 48 s of
+/// a random star's field, 5.4 s from the last point.) `None` when `m` is
 /// not finite, on a vertex, or outside every domain (a sliver's centroid
 /// that rounding put beyond its long side). `what` completes the error's
 /// message.
