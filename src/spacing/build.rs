@@ -992,19 +992,14 @@ fn walk_corner(tri: &Triangulation, v: [u32; 3], m: DVec2) -> u32 {
         let p = tri.point(u);
         (p.distance_squared(m), p.x, p.y)
     };
-    let mut best = v[0];
-    for &u in &v[1..] {
-        let (a, b) = (key(u), key(best));
-        if a.0
-            .total_cmp(&b.0)
-            .then(a.1.total_cmp(&b.1))
-            .then(a.2.total_cmp(&b.2))
-            .is_lt()
-        {
-            best = u;
-        }
-    }
-    best
+    v.into_iter()
+        .min_by(|&a, &b| {
+            let (a, b) = (key(a), key(b));
+            a.0.total_cmp(&b.0)
+                .then(a.1.total_cmp(&b.1))
+                .then(a.2.total_cmp(&b.2))
+        })
+        .unwrap_or(v[0])
 }
 
 /// Inserts the background point `m` with spacing `h`, found by a walk

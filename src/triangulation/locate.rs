@@ -3,7 +3,7 @@
 //! with exact orientation), choosing among such edges pseudo-randomly so the
 //! walk cannot cycle. A walk longer than the table falls back to a scan.
 
-use super::{ccw, cw, Triangulation, NO_NEIGHBOR};
+use super::{ccw, cw, Fan, Triangulation, NO_NEIGHBOR};
 use crate::predicates::{orient2d, Orientation};
 use glam::DVec2;
 
@@ -78,23 +78,18 @@ impl Triangulation {
         let bound = 4 * self.triangles.len() + 64;
         let mut steps = 0usize;
         let mut v = from;
+        let mut fan = Fan::default();
         'vertex: while steps < bound {
             let q = self.point(v);
             if q == p {
                 return Location::OnVertex(v);
             }
-            let Some(start) = self.triangle_at(v) else {
-                return Location::Outside;
-            };
-            // Around v: counter-clockwise from `start`, then, when the fan
-            // is open, clockwise from it.
-            let mut t = start;
-            let mut clockwise = false;
-            let (mut right, mut left, mut across) = loop {
+            // The triangle of v's fan whose corner at v holds the direction
+            // to p (or whose side from v the segment runs along).
+            self.fan_into(v, &mut fan);
+            let mut entry = None;
+            for &t in &fan.triangles {
                 steps += 1;
-                if steps > bound {
-                    return Location::Outside;
-                }
                 let tri = self.triangles[t as usize];
                 let Some(k) = tri.index_of(v) else {
                     return Location::Outside;
@@ -126,31 +121,13 @@ impl Triangulation {
                     if orient2d(pa, pb, p) != Orientation::Clockwise {
                         return self.classify(t, p);
                     }
-                    break (a, b, tri.n[k]);
+                    entry = Some((a, b, tri.n[k]));
+                    break;
                 }
-                let next = if clockwise {
-                    tri.n[cw(k)]
-                } else {
-                    tri.n[ccw(k)]
-                };
-                if next == start {
-                    return Location::Outside;
-                }
-                if next != NO_NEIGHBOR {
-                    t = next;
-                } else if !clockwise {
-                    clockwise = true;
-                    let first = self.triangles[start as usize];
-                    let Some(k0) = first.index_of(v) else {
-                        return Location::Outside;
-                    };
-                    t = first.n[cw(k0)];
-                    if t == NO_NEIGHBOR {
-                        return Location::Outside;
-                    }
-                } else {
-                    return Location::Outside;
-                }
+            }
+            // No corner holds it: the segment leaves the table at v.
+            let Some((mut right, mut left, mut across)) = entry else {
+                return Location::Outside;
             };
             // Across sides: `right` and `left` are the ends of the side just
             // crossed, on the right and on the left of the segment.

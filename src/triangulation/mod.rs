@@ -255,12 +255,6 @@ impl Triangulation {
         true
     }
 
-    /// A live triangle with corner `v`, when the table knows one.
-    pub(crate) fn triangle_at(&self, v: u32) -> Option<u32> {
-        let t = *self.vertex_triangle.get(v as usize)?;
-        (t != NO_NEIGHBOR && self.triangles[t as usize].is_alive()).then_some(t)
-    }
-
     /// Reserves room for `extra_vertices` more vertices and about twice as many triangles.
     pub fn reserve(&mut self, extra_vertices: usize) {
         self.points.reserve(extra_vertices);

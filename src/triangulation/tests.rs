@@ -257,7 +257,7 @@ fn the_walk_along_a_segment_finds_the_triangle_in_a_table_that_is_not_convex() {
     tr.repair_vertex_triangles();
     tr.verify_topology().unwrap();
     let vertices: Vec<u32> = (RECTANGLE_VERTICES..tr.vertex_count() as u32)
-        .filter(|&v| tr.triangle_at(v).is_some())
+        .filter(|&v| tr.vertex_triangle[v as usize] != NO_NEIGHBOR)
         .collect();
     let mut s = 11u64;
     let (mut found, mut outside, mut visibility_lost) = (0, 0, 0);
@@ -315,7 +315,7 @@ fn the_walk_along_a_segment_finds_the_triangle_in_a_table_that_is_not_convex() {
                     "{p} from {corner}"
                 );
             }
-            let far = tr.triangle_at(from).unwrap();
+            let far = tr.vertex_triangle[from as usize];
             if tr.locate_from(p, far) == Location::Outside {
                 visibility_lost += 1;
             }
