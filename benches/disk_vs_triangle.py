@@ -18,7 +18,10 @@ minus the interpreter's and numpy's baseline. spade: `cargo bench --bench
 spade_disk`, a bulk load of psmesh's nodes. The machine has 2 cores and is
 shared, so every figure is the median of the repeats. The script also runs
 `cargo bench --bench domains_parallel` (1 against 2 worker threads on
-several domains) and copies its table.
+several domains) and copies its table, and meshes the graded jobs and every
+shared case with the default options, each run paired with a run of the 1M
+disk and one of the disk at the job's own triangle count: the ratios of time
+per triangle are taken within each pair.
 """
 import json, math, os, resource, statistics, subprocess, sys, venv
 
@@ -95,9 +98,16 @@ def psmesh_run(factor, method):
 
 
 # Graded jobs (about 500,000 triangles each) and every shared case with the
-# default options: time per triangle against the 1M disk of the same run.
+# default options: time per triangle against the uniform disk's, measured in
+# pairs (each run of a job is followed by a run of the 1M disk and one of the
+# disk at the job's own triangle count, and each ratio is taken within its
+# pair), so that a slow spell of the shared machine falls on both sides of a
+# ratio. The same-size disk tells the cost of the grading from the cost of
+# the job's size: a small job spends a larger share on its boundary and its
+# field.
 GRADED = [("aquifer_utm", 0.2), ("flange", 0.2)]
 SHARED = os.path.join(ROOT, "..", "shared", "geometries")
+DISK_1M_FACTOR = dict(SIZES)["1M"]
 
 
 def case_run(name, factor):
@@ -107,17 +117,36 @@ def case_run(name, factor):
     return json.loads(proc.stdout)
 
 
+def per_triangle(run):
+    return run["seconds_meshing"] / run["triangles"]
+
+
 def cases():
     names = sorted(n[:-5] for n in os.listdir(SHARED) if n.endswith(".json"))
     jobs = [(n, f) for n, f in GRADED] + [(n, 1.0) for n in names if n != "disk"]
+    disk_at_one = case_run("disk", 1.0)["triangles"]
     out = []
     for name, factor in jobs:
-        runs = [case_run(name, factor) for _ in range(REPEATS)]
+        first = case_run(name, factor)
+        # The disk's count goes as 1 / factor^2.
+        same_factor = math.sqrt(disk_at_one / first["triangles"])
+        runs, to_1m, to_same, same_triangles = [], [], [], 0
+        for _ in range(REPEATS):
+            run = case_run(name, factor)
+            disk_1m = case_run("disk", DISK_1M_FACTOR)
+            disk_same = case_run("disk", same_factor)
+            runs.append(run)
+            to_1m.append(per_triangle(run) / per_triangle(disk_1m))
+            to_same.append(per_triangle(run) / per_triangle(disk_same))
+            same_triangles = disk_same["triangles"]
         t = statistics.median(r["seconds_meshing"] for r in runs)
-        q = runs[0]["quality_summaries"][0]
+        q = runs[0]["quality_summaries"]
         out.append(dict(name=name, factor=factor, triangles=runs[0]["triangles"], t=t,
-                        min_away=q.get("min_angle_away_from_sharp_corners_deg", float("nan")),
-                        below=q.get("triangles_below_bar_away_from_sharp_corners", -1)))
+                        to_1m=statistics.median(to_1m), to_1m_range=(min(to_1m), max(to_1m)),
+                        to_same=statistics.median(to_same),
+                        to_same_range=(min(to_same), max(to_same)), same_triangles=same_triangles,
+                        min_away=min(s.get("min_angle_away_from_sharp_corners_deg", float("nan")) for s in q),
+                        below=sum(s.get("triangles_below_bar_away_from_sharp_corners", 0) for s in q)))
         print(name, factor, t, file=sys.stderr)
     return out
 
@@ -188,16 +217,19 @@ def write(rows, parallel, graded, caller=""):
             lines += ["", f"psmesh ({LABELS[method]}): t(4M)/t(1M) {t4 / t1:.2f}; psmesh / Triangle time at 1M "
                           f"{t1 / by['1M']['t_tr']:.2f}."]
         lines += ["", f"Triangle: t(4M)/t(1M) {by['4M']['t_tr'] / by['1M']['t_tr']:.2f}."]
-    if "1M" in by:
-        disk = by["1M"]["methods"]["quality"]
-        per_disk = disk["t_ps"] / disk["ps"]["triangles"]
-        lines += ["", "## Graded jobs and the shared cases (default options)", "",
-                  "Time per triangle against the 1M disk's in the same run (`seconds_meshing`, medians).", "",
-                  "| case | factor | triangles | time s | triangles/s | time per triangle / disk's | min angle away from sharp corners | below 30 there |",
-                  "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-        for g in graded:
-            lines.append(f"| {g['name']} | {g['factor']} | {g['triangles']} | {g['t']:.3f} | {g['triangles'] / g['t']:.0f} | "
-                         f"{g['t'] / g['triangles'] / per_disk:.2f} | {g['min_away']:.2f} | {g['below']} |")
+    lines += ["", "## Graded jobs and the shared cases (default options)", "",
+              "Time per triangle against the uniform disk's, each ratio within a pair of runs "
+              "made one after the other (`seconds_meshing`), the median of the "
+              f"{REPEATS} pairs and their range: against the 1M disk, and against the disk "
+              "meshed to the job's own triangle count.", "",
+              "| case | factor | triangles | time s | triangles/s | per triangle / 1M disk's | range | "
+              "same-size disk, triangles | per triangle / its | range | min angle away from sharp corners | below 30 there |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for g in graded:
+        lines.append(f"| {g['name']} | {g['factor']} | {g['triangles']} | {g['t']:.3f} | {g['triangles'] / g['t']:.0f} | "
+                     f"{g['to_1m']:.2f} | {g['to_1m_range'][0]:.2f}-{g['to_1m_range'][1]:.2f} | "
+                     f"{g['same_triangles']} | {g['to_same']:.2f} | "
+                     f"{g['to_same_range'][0]:.2f}-{g['to_same_range'][1]:.2f} | {g['min_away']:.2f} | {g['below']} |")
     lines += ["", "## Domains in parallel", "",
               "`cargo bench --bench domains_parallel` (run by this script):", ""]
     lines += [l for l in parallel.splitlines() if l.startswith("|")]
