@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Instructions per triangle of each meshing stage, for every shared case and
 for the unit disk meshed to the same triangle count, counted by
-valgrind's callgrind (`psmesh mesh CASE --threads 1 -q`, nothing written).
+valgrind's callgrind (`psmesh mesh CASE --threads 1 --json`, nothing written;
+the summary's quality figures are computed after the stages, outside them).
 
     python3 benches/stage_instructions.py                 # every shared case
     python3 benches/stage_instructions.py ratio_ortho flange:0.2
@@ -42,10 +43,12 @@ def triangles(name, factor):
 
 
 def counts(name, factor, work):
+    """The job's triangle count (from the run's own summary) and each stage's instructions."""
     out = os.path.join(work, f"{name}-{factor}.callgrind")
-    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", EXE, "mesh",
-                    os.path.join(SHARED, name + ".json"), "--spacing-factor", str(factor),
-                    "--threads", "1", "-q"], check=True, capture_output=True)
+    run = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", EXE, "mesh",
+                          os.path.join(SHARED, name + ".json"), "--spacing-factor", str(factor),
+                          "--threads", "1", "--json"], check=True, capture_output=True, text=True)
+    triangles_made = json.loads(run.stdout)["triangles"]
     text = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", out], check=True,
                           capture_output=True, text=True).stdout
     found = {}
@@ -53,7 +56,7 @@ def counts(name, factor, work):
         # A stage function may appear in several rows (inlined copies): the largest is its own.
         rows = re.findall(r"^\s*([\d,]+) \([^)]*\)\s+\S*:" + re.escape(function) + r"(?: \[|$)", text, re.M)
         found[label] = max((int(r.replace(",", "")) for r in rows), default=None)
-    return found
+    return triangles_made, found
 
 
 def main():
@@ -73,12 +76,11 @@ def main():
     print("|" + " --- |" * (len(STAGES) + 2))
     with tempfile.TemporaryDirectory() as work:
         for name, factor in jobs:
-            n = triangles(name, factor)
-            rows = [(f"{name} x{factor:g}", n, counts(name, factor, work))]
+            n, found = counts(name, factor, work)
+            rows = [(f"{name} x{factor:g}", n, found)]
             if name != "disk":
                 disk_factor = math.sqrt(disk_at_one / n)
-                nd = triangles("disk", disk_factor)
-                rows.append((f"disk x{disk_factor:.4f}", nd, counts("disk", disk_factor, work)))
+                rows.append((f"disk x{disk_factor:.4f}", *counts("disk", disk_factor, work)))
             for label, count, found in rows:
                 cells = ["-" if found[l] is None else f"{found[l] / count / 1000:.2f}" for l, _ in STAGES]
                 print(f"| {label} | {count} | " + " | ".join(cells) + " |", flush=True)
