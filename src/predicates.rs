@@ -214,6 +214,28 @@ impl LocalFrame {
     pub fn length_to_user(&self, length: f64) -> f64 {
         length * self.length
     }
+
+    /// How far, in local units, a node may move when the mesh goes to the
+    /// user's frame: a cell of the local grid (an input point gets its
+    /// exact coordinates back, up to half a cell away) plus the rounding of [`LocalFrame::to_user`]
+    /// (a product and a sum, an ulp of the largest user coordinate each).
+    /// Far from the origin (UTM coordinates, a box of a few hundred units
+    /// at 3e5) the user's doubles are the coarser: an ulp of 3e5 is about
+    /// 80 cells of a 200-unit box.
+    pub fn resolution(&self) -> f64 {
+        let cell = power_of_two(-GRID_BITS);
+        let largest = self.origin.x.abs().max(self.origin.y.abs()) + self.length;
+        if !(largest.is_finite() && self.length > 0.0) {
+            return cell;
+        }
+        let ulp = power_of_two(binary_exponent(largest) - 52);
+        let user = 2.0 * ulp / self.length;
+        if user.is_finite() {
+            cell + user
+        } else {
+            cell
+        }
+    }
 }
 
 #[cfg(test)]

@@ -85,7 +85,8 @@ pub struct Report {
     /// (its pieces would be below the floor, or a side's triangles would
     /// turn), or would have to split twice (each is split once at most),
     /// or that only a third pass would split (two run), or the last flips
-    /// in the user's frame tipped a tie of four cocircular nodes.
+    /// in the user's frame tipped a tie of four cocircular nodes. Counted
+    /// in the user's frame, on the mesh as returned.
     pub guarantee_left: usize,
     /// Nodes in the mesh.
     pub nodes: usize,

@@ -2,8 +2,9 @@
 //! 34 degrees).
 //!
 //! - The three `ratio_*` shared cases at 34 degrees: valid meshes, no
-//!   triangle below 34 degrees away from sharp corners, none left by the
-//!   report.
+//!   triangle below 34 degrees away from sharp corners in the user's
+//!   frame, and the report's count left below the bar the same as the
+//!   test's; ratio_nested moved to (5e6, -5e6) too.
 //! - The first 40 random nested geometries (`common::nested::nested_stars`
 //!   0 to 19, straight and curved interfaces, spacing ratios 1 to 1000) at
 //!   32, 33 and 34 degrees: each meets its bar away from sharp corners
@@ -21,17 +22,18 @@ mod common;
 use common::{shared_case, verify_mesh_with};
 use psmesh::{generate, Geometry, Mesh, MeshError, Options};
 
-/// Triangles below `bar` degrees, less the frame's rounding, that the
-/// quality report does not excuse, and the smallest angle of those it
-/// does not excuse.
+/// Triangles below `bar` degrees that the quality report does not excuse,
+/// and the smallest angle of those it does not excuse; the report's own
+/// count of what is left below the bar must be the same (it is measured in
+/// the user's frame, as this is).
 fn below_bar_away(mesh: &Mesh, bar: f64) -> (usize, f64) {
-    common::below_bar_away(mesh, bar - FRAME_ROUNDING_DEG)
+    let (below, smallest) = common::below_bar_away(mesh, bar);
+    assert_eq!(
+        mesh.report.guarantee_left, below,
+        "{bar} degrees: the report's count left below the bar, smallest {smallest:.12}"
+    );
+    (below, smallest)
 }
-
-/// The change to the user's frame rounds the nodes after the guarantee:
-/// an angle the guarantee left at the bar may come out this many degrees
-/// below it (ratio_nested at 34 degrees has two triangles at 33.99997).
-const FRAME_ROUNDING_DEG: f64 = 1e-4;
 
 fn at(bar: f64) -> Options {
     Options {
@@ -48,7 +50,30 @@ fn the_ratio_cases_keep_34_degrees_away_from_sharp_corners() {
         verify_mesh_with(&mesh, &geometry, false).unwrap_or_else(|e| panic!("{name}: {e}"));
         let (below, smallest) = below_bar_away(&mesh, 34.0);
         assert_eq!(below, 0, "{name}: smallest angle away {smallest:.12}");
-        assert_eq!(mesh.report.guarantee_left, 0, "{name}");
+    }
+}
+
+/// The change to the user's frame rounds every node to the user's doubles,
+/// which far from the origin are coarser than the local grid (an ulp of
+/// 5e6 is 2,600 cells of a 100-unit box): the guarantee refines that far
+/// above the bar, so no angle it left at the bar comes out below it.
+/// ratio_nested lies near (-2.5e5, 3.3e5) with spacings down to 7.1e-6;
+/// before the margin covered the user's rounding, two of its triangles
+/// came out at 33.99997 degrees at a bar of 34, and the report said none.
+/// The same case moved to (5e6, -5e6) as well.
+#[test]
+fn rounding_to_the_users_frame_keeps_the_bar_far_from_the_origin() {
+    let geometry = shared_case("ratio_nested.json");
+    let mut far = geometry.clone();
+    for p in &mut far.points {
+        p.x += 5.0e6;
+        p.y -= 5.0e6;
+    }
+    for (label, g) in [("as given", &geometry), ("moved to (5e6, -5e6)", &far)] {
+        let mesh = generate(g, &at(34.0)).unwrap_or_else(|e| panic!("{label}: {e}"));
+        verify_mesh_with(&mesh, g, false).unwrap_or_else(|e| panic!("{label}: {e}"));
+        let (below, smallest) = below_bar_away(&mesh, 34.0);
+        assert_eq!(below, 0, "{label}: smallest angle away {smallest:.12}");
     }
 }
 

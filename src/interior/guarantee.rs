@@ -68,7 +68,7 @@ use super::frontal::circumcenter;
 use crate::boundary::bspline::BSpline;
 use crate::boundary::{OwnSegments, SegmentNode};
 use crate::error::MeshError;
-use crate::predicates::{orient2d, Orientation, GRID_BITS};
+use crate::predicates::{orient2d, Orientation};
 use crate::shape::min_angle_deg;
 use crate::smooth::StarLift;
 use crate::spacing::FieldCursor;
@@ -142,15 +142,15 @@ pub const MIN_SPLIT_OVER_FIELD: f64 = 1.0 / 64.0;
 const BAR_MARGIN_DEG: f64 = 1e-6;
 
 /// How far above the bar the guarantee refines triangle (a, b, c): the
-/// change to the user's frame rounds the nodes, and gives the input points
-/// their exact coordinates, which lie up to a cell of the local grid
-/// (`2^-GRID_BITS`) from their local ones; a small triangle's angles move
-/// by up to a few cells over its shortest side.
-fn margin_deg(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+/// change to the user's frame moves every node by up to `resolution`
+/// (local units, `LocalFrame::resolution`: the rounding of the user's
+/// coordinates, and the input points' exact coordinates, up to a cell of
+/// the local grid from their local ones), so a small triangle's angles
+/// move by up to a few times that over its shortest side, in radians.
+fn margin_deg(a: DVec2, b: DVec2, c: DVec2, resolution: f64) -> f64 {
     let shortest = a.distance(b).min(b.distance(c)).min(c.distance(a));
-    let cell = (-GRID_BITS as f64).exp2();
     BAR_MARGIN_DEG
-        .max((8.0 * cell / shortest).to_degrees())
+        .max((8.0 * resolution / shortest).to_degrees())
         .min(MAX_MARGIN_DEG)
 }
 
@@ -367,12 +367,13 @@ pub fn guarantee(
     }
     let mut excuse = Excuses::new(tri);
     let clear = ClearOfBar::new(bar_deg);
+    let resolution = field.field().resolution();
     let is_bad = |tri: &Triangulation, t: u32| -> bool {
         let [a, b, c] = tri.corners(t);
         tri.triangle(t).is_alive()
             && tri.domain(t) != 0
             && !clear.holds(a, b, c)
-            && min_angle_deg(a, b, c) < bar_deg + margin_deg(a, b, c)
+            && min_angle_deg(a, b, c) < bar_deg + margin_deg(a, b, c, resolution)
     };
     let mut queue = BadQueue::default();
     for t in tri.live_triangles() {
@@ -469,8 +470,9 @@ pub fn guarantee(
         let reach = towards.length();
         // The off-centre's triangle on (a, b) clears the bar by twice the
         // margin.
-        let half_bar =
-            (0.5 * (bar_deg + 2.0 * margin_deg(corners[0], corners[1], corners[2]))).to_radians();
+        let half_bar = (0.5
+            * (bar_deg + 2.0 * margin_deg(corners[0], corners[1], corners[2], resolution)))
+        .to_radians();
         let height = 0.5 * a.distance(b) / half_bar.tan();
         let off = if reach > height && reach > 0.0 {
             mid + towards * (height / reach)

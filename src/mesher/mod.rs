@@ -242,10 +242,11 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         let local = d.local_of_global(boundary_vertices);
         output::to_user_frame(&mut d.tri, &local, &boundary, valid, &frame, &field)?;
         let flips = d.tri.legalize("output")?;
-        // These flips may tip a tie the other way (see
-        // `interior::guarantee::left_below_bar`): the report then counts
-        // again what is left below the bar.
-        let recount = (flips > 0 && options.method == InteriorMethod::Quality)
+        // The report counts what is left below the bar here, in the user's
+        // frame: its rounding moved the nodes (the guarantee's margin
+        // covers that) and these flips may tip a tie the other way (see
+        // `interior::guarantee::left_below_bar`).
+        let recount = (options.method == InteriorMethod::Quality)
             .then(|| crate::interior::guarantee::left_below_bar(&d.tri, options.min_angle));
         if cfg!(any(test, debug_assertions)) {
             // Every invariant of ARCHITECTURE.md, checked in the unit tests

@@ -37,7 +37,7 @@ pub use build::{build_field, CallerInput, CallerSpacing, Feature};
 
 use glam::DVec2;
 
-use crate::predicates::{orient2d, LocalFrame, Orientation};
+use crate::predicates::{orient2d, power_of_two, LocalFrame, Orientation, GRID_BITS};
 
 /// No triangle (a link on the background's boundary).
 const NONE: u32 = u32::MAX;
@@ -191,6 +191,14 @@ impl SpacingField {
             Ok(k) => self.exact[k].1,
             Err(_) => self.frame.map_or(local, |f| f.length_to_user(local)),
         }
+    }
+
+    /// How far a node may move in the change to the user's frame, local
+    /// units ([`LocalFrame::resolution`]; a cell of the local grid while no
+    /// frame is set).
+    pub fn resolution(&self) -> f64 {
+        self.frame
+            .map_or(power_of_two(-GRID_BITS), |f| f.resolution())
     }
 
     /// Sets the frame and the input spacings (user units) whose exact
