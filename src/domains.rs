@@ -52,6 +52,11 @@ pub struct DomainTable {
     /// sorted) that the last guarantee run could not split for a triangle
     /// it left below the bar (`SplitSegments::blocked`).
     pub blocked: Vec<[u32; 2]>,
+    /// The threads the domain's own smoothing may use for the searches of
+    /// one colour class (`smooth::smooth_worst`, `smooth::optimize_angles`):
+    /// those the domains in parallel leave over, at least 1. The mesh does
+    /// not depend on it.
+    pub threads: usize,
 }
 
 /// A constrained segment two domains share: a piece of a ring edge both
@@ -134,6 +139,7 @@ pub fn split(
                 own_segments: own_segments.remove(&id).unwrap_or_default(),
                 segment_nodes: Vec::new(),
                 blocked: Vec::new(),
+                threads: 1,
             }
         })
         .collect()

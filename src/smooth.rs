@@ -22,6 +22,8 @@ use crate::triangulation::{
     Fan, NewTriangle, Triangulation, VertexKind, CONSTRAINED, RECTANGLE_VERTICES,
 };
 use glam::DVec2;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// A smoothing move may not bring two nodes closer than this times the
 /// smaller of their spacings.
@@ -261,27 +263,334 @@ fn degrees_of_sine(sine: f64) -> f64 {
     sine.min(1.0).asin().to_degrees()
 }
 
-/// Worst-element smoothing for the quality method: `iterations` Gauss-Seidel
-/// sweeps over the free nodes in index order (deterministic). Each node is
-/// tried at the mean of its neighbours (the Laplacian position), then half
-/// way there; a trial is kept only when every triangle of the node's star
-/// stays strictly counter-clockwise (exact orient2d) and the star's smallest
-/// angle does not shrink, growing either it or the star's mean radius ratio,
-/// and no neighbour comes closer than [`MIN_DISTANCE_FACTOR`] x the smaller
-/// spacing. So no move inverts or flattens a triangle, and no move makes the
-/// worst triangle of a star worse. The first sweep tries the nodes of the
-/// triangles below [`GOOD_STAR_DEG`] (or, with `only`, those nodes and
+/// Where the nodes are for a search: the table's positions, but those of
+/// the block of nodes from `start` that a pass is moving (not yet written
+/// back) from `local`.
+#[derive(Clone, Copy)]
+struct Positions<'a> {
+    tri: &'a Triangulation,
+    start: u32,
+    local: &'a [DVec2],
+}
+
+impl<'a> Positions<'a> {
+    /// The table's positions alone.
+    fn of(tri: &'a Triangulation) -> Self {
+        Self {
+            tri,
+            start: 0,
+            local: &[],
+        }
+    }
+
+    #[inline]
+    fn point(&self, v: u32) -> DVec2 {
+        match self.local.get(v.wrapping_sub(self.start) as usize) {
+            Some(&p) => p,
+            None => self.tri.point(v),
+        }
+    }
+}
+
+/// Nodes per block of the Gauss-Seidel passes ([`smooth_worst`],
+/// [`optimize_angles`]) from [`ONE_BLOCK_BELOW`] nodes on: consecutive
+/// indices, so a block is a compact patch of the table (the nodes are in
+/// Hilbert order). A sweep first takes each
+/// block's inner nodes (those whose neighbours are all in the block), block
+/// by block, by index within one: an inner node's star holds nodes of its
+/// own block alone, so blocks can be swept at once; then the others, the
+/// cut nodes, one by one by index. The result is that of this order,
+/// whatever the thread count. About a tenth of the nodes are cut nodes.
+const BLOCK_NODES: usize = 4096;
+
+/// Below this many due nodes a pass sweeps its blocks on the calling
+/// thread alone: starting threads would cost more than the searches.
+const PARALLEL_MIN_NODES: usize = 4096;
+
+/// A table with fewer free and fixed nodes than this is one block: its
+/// sweeps are the plain Gauss-Seidel sweeps by index (no cut nodes), and
+/// threads would not pay for themselves there.
+const ONE_BLOCK_BELOW: usize = 16_384;
+
+/// The nodes per block of `tri`'s sweeps ([`BLOCK_NODES`], or all of them
+/// below [`ONE_BLOCK_BELOW`]).
+fn block_len(tri: &Triangulation) -> usize {
+    let n = tri
+        .vertex_count()
+        .saturating_sub(RECTANGLE_VERTICES as usize);
+    if n < ONE_BLOCK_BELOW {
+        n.max(1)
+    } else {
+        BLOCK_NODES
+    }
+}
+
+/// True when every node of `ring` lies in the block of `len` nodes from
+/// `start`.
+#[inline]
+fn ring_inside(ring: &[u32], start: u32, len: usize) -> bool {
+    ring.iter().all(|&u| (u.wrapping_sub(start) as usize) < len)
+}
+
+/// The per-node array `values` cut into the blocks' parts of `len` nodes (the nodes below
+/// [`RECTANGLE_VERTICES`] in none), so that a sweep can hand each block's
+/// part to the thread that sweeps it.
+fn block_parts<T>(values: &mut [T], len: usize) -> Vec<&mut [T]> {
+    values[RECTANGLE_VERTICES as usize..]
+        .chunks_mut(len)
+        .collect()
+}
+
+/// `work` on every item (one per block), on as many threads as `scratch`
+/// has entries when `parallel` (the calling one included), each thread
+/// with its own scratch, taking the next item not yet taken (a block's
+/// work does not depend on which thread does it); the results in the
+/// items' order. A thread that cannot be started leaves its share to the
+/// others; a panic in a worker reaches the caller as a panic.
+fn for_blocks<S: Send, W: Send, R: Send>(
+    scratch: &mut [S],
+    items: Vec<W>,
+    parallel: bool,
+    work: impl Fn(&mut S, W) -> R + Sync,
+) -> Result<Vec<R>, MeshError> {
+    let Some((first, others)) = scratch.split_first_mut() else {
+        return Err(MeshError::Internal {
+            stage: "smoothing",
+            detail: "no scratch for the blocks' sweep".into(),
+        });
+    };
+    if !parallel || others.is_empty() || items.len() < 2 {
+        return Ok(items.into_iter().map(|w| work(first, w)).collect());
+    }
+    let count = items.len();
+    let slots: Vec<Mutex<Option<W>>> = items.into_iter().map(|w| Mutex::new(Some(w))).collect();
+    let results: Vec<Mutex<Option<R>>> = (0..count).map(|_| Mutex::new(None)).collect();
+    let taken = AtomicUsize::new(0);
+    let (work, slots, results, taken) = (&work, &slots, &results, &taken);
+    let run = move |s: &mut S| loop {
+        let k = taken.fetch_add(1, Ordering::Relaxed);
+        if k >= count {
+            break;
+        }
+        let item = slots[k].lock().ok().and_then(|mut slot| slot.take());
+        if let Some(item) = item {
+            let found = work(s, item);
+            if let Ok(mut slot) = results[k].lock() {
+                *slot = Some(found);
+            }
+        }
+    };
+    std::thread::scope(|scope| {
+        for s in others.iter_mut() {
+            // A thread that cannot be started leaves its share to the others.
+            let _ = std::thread::Builder::new()
+                .name("psmesh-smooth".into())
+                .spawn_scoped(scope, move || run(s));
+        }
+        run(first);
+    });
+    // The scope has joined every worker (a panic in one is passed on), so
+    // every block has its result.
+    results
+        .iter()
+        .map(|slot| {
+            slot.lock()
+                .ok()
+                .and_then(|mut found| found.take())
+                .ok_or_else(|| MeshError::Internal {
+                    stage: "smoothing",
+                    detail: "a block of the sweep has no result".into(),
+                })
+        })
+        .collect()
+}
+
+/// What one block's sweep of its inner nodes did: the moves (node, new
+/// position) in sweep order, the due cut nodes it left (by index), and the
+/// count of refused searches.
+#[derive(Default)]
+struct BlockMoves {
+    moves: Vec<(u32, DVec2)>,
+    cut: Vec<u32>,
+    refused: usize,
+}
+
+/// The scratch of one thread's [`laplacian_trial`]s.
+#[derive(Default)]
+struct TrialScratch {
+    /// The positions of the block being swept ([`Positions::local`]).
+    local: Vec<DVec2>,
+    ring: Vec<u32>,
+    pts: Vec<DVec2>,
+    edges: Vec<f64>,
+    ratios: Vec<f64>,
+    limits2: Vec<f64>,
+}
+
+/// What [`laplacian_trial`] found for a node.
+enum Trial {
+    /// Its star is not tried: not closed, or good already.
+    Skipped,
+    /// Both trial positions were refused.
+    Refused,
+    /// The node goes here.
+    Move(DVec2),
+}
+
+/// [`smooth_worst`]'s trials of free node `v`, its ring ([`star_ring`])
+/// in `s.ring`: at the mean of its neighbours, then half way there (see
+/// [`smooth_worst`]); stars whose smallest angle has a sine of at least
+/// `good_star_sine` are skipped.
+fn laplacian_trial(at: Positions<'_>, v: u32, good_star_sine: f64, s: &mut TrialScratch) -> Trial {
+    let tri = at.tri;
+    let p0 = at.point(v);
+    // The ring's positions and edges, gathered once for every trial.
+    let m = s.ring.len();
+    s.pts.clear();
+    s.pts.extend(s.ring.iter().map(|&u| at.point(u)));
+    s.edges.clear();
+    s.edges
+        .extend(s.pts.windows(2).map(|w| (w[1] - w[0]).length()));
+    s.edges.push((s.pts[0] - s.pts[m - 1]).length());
+    if s.ratios.len() < m {
+        s.ratios.resize(m, 0.0);
+    }
+    let Some((sine0, sum0, worst_k)) =
+        star_shape(p0, &s.pts, &s.edges, f64::NEG_INFINITY, 0, &mut s.ratios)
+    else {
+        return Trial::Skipped;
+    };
+    // degrees_of_sine(sine0) >= GOOD_STAR_DEG, without the asin.
+    if sine0 >= good_star_sine {
+        return Trial::Skipped;
+    }
+    let mean = s.pts.iter().copied().sum::<DVec2>() / m as f64;
+    let spacing = tri.spacing(v);
+    s.limits2.clear();
+    s.limits2.extend(s.ring.iter().map(|&u| {
+        let limit = MIN_DISTANCE_FACTOR * spacing.min(tri.spacing(u));
+        limit * limit
+    }));
+    for step in [1.0, 0.5] {
+        let p = p0 + step * (mean - p0);
+        if p == p0 || !p.is_finite() {
+            continue;
+        }
+        let short = s
+            .pts
+            .iter()
+            .zip(&s.limits2)
+            .any(|(&q, &limit2)| p.distance_squared(q) < limit2);
+        if short {
+            continue;
+        }
+        // A trial whose smallest angle is below the star's is refused at
+        // its first such triangle, the worst at p0 tried first.
+        if let Some((sine, sum, _)) = star_shape(p, &s.pts, &s.edges, sine0, worst_k, &mut s.ratios)
+        {
+            // sine >= sine0, so the smallest angle has not shrunk (the asin
+            // is monotone): the summed ratio decides, or a gain of the
+            // angle itself.
+            if sum > sum0 + MIN_RATIO_GAIN
+                || (sine > sine0 && degrees_of_sine(sine) > degrees_of_sine(sine0) + MIN_GAIN_DEG)
+            {
+                return Trial::Move(p);
+            }
+        }
+    }
+    Trial::Refused
+}
+
+/// One block's part of a [`smooth_worst`] sweep: its due inner free
+/// nodes in index order, each tried by [`laplacian_trial`] with the
+/// block's moves so far (`due`, `next` and `moved` are the block's parts of
+/// the sweep's arrays; a move marks its ring for the next sweep, and its
+/// ring nodes ahead for this one). Its due cut nodes are left for the
+/// sweep's cut phase.
+fn sweep_block(
+    tri: &Triangulation,
+    start: u32,
+    good_star_sine: f64,
+    due: &mut [bool],
+    next: &mut [bool],
+    moved: &mut [bool],
+    s: &mut TrialScratch,
+) -> BlockMoves {
+    let len = due.len();
+    let mut local = std::mem::take(&mut s.local);
+    local.clear();
+    local.extend((0..len as u32).map(|k| tri.point(start + k)));
+    let mut out = BlockMoves::default();
+    for k in 0..len {
+        let v = start + k as u32;
+        if !due[k] || tri.kind(v).is_fixed() {
+            continue;
+        }
+        if !star_ring(tri, v, &mut s.ring) {
+            next[k] = false;
+            continue;
+        }
+        if !ring_inside(&s.ring, start, len) {
+            out.cut.push(v);
+            continue;
+        }
+        // Tried now: the next sweep tries it again only when its star
+        // changes from here on (a trial of an unchanged star would be
+        // refused again).
+        next[k] = false;
+        let at = Positions {
+            tri,
+            start,
+            local: &local,
+        };
+        match laplacian_trial(at, v, good_star_sine, s) {
+            Trial::Move(p) => {
+                local[k] = p;
+                out.moves.push((v, p));
+                moved[k] = true;
+                next[k] = true;
+                for &u in &s.ring {
+                    let j = (u - start) as usize;
+                    next[j] = true;
+                    if u > v {
+                        due[j] = true; // still ahead in this sweep
+                    }
+                }
+            }
+            Trial::Refused => out.refused += 1,
+            Trial::Skipped => {}
+        }
+    }
+    s.local = local;
+    out
+}
+
+/// Worst-element smoothing for the quality method: `iterations`
+/// Gauss-Seidel sweeps over the free nodes, in the order of
+/// [`BLOCK_NODES`]: each block's inner nodes by index, block by block,
+/// then the cut nodes by index (deterministic). Each node is tried at the
+/// mean of its neighbours (the Laplacian position), then half way there; a
+/// trial is kept only when every triangle of the node's star stays strictly
+/// counter-clockwise (exact orient2d) and the star's smallest angle does
+/// not shrink, growing either it or the star's mean radius ratio, and no
+/// neighbour comes closer than [`MIN_DISTANCE_FACTOR`] x the smaller
+/// spacing. So no move inverts or flattens a triangle, and no move makes
+/// the worst triangle of a star worse. The first sweep tries the nodes of
+/// the triangles below [`GOOD_STAR_DEG`] (or, with `only`, those nodes and
 /// their neighbours), each later one the nodes whose star has changed (a
-/// node of it moved) since their last trial.
-/// Delaunay flips follow, around the nodes that moved. Without `only`, the
-/// nodes of the triangles below [`OPTIMIZE_BELOW_DEG`] at the start are
-/// appended to `seeds` (the start of [`optimize_angles`], found in the same
-/// pass over the triangles).
+/// node of it moved) since their last trial. The blocks' inner nodes are
+/// swept on up to `threads` threads (from [`PARALLEL_MIN_NODES`] due
+/// nodes), with the same result for any thread count. Delaunay flips
+/// follow, around the nodes that moved. Without `only`, the nodes of the
+/// triangles below [`OPTIMIZE_BELOW_DEG`] at the start are appended to
+/// `seeds` (the start of [`optimize_angles`], found in the same pass over
+/// the triangles).
 pub fn smooth_worst(
     tri: &mut Triangulation,
     iterations: u32,
     only: Option<&[u32]>,
     seeds: &mut Vec<u32>,
+    threads: usize,
 ) -> Result<SmoothCounts, MeshError> {
     let mut counts = SmoothCounts::default();
     let n = tri.vertex_count() as u32;
@@ -298,12 +607,7 @@ pub fn smooth_worst(
         }
         return Ok(counts);
     }
-    let mut ring: Vec<u32> = Vec::with_capacity(16);
     let mut fan = Fan::default();
-    let mut pts: Vec<DVec2> = Vec::with_capacity(16);
-    let mut edges: Vec<f64> = Vec::with_capacity(16);
-    let mut ratios: Vec<f64> = Vec::with_capacity(16);
-    let mut limits2: Vec<f64> = Vec::with_capacity(16);
     // The smallest sine whose degrees_of_sine is at least GOOD_STAR_DEG
     // (found from the rounded sine by steps of one unit in the last place, on
     // the bits of a positive double: bounded, a few at most),
@@ -351,90 +655,66 @@ pub fn smooth_worst(
     }
     let mut due_next = vec![false; n as usize];
     let mut was_moved = vec![false; n as usize];
+    let mut scratch: Vec<TrialScratch> = (0..threads.max(1))
+        .map(|_| TrialScratch::default())
+        .collect();
+    let mut cut: Vec<u32> = Vec::new();
+    let len = block_len(tri);
     for _ in 0..iterations {
         let mut moved_this_sweep = 0usize;
-        for v in RECTANGLE_VERTICES..n {
-            if tri.kind(v).is_fixed() || !due[v as usize] {
-                continue;
+        let parallel = due.iter().filter(|&&d| d).count() >= PARALLEL_MIN_NODES;
+        // The blocks' inner nodes, at once.
+        let found = {
+            let table: &Triangulation = tri;
+            let items: Vec<_> = block_parts(&mut due, len)
+                .into_iter()
+                .zip(block_parts(&mut due_next, len))
+                .zip(block_parts(&mut was_moved, len))
+                .enumerate()
+                .map(|(b, ((due, next), moved))| {
+                    (RECTANGLE_VERTICES + (b * len) as u32, due, next, moved)
+                })
+                .collect();
+            for_blocks(
+                &mut scratch,
+                items,
+                parallel,
+                |s, (start, due, next, moved)| {
+                    sweep_block(table, start, good_star_sine, due, next, moved, s)
+                },
+            )?
+        };
+        cut.clear();
+        for block in found {
+            moved_this_sweep += block.moves.len();
+            counts.refused += block.refused;
+            for (v, p) in block.moves {
+                tri.set_position(v, p);
             }
-            // Tried now: the next sweep tries it again only when its star
-            // changes from here on (a trial of an unchanged star would be
-            // refused again).
+            cut.extend(block.cut);
+        }
+        // Then the cut nodes, one by one by index.
+        let s = &mut scratch[0];
+        for &v in &cut {
             due_next[v as usize] = false;
-            if !star_ring(tri, v, &mut ring) {
+            if !star_ring(tri, v, &mut s.ring) {
                 continue;
             }
-            let p0 = tri.point(v);
-            // The ring's positions and edges, gathered once for every trial.
-            let m = ring.len();
-            pts.clear();
-            pts.extend(ring.iter().map(|&u| tri.point(u)));
-            edges.clear();
-            edges.extend(pts.windows(2).map(|w| (w[1] - w[0]).length()));
-            edges.push((pts[0] - pts[m - 1]).length());
-            if ratios.len() < m {
-                ratios.resize(m, 0.0);
-            }
-            let Some((sine0, sum0, worst_k)) =
-                star_shape(p0, &pts, &edges, f64::NEG_INFINITY, 0, &mut ratios)
-            else {
-                continue;
-            };
-            // degrees_of_sine(sine0) >= GOOD_STAR_DEG, without the asin.
-            if sine0 >= good_star_sine {
-                continue;
-            }
-            let mean = pts.iter().copied().sum::<DVec2>() / m as f64;
-            let spacing = tri.spacing(v);
-            limits2.clear();
-            limits2.extend(ring.iter().map(|&u| {
-                let limit = MIN_DISTANCE_FACTOR * spacing.min(tri.spacing(u));
-                limit * limit
-            }));
-            let mut best = None;
-            for step in [1.0, 0.5] {
-                let p = p0 + step * (mean - p0);
-                if p == p0 || !p.is_finite() {
-                    continue;
-                }
-                let short = pts
-                    .iter()
-                    .zip(&limits2)
-                    .any(|(&q, &limit2)| p.distance_squared(q) < limit2);
-                if short {
-                    continue;
-                }
-                // A trial whose smallest angle is below the star's is refused
-                // at its first such triangle, the worst at p0 tried first.
-                if let Some((sine, sum, _)) =
-                    star_shape(p, &pts, &edges, sine0, worst_k, &mut ratios)
-                {
-                    // sine >= sine0, so the smallest angle has not shrunk
-                    // (the asin is monotone): the summed ratio decides, or
-                    // a gain of the angle itself.
-                    if sum > sum0 + MIN_RATIO_GAIN
-                        || (sine > sine0
-                            && degrees_of_sine(sine) > degrees_of_sine(sine0) + MIN_GAIN_DEG)
-                    {
-                        best = Some(p);
-                        break;
-                    }
-                }
-            }
-            match best {
-                Some(p) => {
+            match laplacian_trial(Positions::of(tri), v, good_star_sine, s) {
+                Trial::Move(p) => {
                     tri.set_position(v, p);
                     moved_this_sweep += 1;
                     was_moved[v as usize] = true;
                     due_next[v as usize] = true;
-                    for &u in &ring {
+                    for &u in &s.ring {
                         due_next[u as usize] = true;
                         if u > v {
-                            due[u as usize] = true; // still ahead in this sweep
+                            due[u as usize] = true;
                         }
                     }
                 }
-                None => counts.refused += 1,
+                Trial::Refused => counts.refused += 1,
+                Trial::Skipped => {}
             }
         }
         counts.moves += moved_this_sweep;
@@ -444,7 +724,7 @@ pub fn smooth_worst(
         std::mem::swap(&mut due, &mut due_next);
         due_next.iter_mut().for_each(|d| *d = false);
     }
-    drop((due, due_next));
+    drop((due, due_next, cut, scratch));
     let moved: Vec<u32> = (0..n).filter(|&v| was_moved[v as usize]).collect();
     drop(was_moved);
     counts.flips += tri.legalize_around(&moved, "smoothing", None)?;
@@ -659,6 +939,8 @@ struct Corner {
 /// thresholds as squared sines and what the last search found.
 #[derive(Default)]
 struct StarScratch {
+    /// The positions of the block being swept ([`Positions::local`]).
+    local: Vec<DVec2>,
     ring: Vec<u32>,
     q: Vec<DVec2>,
     corners: Vec<Corner>,
@@ -703,19 +985,25 @@ impl StarScratch {
 /// counter-clockwise (orient2d), no ring node closer than
 /// [`MIN_DISTANCE_FACTOR`] x the smaller spacing, and no triangle that was at
 /// least `floor_sine` (the sine of the bar) falls below it.
-fn best_position(
-    tri: &Triangulation,
+fn best_position(at: Positions<'_>, v: u32, floor_sine: f64, s: &mut StarScratch) -> Option<DVec2> {
+    if !star_ring(at.tri, v, &mut s.ring) {
+        return None;
+    }
+    best_position_in_ring(at, v, floor_sine, s)
+}
+
+/// [`best_position`] of `v`, its ring in `s.ring` already.
+fn best_position_in_ring(
+    at: Positions<'_>,
     v: u32,
     floor_sine: f64,
     s: &mut StarScratch,
 ) -> Option<DVec2> {
-    if !star_ring(tri, v, &mut s.ring) {
-        return None;
-    }
-    let p0 = tri.point(v);
+    let tri = at.tri;
+    let p0 = at.point(v);
     // Local coordinates: the UTM case sits millions of units from the origin.
     s.q.clear();
-    s.q.extend(s.ring.iter().map(|&u| tri.point(u) - p0));
+    s.q.extend(s.ring.iter().map(|&u| at.point(u) - p0));
     let m = s.q.len();
     // The old sines, as `sine_min_angle_and_radius_ratio(0, q[k], q[k + 1])`
     // gives them (bit for bit), each spoke measured once; and the sum of
@@ -868,8 +1156,8 @@ fn best_position(
     }
     for k in 0..m {
         let (a, b) = (
-            tri.point(s.ring[k]),
-            tri.point(s.ring[if k + 1 == m { 0 } else { k + 1 }]),
+            at.point(s.ring[k]),
+            at.point(s.ring[if k + 1 == m { 0 } else { k + 1 }]),
         );
         if orient2d(p, a, b) != Orientation::CounterClockwise {
             return None;
@@ -915,8 +1203,78 @@ impl StarLift {
         if tri.kind(v).is_fixed() {
             return None;
         }
-        best_position(tri, v, self.floor_sine, &mut self.scratch)
+        best_position(Positions::of(tri), v, self.floor_sine, &mut self.scratch)
     }
+}
+
+/// One block's part of an [`optimize_angles`] round: its due inner free
+/// nodes in index order, each searched by [`best_position`] with the
+/// block's moves so far, unless judged (`due`, `judged` and `next` are the
+/// block's parts of the round's arrays). A move clears the judgement of its
+/// ring and, when the angle was at stake or the summed ratio rose by
+/// [`OPTIMIZE_PROPAGATE_GAIN`], marks the node and its ring for the next
+/// round. Its due cut nodes are left for the round's cut phase.
+fn optimize_block(
+    tri: &Triangulation,
+    start: u32,
+    floor_sine: f64,
+    due: &[bool],
+    judged: &mut [bool],
+    next: &mut [bool],
+    s: &mut StarScratch,
+) -> BlockMoves {
+    let len = due.len();
+    let mut local = std::mem::take(&mut s.local);
+    local.clear();
+    local.extend((0..len as u32).map(|k| tri.point(start + k)));
+    let mut out = BlockMoves::default();
+    for k in 0..len {
+        let v = start + k as u32;
+        if !due[k] || tri.kind(v).is_fixed() {
+            continue;
+        }
+        if judged[k] {
+            out.refused += 1;
+            continue;
+        }
+        if !star_ring(tri, v, &mut s.ring) {
+            out.refused += 1;
+            judged[k] = true;
+            continue;
+        }
+        if !ring_inside(&s.ring, start, len) {
+            out.cut.push(v);
+            continue;
+        }
+        let at = Positions {
+            tri,
+            start,
+            local: &local,
+        };
+        match best_position_in_ring(at, v, floor_sine, s) {
+            Some(p) => {
+                local[k] = p;
+                out.moves.push((v, p));
+                let spread = s.at_stake || s.ratio_gain >= OPTIMIZE_PROPAGATE_GAIN;
+                if spread {
+                    next[k] = true;
+                }
+                for &u in &s.ring {
+                    let j = (u - start) as usize;
+                    judged[j] = false;
+                    if spread {
+                        next[j] = true;
+                    }
+                }
+            }
+            None => {
+                out.refused += 1;
+                judged[k] = true;
+            }
+        }
+    }
+    s.local = local;
+    out
 }
 
 /// Max-min angle optimisation of the free nodes around the worst triangles,
@@ -934,13 +1292,16 @@ impl StarLift {
 /// [`OPTIMIZE_PROPAGATE_GAIN`]), for [`OPTIMIZE_ROUNDS`] rounds at most. A move never lowers its star's
 /// smallest angle and never takes a triangle that was at least `floor_deg`
 /// below it (a flip only raises the smallest angle of the pair it flips),
-/// so the pass keeps the guarantee. Nodes are visited in index order,
-/// Gauss-Seidel (deterministic).
+/// so the pass keeps the guarantee. Nodes are visited Gauss-Seidel in the
+/// order of [`BLOCK_NODES`] (deterministic), the blocks' inner nodes on up
+/// to `threads` threads, with the same result for any thread count. A
+/// fixed node is never searched (nor counted as refused).
 pub fn optimize_angles(
     tri: &mut Triangulation,
     floor_deg: f64,
     seeds: Vec<u32>,
     added_from: u32,
+    threads: usize,
 ) -> Result<SmoothCounts, MeshError> {
     let mut counts = SmoothCounts::default();
     let n = tri.vertex_count();
@@ -959,7 +1320,9 @@ pub fn optimize_angles(
         }
     }
     let floor_sine = floor_deg.to_radians().sin();
-    let mut scratch = StarScratch::for_optimisation();
+    let mut scratch: Vec<StarScratch> = (0..threads.max(1))
+        .map(|_| StarScratch::for_optimisation())
+        .collect();
     let mut moved_round: Vec<u32> = Vec::new();
     let mut next = vec![false; n];
     // `judged[v]`: v's last search found nothing and its star (ring, its
@@ -969,26 +1332,59 @@ pub fn optimize_angles(
     // two triangles it rewrites.
     let mut judged = vec![false; n];
     let mut flipped: Vec<u32> = Vec::new();
+    let mut cut: Vec<u32> = Vec::new();
+    let len = block_len(tri);
     for _ in 0..OPTIMIZE_ROUNDS {
         moved_round.clear();
-        for v in RECTANGLE_VERTICES..n as u32 {
-            if !due[v as usize] {
-                continue;
+        let parallel = due.iter().filter(|&&d| d).count() >= PARALLEL_MIN_NODES;
+        // The blocks' inner nodes, at once.
+        let found = {
+            let table: &Triangulation = tri;
+            let items: Vec<_> = due[RECTANGLE_VERTICES as usize..]
+                .chunks(len)
+                .zip(block_parts(&mut judged, len))
+                .zip(block_parts(&mut next, len))
+                .enumerate()
+                .map(|(b, ((due, judged), next))| {
+                    (RECTANGLE_VERTICES + (b * len) as u32, due, judged, next)
+                })
+                .collect();
+            for_blocks(
+                &mut scratch,
+                items,
+                parallel,
+                |s, (start, due, judged, next)| {
+                    optimize_block(table, start, floor_sine, due, judged, next, s)
+                },
+            )?
+        };
+        cut.clear();
+        for block in found {
+            counts.refused += block.refused;
+            for (v, p) in block.moves {
+                tri.set_position(v, p);
+                moved_round.push(v);
             }
+            cut.extend(block.cut);
+        }
+        // Then the cut nodes, one by one by index.
+        let s = &mut scratch[0];
+        for &v in &cut {
             if judged[v as usize] {
                 counts.refused += 1;
                 continue;
             }
-            match best_position(tri, v, floor_sine, &mut scratch) {
+            match best_position(Positions::of(tri), v, floor_sine, s) {
                 Some(p) => {
                     tri.set_position(v, p);
                     moved_round.push(v);
-                    for &u in &scratch.ring {
-                        judged[u as usize] = false;
-                    }
-                    if scratch.at_stake || scratch.ratio_gain >= OPTIMIZE_PROPAGATE_GAIN {
+                    let spread = s.at_stake || s.ratio_gain >= OPTIMIZE_PROPAGATE_GAIN;
+                    if spread {
                         next[v as usize] = true;
-                        for &u in &scratch.ring {
+                    }
+                    for &u in &s.ring {
+                        judged[u as usize] = false;
+                        if spread {
                             next[u as usize] = true;
                         }
                     }
@@ -1003,6 +1399,7 @@ pub fn optimize_angles(
         if moved_round.is_empty() {
             break;
         }
+        moved_round.sort_unstable();
         flipped.clear();
         counts.flips += tri.legalize_around(&moved_round, "smoothing", Some(&mut flipped))?;
         for &t in &flipped {
@@ -1194,7 +1591,7 @@ fn mend_fan(
     for _ in 0..MEND_SWEEPS {
         let mut any = false;
         for &v in &work.nodes {
-            if let Some(p) = best_position(tri, v, floor_sine, s) {
+            if let Some(p) = best_position(Positions::of(tri), v, floor_sine, s) {
                 tri.set_position(v, p);
                 any = true;
             }
@@ -1404,7 +1801,7 @@ fn grow_row(
     for _ in 0..GROW_SWEEPS {
         let mut any = false;
         for &v in std::iter::once(&n).chain(work.nodes.iter()) {
-            if let Some(q) = best_position(tri, v, floor_sine, s) {
+            if let Some(q) = best_position(Positions::of(tri), v, floor_sine, s) {
                 tri.set_position(v, q);
                 any = true;
             }
@@ -1645,5 +2042,28 @@ mod tests {
         let (counts, _) = grow_short_rows(&mut tri, 30.0, room).unwrap();
         assert_eq!(counts.inserted, 0);
         assert_eq!(snapshot(&tri), before);
+    }
+
+    #[test]
+    fn blocks_swept_on_threads_give_their_results_in_order() {
+        // Each item a block's part of an array: the work writes it and
+        // reports what it saw; one thread or four, the same results.
+        for threads in [1, 2, 4] {
+            let mut values: Vec<u32> = (0..10_000).collect();
+            let mut scratch = vec![0usize; threads];
+            let items: Vec<(usize, &mut [u32])> = values.chunks_mut(1000).enumerate().collect();
+            let found = for_blocks(&mut scratch, items, true, |calls, (k, part)| {
+                *calls += 1;
+                for x in part.iter_mut() {
+                    *x *= 2;
+                }
+                (k, part[0])
+            })
+            .unwrap();
+            let expected: Vec<(usize, u32)> = (0..10).map(|k| (k, 2000 * k as u32)).collect();
+            assert_eq!(found, expected, "{threads} threads");
+            assert_eq!(scratch.iter().sum::<usize>(), 10, "{threads} threads");
+            assert!(values.iter().enumerate().all(|(i, &x)| x == 2 * i as u32));
+        }
     }
 }

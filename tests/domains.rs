@@ -102,6 +102,33 @@ fn two_four_and_eight_worker_threads_on_every_multi_domain_case() {
     assert!(cases >= 3, "only {cases} multi-domain cases");
 }
 
+/// One domain alone with threads to spare: its smoothing sweeps its
+/// blocks' inner nodes on the spare threads (`smooth::smooth_worst`,
+/// `smooth::optimize_angles`), and the mesh is bitwise the one-thread mesh
+/// with 2, 4 and 8 (the part tsan/run.sh runs under ThreadSanitizer for the
+/// threads inside a domain). At half their spacing ratio_holes and the
+/// flange have tables of over 16,384 nodes (several blocks) and enough
+/// stars below the bar to take that path in both passes.
+#[test]
+fn one_domain_smooths_on_spare_threads_with_the_one_thread_mesh() {
+    for (file, factor) in [("ratio_holes.json", 0.5), ("flange.json", 0.5)] {
+        let geometry = shared_case(file);
+        assert_eq!(geometry.domains.len(), 1, "{file}");
+        let at = |n: usize| Options {
+            spacing_factor: factor,
+            ..threads(n)
+        };
+        let one = mesh_with(&geometry, &at(1));
+        for n in [2, 4, 8] {
+            let many = mesh_with(&geometry, &at(n));
+            assert!(
+                bitwise_equal(&one, &many),
+                "{file} x{factor}: {n} threads differ from 1"
+            );
+        }
+    }
+}
+
 #[test]
 fn each_domain_meshed_alone_matches_the_whole_model_run() {
     for file in [

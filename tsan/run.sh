@@ -13,7 +13,8 @@
 #     and eight threads querying one mesh handle) with 2, 4 and 8 worker
 #     threads per call, linked against that libpsmesh.a;
 #   - the Rust domain tests (tests/domains.rs: 1, 2, 4 and 8 worker
-#     threads on every multi-domain case, subsets, interfaces; and the C
+#     threads on every multi-domain case and on one domain's smoothing,
+#     subsets, interfaces; and the C
 #     ABI's per-domain unit tests, four threads querying one mesh handle
 #     among them) built the same way;
 # and fails on any ThreadSanitizer report or failed check. Two checks come
@@ -138,7 +139,9 @@ echo "== tsan: Rust domain tests (cargo +nightly test ${build[*]} --test domains
 # (tests/domains.rs's test that meshes all twelve shared cases with 1, 2, 4
 # and 8 threads is left out: under ThreadSanitizer it takes far too long;
 # two_four_and_eight_worker_threads_on_every_multi_domain_case runs its
-# multi-domain part, the only part where worker threads share work.)
+# multi-domain part, where the domains share the worker threads, and
+# one_domain_smooths_on_spare_threads_with_the_one_thread_mesh the threads
+# a single domain's smoothing shares.)
 for selection in "--test domains -- --skip one_two_four_and_eight_threads"; do
     status=0
     # shellcheck disable=SC2086

@@ -187,6 +187,12 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     distance.extend(around.iter().map(|&(_, d)| d));
     let mut tables = domains::split(&tri, &meshed, &budgets, own);
     let selected = ids.len();
+    // The threads the domains in parallel leave over go to each domain's
+    // smoothing (one domain on two cores: both search its stars).
+    let threads = (domains::worker_count(options.threads) / tables.len().max(1)).max(1);
+    for d in &mut tables {
+        d.threads = threads;
+    }
 
     // III.F.1-3: interior points.
     let counts = domains::for_each(options.threads, &mut tables, |d| {

@@ -102,8 +102,10 @@ pub struct Options {
     /// 0 turns it off; otherwise in [1, 10000]. Default: 0.
     pub min_points_per_turn: f64,
     /// Worker threads for the per-domain stages (interior points, smoothing,
-    /// the last flips): 0 uses one per core. The mesh is bitwise the same
-    /// for any number. In [0, 1024]. Default: 0.
+    /// the last flips), the domains in parallel; those the domains leave
+    /// over (one domain on two cores) share each domain's smoothing: 0 uses
+    /// one per core. The mesh is bitwise the same for any number. In
+    /// [0, 1024]. Default: 0.
     pub threads: usize,
     /// The domains to mesh, by id; empty meshes all of them (the default).
     /// The boundary is always discretised for the whole model, so a run over

@@ -70,7 +70,13 @@ pub(super) fn smoothing(
         return Ok((s, InteriorCounts::default()));
     }
     let mut seeds = Vec::new();
-    let first = smooth_worst(&mut d.tri, options.smoothing_iterations, None, &mut seeds)?;
+    let first = smooth_worst(
+        &mut d.tri,
+        options.smoothing_iterations,
+        None,
+        &mut seeds,
+        d.threads,
+    )?;
     let max_new = d.tri.vertex_count() / 4 + 64;
     let before = d.tri.vertex_count() as u32;
     let cleaned = clean_up(
@@ -88,6 +94,7 @@ pub(super) fn smoothing(
         options.smoothing_iterations,
         Some(&added),
         &mut Vec::new(),
+        d.threads,
     )?;
     let (guaranteed, optimized) =
         guarantee_and_optimize(d, &mut cursor, options, seeds, before, curves)?;
@@ -125,12 +132,17 @@ pub(super) fn guarantee_and_optimize(
 ) -> Result<(GuaranteeCounts, SmoothCounts), MeshError> {
     let mut guaranteed = guarantee_in(d, cursor, options.min_angle, curves)?;
     let mut optimized = if options.smoothing_iterations > 0 {
-        optimize_angles(&mut d.tri, options.min_angle, seeds, first_new)?
+        optimize_angles(&mut d.tri, options.min_angle, seeds, first_new, d.threads)?
     } else {
         SmoothCounts::default()
     };
     if options.smoothing_iterations > 0 && options.min_angle > 0.0 {
-        optimized = optimized.plus(mend_row(&mut d.tri, options.min_angle, d.budget)?);
+        optimized = optimized.plus(mend_row(
+            &mut d.tri,
+            options.min_angle,
+            d.budget,
+            d.threads,
+        )?);
         d.renumber_appended();
     }
     if optimized.moves > 0 {
@@ -150,6 +162,7 @@ fn mend_row(
     tri: &mut Triangulation,
     bar_deg: f64,
     max_nodes: usize,
+    threads: usize,
 ) -> Result<SmoothCounts, MeshError> {
     let first_new = tri.vertex_count() as u32;
     let (grown, mut touched) = grow_short_rows(tri, bar_deg, max_nodes)?;
@@ -161,7 +174,7 @@ fn mend_row(
     if touched.is_empty() {
         return Ok(counts);
     }
-    Ok(counts.plus(optimize_angles(tri, bar_deg, touched, first_new)?))
+    Ok(counts.plus(optimize_angles(tri, bar_deg, touched, first_new, threads)?))
 }
 
 /// The guarantee refinement (`interior::guarantee`) of the domain's table
