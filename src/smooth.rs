@@ -341,18 +341,24 @@ fn block_parts<T>(values: &mut [T], len: usize) -> Vec<&mut [T]> {
         .collect()
 }
 
-/// `work` on every item (one per block), on as many threads as `scratch`
+/// `work` on every item (block k's parts of the sweep's arrays, the block
+/// of `len` nodes from `block_start(k, len)`), with the table and the
+/// block's first node, on as many threads as `scratch`
 /// has entries when `parallel` (the calling one included), each thread
 /// with its own scratch, taking the next item not yet taken (a block's
 /// work does not depend on which thread does it); the results in the
 /// items' order. A thread that cannot be started leaves its share to the
 /// others; a panic in a worker reaches the caller as a panic.
 fn for_blocks<S: Send, W: Send, R: Send>(
+    tri: &Triangulation,
+    len: usize,
     scratch: &mut [S],
     items: Vec<W>,
     parallel: bool,
-    work: impl Fn(&mut S, W) -> R + Sync,
+    work: impl Fn(&Triangulation, u32, &mut S, W) -> R + Sync,
 ) -> Result<Vec<R>, MeshError> {
+    let work = |s: &mut S, (b, w): (usize, W)| work(tri, block_start(b, len), s, w);
+    let items: Vec<(usize, W)> = items.into_iter().enumerate().collect();
     let Some((first, others)) = scratch.split_first_mut() else {
         return Err(MeshError::Internal {
             stage: "smoothing",
@@ -363,7 +369,8 @@ fn for_blocks<S: Send, W: Send, R: Send>(
         return Ok(items.into_iter().map(|w| work(first, w)).collect());
     }
     let count = items.len();
-    let slots: Vec<Mutex<Option<W>>> = items.into_iter().map(|w| Mutex::new(Some(w))).collect();
+    let slots: Vec<Mutex<Option<(usize, W)>>> =
+        items.into_iter().map(|w| Mutex::new(Some(w))).collect();
     let results: Vec<Mutex<Option<R>>> = (0..count).map(|_| Mutex::new(None)).collect();
     let taken = AtomicUsize::new(0);
     let (work, slots, results, taken) = (&work, &slots, &results, &taken);
@@ -413,6 +420,54 @@ struct BlockMoves {
     moves: Vec<(u32, DVec2)>,
     cut: Vec<u32>,
     refused: usize,
+}
+
+/// The first node of the block `block` of `len` nodes.
+#[inline]
+fn block_start(block: usize, len: usize) -> u32 {
+    RECTANGLE_VERTICES + (block * len) as u32
+}
+
+/// The positions of the block of `len` nodes from `start`, in the buffer
+/// `spare` (taken; the sweep gives it back).
+fn block_positions(
+    tri: &Triangulation,
+    start: u32,
+    len: usize,
+    spare: &mut Vec<DVec2>,
+) -> Vec<DVec2> {
+    let mut local = std::mem::take(spare);
+    local.clear();
+    local.extend((0..len as u32).map(|k| tri.point(start + k)));
+    local
+}
+
+/// The blocks' inner nodes swept ([`for_blocks`], `parts` their parts of
+/// the sweep's arrays), then their moves made in the table: the moved
+/// nodes appended to `moved` and the cut nodes to `cut` (both in block
+/// order, so by index); returns the refused searches.
+#[allow(clippy::too_many_arguments)]
+fn sweep_inner<S: Send, W: Send>(
+    tri: &mut Triangulation,
+    len: usize,
+    scratch: &mut [S],
+    parts: Vec<W>,
+    parallel: bool,
+    work: impl Fn(&Triangulation, u32, &mut S, W) -> BlockMoves + Sync,
+    moved: &mut Vec<u32>,
+    cut: &mut Vec<u32>,
+) -> Result<usize, MeshError> {
+    let found = for_blocks(tri, len, scratch, parts, parallel, work)?;
+    let mut refused = 0;
+    for block in found {
+        refused += block.refused;
+        for (v, p) in block.moves {
+            tri.set_position(v, p);
+            moved.push(v);
+        }
+        cut.extend(block.cut);
+    }
+    Ok(refused)
 }
 
 /// The scratch of one thread's [`laplacian_trial`]s.
@@ -517,9 +572,7 @@ fn sweep_block(
     s: &mut TrialScratch,
 ) -> BlockMoves {
     let len = due.len();
-    let mut local = std::mem::take(&mut s.local);
-    local.clear();
-    local.extend((0..len as u32).map(|k| tri.point(start + k)));
+    let mut local = block_positions(tri, start, len, &mut s.local);
     let mut out = BlockMoves::default();
     for k in 0..len {
         let v = start + k as u32;
@@ -658,41 +711,32 @@ pub fn smooth_worst(
     let mut scratch: Vec<TrialScratch> = (0..threads.max(1))
         .map(|_| TrialScratch::default())
         .collect();
-    let mut cut: Vec<u32> = Vec::new();
+    let (mut cut, mut moved_now): (Vec<u32>, Vec<u32>) = (Vec::new(), Vec::new());
     let len = block_len(tri);
     for _ in 0..iterations {
         let mut moved_this_sweep = 0usize;
         let parallel = due.iter().filter(|&&d| d).count() >= PARALLEL_MIN_NODES;
         // The blocks' inner nodes, at once.
-        let found = {
-            let table: &Triangulation = tri;
-            let items: Vec<_> = block_parts(&mut due, len)
-                .into_iter()
-                .zip(block_parts(&mut due_next, len))
-                .zip(block_parts(&mut was_moved, len))
-                .enumerate()
-                .map(|(b, ((due, next), moved))| {
-                    (RECTANGLE_VERTICES + (b * len) as u32, due, next, moved)
-                })
-                .collect();
-            for_blocks(
-                &mut scratch,
-                items,
-                parallel,
-                |s, (start, due, next, moved)| {
-                    sweep_block(table, start, good_star_sine, due, next, moved, s)
-                },
-            )?
-        };
+        let parts: Vec<_> = block_parts(&mut due, len)
+            .into_iter()
+            .zip(block_parts(&mut due_next, len))
+            .zip(block_parts(&mut was_moved, len))
+            .collect();
         cut.clear();
-        for block in found {
-            moved_this_sweep += block.moves.len();
-            counts.refused += block.refused;
-            for (v, p) in block.moves {
-                tri.set_position(v, p);
-            }
-            cut.extend(block.cut);
-        }
+        moved_now.clear();
+        counts.refused += sweep_inner(
+            tri,
+            len,
+            &mut scratch,
+            parts,
+            parallel,
+            |tri, start, s, ((due, next), moved)| {
+                sweep_block(tri, start, good_star_sine, due, next, moved, s)
+            },
+            &mut moved_now,
+            &mut cut,
+        )?;
+        moved_this_sweep += moved_now.len();
         // Then the cut nodes, one by one by index.
         let s = &mut scratch[0];
         for &v in &cut {
@@ -724,7 +768,7 @@ pub fn smooth_worst(
         std::mem::swap(&mut due, &mut due_next);
         due_next.iter_mut().for_each(|d| *d = false);
     }
-    drop((due, due_next, cut, scratch));
+    drop((due, due_next, cut, moved_now, scratch));
     let moved: Vec<u32> = (0..n).filter(|&v| was_moved[v as usize]).collect();
     drop(was_moved);
     counts.flips += tri.legalize_around(&moved, "smoothing", None)?;
@@ -1224,9 +1268,7 @@ fn optimize_block(
     s: &mut StarScratch,
 ) -> BlockMoves {
     let len = due.len();
-    let mut local = std::mem::take(&mut s.local);
-    local.clear();
-    local.extend((0..len as u32).map(|k| tri.point(start + k)));
+    let mut local = block_positions(tri, start, len, &mut s.local);
     let mut out = BlockMoves::default();
     for k in 0..len {
         let v = start + k as u32;
@@ -1338,35 +1380,24 @@ pub fn optimize_angles(
         moved_round.clear();
         let parallel = due.iter().filter(|&&d| d).count() >= PARALLEL_MIN_NODES;
         // The blocks' inner nodes, at once.
-        let found = {
-            let table: &Triangulation = tri;
-            let items: Vec<_> = due[RECTANGLE_VERTICES as usize..]
-                .chunks(len)
-                .zip(block_parts(&mut judged, len))
-                .zip(block_parts(&mut next, len))
-                .enumerate()
-                .map(|(b, ((due, judged), next))| {
-                    (RECTANGLE_VERTICES + (b * len) as u32, due, judged, next)
-                })
-                .collect();
-            for_blocks(
-                &mut scratch,
-                items,
-                parallel,
-                |s, (start, due, judged, next)| {
-                    optimize_block(table, start, floor_sine, due, judged, next, s)
-                },
-            )?
-        };
+        let parts: Vec<_> = due[RECTANGLE_VERTICES as usize..]
+            .chunks(len)
+            .zip(block_parts(&mut judged, len))
+            .zip(block_parts(&mut next, len))
+            .collect();
         cut.clear();
-        for block in found {
-            counts.refused += block.refused;
-            for (v, p) in block.moves {
-                tri.set_position(v, p);
-                moved_round.push(v);
-            }
-            cut.extend(block.cut);
-        }
+        counts.refused += sweep_inner(
+            tri,
+            len,
+            &mut scratch,
+            parts,
+            parallel,
+            |tri, start, s, ((due, judged), next)| {
+                optimize_block(tri, start, floor_sine, due, judged, next, s)
+            },
+            &mut moved_round,
+            &mut cut,
+        )?;
         // Then the cut nodes, one by one by index.
         let s = &mut scratch[0];
         for &v in &cut {
@@ -2052,15 +2083,25 @@ mod tests {
             let mut values: Vec<u32> = (0..10_000).collect();
             let mut scratch = vec![0usize; threads];
             let items: Vec<(usize, &mut [u32])> = values.chunks_mut(1000).enumerate().collect();
-            let found = for_blocks(&mut scratch, items, true, |calls, (k, part)| {
-                *calls += 1;
-                for x in part.iter_mut() {
-                    *x *= 2;
-                }
-                (k, part[0])
-            })
+            let tri = Triangulation::with_bounds(DVec2::ZERO, DVec2::ONE);
+            let found = for_blocks(
+                &tri,
+                1000,
+                &mut scratch,
+                items,
+                true,
+                |_, start, calls, (k, part)| {
+                    *calls += 1;
+                    for x in part.iter_mut() {
+                        *x *= 2;
+                    }
+                    (start, k, part[0])
+                },
+            )
             .unwrap();
-            let expected: Vec<(usize, u32)> = (0..10).map(|k| (k, 2000 * k as u32)).collect();
+            let expected: Vec<(u32, usize, u32)> = (0..10)
+                .map(|k| (RECTANGLE_VERTICES + 1000 * k as u32, k, 2000 * k as u32))
+                .collect();
             assert_eq!(found, expected, "{threads} threads");
             assert_eq!(scratch.iter().sum::<usize>(), 10, "{threads} threads");
             assert!(values.iter().enumerate().all(|(i, &x)| x == 2 * i as u32));

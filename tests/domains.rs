@@ -42,20 +42,24 @@ fn bitwise_equal(a: &Mesh, b: &Mesh) -> bool {
         && a.boundary_edges == b.boundary_edges
 }
 
+/// `mesh(1)` and `mesh(n)` for n = 2, 4, 8 are bitwise the same mesh.
+fn same_for_2_4_and_8_threads(label: &str, mesh: impl Fn(usize) -> Mesh) {
+    let one = mesh(1);
+    for n in [2, 4, 8] {
+        assert!(
+            bitwise_equal(&one, &mesh(n)),
+            "{label}: {n} threads differ from 1"
+        );
+    }
+}
+
 #[test]
 fn one_two_four_and_eight_threads_give_bitwise_identical_meshes() {
     let mut cases = shared_case_names();
     cases.sort();
     for file in cases {
         let geometry = shared_case(&file);
-        let one = mesh_with(&geometry, &threads(1));
-        for n in [2, 4, 8] {
-            let many = mesh_with(&geometry, &threads(n));
-            assert!(
-                bitwise_equal(&one, &many),
-                "{file}: {n} threads differ from 1"
-            );
-        }
+        same_for_2_4_and_8_threads(&file, |n| mesh_with(&geometry, &threads(n)));
         let quality = Options {
             method: psmesh::InteriorMethod::Quality,
             threads: 1,
@@ -90,14 +94,7 @@ fn two_four_and_eight_worker_threads_on_every_multi_domain_case() {
             continue;
         }
         cases += 1;
-        let one = mesh_with(&geometry, &threads(1));
-        for n in [2, 4, 8] {
-            let many = mesh_with(&geometry, &threads(n));
-            assert!(
-                bitwise_equal(&one, &many),
-                "{file}: {n} threads differ from 1"
-            );
-        }
+        same_for_2_4_and_8_threads(file, |n| mesh_with(&geometry, &threads(n)));
     }
     assert!(cases >= 3, "only {cases} multi-domain cases");
 }
@@ -114,18 +111,13 @@ fn one_domain_smooths_on_spare_threads_with_the_one_thread_mesh() {
     for (file, factor) in [("ratio_holes.json", 0.5), ("flange.json", 0.5)] {
         let geometry = shared_case(file);
         assert_eq!(geometry.domains.len(), 1, "{file}");
-        let at = |n: usize| Options {
-            spacing_factor: factor,
-            ..threads(n)
-        };
-        let one = mesh_with(&geometry, &at(1));
-        for n in [2, 4, 8] {
-            let many = mesh_with(&geometry, &at(n));
-            assert!(
-                bitwise_equal(&one, &many),
-                "{file} x{factor}: {n} threads differ from 1"
-            );
-        }
+        same_for_2_4_and_8_threads(&format!("{file} x{factor}"), |n| {
+            let options = Options {
+                spacing_factor: factor,
+                ..threads(n)
+            };
+            mesh_with(&geometry, &options)
+        });
     }
 }
 
