@@ -15,7 +15,9 @@
 //!   and 34 degrees (a point inserted among the good triangles the
 //!   optimisation leaves makes a fan near 30 degrees, which asks for
 //!   more). Further on the guarantee still runs out on some: 6 of the
-//!   first 300 at 34 degrees, 1 at 33, none at 32.
+//!   first 300 at 34 degrees, 1 at 33, none at 32; and at 33 degrees two
+//!   (cases 71 straight and 99 curved) mesh with triangles left below the
+//!   bar, which the report counts (`budget_study` lists them).
 
 mod common;
 
@@ -123,23 +125,38 @@ fn random_nested_geometries_meet_32_to_34_degrees_or_say_so() {
 
 /// The figures of the module docs and ARCHITECTURE.md: of the first 300
 /// nested geometries (cases 0 to 149, straight and curved), how many run
-/// out of the guarantee's budget at each bar (about 8 minutes):
+/// out of the guarantee's budget at each bar, and how many mesh with
+/// triangles left below the bar that the report counts (about 13 minutes):
 /// `cargo test --release --test guarantee_bars budget_study -- --ignored --nocapture`.
 #[test]
 #[ignore = "study: 300 random nested geometries at 30 to 34 degrees, run by hand"]
 fn budget_study() {
     for bar in [30.0, 32.0, 33.0, 34.0] {
-        let mut failed = Vec::new();
+        let (mut failed, mut left) = (Vec::new(), Vec::new());
         for k in 0..150 {
             for curved in [false, true] {
-                if !meets_or_says_so(&common::nested::nested_stars(k, curved), bar) {
-                    failed.push((k, curved));
+                let geometry = common::nested::nested_stars(k, curved);
+                match generate(&geometry, &at(bar)) {
+                    Ok(mesh) => {
+                        verify_mesh_with(&mesh, &geometry, false)
+                            .unwrap_or_else(|e| panic!("{} at {bar}: {e}", geometry.name));
+                        let (below, smallest) = below_bar_away(&mesh, bar);
+                        if below > 0 {
+                            left.push((k, curved, below, smallest));
+                        }
+                    }
+                    Err(MeshError::LimitReached { stage, .. }) => {
+                        assert_eq!(stage, "quality guarantee", "{}", geometry.name);
+                        failed.push((k, curved));
+                    }
+                    Err(e) => panic!("{} at {bar}: {e}", geometry.name),
                 }
             }
         }
         println!(
-            "at {bar} degrees {} of 300 ran out of the guarantee's budget: {failed:?}",
-            failed.len()
+            "at {bar} degrees {} of 300 ran out of the guarantee's budget: {failed:?}; {} left triangles below the bar (case, curved, count, smallest): {left:?}",
+            failed.len(),
+            left.len()
         );
     }
 }
