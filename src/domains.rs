@@ -52,10 +52,10 @@ pub struct DomainTable {
     /// sorted) that the last guarantee run could not split for a triangle
     /// it left below the bar (`SplitSegments::blocked`).
     pub blocked: Vec<[u32; 2]>,
-    /// The threads the domain's own smoothing may use for the searches of
-    /// one colour class (`smooth::smooth_worst`, `smooth::optimize_angles`):
-    /// those the domains in parallel leave over, at least 1. The mesh does
-    /// not depend on it.
+    /// The threads the domain's own smoothing may use to sweep its blocks'
+    /// inner nodes at once (`smooth::smooth_worst`,
+    /// `smooth::optimize_angles`): those the domains in parallel leave
+    /// over, at least 1. The mesh does not depend on it.
     pub threads: usize,
 }
 
