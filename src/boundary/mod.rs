@@ -22,7 +22,7 @@ use std::cell::Cell;
 use crate::error::MeshError;
 use crate::geometry::{EdgeKind, ValidGeometry};
 use crate::predicates::LocalFrame;
-use crate::spacing::SpacingField;
+use crate::spacing::{FieldAtTable, NodesAlong, SpacingField};
 use crate::triangulation::{
     Triangulation, VertexKind, CONSTRAINED, NO_VERTEX, RECTANGLE_VERTICES, TRANSPARENT,
 };
@@ -195,6 +195,116 @@ pub fn subdivide_straight(
 /// Recursion bound of eq. (5) and eq. (6): 2^60 pieces per edge is far beyond any budget.
 const MAX_SUBDIVISION_DEPTH: u32 = 60;
 
+/// The spacing field a boundary is placed again with (its passes, see
+/// `mesher::field`), with what is known of it exactly from the pass
+/// before: its value at each input point, and along each straight edge,
+/// where the field is linear along each segment of the edge's chain (the
+/// background's sides: the field between their ends), the chain's nodes
+/// and the field's nodes the refinement put on them, with the field's
+/// value at each. An edge's cap is then read off its chain, not queried
+/// point by point of the edge's sampling.
+pub struct FieldCaps<'a> {
+    /// The field.
+    pub field: &'a SpacingField,
+    /// Per input point, the field's value there (NaN: not known).
+    pub inputs: Vec<f64>,
+    /// Per graph edge, the position and field value of every node of its
+    /// chain, from its end `a` to its end `b`; `None` for a curved edge
+    /// (whose chain is a polygon of chords, not the curve) and where a
+    /// value is not known.
+    pub chains: Vec<Option<NodesAlong>>,
+}
+
+impl<'a> FieldCaps<'a> {
+    /// The caps of `field`, built on the table `tri` of the stage that
+    /// placed `boundary`, with what the build knows of it there (`known`).
+    /// With `sides_exact` false (a caller's field, whose nodes may lie on a
+    /// chain's segment off its sides) no chain is used: every edge queries
+    /// the field.
+    pub fn new(
+        field: &'a SpacingField,
+        boundary: &Boundary,
+        tri: &Triangulation,
+        known: &FieldAtTable,
+        sides_exact: bool,
+    ) -> Self {
+        let value = |v: u32| known.at_vertex.get(v as usize).copied().unwrap_or(f64::NAN);
+        let inputs = boundary
+            .vertex_of_input
+            .iter()
+            .map(|&v| if v == NO_VERTEX { f64::NAN } else { value(v) })
+            .collect();
+        let chain_nodes = |c: &Chain| -> Option<NodesAlong> {
+            if !sides_exact || c.curve.is_some() {
+                return None;
+            }
+            let mut nodes = Vec::with_capacity(c.vertices.len());
+            for w in c.vertices.windows(2) {
+                nodes.push((tri.point(w[0]), value(w[0])));
+                match known.inside_segment.get(&(w[0].min(w[1]), w[0].max(w[1]))) {
+                    None => {}
+                    Some(None) => return None,
+                    Some(Some(inside)) if w[0] < w[1] => nodes.extend_from_slice(inside),
+                    Some(Some(inside)) => nodes.extend(inside.iter().rev()),
+                }
+            }
+            let last = *c.vertices.last()?;
+            nodes.push((tri.point(last), value(last)));
+            nodes.iter().all(|&(_, h)| h > 0.0).then_some(nodes)
+        };
+        let chains = boundary.chains.iter().map(chain_nodes).collect();
+        Self {
+            field,
+            inputs,
+            chains,
+        }
+    }
+}
+
+/// The field along the straight edge from `pa` to `pb` (of `length`) at
+/// distance `s` from `pa`, read off the nodes of the edge's chain of the
+/// pass before (`along`: each node's distance from `pa`, increasing, and
+/// value): linear between the two nodes around `s`, exactly a node's value
+/// at it and exactly the common value between two equal ones; the end
+/// values beyond the ends.
+pub(crate) fn along_chain(along: &[(f64, f64)], s: f64) -> f64 {
+    let k = along.partition_point(|&(d, _)| d <= s);
+    if k == 0 {
+        return along[0].1;
+    }
+    if k == along.len() {
+        return along[k - 1].1;
+    }
+    let ((d0, h0), (d1, h1)) = (along[k - 1], along[k]);
+    if d0 == s || h0.to_bits() == h1.to_bits() {
+        return h0;
+    }
+    h0 + (h1 - h0) * ((s - d0) / (d1 - d0))
+}
+
+/// The distances from `pa` along the edge to `pb` of a chain's nodes, with
+/// their values, in increasing order; `None` when they do not increase
+/// strictly (the chain then gives no cap).
+pub(crate) fn chain_distances(
+    nodes: &[(DVec2, f64)],
+    pa: DVec2,
+    pb: DVec2,
+) -> Option<Vec<(f64, f64)>> {
+    let direction = pb - pa;
+    let length = direction.length();
+    if !(length > 0.0 && length.is_finite()) {
+        return None;
+    }
+    let mut along: Vec<(f64, f64)> = nodes
+        .iter()
+        .map(|&(p, h)| ((p - pa).dot(direction) / length, h))
+        .collect();
+    if along.len() > 1 && along[0].0 > along[along.len() - 1].0 {
+        along.reverse();
+    }
+    along.windows(2).all(|w| w[0].0 < w[1].0).then_some(along)
+}
+
 /// The planned points of one graph edge, strictly between its ends.
 struct PlannedChain {
     /// Position, spacing and (on a curve) parameter of each point.
@@ -210,8 +320,9 @@ pub fn insert_boundary_points(
     frame: &LocalFrame,
     settings: &BoundarySettings,
     tri: &mut Triangulation,
-    field: Option<&SpacingField>,
+    caps: Option<&FieldCaps<'_>>,
 ) -> Result<Boundary, MeshError> {
+    let field = caps.map(|c| c.field);
     // The field's cap at a point (infinite without a field); one walk hint
     // for the whole stage.
     let hint = Cell::new(u32::MAX);
@@ -231,9 +342,14 @@ pub fn insert_boundary_points(
     let mut input_spacing: Vec<f64> = valid
         .points
         .iter()
-        .map(|p| {
+        .enumerate()
+        .map(|(i, p)| {
             let own = frame.length_to_local(p.spacing * settings.spacing_factor);
-            own.min(field_at(frame.to_local(p.x, p.y)))
+            let known = caps.and_then(|c| c.inputs.get(i).copied());
+            match known {
+                Some(h) if !h.is_nan() => own.min(h),
+                _ => own.min(field_at(frame.to_local(p.x, p.y))),
+            }
         })
         .collect();
     if per_turn > 0.0 {
@@ -350,7 +466,14 @@ pub fn insert_boundary_points(
                     }
                     BoundaryMethod::Equidistributed => {
                         let length = pa.distance(pb);
-                        let cap = |s: f64| field_at(pa + (pb - pa) * (s / length));
+                        let along = caps
+                            .and_then(|c| c.chains.get(planned.len()))
+                            .and_then(|nodes| nodes.as_deref())
+                            .and_then(|nodes| chain_distances(nodes, pa, pb));
+                        let cap = |s: f64| match &along {
+                            Some(along) => along_chain(along, s),
+                            None => field_at(pa + (pb - pa) * (s / length)),
+                        };
                         let capped: Option<&dyn Fn(f64) -> f64> =
                             field.map(|_| &cap as &dyn Fn(f64) -> f64);
                         match equidistribute::equidistribute(length, sa, sb, capped, room) {

@@ -693,7 +693,7 @@ fn split_segment(
     if !p.is_finite() || piece < MIN_SPLIT_OVER_FIELD * field.at(p) || p == px || p == py {
         return Ok(false);
     }
-    let Some((t, i)) = side_for_split(tri, x, y, p) else {
+    let Some((t, i)) = tri.side_for_split(x, y, p) else {
         return Ok(false);
     };
     let at_of = |v: u32, segments: &SplitSegments<'_>| -> f64 {
@@ -738,34 +738,9 @@ pub fn split_fraction(tri: &Triangulation, x: u32, y: u32) -> f64 {
     }
 }
 
-/// The side (t, i) of `tri` on the constrained segment (x, y) when a
-/// vertex at `p` may split it: the four (or two) triangles the split makes
-/// turn counter-clockwise (p is on the segment up to rounding, or on its
-/// curve: then p lies in the two triangles' quadrilateral, and no other
-/// triangle is crossed).
-pub fn side_for_split(tri: &Triangulation, x: u32, y: u32, p: DVec2) -> Option<(u32, usize)> {
-    let (t, i) = tri.find_edge(x, y).or_else(|| tri.find_edge(y, x))?;
-    let tr = tri.triangle(t);
-    let (a, b, apex) = (tr.v[(i + 1) % 3], tr.v[(i + 2) % 3], tr.v[i]);
-    let ccw =
-        |u: u32, w: u32| orient2d(p, tri.point(u), tri.point(w)) == Orientation::CounterClockwise;
-    if !(ccw(b, apex) && ccw(apex, a)) {
-        return None;
-    }
-    let across = tr.n[i];
-    if across != NO_NEIGHBOR {
-        let j = tri.triangle(across).side_towards(t)?;
-        let apex2 = tri.triangle(across).v[j];
-        if !(ccw(a, apex2) && ccw(apex2, b)) {
-            return None;
-        }
-    }
-    Some((t, i))
-}
-
-/// Splits side `i` of triangle `t` (from [`side_for_split`]) at a new
-/// boundary vertex at `p` with `spacing`, the flips after it made; the new
-/// vertex.
+/// Splits side `i` of triangle `t` (from [`Triangulation::side_for_split`])
+/// at a new boundary vertex at `p` with `spacing`, the flips after it made;
+/// the new vertex.
 pub fn split_side_at(
     tri: &mut Triangulation,
     t: u32,

@@ -10,7 +10,9 @@ use crate::error::MeshError;
 use crate::geometry::{CallerFields, SpacingFunction, SpacingRaster, ValidGeometry};
 use crate::mesher::Options;
 use crate::predicates::LocalFrame;
-use crate::spacing::{build_field, CallerInput, Feature, FieldCursor, SpacingField};
+use crate::spacing::{
+    build_field_at_nodes, CallerInput, Feature, FieldAtTable, FieldCursor, SpacingField,
+};
 use crate::triangulation::{Triangulation, VertexKind, NO_VERTEX, RECTANGLE_VERTICES};
 use glam::DVec2;
 
@@ -113,7 +115,8 @@ impl<'a> CallerSampler<'a> {
 
 /// The field of the recovered table `tri` (see `crate::spacing`), with the
 /// frame and the input spacings for queries in user units; the caller's
-/// fields join it through `caller`.
+/// fields join it through `caller`. With it, what the build knows of the
+/// field at `tri`'s vertices and along its segments (`FieldAtTable`).
 pub(super) fn build(
     tri: &Triangulation,
     boundary: &Boundary,
@@ -121,7 +124,7 @@ pub(super) fn build(
     frame: &LocalFrame,
     options: &Options,
     caller: Option<&mut CallerSampler<'_>>,
-) -> Result<SpacingField, MeshError> {
+) -> Result<(SpacingField, FieldAtTable), MeshError> {
     let mut features = vec![Feature::None; tri.vertex_count()];
     for (i, &v) in boundary.vertex_of_input.iter().enumerate() {
         if v != NO_VERTEX {
@@ -149,8 +152,8 @@ pub(super) fn build(
         .saturating_add(EXTRA_BACKGROUND_NODES)
         .min(options.max_nodes);
     let max_samples = MAX_CALLER_SAMPLES.min(options.max_nodes);
-    let mut field = match caller {
-        None => build_field(tri, &features, &segments, options.gradation, max_new, None)?,
+    let (mut field, known) = match caller {
+        None => build_field_at_nodes(tri, &features, &segments, options.gradation, max_new, None)?,
         Some(caller) => {
             let seeds = std::mem::take(&mut caller.seeds);
             let mut sample = |p: DVec2| caller.sample(p);
@@ -159,7 +162,7 @@ pub(super) fn build(
                 seeds: &seeds,
                 max_samples,
             };
-            let field = build_field(
+            let field = build_field_at_nodes(
                 tri,
                 &features,
                 &segments,
@@ -178,7 +181,21 @@ pub(super) fn build(
             .iter()
             .map(|p| p.spacing * options.spacing_factor),
     );
-    Ok(field)
+    Ok((field, known))
+}
+
+/// The field at vertex `v` of the table it was built from: its value at
+/// the node (`known`, see `build`), else the field queried there.
+fn at_vertex(
+    tri: &Triangulation,
+    known: &FieldAtTable,
+    cursor: &mut FieldCursor<'_>,
+    v: u32,
+) -> f64 {
+    match known.at_vertex.get(v as usize) {
+        Some(&h) if !h.is_nan() => h,
+        _ => cursor.at(tri.point(v)),
+    }
 }
 
 /// True when the boundary must be placed again: the field is finer than
@@ -189,6 +206,7 @@ pub(super) fn build(
 pub(super) fn caps_boundary(
     tri: &Triangulation,
     field: &SpacingField,
+    known: &FieldAtTable,
     settings: &BoundarySettings,
 ) -> bool {
     if settings.method == BoundaryMethod::Halving || field.constant_value().is_some() {
@@ -197,19 +215,19 @@ pub(super) fn caps_boundary(
     let mut cursor = FieldCursor::new(field);
     (RECTANGLE_VERTICES..tri.vertex_count() as u32).any(|v| {
         !matches!(tri.kind(v), VertexKind::Removed | VertexKind::Rectangle)
-            && cursor.at(tri.point(v)) < tri.spacing(v)
+            && at_vertex(tri, known, &mut cursor, v) < tri.spacing(v)
     })
 }
 
 /// Every vertex's spacing becomes the field's at its position (the
 /// boundary points were placed with at most that, see `caps_boundary`).
-pub(super) fn limit_spacings(tri: &mut Triangulation, field: &SpacingField) {
+pub(super) fn limit_spacings(tri: &mut Triangulation, field: &SpacingField, known: &FieldAtTable) {
     let mut cursor = FieldCursor::new(field);
     for v in RECTANGLE_VERTICES..tri.vertex_count() as u32 {
         if matches!(tri.kind(v), VertexKind::Removed | VertexKind::Rectangle) {
             continue;
         }
-        let h = cursor.at(tri.point(v));
+        let h = at_vertex(tri, known, &mut cursor, v);
         tri.set_spacing(v, h);
     }
 }

@@ -34,7 +34,7 @@ use crate::boundary::SegmentNode;
 use crate::domains::{self, DomainTable, Interfaces};
 use crate::error::MeshError;
 use crate::interior::guarantee::{
-    side_for_split, split_fraction, split_side_at, GuaranteeCounts, MIN_SPLIT_OVER_FIELD,
+    split_fraction, split_side_at, GuaranteeCounts, MIN_SPLIT_OVER_FIELD,
 };
 use crate::mesher::Options;
 use crate::spacing::{FieldCursor, SpacingField};
@@ -138,7 +138,7 @@ pub(super) fn interface_passes(
                 let d = &mut tables[side];
                 let [x, y] = split.ends.map(|g| locals[side][g as usize]);
                 let (t, i) =
-                    side_for_split(&d.tri, x, y, split.point).ok_or_else(|| MeshError::Internal {
+                    d.tri.side_for_split(x, y, split.point).ok_or_else(|| MeshError::Internal {
                         stage: "interface pass",
                         detail: format!(
                             "domain {}: the split of the interface segment between boundary vertices {} and {} no longer fits its triangle",
@@ -218,7 +218,7 @@ fn decide(
         // Both sides must take the node.
         let takes = sides.iter().all(|&k| {
             let [x, y] = local(k);
-            side_for_split(&tables[k].tri, x, y, point).is_some()
+            tables[k].tri.side_for_split(x, y, point).is_some()
         });
         if takes {
             splits.push(Split {

@@ -13,7 +13,9 @@ pub use options::{BoundaryMethod, InteriorMethod, Options, Renumber};
 
 use std::time::Instant;
 
-use crate::boundary::{check_recovered_curves, insert_boundary_points, Boundary, BoundarySettings};
+use crate::boundary::{
+    check_recovered_curves, insert_boundary_points, Boundary, BoundarySettings, FieldCaps,
+};
 use crate::domains;
 use crate::error::MeshError;
 use crate::fe::order2::{make_quadratic, Curves};
@@ -22,7 +24,6 @@ use crate::geometry::{Geometry, ValidGeometry};
 use crate::mesh::Mesh;
 use crate::recovery::{recover_lost_edges, remove_exterior, remove_pseudo_points, RecoveryCounts};
 use crate::report::Report;
-use crate::spacing::SpacingField;
 use crate::triangulation::{Triangulation, VertexKind, RECTANGLE_VERTICES};
 
 /// Meshes `geometry` with `options`: validation, boundary points (III.C-D),
@@ -82,13 +83,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     // field on the recovered table (`crate::spacing`); where the field is
     // finer than the spacing the boundary points were placed with, the
     // boundary stage runs again with the field as a cap on every edge.
-    let settings = BoundarySettings {
-        method: options.boundary_method,
-        spacing_factor: options.spacing_factor,
-        spline_degree: options.spline_degree as usize,
-        min_points_per_turn: options.min_points_per_turn,
-        max_vertices: max_nodes,
-    };
+    let settings = boundary_settings(options, max_nodes);
     // The placed boundary shows features the first one was too coarse to
     // see (two rings closer than its spacing): the field is built again on
     // it, and the boundary placed again, a bounded number of times. Lost
@@ -105,7 +100,7 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
         "interior points",
     )?;
     let mut caller = field::CallerSampler::new(&valid.caller_fields, &frame, options);
-    let mut field = field::build(
+    let (mut field, mut known) = field::build(
         &stage.tri,
         &stage.boundary,
         valid,
@@ -115,12 +110,21 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     )?;
     let mut earlier = RecoveryCounts::default();
     for _ in 1..field::BOUNDARY_PASSES {
-        if !field::caps_boundary(&stage.tri, &field, &settings) {
+        if !field::caps_boundary(&stage.tri, &field, &known, &settings) {
             break;
         }
         earlier.lost_edges += stage.recovery.lost_edges;
         earlier.pseudo_points_added += stage.recovery.pseudo_points_added;
         earlier.pseudo_points_removed += stage.recovery.pseudo_points_removed;
+        // A caller's field may put background nodes on the chains'
+        // segments off their sides: then every edge queries the field.
+        let caps = FieldCaps::new(
+            &field,
+            &stage.boundary,
+            &stage.tri,
+            &known,
+            valid.caller_fields.is_empty(),
+        );
         drop(stage);
         report.times.field += lap(&mut field_clock);
         stage = boundary_stage(
@@ -128,11 +132,12 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
             &frame,
             &settings,
             max_nodes,
-            Some(&field),
+            Some(&caps),
             &mut report,
         )?;
+        drop(caps);
         field_clock = Instant::now();
-        field = field::build(
+        (field, known) = field::build(
             &stage.tri,
             &stage.boundary,
             valid,
@@ -149,7 +154,8 @@ fn run_stages(valid: &ValidGeometry, options: &Options) -> Result<Mesh, MeshErro
     recovery.lost_edges += earlier.lost_edges;
     recovery.pseudo_points_added += earlier.pseudo_points_added;
     recovery.pseudo_points_removed += earlier.pseudo_points_removed;
-    field::limit_spacings(&mut tri, &field);
+    field::limit_spacings(&mut tri, &field, &known);
+    drop(known);
     report.times.field += lap(&mut field_clock);
     report.input_points = tri.count_kind(VertexKind::Input);
     report.boundary_points = boundary.boundary_points;
@@ -315,16 +321,27 @@ struct BoundaryStage {
     recovery: RecoveryCounts,
 }
 
-/// III.C-E on a new table: boundary points (capped by `field` when given),
-/// lost edges, the curve check, exterior removal, pseudo-point removal and
-/// the flips; their times and flips are added to `report` (a second run
-/// adds its own).
+/// What the boundary stage takes of `options`, with its vertex budget.
+fn boundary_settings(options: &Options, max_vertices: usize) -> BoundarySettings {
+    BoundarySettings {
+        method: options.boundary_method,
+        spacing_factor: options.spacing_factor,
+        spline_degree: options.spline_degree as usize,
+        min_points_per_turn: options.min_points_per_turn,
+        max_vertices,
+    }
+}
+
+/// III.C-E on a new table: boundary points (capped by `field` when given:
+/// the field of the run before, see `FieldCaps`), lost edges, the curve
+/// check, exterior removal, pseudo-point removal and the flips; their
+/// times and flips are added to `report` (a second run adds its own).
 fn boundary_stage(
     valid: &ValidGeometry,
     frame: &crate::predicates::LocalFrame,
     settings: &BoundarySettings,
     max_nodes: usize,
-    field: Option<&SpacingField>,
+    field: Option<&FieldCaps<'_>>,
     report: &mut Report,
 ) -> Result<BoundaryStage, MeshError> {
     let mut clock = Instant::now();

@@ -266,3 +266,99 @@ mod budget {
         }
     }
 }
+
+mod field_caps {
+    use super::super::{boundary_settings, boundary_stage, field, output};
+    use crate::boundary::{along_chain, chain_distances, FieldCaps};
+    use crate::mesher::Options;
+    use crate::report::Report;
+    use crate::spacing::FieldCursor;
+    use crate::triangulation::RECTANGLE_VERTICES;
+
+    /// The caps a boundary is placed again with give, along every straight
+    /// edge, the field's own value at every point of the edge (to rounding:
+    /// the field is linear along each segment of the chain, a side of its
+    /// background), and at every input point its value exactly; on a
+    /// shared case whose field caps its first boundary and on a square
+    /// graded from a corner.
+    #[test]
+    fn read_off_the_chains_they_are_the_field_along_every_straight_edge() {
+        let shared = crate::geometry::Geometry::from_json_file(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../shared/geometries/ratio_holes.json"
+        )))
+        .unwrap()
+        .validate()
+        .unwrap();
+        let graded = super::cases::valid_from_rings(&[vec![
+            [0.0, 0.0, 1e-3],
+            [1.0, 0.0, 0.5],
+            [1.0, 1.0, 0.5],
+            [0.0, 1.0, 0.5],
+        ]]);
+        for valid in [shared, graded] {
+            let options = Options::default();
+            let frame = output::frame_of(&valid);
+            let max_nodes = options.max_nodes + RECTANGLE_VERTICES as usize;
+            let settings = boundary_settings(&options, max_nodes);
+            let mut report = Report::default();
+            let stage =
+                boundary_stage(&valid, &frame, &settings, max_nodes, None, &mut report).unwrap();
+            let (field, known) =
+                field::build(&stage.tri, &stage.boundary, &valid, &frame, &options, None).unwrap();
+            assert!(field::caps_boundary(&stage.tri, &field, &known, &settings));
+            let caps = FieldCaps::new(&field, &stage.boundary, &stage.tri, &known, true);
+            let mut cursor = FieldCursor::new(&field);
+            for (i, p) in valid.points.iter().enumerate() {
+                let h = caps.inputs[i];
+                if !h.is_nan() {
+                    let at = cursor.at(frame.to_local(p.x, p.y));
+                    assert_eq!(h.to_bits(), at.to_bits(), "input point {i}");
+                }
+            }
+            let (mut edges, mut samples, mut worst) = (0, 0, 0.0f64);
+            for (e, edge) in valid.edges.iter().enumerate() {
+                let Some(nodes) = &caps.chains[e] else {
+                    continue;
+                };
+                let (mut pa, mut pb) = (
+                    frame.to_local(
+                        valid.points[edge.a as usize].x,
+                        valid.points[edge.a as usize].y,
+                    ),
+                    frame.to_local(
+                        valid.points[edge.b as usize].x,
+                        valid.points[edge.b as usize].y,
+                    ),
+                );
+                if pb.x.total_cmp(&pa.x).then(pb.y.total_cmp(&pa.y)).is_lt() {
+                    std::mem::swap(&mut pa, &mut pb);
+                }
+                let along = chain_distances(nodes, pa, pb).expect("the chain runs along its edge");
+                let length = pa.distance(pb);
+                edges += 1;
+                for k in 0..=200 {
+                    let s = length * k as f64 / 200.0;
+                    let want = cursor.at(pa + (pb - pa) * (s / length));
+                    let got = along_chain(&along, s);
+                    worst = worst.max((got - want).abs() / want);
+                    samples += 1;
+                }
+            }
+            // The refinement split some of the sides the chains run along.
+            let split = stage
+                .boundary
+                .chains
+                .iter()
+                .zip(&caps.chains)
+                .filter(|(c, nodes)| nodes.as_ref().is_some_and(|n| n.len() > c.vertices.len()))
+                .count();
+            eprintln!("{edges} straight chains, {split} with sides split by the refinement");
+            assert!(edges > 0 && split > 0);
+            assert!(
+                worst < 1e-9,
+                "{worst} over {samples} samples of {edges} edges"
+            );
+        }
+    }
+}

@@ -138,6 +138,41 @@ pub fn build_field(
     max_new: usize,
     caller: Option<CallerInput<'_, '_>>,
 ) -> Result<SpacingField, MeshError> {
+    build_field_at_nodes(tri, features, segment_features, gradation, max_new, caller)
+        .map(|(field, _)| field)
+}
+
+/// Nodes along a segment, each its position and the field's value there.
+pub type NodesAlong = Vec<(DVec2, f64)>;
+
+/// What [`build_field_at_nodes`] knows of the field at the table's
+/// vertices and along its constrained segments, exactly.
+#[derive(Debug, Clone, Default)]
+pub struct FieldAtTable {
+    /// The field at every vertex of the table, by id: a vertex of the
+    /// background is one of its nodes, where the field is that node's
+    /// value exactly, as [`SpacingField::at`] gives it there. NaN for a
+    /// vertex that is a corner of no domain triangle (a rectangle corner, a
+    /// removed vertex), where the field interpolates others.
+    pub at_vertex: Vec<f64>,
+    /// For each segment (u, w) of `segment_features` (lower id first): the
+    /// background's nodes strictly inside it (where the refinement split the
+    /// side) from u to w, with their values; `None` when they could not be
+    /// followed along the segment. The field along the segment is linear
+    /// between consecutive ones of u, these nodes and w.
+    pub inside_segment: HashMap<(u32, u32), Option<NodesAlong>>,
+}
+
+/// [`build_field`], with its values at the table's vertices and along its
+/// segments ([`FieldAtTable`]).
+pub fn build_field_at_nodes(
+    tri: &Triangulation,
+    features: &[Feature],
+    segment_features: &HashMap<(u32, u32), Feature>,
+    gradation: f64,
+    max_new: usize,
+    caller: Option<CallerInput<'_, '_>>,
+) -> Result<(SpacingField, FieldAtTable), MeshError> {
     let mut background = tri.clone();
     let mut ties = Ties::default();
     break_ties(&mut background, &mut ties);
@@ -149,8 +184,92 @@ pub fn build_field(
     if gradation > 0.0 {
         refine(&mut background, &mut ties, gradation, max_new)?;
     }
-    Ok(flatten(&background))
+    let (field, local_of_vertex) = flatten(&background);
+    let at_vertex = (0..tri.vertex_count() as u32)
+        .map(|v| match local_of_vertex[v as usize] {
+            NONE => f64::NAN,
+            _ => background.spacing(v),
+        })
+        .collect();
+    let inside_segment = segment_features
+        .keys()
+        .map(|&(u, w)| {
+            let inside = nodes_inside_segment(&background, tri.vertex_count(), u, w);
+            ((u, w), inside)
+        })
+        .filter(|(_, inside)| inside.as_ref().is_none_or(|nodes| !nodes.is_empty()))
+        .collect();
+    Ok((
+        field,
+        FieldAtTable {
+            at_vertex,
+            inside_segment,
+        },
+    ))
 }
+
+/// The background's nodes strictly inside the table's constrained segment
+/// from `u` to `w`, in order from `u`, with their values: the refinement
+/// splits a constrained side at its midpoint (the halves stay constrained;
+/// [`Refinement::Split`]), so they are followed from `u` along the
+/// constrained sides to nodes the refinement made (ids from
+/// `table_vertices` on) that lie on the segment's line, up to the rounding
+/// of a midpoint, and ahead; `None` when that does not lead to `w` (a
+/// bounded walk).
+fn nodes_inside_segment(
+    background: &Triangulation,
+    table_vertices: usize,
+    u: u32,
+    w: u32,
+) -> Option<NodesAlong> {
+    let (pu, pw) = (background.point(u), background.point(w));
+    let direction = pw - pu;
+    let mut nodes = Vec::new();
+    let mut fan = crate::triangulation::Fan::default();
+    let (mut at, mut progress) = (u, 0.0);
+    for _ in 0..background.vertex_count() {
+        background.fan_into(at, &mut fan);
+        let mut next = None;
+        for &t in &fan.triangles {
+            let tt = background.triangle(t);
+            let k = tt.index_of(at)?;
+            // The two sides of t at `at`, each with its far end.
+            for (end, side) in [(ccw(k), cw(k)), (cw(k), ccw(k))] {
+                let x = tt.v[end];
+                if background.edge_flags(t, side) & CONSTRAINED == 0 {
+                    continue;
+                }
+                if x == w {
+                    next = Some((x, f64::INFINITY));
+                    continue;
+                }
+                let offset = background.point(x) - pu;
+                let ahead = offset.dot(direction);
+                let off_line = direction.perp_dot(offset).abs();
+                if (x as usize) >= table_vertices
+                    && ahead > progress
+                    && off_line <= ON_LINE_TOLERANCE * direction.length_squared()
+                    && next.is_none()
+                {
+                    next = Some((x, ahead));
+                }
+            }
+        }
+        let (x, ahead) = next?;
+        if x == w {
+            return Some(nodes);
+        }
+        nodes.push((background.point(x), background.spacing(x)));
+        (at, progress) = (x, ahead);
+    }
+    None
+}
+
+/// A refinement node lies on a segment's line for [`nodes_inside_segment`]
+/// when its distance from the line is below this times the segment's
+/// length: a midpoint's rounding, far below any angle between two
+/// segments at a node.
+const ON_LINE_TOLERANCE: f64 = 1e-9;
 
 /// Most flips of [`break_ties`] per side of the table (each flip lowers a
 /// sum of ranks, so the pass ends well before; the bound is a guard).
@@ -676,11 +795,12 @@ fn refine_rounds(
     added: &mut usize,
 ) -> Result<(), MeshError> {
     // The test of a triangle reads its corners alone (their positions and
-    // spacings, which no round changes): a slot holding the corners it held
-    // when last tested keeps that test's outcome.
-    let mut tested: Vec<([u32; 3], Option<RefinementPoint>)> = Vec::new();
+    // spacings, which no round changes) and its sides' flags: a slot holding
+    // the corners it held when last tested keeps that test's outcome.
+    let mut tested: Vec<([u32; 3], Option<Refinement>)> = Vec::new();
     for _ in 0..MAX_ROUNDS {
         let mut candidates: Vec<(DVec2, f64, u32)> = Vec::new();
+        let mut splits: Vec<(DVec2, f64, u32, u32)> = Vec::new();
         tested.resize(tri.triangle_slots(), ([NO_NEIGHBOR; 3], None));
         for t in tri.live_triangles() {
             if tri.domain(t) == 0 {
@@ -689,17 +809,46 @@ fn refine_rounds(
             let corners = tri.triangle(t).v;
             let entry = &mut tested[t as usize];
             if entry.0 != corners {
-                *entry = (corners, refinement_point(tri, corners, gradation));
+                *entry = (corners, refinement(tri, t, gradation));
             }
-            if let Some((m, cone)) = entry.1 {
-                candidates.push((m, cone, walk_corner(tri, corners, m)));
+            match entry.1 {
+                Some(Refinement::Centroid(m, cone)) => {
+                    candidates.push((m, cone, walk_corner(tri, corners, m)));
+                }
+                Some(Refinement::Split(a, b)) => {
+                    let (pa, pb) = (tri.point(a), tri.point(b));
+                    let (ha, hb) = (tri.spacing(a), tri.spacing(b));
+                    let h = (0.5 * (ha + hb)).min(ha.min(hb) + gradation * 0.5 * pa.distance(pb));
+                    splits.push((0.5 * (pa + pb), h, a, b));
+                }
+                None => {}
             }
         }
-        if candidates.is_empty() || *added >= max_new {
+        if (candidates.is_empty() && splits.is_empty()) || *added >= max_new {
             break;
         }
+        // The sides first, in the order of their midpoints (each listed by
+        // both its triangles at most, the same point and spacing).
+        splits.sort_by(|p, q| p.0.x.total_cmp(&q.0.x).then(p.0.y.total_cmp(&q.0.y)));
+        splits.dedup_by(|p, q| p.0 == q.0);
+        splits.truncate(max_new - *added);
+        for (m, h, a, b) in splits {
+            let Some((t, i)) = tri.side_for_split(a, b, m) else {
+                continue;
+            };
+            let v = tri.push_vertex(m, h, VertexKind::Interior);
+            tri.split_side(v, t, i).map_err(|e| MeshError::Internal {
+                stage: "spacing field",
+                detail: format!(
+                    "a background side split at ({}, {}) did not settle: {e:?}",
+                    m.x, m.y
+                ),
+            })?;
+            ties.note_insertion(tri);
+            *added += 1;
+        }
         insertion_order(tri, &mut candidates, |c| c.0);
-        candidates.truncate(max_new - *added);
+        candidates.truncate(max_new.saturating_sub(*added));
         let mut last = None;
         for (m, h, corner) in candidates {
             let Some(v) = insert_background_point(tri, ties, m, h, (last, corner), "")? else {
@@ -711,6 +860,56 @@ fn refine_rounds(
         break_ties(tri, ties);
     }
     Ok(())
+}
+
+/// What [`refine_rounds`] adds for a triangle that needs it.
+#[derive(Debug, Clone, Copy)]
+enum Refinement {
+    /// Its centroid, with its spacing ([`refinement_point`]).
+    Centroid(DVec2, f64),
+    /// The midpoint of its constrained side (a, b), lower id first, with
+    /// min(linear, the ends' cones) there: the centroid lies inside that
+    /// side's diametral circle. A centroid so near the side would never
+    /// shorten it: each round's triangle on the side is thinner than the
+    /// last, its nodes pile up at the side, and the field along the side
+    /// stays linear between its ends however much the limit bends it; the
+    /// midpoint halves the side, as Ruppert's refinement splits an
+    /// encroached segment.
+    Split(u32, u32),
+}
+
+/// [`Refinement`] of live triangle `t`: its [`refinement_point`], or the
+/// split of the longest constrained side whose diametral circle holds it
+/// (ties to the first midpoint in the order of the coordinates).
+fn refinement(tri: &Triangulation, t: u32, gradation: f64) -> Option<Refinement> {
+    let corners = tri.triangle(t).v;
+    let (m, cone) = refinement_point(tri, corners, gradation)?;
+    let mut split: Option<(f64, DVec2, u32, u32)> = None;
+    for i in 0..3 {
+        if tri.edge_flags(t, i) & CONSTRAINED == 0 {
+            continue;
+        }
+        let (a, b) = (corners[ccw(i)], corners[cw(i)]);
+        let (pa, pb) = (tri.point(a), tri.point(b));
+        if (m - pa).dot(m - pb) >= 0.0 {
+            continue;
+        }
+        let (length, mid) = (pa.distance(pb), 0.5 * (pa + pb));
+        let better = split.is_none_or(|(l, q, _, _)| {
+            length
+                .total_cmp(&l)
+                .then(q.x.total_cmp(&mid.x))
+                .then(q.y.total_cmp(&mid.y))
+                .is_gt()
+        });
+        if better {
+            split = Some((length, mid, a.min(b), a.max(b)));
+        }
+    }
+    Some(match split {
+        Some((_, _, a, b)) => Refinement::Split(a, b),
+        None => Refinement::Centroid(m, cone),
+    })
 }
 
 /// A point [`refine_rounds`] adds, with its spacing.
@@ -762,8 +961,10 @@ fn refinement_point(tri: &Triangulation, v: [u32; 3], gradation: f64) -> Option<
     Some((m, cone))
 }
 
-/// The compact, read-only form of a refined background.
-fn flatten(tri: &Triangulation) -> SpacingField {
+/// The compact, read-only form of a refined background, and the field's
+/// node of every vertex of the table ([`NONE`]: a corner of no domain
+/// triangle).
+fn flatten(tri: &Triangulation) -> (SpacingField, Vec<u32>) {
     let mut local_of_vertex = vec![NONE; tri.vertex_count()];
     let mut local_of_triangle = vec![NONE; tri.triangle_slots()];
     let mut points = Vec::new();
@@ -817,7 +1018,7 @@ fn flatten(tri: &Triangulation) -> SpacingField {
         exact: Vec::new(),
     };
     field.grid = start_grid(&field);
-    field
+    (field, local_of_vertex)
 }
 
 /// `neighbors[t][i]` of counter-clockwise triangles: the triangle across

@@ -33,7 +33,10 @@
 
 mod build;
 
-pub use build::{build_field, CallerInput, CallerSpacing, Feature};
+pub use build::{
+    build_field, build_field_at_nodes, CallerInput, CallerSpacing, Feature, FieldAtTable,
+    NodesAlong,
+};
 
 use glam::DVec2;
 

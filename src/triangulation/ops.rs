@@ -17,6 +17,7 @@
 use super::{ccw, cw, Triangulation, CONSTRAINED, NO_NEIGHBOR};
 use crate::error::MeshError;
 use crate::predicates::{incircle, orient2d, CircleSide, Orientation};
+use glam::DVec2;
 
 /// The triangles around a vertex, counter-clockwise.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -86,6 +87,32 @@ impl Triangulation {
         self.vertex_triangle[q as usize] = u;
         self.vertex_triangle[b as usize] = u;
         Some((t, u))
+    }
+
+    /// The side (t, i) on the segment (x, y) when a vertex at `p` may
+    /// split it ([`Triangulation::split_side`]): the four (or two)
+    /// triangles the split makes turn counter-clockwise (p is on the
+    /// segment up to rounding, or on its curve: then p lies in the two
+    /// triangles' quadrilateral, and no other triangle is crossed).
+    pub fn side_for_split(&self, x: u32, y: u32, p: DVec2) -> Option<(u32, usize)> {
+        let (t, i) = self.find_edge(x, y).or_else(|| self.find_edge(y, x))?;
+        let tr = self.triangle(t);
+        let (a, b, apex) = (tr.v[(i + 1) % 3], tr.v[(i + 2) % 3], tr.v[i]);
+        let ccw = |u: u32, w: u32| {
+            orient2d(p, self.point(u), self.point(w)) == Orientation::CounterClockwise
+        };
+        if !(ccw(b, apex) && ccw(apex, a)) {
+            return None;
+        }
+        let across = tr.n[i];
+        if across != NO_NEIGHBOR {
+            let j = self.triangle(across).side_towards(t)?;
+            let apex2 = self.triangle(across).v[j];
+            if !(ccw(a, apex2) && ccw(apex2, b)) {
+                return None;
+            }
+        }
+        Some((t, i))
     }
 
     /// The triangle holding the directed edge a -> b and the side index of
