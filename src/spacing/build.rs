@@ -827,6 +827,7 @@ fn refine_rounds(
         if (candidates.is_empty() && splits.is_empty()) || *added >= max_new {
             break;
         }
+        let added_before = *added;
         // The sides first, in the order of their midpoints (each listed by
         // both its triangles at most, the same point and spacing).
         splits.sort_by(|p, q| p.0.x.total_cmp(&q.0.x).then(p.0.y.total_cmp(&q.0.y)));
@@ -858,6 +859,11 @@ fn refine_rounds(
             *added += 1;
         }
         break_ties(tri, ties);
+        if *added == added_before {
+            // Nothing went in (every side refused its split, every point
+            // fell on a node): the next round would find the same.
+            break;
+        }
     }
     Ok(())
 }

@@ -263,3 +263,45 @@ fn a_point_rounded_off_the_boundary_finds_the_triangle_the_cell_search_finds() {
     // The shortcut answers for most such points (700 of 800 here).
     assert!(shortcut * 4 >= points * 3, "{shortcut} of {points}");
 }
+
+/// The refinement splits a boundary side its centroids would encroach,
+/// where it used to insert the centroid: a square graded from a corner
+/// (spacing 1e-3 there, 0.5 at the others), and one with a fine well next
+/// to a side, get nodes on their sides near the fine spacing, and no
+/// background triangle is a sliver (the rounds piled the centroids of the
+/// triangles on a side ever nearer the side).
+#[test]
+fn the_refinement_splits_the_sides_it_would_encroach() {
+    let corner = square([1e-3, 0.5, 0.5, 0.5], None);
+    let well = square([0.5; 4], Some((DVec2::new(0.5, 0.2), 1e-3)));
+    for (name, table) in [("corner", corner), ("well", well)] {
+        let field = field_of(&table, 0.2);
+        let on_sides = field
+            .points
+            .iter()
+            .filter(|p| {
+                let on_side = p.x == 0.0 || p.y == 0.0 || p.x == 1.0 || p.y == 1.0;
+                let corner = (p.x == 0.0 || p.x == 1.0) && (p.y == 0.0 || p.y == 1.0);
+                on_side && !corner
+            })
+            .count();
+        let flattest = field
+            .triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| field.points[v as usize]);
+                let longest = a.distance(b).max(b.distance(c)).max(c.distance(a));
+                (b - a).perp_dot(c - a).abs() / (longest * longest)
+            })
+            .fold(f64::INFINITY, f64::min);
+        eprintln!("{name}: {on_sides} nodes on the sides, flattest {flattest:e}");
+        assert!(
+            on_sides > 0,
+            "{name}: no background node on the square's sides"
+        );
+        assert!(
+            flattest > 1e-3,
+            "{name}: a triangle of height {flattest} x its longest side"
+        );
+    }
+}
