@@ -253,7 +253,7 @@ mod tests {
         }
         let (t, _) = tri.find_edge(a, b).unwrap();
         tri.set_domain(t, 1);
-        let field =
+        let (field, _) =
             crate::spacing::build_field(&tri, &[], &std::collections::HashMap::new(), 0.0, 0, None)
                 .unwrap();
         let mut cursor = FieldCursor::new(&field);

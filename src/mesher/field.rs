@@ -10,9 +10,7 @@ use crate::error::MeshError;
 use crate::geometry::{CallerFields, SpacingFunction, SpacingRaster, ValidGeometry};
 use crate::mesher::Options;
 use crate::predicates::LocalFrame;
-use crate::spacing::{
-    build_field_at_nodes, CallerInput, Feature, FieldAtTable, FieldCursor, SpacingField,
-};
+use crate::spacing::{build_field, CallerInput, Feature, FieldAtTable, FieldCursor, SpacingField};
 use crate::triangulation::{Triangulation, VertexKind, NO_VERTEX, RECTANGLE_VERTICES};
 use glam::DVec2;
 
@@ -153,7 +151,7 @@ pub(super) fn build(
         .min(options.max_nodes);
     let max_samples = MAX_CALLER_SAMPLES.min(options.max_nodes);
     let (mut field, known) = match caller {
-        None => build_field_at_nodes(tri, &features, &segments, options.gradation, max_new, None)?,
+        None => build_field(tri, &features, &segments, options.gradation, max_new, None)?,
         Some(caller) => {
             let seeds = std::mem::take(&mut caller.seeds);
             let mut sample = |p: DVec2| caller.sample(p);
@@ -162,7 +160,7 @@ pub(super) fn build(
                 seeds: &seeds,
                 max_samples,
             };
-            let field = build_field_at_nodes(
+            let field = build_field(
                 tri,
                 &features,
                 &segments,

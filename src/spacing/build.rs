@@ -118,34 +118,10 @@ const CALLER_MIN_HEIGHT: f64 = 0.5;
 /// Most refinement rounds for the caller's field.
 const MAX_CALLER_ROUNDS: usize = 64;
 
-/// Builds the field from `tri`, the boundary stage's table after recovery
-/// (every live triangle tagged with its domain), whose vertex spacings are
-/// the boundary's (eq. (6)) and the wells'. `features[v]` is the feature of
-/// vertex v and `segment_features` the feature of every constrained
-/// segment (by its end vertices, lower id first); `gradation` is g (0: no
-/// gradation limit); at most `max_new` background nodes are added by the
-/// refinement (the field is then coarser where the budget stopped it, still
-/// well defined). `caller`, when given, is the caller's field with the
-/// most samples it may take: it joins as a minimum before the gradation,
-/// sampled at the background's nodes and at the centroids of the
-/// refinement (`CALLER_TOLERANCE`). The field has no frame for user-unit
-/// queries until [`SpacingField::set_frame`].
-pub fn build_field(
-    tri: &Triangulation,
-    features: &[Feature],
-    segment_features: &HashMap<(u32, u32), Feature>,
-    gradation: f64,
-    max_new: usize,
-    caller: Option<CallerInput<'_, '_>>,
-) -> Result<SpacingField, MeshError> {
-    build_field_at_nodes(tri, features, segment_features, gradation, max_new, caller)
-        .map(|(field, _)| field)
-}
-
 /// Nodes along a segment, each its position and the field's value there.
 pub type NodesAlong = Vec<(DVec2, f64)>;
 
-/// What [`build_field_at_nodes`] knows of the field at the table's
+/// What [`build_field`] knows of the field at the table's
 /// vertices and along its constrained segments, exactly.
 #[derive(Debug, Clone, Default)]
 pub struct FieldAtTable {
@@ -163,9 +139,21 @@ pub struct FieldAtTable {
     pub inside_segment: HashMap<(u32, u32), Option<NodesAlong>>,
 }
 
-/// [`build_field`], with its values at the table's vertices and along its
-/// segments ([`FieldAtTable`]).
-pub fn build_field_at_nodes(
+/// Builds the field from `tri`, the boundary stage's table after recovery
+/// (every live triangle tagged with its domain), whose vertex spacings are
+/// the boundary's (eq. (6)) and the wells'. `features[v]` is the feature of
+/// vertex v and `segment_features` the feature of every constrained
+/// segment (by its end vertices, lower id first); `gradation` is g (0: no
+/// gradation limit); at most `max_new` background nodes are added by the
+/// refinement (the field is then coarser where the budget stopped it, still
+/// well defined). `caller`, when given, is the caller's field with the
+/// most samples it may take: it joins as a minimum before the gradation,
+/// sampled at the background's nodes and at the centroids of the
+/// refinement (`CALLER_TOLERANCE`). The field has no frame for user-unit
+/// queries until [`SpacingField::set_frame`]. With the field, what the
+/// build knows of it at the table's vertices and along its segments
+/// ([`FieldAtTable`]).
+pub fn build_field(
     tri: &Triangulation,
     features: &[Feature],
     segment_features: &HashMap<(u32, u32), Feature>,

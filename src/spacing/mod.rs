@@ -33,10 +33,7 @@
 
 mod build;
 
-pub use build::{
-    build_field, build_field_at_nodes, CallerInput, CallerSpacing, Feature, FieldAtTable,
-    NodesAlong,
-};
+pub use build::{build_field, CallerInput, CallerSpacing, Feature, FieldAtTable, NodesAlong};
 
 use glam::DVec2;
 

@@ -38,7 +38,9 @@ fn square(spacings: [f64; 4], well: Option<(DVec2, f64)>) -> Triangulation {
 }
 
 fn field_of(tri: &Triangulation, gradation: f64) -> SpacingField {
-    build_field(tri, &[], &HashMap::new(), gradation, 100_000, None).unwrap()
+    build_field(tri, &[], &HashMap::new(), gradation, 100_000, None)
+        .unwrap()
+        .0
 }
 
 /// Deterministic points in the unit square.
@@ -155,7 +157,7 @@ fn the_feature_size_limits_the_spacing_between_features_that_are_not_incident() 
         tri.set_domain(t, i32::from(inside));
     }
     let features: Vec<Feature> = (0..tri.vertex_count() as u32).map(Feature::Point).collect();
-    let field = build_field(&tri, &features, &HashMap::new(), 0.2, 10_000, None).unwrap();
+    let (field, _) = build_field(&tri, &features, &HashMap::new(), 0.2, 10_000, None).unwrap();
     let mut cursor = FieldCursor::new(&field);
     let h = cursor.at(DVec2::new(0.5, 0.5));
     assert!(h <= 0.05 * (1.0 + 1e-12), "{h}");
