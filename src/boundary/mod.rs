@@ -261,12 +261,12 @@ impl<'a> FieldCaps<'a> {
     }
 }
 
-/// The field along the straight edge from `pa` to `pb` (of `length`) at
-/// distance `s` from `pa`, read off the nodes of the edge's chain of the
-/// pass before (`along`: each node's distance from `pa`, increasing, and
-/// value): linear between the two nodes around `s`, exactly a node's value
-/// at it and exactly the common value between two equal ones; the end
-/// values beyond the ends.
+/// The field along a straight edge at distance `s` from its first end,
+/// read off the nodes of the edge's chain of the pass before (`along`:
+/// each node's distance from that end, increasing, and value, from
+/// [`chain_distances`]): linear between the two nodes around `s`, exactly a
+/// node's value at it and exactly the common value between two equal ones;
+/// the end values beyond the ends.
 pub(crate) fn along_chain(along: &[(f64, f64)], s: f64) -> f64 {
     let k = along.partition_point(|&(d, _)| d <= s);
     if k == 0 {
@@ -314,7 +314,8 @@ struct PlannedChain {
 }
 
 /// Creates the vertices of all input points and boundary points and inserts
-/// them into the triangle table (III.D), edge by edge.
+/// them into the triangle table (III.D), edge by edge; with `caps` (the
+/// boundary placed again) no spacing exceeds the field's.
 pub fn insert_boundary_points(
     valid: &ValidGeometry,
     frame: &LocalFrame,
