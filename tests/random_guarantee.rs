@@ -35,9 +35,9 @@ const BELOW_BAR_REACHED: usize = 0;
 /// its field (`SpacingField::ideal_triangles`), as on the shared cases.
 const COUNT_RATIO: (f64, f64) = (0.85, 1.2);
 
-/// The range of that ratio reached over every default mesh: 41 of 1,671
+/// The range of that ratio reached over every default mesh: 39 of 1,671
 /// meshes are above the bar, the two highest at 1.42, and one below it:
-/// case 444, 0.702 (2,713 triangles for an ideal 3,862), whose ring has a
+/// case 444, 0.701 (2,709 triangles for an ideal 3,862), whose ring has a
 /// point of spacing 2.2e-7 among neighbours of about 1: the integral
 /// counts the graded funnel around that point higher than a mesh of its
 /// field fills it. Until the guarantee moved a bad triangle's free corners
