@@ -138,18 +138,21 @@ pub struct Options {
     /// below it that neither touches an input corner sharper than 60
     /// degrees nor spans its wedge has its free corners moved to their
     /// stars' max-min positions, and where that is not enough gets a
-    /// Steiner point (an off-centre, else the circumcentre or the
-    /// centroid); a point that would encroach one of the domain's own
-    /// segments splits the segment instead, and an interface segment is
-    /// split in both its domains by the interface passes (see
-    /// ARCHITECTURE.md, "The quality guarantee"). It refines below the
+    /// Steiner point (an off-centre, else the circumcentre or, away from a
+    /// segment it may not split, the centroid); a point that would
+    /// encroach one of the domain's own segments splits the segment
+    /// instead, and an interface segment is split in both its domains by
+    /// the interface passes (see ARCHITECTURE.md, "The quality
+    /// guarantee"). It refines below the
     /// spacing field where the angle needs it, down to 1/1024 of it. 0
     /// turns the guarantee off; otherwise in [20, 34]. Default: 30. Above
     /// 32 the refinement can run out of its work budget (an error, never a
     /// silent stop), as every Delaunay refinement can near 34 degrees: on
     /// 300 random nested geometries, none at 32, 1 at 33 and 6 at 34; and
     /// a few end with triangles left below the bar, counted in
-    /// `Report::guarantee_left` (2 of the 300 at 33, 1 at 34).
+    /// `Report::guarantee_left` (2 of the 300 at 33 and 1 at 34 while the
+    /// centroid was tried beside a segment left unsplit; the two at 33
+    /// leave none now).
     pub min_angle: f64,
     /// How the nodes are numbered once the mesh is made (the same mesh in
     /// any case): [`Renumber::Hilbert`] (the default, the stages' order,
