@@ -14,10 +14,14 @@
 //!   ahead of inserting a point, 1, 6 and 16 of these 40 ran out at 32, 33
 //!   and 34 degrees (a point inserted among the good triangles the
 //!   optimisation leaves makes a fan near 30 degrees, which asks for
-//!   more). Further on the guarantee still runs out on some: 6 of the
-//!   first 300 at 34 degrees, 1 at 33, none at 32; and at 33 degrees two
-//!   (cases 71 straight and 99 curved) mesh with triangles left below the
-//!   bar, which the report counts (`budget_study` lists them).
+//!   more). Further on the guarantee still runs out on one of the first
+//!   300 at 34 degrees (case 23 curved), none at 32 or 33; and at 34
+//!   degrees three (cases 91 straight, 99 and 131 curved) mesh with
+//!   triangles left below the bar, which the report counts (`budget_study`
+//!   lists them). While the guarantee tried a bad triangle's centroid
+//!   beside a segment left unsplit, 6 ran out at 34 degrees and 1 at 33,
+//!   and at 33 cases 71 straight and 99 curved cascaded beside an
+//!   interface and left triangles.
 
 mod common;
 

@@ -148,11 +148,11 @@ pub struct Options {
     /// turns the guarantee off; otherwise in [20, 34]. Default: 30. Above
     /// 32 the refinement can run out of its work budget (an error, never a
     /// silent stop), as every Delaunay refinement can near 34 degrees: on
-    /// 300 random nested geometries, none at 32, 1 at 33 and 6 at 34; and
-    /// a few end with triangles left below the bar, counted in
-    /// `Report::guarantee_left` (2 of the 300 at 33 and 1 at 34 while the
-    /// centroid was tried beside a segment left unsplit; the two at 33
-    /// leave none now).
+    /// 300 random nested geometries, none up to 33 and 1 at 34; and at 34
+    /// three end with triangles left below the bar, counted in
+    /// `Report::guarantee_left` (1, 3 and 13 triangles). While the
+    /// centroid was tried beside a segment left unsplit, 1 ran out at 33
+    /// and 6 at 34, and 2 left triangles at 33.
     pub min_angle: f64,
     /// How the nodes are numbered once the mesh is made (the same mesh in
     /// any case): [`Renumber::Hilbert`] (the default, the stages' order,
