@@ -14,7 +14,7 @@
 //!   t' = (p, a, q), u' = (q, b, p)
 //! ```
 
-use super::{ccw, cw, Triangulation, CONSTRAINED, NO_NEIGHBOR};
+use super::{ccw, cw, Triangle, Triangulation, CONSTRAINED, NO_NEIGHBOR};
 use crate::error::MeshError;
 use crate::predicates::{incircle, orient2d, CircleSide, Orientation};
 use glam::DVec2;
@@ -265,7 +265,28 @@ impl Triangulation {
     /// vertices `moved` have moved: the sides of their triangles are the
     /// only ones whose Delaunay test can have changed. With `touched`, the
     /// triangles the flips rewrote are appended to it (each flip's two).
+    /// Few moved vertices are visited fan by fan
+    /// ([`Triangulation::legalize_fans`]); many, by one pass over the table
+    /// ([`Triangulation::legalize_scanned`]). Both end at the Delaunay
+    /// table of the new positions (the same triangles, up to ties of
+    /// cocircular points), and which one runs depends on the counts alone.
     pub fn legalize_around(
+        &mut self,
+        moved: &[u32],
+        stage: &'static str,
+        touched: Option<&mut Vec<u32>>,
+    ) -> Result<usize, MeshError> {
+        if moved.len().saturating_mul(SCAN_BELOW_TRIANGLES_PER_MOVED) >= self.triangles.len() {
+            self.legalize_scanned(moved, stage, touched)
+        } else {
+            self.legalize_fans(moved, stage, touched)
+        }
+    }
+
+    /// [`Triangulation::legalize_around`] from the fans of the moved
+    /// vertices: every side of their triangles on the Lawson stack, each
+    /// once.
+    pub(super) fn legalize_fans(
         &mut self,
         moved: &[u32],
         stage: &'static str,
@@ -280,6 +301,53 @@ impl Triangulation {
             }
         }
         self.drop_repeated_sides(&mut stack);
+        self.settle(&mut stack, stage, touched)
+    }
+
+    /// [`Triangulation::legalize_around`] by one pass over the triangles,
+    /// for many moved vertices: the sides whose Delaunay test involves a
+    /// moved vertex (a side of a triangle with a moved corner) are tested
+    /// once each, in slot order, and only those found illegal go on the
+    /// Lawson stack, the first popped first. Walking every moved vertex's
+    /// fan and dropping the repeated sides costs more than the tests
+    /// themselves once the moved vertices are a good part of the table
+    /// (the quality method's smoothing moves most nodes of a graded mesh,
+    /// and flips a few dozen sides: on ratio_ortho the fans' way took 4 %
+    /// of the meshing time). A side left off the stack is legal, and stays
+    /// so until a flip rewrites one of its triangles, which pushes it again.
+    pub(super) fn legalize_scanned(
+        &mut self,
+        moved: &[u32],
+        stage: &'static str,
+        touched: Option<&mut Vec<u32>>,
+    ) -> Result<usize, MeshError> {
+        let mut is_moved = vec![false; self.points.len()];
+        for &v in moved {
+            if let Some(m) = is_moved.get_mut(v as usize) {
+                *m = true;
+            }
+        }
+        let has_moved = |t: &Triangle| t.v.iter().any(|&v| is_moved[v as usize]);
+        let mut stack: Vec<(u32, u8)> = Vec::new();
+        for t in 0..self.triangles.len() as u32 {
+            let tri = &self.triangles[t as usize];
+            if !tri.is_alive() || !has_moved(tri) {
+                continue;
+            }
+            for i in 0..3 {
+                let u = tri.n[i];
+                if u == NO_NEIGHBOR || self.flags[t as usize][i] & CONSTRAINED != 0 {
+                    continue;
+                }
+                // Each side once: from its lower slot, or from the only one
+                // of its two triangles with a moved corner.
+                if (u > t || !has_moved(&self.triangles[u as usize])) && self.edge_is_illegal(t, i)
+                {
+                    stack.push((t, i as u8));
+                }
+            }
+        }
+        stack.reverse();
         self.settle(&mut stack, stage, touched)
     }
 
@@ -379,6 +447,12 @@ impl Triangulation {
         Ok(flips)
     }
 }
+
+/// [`Triangulation::legalize_around`] scans the table
+/// ([`Triangulation::legalize_scanned`]) when it has fewer than this many
+/// triangle slots per moved vertex: a vertex's fan is about six
+/// triangles, each side in two of them.
+const SCAN_BELOW_TRIANGLES_PER_MOVED: usize = 16;
 
 /// Flip budget of a Lawson pass, per triangle of the table.
 pub const FLIPS_PER_TRIANGLE: usize = 64;

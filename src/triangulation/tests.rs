@@ -1,5 +1,5 @@
 use super::*;
-use crate::predicates::{incircle, CircleSide};
+use crate::predicates::{incircle, orient2d, CircleSide, Orientation};
 use glam::DVec2;
 
 fn lcg(state: &mut u64) -> f64 {
@@ -32,6 +32,74 @@ fn random_triangulation(n: usize, seed: u64) -> Triangulation {
         tr.insert_vertex(v).unwrap();
     }
     tr
+}
+
+/// The triangles of `tr` as sorted corner triples, sorted.
+fn triangle_set(tr: &Triangulation) -> Vec<[u32; 3]> {
+    let mut set: Vec<[u32; 3]> = tr
+        .live_triangles()
+        .map(|t| {
+            let mut v = tr.triangle(t).v;
+            v.sort_unstable();
+            v
+        })
+        .collect();
+    set.sort_unstable();
+    set
+}
+
+#[test]
+fn legalizing_around_moved_vertices_by_fans_or_by_a_scan_gives_the_delaunay_table() {
+    for seed in [3u64, 11, 29] {
+        let mut tr = random_triangulation(3000, seed);
+        // Every third vertex moved by up to a fifth of the mean spacing,
+        // where its fan stays counter-clockwise.
+        let mut s = seed ^ 0x9E37;
+        let mut moved = Vec::new();
+        let mut fan = Fan::default();
+        for v in (RECTANGLE_VERTICES..tr.vertex_count() as u32).step_by(3) {
+            let old = tr.point(v);
+            let d = DVec2::new(lcg(&mut s) - 0.5, lcg(&mut s) - 0.5) * 0.008;
+            tr.set_position(v, old + d);
+            tr.fan_into(v, &mut fan);
+            let ccw = fan.triangles.iter().all(|&t| {
+                let [a, b, c] = tr.corners(t);
+                orient2d(a, b, c) == Orientation::CounterClockwise
+            });
+            if ccw {
+                moved.push(v);
+            } else {
+                tr.set_position(v, old);
+            }
+        }
+        assert!(moved.len() > 900, "{} moved", moved.len());
+        let mut by_fans = tr.clone();
+        let mut scanned = tr.clone();
+        let (mut touched_fans, mut touched_scan) = (Vec::new(), Vec::new());
+        let flips_fans = by_fans
+            .legalize_fans(&moved, "test", Some(&mut touched_fans))
+            .unwrap();
+        let flips_scan = scanned
+            .legalize_scanned(&moved, "test", Some(&mut touched_scan))
+            .unwrap();
+        assert!(
+            flips_fans > 20 && flips_scan > 20,
+            "{flips_fans} / {flips_scan} flips"
+        );
+        assert_eq!(touched_scan.len(), 2 * flips_scan);
+        for t in [&by_fans, &scanned] {
+            t.verify_topology().unwrap();
+            assert_delaunay(t);
+        }
+        assert_eq!(triangle_set(&by_fans), triangle_set(&scanned));
+        // legalize_around takes the scan here (a third of the vertices moved).
+        let mut around = tr.clone();
+        assert_eq!(
+            around.legalize_around(&moved, "test", None).unwrap(),
+            flips_scan
+        );
+        assert_eq!(triangle_set(&around), triangle_set(&scanned));
+    }
 }
 
 #[test]
