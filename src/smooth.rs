@@ -422,6 +422,53 @@ struct BlockMoves {
     refused: usize,
 }
 
+/// The rings of one block's nodes as [`smooth_worst`]'s sweeps find them
+/// ([`star_ring`]), kept for its later sweeps: no flip comes between
+/// them, so a node's ring stays as it was, and a node due again (its star
+/// changed: a node of it moved) is not walked round again. Only the nodes
+/// swept get an entry, so a mesh with little to smooth keeps little.
+#[derive(Default)]
+struct BlockRings {
+    /// Per node of the block, from the first sweep that needs one: where
+    /// its ring starts in `nodes` and how many nodes it has ([`UNKNOWN`]
+    /// before it is found; length 0 for a node whose star is not closed).
+    at: Vec<(u32, u32)>,
+    nodes: Vec<u32>,
+}
+
+/// A [`BlockRings`] entry not yet found.
+const UNKNOWN: (u32, u32) = (u32::MAX, 0);
+
+impl BlockRings {
+    /// [`star_ring`] of `v`, the node `k` of a block of `len` nodes, into
+    /// `ring`: from the store when found before.
+    fn ring_into(
+        &mut self,
+        tri: &Triangulation,
+        v: u32,
+        k: usize,
+        len: usize,
+        ring: &mut Vec<u32>,
+    ) -> bool {
+        if self.at.is_empty() {
+            self.at.resize(len, UNKNOWN);
+        }
+        let (from, count) = self.at[k];
+        if (from, count) != UNKNOWN {
+            ring.clear();
+            ring.extend_from_slice(&self.nodes[from as usize..(from + count) as usize]);
+            return count > 0;
+        }
+        let closed = star_ring(tri, v, ring);
+        let count = if closed { ring.len() as u32 } else { 0 };
+        self.at[k] = (self.nodes.len() as u32, count);
+        if closed {
+            self.nodes.extend_from_slice(ring);
+        }
+        closed
+    }
+}
+
 /// The first node of the block `block` of `len` nodes.
 #[inline]
 fn block_start(block: usize, len: usize) -> u32 {
@@ -562,6 +609,7 @@ fn laplacian_trial(at: Positions<'_>, v: u32, good_star_sine: f64, s: &mut Trial
 /// the sweep's arrays; a move marks its ring for the next sweep, and its
 /// ring nodes ahead for this one). Its due cut nodes are left for the
 /// sweep's cut phase.
+#[allow(clippy::too_many_arguments)]
 fn sweep_block(
     tri: &Triangulation,
     start: u32,
@@ -569,6 +617,7 @@ fn sweep_block(
     due: &mut [bool],
     next: &mut [bool],
     moved: &mut [bool],
+    rings: &mut BlockRings,
     s: &mut TrialScratch,
 ) -> BlockMoves {
     let len = due.len();
@@ -579,7 +628,7 @@ fn sweep_block(
         if !due[k] || tri.kind(v).is_fixed() {
             continue;
         }
-        if !star_ring(tri, v, &mut s.ring) {
+        if !rings.ring_into(tri, v, k, len, &mut s.ring) {
             next[k] = false;
             continue;
         }
@@ -713,6 +762,10 @@ pub fn smooth_worst(
         .collect();
     let (mut cut, mut moved_now): (Vec<u32>, Vec<u32>) = (Vec::new(), Vec::new());
     let len = block_len(tri);
+    let mut rings: Vec<BlockRings> = (0..(n as usize).saturating_sub(RECTANGLE_VERTICES as usize))
+        .step_by(len)
+        .map(|_| BlockRings::default())
+        .collect();
     for _ in 0..iterations {
         let mut moved_this_sweep = 0usize;
         let parallel = due.iter().filter(|&&d| d).count() >= PARALLEL_MIN_NODES;
@@ -721,6 +774,7 @@ pub fn smooth_worst(
             .into_iter()
             .zip(block_parts(&mut due_next, len))
             .zip(block_parts(&mut was_moved, len))
+            .zip(rings.iter_mut())
             .collect();
         cut.clear();
         moved_now.clear();
@@ -730,8 +784,8 @@ pub fn smooth_worst(
             &mut scratch,
             parts,
             parallel,
-            |tri, start, s, ((due, next), moved)| {
-                sweep_block(tri, start, good_star_sine, due, next, moved, s)
+            |tri, start, s, (((due, next), moved), rings)| {
+                sweep_block(tri, start, good_star_sine, due, next, moved, rings, s)
             },
             &mut moved_now,
             &mut cut,
@@ -741,7 +795,8 @@ pub fn smooth_worst(
         let s = &mut scratch[0];
         for &v in &cut {
             due_next[v as usize] = false;
-            if !star_ring(tri, v, &mut s.ring) {
+            let k = (v - RECTANGLE_VERTICES) as usize;
+            if !rings[k / len].ring_into(tri, v, k % len, len, &mut s.ring) {
                 continue;
             }
             match laplacian_trial(Positions::of(tri), v, good_star_sine, s) {
@@ -768,7 +823,7 @@ pub fn smooth_worst(
         std::mem::swap(&mut due, &mut due_next);
         due_next.iter_mut().for_each(|d| *d = false);
     }
-    drop((due, due_next, cut, moved_now, scratch));
+    drop((due, due_next, cut, moved_now, scratch, rings));
     let moved: Vec<u32> = (0..n).filter(|&v| was_moved[v as usize]).collect();
     drop(was_moved);
     counts.flips += tri.legalize_around(&moved, "smoothing", None)?;
@@ -2073,6 +2128,44 @@ mod tests {
         let (counts, _) = grow_short_rows(&mut tri, 30.0, room).unwrap();
         assert_eq!(counts.inserted, 0);
         assert_eq!(snapshot(&tri), before);
+    }
+
+    #[test]
+    fn a_block_s_stored_rings_are_the_rings_walked() {
+        // A strip with fixed boundary nodes and interior nodes in rows:
+        // every node's stored ring, first found and then read back, in any
+        // order, is star_ring's, closed or not.
+        let xs: Vec<f64> = (1..12)
+            .map(|k| 0.5 * k as f64 + 0.1 * (k % 3) as f64)
+            .collect();
+        let tri = strip(3.0, &[(1.0, xs.clone()), (2.0, xs)]);
+        let n = tri.vertex_count() as u32;
+        let len = (n - RECTANGLE_VERTICES) as usize;
+        let mut rings = BlockRings::default();
+        let (mut stored, mut walked) = (Vec::new(), Vec::new());
+        let mut closed = 0;
+        for pass in 0..2 {
+            for v in (RECTANGLE_VERTICES..n).rev().chain(RECTANGLE_VERTICES..n) {
+                let k = (v - RECTANGLE_VERTICES) as usize;
+                let found = rings.ring_into(&tri, v, k, len, &mut stored);
+                assert_eq!(
+                    found,
+                    star_ring(&tri, v, &mut walked),
+                    "node {v}, pass {pass}"
+                );
+                if found {
+                    assert_eq!(stored, walked, "node {v}, pass {pass}");
+                    closed += 1;
+                }
+            }
+        }
+        // 22 interior nodes with closed stars, met four times each; the
+        // fixed boundary nodes have none.
+        assert_eq!(closed, 4 * 22);
+        assert_eq!(
+            rings.nodes.len(),
+            rings.at.iter().map(|a| a.1 as usize).sum::<usize>()
+        );
     }
 
     #[test]
