@@ -826,7 +826,7 @@ pub fn smooth_worst(
     drop((due, due_next, cut, moved_now, scratch, rings));
     let moved: Vec<u32> = (0..n).filter(|&v| was_moved[v as usize]).collect();
     drop(was_moved);
-    counts.flips += tri.legalize_around(&moved, "smoothing", None)?;
+    counts.flips += tri.legalize_around(&moved, "smoothing", None, threads)?;
     Ok(counts)
 }
 
@@ -1487,7 +1487,8 @@ pub fn optimize_angles(
         }
         moved_round.sort_unstable();
         flipped.clear();
-        counts.flips += tri.legalize_around(&moved_round, "smoothing", Some(&mut flipped))?;
+        counts.flips +=
+            tri.legalize_around(&moved_round, "smoothing", Some(&mut flipped), threads)?;
         for &t in &flipped {
             for u in tri.triangle(t).v {
                 judged[u as usize] = false;
@@ -1574,7 +1575,7 @@ fn settle_row(
     if moved.is_empty() {
         return Ok((0, moved));
     }
-    let flips = tri.legalize_around(&moved, "smoothing", None)?;
+    let flips = tri.legalize_around(&moved, "smoothing", None, 1)?;
     let changed = moved.len();
     for j in 0..changed {
         tri.fan_into(moved[j], fan);

@@ -421,7 +421,7 @@ pub fn guarantee(
             counts.moves += 1;
             tri.set_position(v, p);
             touched.clear();
-            tri.legalize_around(&[v], "quality guarantee", Some(&mut touched))?;
+            tri.legalize_around(&[v], "quality guarantee", Some(&mut touched), 1)?;
             tri.fan_into(v, &mut fan);
             touched.extend_from_slice(&fan.triangles);
             touched.sort_unstable();

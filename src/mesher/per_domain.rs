@@ -66,7 +66,7 @@ pub(super) fn smoothing(
     let mut cursor = FieldCursor::new(field);
     if options.method != InteriorMethod::Quality {
         let s = smooth(&mut d.tri, options.smoothing_iterations, options.relaxation)?;
-        respace_interior(&mut d.tri, &mut cursor);
+        respace_interior(&mut d.tri, &mut cursor, d.threads);
         return Ok((s, InteriorCounts::default()));
     }
     let mut seeds = Vec::new();
@@ -148,7 +148,7 @@ pub(super) fn guarantee_and_optimize(
     if optimized.moves > 0 {
         guaranteed = guaranteed.then(guarantee_in(d, cursor, options.min_angle, curves)?);
     }
-    respace_interior(&mut d.tri, cursor);
+    respace_interior(&mut d.tri, cursor, d.threads);
     Ok((guaranteed, optimized))
 }
 
@@ -201,11 +201,66 @@ pub(super) fn guarantee_in(
 
 /// Every interior node's spacing becomes the field's at its position
 /// (smoothing moved them since they were placed).
-pub(super) fn respace_interior(tri: &mut Triangulation, cursor: &mut FieldCursor<'_>) {
-    for v in 0..tri.vertex_count() as u32 {
-        if tri.kind(v) == VertexKind::Interior {
-            let h = cursor.at(tri.point(v));
-            tri.set_spacing(v, h);
+pub(super) fn respace_interior(
+    tri: &mut Triangulation,
+    cursor: &mut FieldCursor<'_>,
+    threads: usize,
+) {
+    let n = tri.vertex_count();
+    let parts = if n >= RESPACE_PARALLEL_FROM {
+        threads.clamp(1, 8)
+    } else {
+        1
+    };
+    if parts == 1 {
+        for v in 0..n as u32 {
+            if tri.kind(v) == VertexKind::Interior {
+                let h = cursor.at(tri.point(v));
+                tri.set_spacing(v, h);
+            }
+        }
+        return;
+    }
+    // The vertices in `parts` runs of consecutive indices (compact patches:
+    // they are in Hilbert order), each queried on a thread of its own with a
+    // cursor of its own; the field's value at a point does not depend on
+    // where its walk starts, so the spacings are those of one cursor.
+    let run = n.div_ceil(parts);
+    let table = &*tri;
+    let field = *cursor;
+    let query = move |from: usize| {
+        let mut cursor = field;
+        (from..(from + run).min(n))
+            .map(|v| {
+                let v = v as u32;
+                (table.kind(v) == VertexKind::Interior).then(|| cursor.at(table.point(v)))
+            })
+            .collect::<Vec<Option<f64>>>()
+    };
+    let spacings: Vec<Vec<Option<f64>>> = std::thread::scope(|scope| {
+        let others: Vec<_> = (1..parts)
+            .map(|k| {
+                std::thread::Builder::new()
+                    .name("psmesh-respace".into())
+                    .spawn_scoped(scope, move || query(k * run))
+            })
+            .collect();
+        let mut found = vec![query(0)];
+        for (k, handle) in others.into_iter().enumerate() {
+            // A thread that could not be started, or failed, leaves its run
+            // to this one.
+            let part = handle.ok().and_then(|h| h.join().ok());
+            found.push(part.unwrap_or_else(|| query((k + 1) * run)));
+        }
+        found
+    });
+    for (v, h) in spacings.into_iter().flatten().enumerate() {
+        if let Some(h) = h {
+            tri.set_spacing(v as u32, h);
         }
     }
 }
+
+/// [`respace_interior`] queries the field on several threads from this
+/// many vertices on.
+const RESPACE_PARALLEL_FROM: usize = 32_768;

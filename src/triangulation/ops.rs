@@ -267,7 +267,8 @@ impl Triangulation {
     /// triangles the flips rewrote are appended to it (each flip's two).
     /// Few moved vertices are visited fan by fan
     /// ([`Triangulation::legalize_fans`]); many, by one pass over the table
-    /// ([`Triangulation::legalize_scanned`]). Both end at the Delaunay
+    /// ([`Triangulation::legalize_scanned`], on up to `threads` threads
+    /// for a large table). Both end at the Delaunay
     /// table of the new positions (the same triangles, up to ties of
     /// cocircular points), and which one runs depends on the counts alone.
     pub fn legalize_around(
@@ -275,9 +276,10 @@ impl Triangulation {
         moved: &[u32],
         stage: &'static str,
         touched: Option<&mut Vec<u32>>,
+        threads: usize,
     ) -> Result<usize, MeshError> {
         if moved.len().saturating_mul(SCAN_BELOW_TRIANGLES_PER_MOVED) >= self.triangles.len() {
-            self.legalize_scanned(moved, stage, touched)
+            self.legalize_scanned(moved, stage, touched, threads)
         } else {
             self.legalize_fans(moved, stage, touched)
         }
@@ -320,6 +322,7 @@ impl Triangulation {
         moved: &[u32],
         stage: &'static str,
         touched: Option<&mut Vec<u32>>,
+        threads: usize,
     ) -> Result<usize, MeshError> {
         let mut is_moved = vec![false; self.points.len()];
         for &v in moved {
@@ -327,28 +330,67 @@ impl Triangulation {
                 *m = true;
             }
         }
+        let slots = self.triangles.len();
+        let parts = if slots >= SCAN_PARALLEL_FROM {
+            threads.clamp(1, 8)
+        } else {
+            1
+        };
+        // The slots in `parts` runs, each scanned on a thread of its own
+        // (a thread that cannot be started, or fails, leaves its run to this
+        // one); the runs' sides in slot order, as one scan finds them.
+        let run = slots.div_ceil(parts).max(1);
+        let table = &*self;
+        let is_moved = &is_moved;
+        let scan = move |from: usize| table.illegal_sides(is_moved, from..(from + run).min(slots));
+        let mut stack: Vec<(u32, u8)> = if parts == 1 {
+            scan(0)
+        } else {
+            std::thread::scope(|scope| {
+                let others: Vec<_> = (1..parts)
+                    .map(|k| {
+                        std::thread::Builder::new()
+                            .name("psmesh-flips".into())
+                            .spawn_scoped(scope, move || scan(k * run))
+                    })
+                    .collect();
+                let mut found = scan(0);
+                for (k, handle) in others.into_iter().enumerate() {
+                    let part = handle.ok().and_then(|h| h.join().ok());
+                    found.extend(part.unwrap_or_else(|| scan((k + 1) * run)));
+                }
+                found
+            })
+        };
+        stack.reverse();
+        self.settle(&mut stack, stage, touched)
+    }
+
+    /// The sides of the triangles in `slots` whose Delaunay test involves a
+    /// vertex marked in `is_moved` and fails, by slot: each side once,
+    /// from its lower slot or from the only one of its two triangles with a
+    /// moved corner (see [`Triangulation::legalize_scanned`]).
+    fn illegal_sides(&self, is_moved: &[bool], slots: std::ops::Range<usize>) -> Vec<(u32, u8)> {
         let has_moved = |t: &Triangle| t.v.iter().any(|&v| is_moved[v as usize]);
-        let mut stack: Vec<(u32, u8)> = Vec::new();
-        for t in 0..self.triangles.len() as u32 {
-            let tri = &self.triangles[t as usize];
+        let mut sides = Vec::new();
+        for t in slots {
+            let tri = &self.triangles[t];
             if !tri.is_alive() || !has_moved(tri) {
                 continue;
             }
+            let t = t as u32;
             for i in 0..3 {
                 let u = tri.n[i];
                 if u == NO_NEIGHBOR || self.flags[t as usize][i] & CONSTRAINED != 0 {
                     continue;
                 }
-                // Each side once: from its lower slot, or from the only one
-                // of its two triangles with a moved corner.
                 if (u > t || !has_moved(&self.triangles[u as usize])) && self.edge_is_illegal(t, i)
                 {
-                    stack.push((t, i as u8));
+                    sides.push((t, i as u8));
                 }
             }
         }
-        stack.reverse();
-        self.settle(&mut stack, stage, touched)
+        sides
     }
 
     /// Keeps, of the entries of a Lawson stack that name one side (from
@@ -453,6 +495,10 @@ impl Triangulation {
 /// triangle slots per moved vertex: a vertex's fan is about six
 /// triangles, each side in two of them.
 const SCAN_BELOW_TRIANGLES_PER_MOVED: usize = 16;
+
+/// [`Triangulation::legalize_scanned`] scans on several threads from this
+/// many triangle slots on.
+pub(super) const SCAN_PARALLEL_FROM: usize = 65_536;
 
 /// Flip budget of a Lawson pass, per triangle of the table.
 pub const FLIPS_PER_TRIANGLE: usize = 64;

@@ -1,3 +1,4 @@
+use super::ops::SCAN_PARALLEL_FROM;
 use super::*;
 use crate::predicates::{incircle, orient2d, CircleSide, Orientation};
 use glam::DVec2;
@@ -80,7 +81,7 @@ fn legalizing_around_moved_vertices_by_fans_or_by_a_scan_gives_the_delaunay_tabl
             .legalize_fans(&moved, "test", Some(&mut touched_fans))
             .unwrap();
         let flips_scan = scanned
-            .legalize_scanned(&moved, "test", Some(&mut touched_scan))
+            .legalize_scanned(&moved, "test", Some(&mut touched_scan), 1)
             .unwrap();
         assert!(
             flips_fans > 20 && flips_scan > 20,
@@ -95,11 +96,57 @@ fn legalizing_around_moved_vertices_by_fans_or_by_a_scan_gives_the_delaunay_tabl
         // legalize_around takes the scan here (a third of the vertices moved).
         let mut around = tr.clone();
         assert_eq!(
-            around.legalize_around(&moved, "test", None).unwrap(),
+            around.legalize_around(&moved, "test", None, 1).unwrap(),
             flips_scan
         );
         assert_eq!(triangle_set(&around), triangle_set(&scanned));
     }
+}
+
+#[test]
+fn a_scan_on_threads_flips_as_one_scan_does() {
+    // A table above the scan's parallel size, a third of it moved: one
+    // thread or three, the same flips into the same slots.
+    let mut tr = random_triangulation(34_000, 5);
+    assert!(tr.triangle_slots() >= SCAN_PARALLEL_FROM);
+    let mut s = 17u64;
+    let mut moved = Vec::new();
+    let mut fan = Fan::default();
+    for v in (RECTANGLE_VERTICES..tr.vertex_count() as u32).step_by(3) {
+        let old = tr.point(v);
+        tr.set_position(
+            v,
+            old + DVec2::new(lcg(&mut s) - 0.5, lcg(&mut s) - 0.5) * 0.0025,
+        );
+        tr.fan_into(v, &mut fan);
+        if fan.triangles.iter().all(|&t| {
+            let [a, b, c] = tr.corners(t);
+            orient2d(a, b, c) == Orientation::CounterClockwise
+        }) {
+            moved.push(v);
+        } else {
+            tr.set_position(v, old);
+        }
+    }
+    let mut one = tr.clone();
+    let mut three = tr;
+    let (mut touched_one, mut touched_three) = (Vec::new(), Vec::new());
+    let flips = one
+        .legalize_scanned(&moved, "test", Some(&mut touched_one), 1)
+        .unwrap();
+    assert!(flips > 100, "{flips} flips");
+    assert_eq!(
+        three
+            .legalize_scanned(&moved, "test", Some(&mut touched_three), 3)
+            .unwrap(),
+        flips
+    );
+    assert_eq!(touched_one, touched_three);
+    assert_eq!(one.triangle_slots(), three.triangle_slots());
+    for t in 0..one.triangle_slots() as u32 {
+        assert_eq!(one.triangle(t), three.triangle(t), "slot {t}");
+    }
+    assert_delaunay(&three);
 }
 
 #[test]
