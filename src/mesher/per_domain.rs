@@ -16,6 +16,8 @@ use crate::smooth::{
 };
 use crate::spacing::{FieldCursor, SpacingField};
 use crate::triangulation::{Triangulation, VertexKind};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// The smallest angle, degrees, the quality method's clean-up aims at.
 const QUALITY_ANGLE_BAR_DEG: f64 = 30.0;
@@ -221,44 +223,43 @@ pub(super) fn respace_interior(
         }
         return;
     }
-    // The vertices in `parts` runs of consecutive indices (compact patches:
-    // they are in Hilbert order), each queried on a thread of its own with a
-    // cursor of its own; the field's value at a point does not depend on
-    // where its walk starts, so the spacings are those of one cursor.
-    let run = n.div_ceil(parts);
-    let table = &*tri;
+    // The vertices in runs of consecutive indices (compact patches: they
+    // are in Hilbert order), each queried with a cursor of its own and
+    // written in place, the runs taken in turn by `parts` threads (the
+    // calling one among them; a thread that cannot be started leaves its
+    // share to the others); the field's value at a point does not depend
+    // on where its walk starts, so the spacings are those of one cursor.
+    let run = n.div_ceil(4 * parts);
     let field = *cursor;
-    let query = move |from: usize| {
+    let (points, kinds, spacings) = tri.spacings_to_set();
+    let runs: Vec<Mutex<Option<&mut [f64]>>> = spacings
+        .chunks_mut(run)
+        .map(|part| Mutex::new(Some(part)))
+        .collect();
+    let taken = AtomicUsize::new(0);
+    let (runs, taken) = (&runs, &taken);
+    let work = move || {
         let mut cursor = field;
-        (from..(from + run).min(n))
-            .map(|v| {
-                let v = v as u32;
-                (table.kind(v) == VertexKind::Interior).then(|| cursor.at(table.point(v)))
-            })
-            .collect::<Vec<Option<f64>>>()
+        loop {
+            let k = taken.fetch_add(1, Ordering::Relaxed);
+            let Some(slot) = runs.get(k) else { break };
+            let part = slot.lock().ok().and_then(|mut part| part.take());
+            for (j, h) in part.into_iter().flatten().enumerate() {
+                let v = k * run + j;
+                if kinds[v] == VertexKind::Interior {
+                    *h = cursor.at(points[v]);
+                }
+            }
+        }
     };
-    let spacings: Vec<Vec<Option<f64>>> = std::thread::scope(|scope| {
-        let others: Vec<_> = (1..parts)
-            .map(|k| {
-                std::thread::Builder::new()
-                    .name("psmesh-respace".into())
-                    .spawn_scoped(scope, move || query(k * run))
-            })
-            .collect();
-        let mut found = vec![query(0)];
-        for (k, handle) in others.into_iter().enumerate() {
-            // A thread that could not be started, or failed, leaves its run
-            // to this one.
-            let part = handle.ok().and_then(|h| h.join().ok());
-            found.push(part.unwrap_or_else(|| query((k + 1) * run)));
+    std::thread::scope(|scope| {
+        for _ in 1..parts {
+            let _ = std::thread::Builder::new()
+                .name("psmesh-respace".into())
+                .spawn_scoped(scope, work);
         }
-        found
+        work();
     });
-    for (v, h) in spacings.into_iter().flatten().enumerate() {
-        if let Some(h) = h {
-            tri.set_spacing(v as u32, h);
-        }
-    }
 }
 
 /// [`respace_interior`] queries the field on several threads from this

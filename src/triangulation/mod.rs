@@ -304,6 +304,13 @@ impl Triangulation {
         self.spacing[v as usize]
     }
 
+    /// The vertices' positions and kinds, and their spacings to write:
+    /// for a pass that sets every vertex's spacing from its position (in
+    /// parts, on threads) with no copy of either.
+    pub fn spacings_to_set(&mut self) -> (&[DVec2], &[VertexKind], &mut [f64]) {
+        (&self.points, &self.kind, &mut self.spacing)
+    }
+
     /// Sets the point spacing of vertex `v` (the gradation lowers it).
     #[inline]
     pub fn set_spacing(&mut self, v: u32, spacing: f64) {
