@@ -30,15 +30,22 @@
 //! strip is meshed wall to wall. Otherwise the triangle is accepted as it
 //! is. The triangles the insertion creates are measured and
 //! queued. Every pop removes a triangle or accepts one, and a node budget
-//! bounds the loop. The order is that of a max-heap keyed by (ratio,
-//! triangle id), so the result is deterministic.
+//! bounds the loop. The order is the largest size class first (eight per
+//! doubling of the ratio, [`SIZE_CLASS_BITS`]), and within a class the
+//! Hilbert order of the triangles' centroids, ties to the lower id: nearly
+//! the largest first, as a front needs, and each pop next to the last
+//! one, whose part of the table is still in cache (a pop by the exact
+//! ratio jumps across the domain every time). The result is
+//! deterministic.
 
 use super::InteriorCounts;
 use crate::error::MeshError;
 use crate::predicates::{orient2d, Orientation, GRID_BITS};
 use crate::shape::min_angle_deg;
 use crate::spacing::FieldCursor;
-use crate::triangulation::{CavityEdgeView, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR};
+use crate::triangulation::{
+    CavityEdgeView, HilbertGrid, Triangulation, VertexKind, CONSTRAINED, NO_NEIGHBOR,
+};
 use glam::DVec2;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -135,21 +142,27 @@ fn is_flat(p: DVec2, a: DVec2, b: DVec2, min_height: f64) -> bool {
     twice_area < min_height * longest
 }
 
-/// An entry of the front's queue: (quantised size ratio, triangle,
-/// generation of its slot), the largest first, ties to the lower id.
+/// An entry of the front's queue: (key, triangle, generation of its slot),
+/// the largest key first, ties to the lower id; the key is the triangle's
+/// size class over the Hilbert index of its centroid ([`queue_key`]).
 type Entry = (u64, Reverse<u32>, u32);
 
-/// Buckets of [`Queue`] per doubling of the quantised size ratio: 2^8.
-const OCTAVE_BITS: u32 = 8;
+/// Size classes per doubling of the size ratio, as bits: 2^3 = 8, classes
+/// 9 % apart. Within a class the front is taken in the Hilbert order of
+/// the triangles' centroids. Finer classes (2^8 per doubling) order the
+/// pops by size more exactly but scatter them: ratio_ortho's frontal stage
+/// took 0.43 s against 0.35 s with 2^3, the meshes' smallest angles and
+/// mean 2r/R the same within their spread over the class sizes tried (2^2
+/// to 2^8).
+const SIZE_CLASS_BITS: u32 = 3;
 
 /// The active triangles, in the order of one max-heap of [`Entry`] but
-/// split by size class: bucket k holds the entries whose key has
-/// about floor(log2(key) x 256) = k ([`Queue::bucket`]), each bucket a heap of its
-/// own. Equal keys share a bucket and a larger key never sits in a lower
-/// one, so the largest entry is the top of the highest bucket that is not
-/// empty. Every pop works on one bucket's heap, a small part of the queue
-/// that stays in cache, where a single heap of a million entries misses
-/// at every level (the frontal stage spent half its time there).
+/// split by size class: bucket k holds the entries of class k (the high
+/// half of their key, [`Queue::bucket`]), each bucket a heap of its own.
+/// A larger key never sits in a lower bucket, so the largest entry is the
+/// top of the highest bucket that is not empty. Every pop works on one
+/// bucket's heap, a small part of the queue that stays in cache, where a
+/// single heap of a million entries misses at every level.
 #[derive(Default)]
 struct Queue {
     buckets: Vec<BinaryHeap<Entry>>,
@@ -161,16 +174,9 @@ struct Queue {
 }
 
 impl Queue {
-    /// The bucket of `key`: floor(log2(key) x 2^[`OCTAVE_BITS`]) up to
-    /// the linear interpolation between powers of two, read off the bits
-    /// of `key` as a double (its exponent and the top mantissa bits): it
-    /// never decreases as the key grows, which is all the order needs.
+    /// The bucket of `key`: its size class, the high half.
     fn bucket(key: u64) -> usize {
-        if key == 0 {
-            return 0;
-        }
-        let bits = (key as f64).to_bits();
-        ((bits >> (52 - OCTAVE_BITS)) - (1023 << OCTAVE_BITS)) as usize
+        (key >> 32) as usize
     }
 
     fn push(&mut self, entry: Entry) {
@@ -233,19 +239,34 @@ struct Front {
     /// [`QUEUED`] while it waits in the queue: one array, so that checking
     /// a queued entry reads one place.
     state: Vec<u32>,
-    /// Per slot: the queue key of the triangle in it (its quantised size
-    /// ratio, [`queue_key`]), set when the slot gets the triangle: the
-    /// triangle is queued again each time a neighbour is accepted, and its
-    /// corners do not move.
+    /// Per slot: the queue key of the triangle in it (its size class and
+    /// the Hilbert index of its centroid, [`queue_key`]), set when the slot
+    /// gets the triangle: the triangle is queued again each time a
+    /// neighbour is accepted, and its corners do not move.
     keys: Vec<u64>,
     queue: Queue,
+    /// The Hilbert indices of the table's box.
+    grid: HilbertGrid,
 }
 
-/// The queue key of a triangle of size ratio `ratio`: quantised to 2^-16,
-/// so that rounding noise (the same geometry translated far from the
-/// origin) does not reorder near-equal triangles; ties go to the lower id.
-fn queue_key(ratio: f64) -> u64 {
-    (ratio.min(1e12) * 65536.0) as u64
+/// The queue key of a triangle of size ratio `ratio` whose centroid has
+/// Hilbert index `order` (32 bits): its size class, floor(log2(ratio x
+/// 2^16) x 2^[`SIZE_CLASS_BITS`]) up to the linear interpolation between
+/// powers of two (read off the bits of the quantised ratio as a double: its
+/// exponent and top mantissa bits), in the high half, `order` in the low.
+/// The ratio is quantised to 2^-16 first, so that rounding noise (the same
+/// geometry translated far from the origin) moves a triangle to another
+/// class only at a class boundary; a larger ratio never gets a lower
+/// class.
+fn queue_key(ratio: f64, order: u32) -> u64 {
+    let quantised = (ratio.min(1e12) * 65536.0) as u64;
+    let class = if quantised == 0 {
+        0
+    } else {
+        let bits = (quantised as f64).to_bits();
+        (bits >> (52 - SIZE_CLASS_BITS)) - (1023 << SIZE_CLASS_BITS)
+    };
+    class << 32 | order as u64
 }
 
 impl Front {
@@ -264,12 +285,18 @@ impl Front {
         self.state[t as usize] |= ACCEPTED;
     }
 
+    /// The queue key of triangle `t` of size ratio `ratio`.
+    fn key_of(&self, tri: &Triangulation, t: u32, ratio: f64) -> u64 {
+        let [a, b, c] = tri.corners(t);
+        queue_key(ratio, self.grid.index((a + b + c) / 3.0) as u32)
+    }
+
     /// Slot `t` holds a new triangle of size ratio `ratio`.
-    fn renew(&mut self, t: u32, ratio: f64) {
+    fn renew(&mut self, tri: &Triangulation, t: u32, ratio: f64) {
         let generation = self.state[t as usize].wrapping_add(1) & GENERATION;
         let accepted = if ratio < ACCEPT_RATIO { ACCEPTED } else { 0 };
         self.state[t as usize] = generation | accepted;
-        self.keys[t as usize] = queue_key(ratio);
+        self.keys[t as usize] = self.key_of(tri, t, ratio);
     }
 
     /// True when the queue entry (`t`, `generation`) just popped is `t`'s
@@ -335,13 +362,7 @@ struct Cursors<'a> {
 
 impl<'a> Cursors<'a> {
     fn new(tri: &Triangulation, field: &FieldCursor<'a>) -> Self {
-        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-        for v in 0..tri.vertex_count() as u32 {
-            if tri.kind(v) != VertexKind::Removed {
-                lo = lo.min(tri.point(v));
-                hi = hi.max(tri.point(v));
-            }
-        }
+        let (lo, hi) = table_box(tri);
         let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
         let scale = DVec2::splat(CURSOR_CELLS as f64) / size;
         let (lo, scale) = if lo.is_finite() && scale.is_finite() {
@@ -375,6 +396,19 @@ impl<'a> Cursors<'a> {
     }
 }
 
+/// The box of the table's vertices that are not removed (infinite bounds
+/// the other way round when none is).
+fn table_box(tri: &Triangulation) -> (DVec2, DVec2) {
+    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    for v in 0..tri.vertex_count() as u32 {
+        if tri.kind(v) != VertexKind::Removed {
+            lo = lo.min(tri.point(v));
+            hi = hi.max(tri.point(v));
+        }
+    }
+    (lo, hi)
+}
+
 /// Inserts interior points by frontal-Delaunay placement until every
 /// triangle is accepted or the vertex count reaches `max_nodes`; each new
 /// point gets the spacing `field` gives at its position.
@@ -388,10 +422,12 @@ pub fn insert_frontal(
     // The arrays in step with the table are reserved as large as it is
     // (for its expected size), so that they do not move as they grow.
     let (slot_room, vertex_room) = tri.capacity();
+    let (lo, hi) = table_box(tri);
     let mut front = Front {
         state: Vec::with_capacity(slot_room),
         keys: Vec::with_capacity(slot_room),
         queue: Queue::default(),
+        grid: HilbertGrid::new(lo, hi),
     };
     front.grow(slots);
     let live: Vec<u32> = tri.live_triangles().collect();
@@ -400,7 +436,7 @@ pub fn insert_frontal(
             front.accept(t);
         } else {
             let ratio = size_ratio(tri, t);
-            front.keys[t as usize] = queue_key(ratio);
+            front.keys[t as usize] = front.key_of(tri, t, ratio);
             if ratio < ACCEPT_RATIO {
                 front.accept(t);
             }
@@ -554,7 +590,7 @@ pub fn insert_frontal(
         hints[v as usize] = ended;
         front.grow(tri.triangle_slots());
         for &n in tri.new_triangles() {
-            front.renew(n, size_ratio(tri, n));
+            front.renew(tri, n, size_ratio(tri, n));
         }
         for &n in tri.new_triangles() {
             debug_assert_eq!(tri.triangle(n).v[0], v);

@@ -34,6 +34,7 @@ use insert::InsertError;
 pub use locate::Location;
 pub use ops::Fan;
 pub use remove::NewTriangle;
+pub(crate) use reorder::HilbertGrid;
 
 use glam::DVec2;
 

@@ -87,13 +87,13 @@ const fn hilbert_steps() -> [[u16; 256]; 4] {
 }
 
 /// Maps points of the box [lo, hi] to Hilbert indices.
-pub(super) struct HilbertGrid {
+pub(crate) struct HilbertGrid {
     lo: DVec2,
     scale: DVec2,
 }
 
 impl HilbertGrid {
-    pub(super) fn new(lo: DVec2, hi: DVec2) -> Self {
+    pub(crate) fn new(lo: DVec2, hi: DVec2) -> Self {
         let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
         Self {
             lo,
@@ -101,7 +101,7 @@ impl HilbertGrid {
         }
     }
 
-    pub(super) fn index(&self, p: DVec2) -> u64 {
+    pub(crate) fn index(&self, p: DVec2) -> u64 {
         let q = ((p - self.lo) * self.scale).clamp(DVec2::ZERO, DVec2::splat(65535.0));
         hilbert_index(q.x as u32, q.y as u32)
     }
