@@ -353,13 +353,15 @@ fn curved_interface_has_the_same_nodes_and_edges_on_both_sides() {
 /// the default 30 the frontal stage's triangles along these interfaces
 /// need no split (none of the first 600 cases splits one), and since the
 /// guarantee moves a bad triangle's free corners before it inserts a
-/// point, and tries no centroid beside a segment left unsplit, of the
-/// first 109 cases 72, 99 and 108 split one at 34 degrees (case 23 runs
-/// out of its budget there).
+/// point, tries no centroid beside a segment left unsplit, and the frontal
+/// queue takes a size class in Hilbert order, of the first 150 cases 91,
+/// 135 and 144 split one at 34 degrees with no triangle left below it (131
+/// and 147 split one and keep triangles below; case 23 runs out of its
+/// budget there).
 #[test]
 fn a_curved_interface_split_by_the_guarantee_keeps_its_nodes_on_the_curve() {
     let mut split = 0;
-    for k in [72, 108] {
+    for k in [91, 144] {
         let geometry = common::nested::nested_stars(k, true);
         let mesh = psmesh::generate(
             &geometry,

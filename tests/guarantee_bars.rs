@@ -16,9 +16,11 @@
 //!   optimisation leaves makes a fan near 30 degrees, which asks for
 //!   more). Further on the guarantee still runs out on one of the first
 //!   300 at 34 degrees (case 23 curved), none at 32 or 33; and at 34
-//!   degrees three (cases 91 straight, 99 and 131 curved) mesh with
-//!   triangles left below the bar, which the report counts (`budget_study`
-//!   lists them). While the guarantee tried a bad triangle's centroid
+//!   degrees three (cases 91 straight, 131 and 147 curved: 3, 73 and 56
+//!   triangles, the smallest at 4.7 degrees) mesh with triangles left
+//!   below the bar, which the report counts (`budget_study` lists them;
+//!   while the frontal queue took the exact size order they were 91, 99
+//!   and 131, with 1, 13 and 3 triangles). While the guarantee tried a bad triangle's centroid
 //!   beside a segment left unsplit, 6 ran out at 34 degrees and 1 at 33,
 //!   and at 33 cases 71 straight and 99 curved cascaded beside an
 //!   interface and left triangles.
@@ -130,7 +132,7 @@ fn random_nested_geometries_meet_32_to_34_degrees_or_say_so() {
 /// The figures of the module docs and ARCHITECTURE.md: of the first 300
 /// nested geometries (cases 0 to 149, straight and curved), how many run
 /// out of the guarantee's budget at each bar, and how many mesh with
-/// triangles left below the bar that the report counts (about 13 minutes):
+/// triangles left below the bar that the report counts (13 to 22 minutes):
 /// `cargo test --release --test guarantee_bars budget_study -- --ignored --nocapture`.
 #[test]
 #[ignore = "study: 300 random nested geometries at 30 to 34 degrees, run by hand"]

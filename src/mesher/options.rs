@@ -150,7 +150,7 @@ pub struct Options {
     /// silent stop), as every Delaunay refinement can near 34 degrees: on
     /// 300 random nested geometries, none up to 33 and 1 at 34; and at 34
     /// three end with triangles left below the bar, counted in
-    /// `Report::guarantee_left` (1, 3 and 13 triangles). While the
+    /// `Report::guarantee_left` (3, 56 and 73 triangles). While the
     /// centroid was tried beside a segment left unsplit, 1 ran out at 33
     /// and 6 at 34, and 2 left triangles at 33.
     pub min_angle: f64,

@@ -270,7 +270,9 @@ impl Triangulation {
     /// ([`Triangulation::legalize_scanned`], on up to `threads` threads
     /// for a large table). Both end at the Delaunay
     /// table of the new positions (the same triangles, up to ties of
-    /// cocircular points), and which one runs depends on the counts alone.
+    /// cocircular points, not always in the same slots, so that later
+    /// stages that go by slot may differ), and which one runs depends on
+    /// the counts alone.
     pub fn legalize_around(
         &mut self,
         moved: &[u32],
