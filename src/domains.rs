@@ -10,7 +10,7 @@
 //!
 //! Every domain's table depends only on the boundary stage and the domain
 //! (and, for the quality guarantee's interface passes,
-//! `mesher::interfaces`, on the meshes of the domains up to two interfaces
+//! `mesher::interfaces`, on the meshes of the domains up to three interfaces
 //! away, which a subset run meshes too without output), so the result is
 //! bitwise the same for any number of threads, and a run over a subset of
 //! the domains meshes those domains exactly as the whole-model run does,

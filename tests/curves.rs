@@ -351,17 +351,17 @@ fn curved_interface_has_the_same_nodes_and_edges_on_both_sides() {
 /// interface segment: the split node is the B-spline's point, not the
 /// chord's midpoint, and both domains have it. The bar is 34 degrees: at
 /// the default 30 the frontal stage's triangles along these interfaces
-/// need no split (none of the first 600 cases splits one), and since the
-/// guarantee moves a bad triangle's free corners before it inserts a
-/// point, tries no centroid beside a segment left unsplit, and the frontal
-/// queue takes a size class in Hilbert order, of the first 150 cases 91,
-/// 135 and 144 split one at 34 degrees with no triangle left below it (131
-/// and 147 split one and keep triangles below; case 23 runs out of its
-/// budget there).
+/// need no split (none of the first 600 cases splits one), and since a
+/// frontal point is placed for the mean spacing of its triangle's three
+/// corners (`frontal::APEX_WEIGHT`), of the first 150 cases 38, 90 and 144
+/// split one at 34 degrees with no triangle left below it (47, 131 and 135
+/// split one and keep triangles below; cases 23 and 99 run out of their
+/// budget there). With the front edge's spacing alone they were 91, 135
+/// and 144 (131 and 147 keeping triangles below, 23 out of budget).
 #[test]
 fn a_curved_interface_split_by_the_guarantee_keeps_its_nodes_on_the_curve() {
     let mut split = 0;
-    for k in [91, 144] {
+    for k in [90, 144] {
         let geometry = common::nested::nested_stars(k, true);
         let mesh = psmesh::generate(
             &geometry,

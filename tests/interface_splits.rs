@@ -9,12 +9,13 @@
 //!   input edge a chain of mesh edges; the minimum node distance is left
 //!   to `tests/field_guarantee.rs`, which knows the one short edge the
 //!   guarantee makes there);
-//! - nested random stars at 34 degrees (cases 3, 51 and 70 of
+//! - nested random stars at 34 degrees (cases 3, 14 and 75 of
 //!   `common::nested::nested_stars`, straight interfaces, the only ones of
-//!   the first 150 that need it and meet the bar, since the frontal queue
-//!   takes a size class in Hilbert order; 91 needs it and keeps 3
-//!   triangles below; with the exact size order they were 71, 120 and
-//!   121): the guarantee
+//!   the first 150 that need it and meet the bar, since a frontal point is
+//!   placed for the mean spacing of its triangle's corners; 91 and 109
+//!   need it and keep 7 and 2 triangles below; with the front edge's
+//!   spacing alone they were 3, 51 and 70, and with the exact size order
+//!   of the frontal queue 71, 120 and 121): the guarantee
 //!   splits interface segments, so the mesh has more interface nodes than
 //!   without the guarantee, and it is valid and conforming with no
 //!   triangle below 34 degrees away from sharp corners. (ratio_nested
@@ -69,7 +70,7 @@ fn ratio_nested_keeps_the_bar_away_from_sharp_corners_and_conforms() {
 
 #[test]
 fn nested_stars_at_34_degrees_split_interfaces_in_both_domains() {
-    for k in [3, 51, 70] {
+    for k in [3, 14, 75] {
         let geometry = common::nested::nested_stars(k, false);
         let options = Options {
             min_angle: 34.0,

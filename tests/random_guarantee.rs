@@ -36,17 +36,20 @@ const BELOW_BAR_REACHED: usize = 0;
 const COUNT_RATIO: (f64, f64) = (0.85, 1.2);
 
 /// The range of that ratio reached over every default mesh: 36 of 1,671
-/// meshes are above the bar, the highest case 9 at 1.53 (an ideal of 641
-/// triangles: a small star whose count its boundary's rows decide) and
-/// case 1559 at 1.44, and none below it, the lowest case 1970 at 0.972.
-/// While the frontal queue took the exact size order (not the Hilbert
-/// order within a size class), case 444 was below it at 0.70 to 0.76: its
+/// meshes are above the bar, the highest case 1559 at 1.40 and case 9 at
+/// 1.375 (an ideal of 641 triangles: a small star whose count its
+/// boundary's rows decide), and none below it, the lowest case 1970 at
+/// 0.945 (median 1.105). Before a frontal point was placed for the mean
+/// spacing of its triangle's three corners (`frontal::APEX_WEIGHT`; the
+/// front edge's alone before), the range was 0.972 to 1.53. While the
+/// frontal queue took the exact size order (not the Hilbert order within a
+/// size class), case 444 was below it at 0.70 to 0.76: its
 /// ring has a point of spacing 2.2e-7 among neighbours of about 1, and that
 /// order filled the graded funnel around it more thinly than the integral
 /// counts it. Until the guarantee moved a bad triangle's free corners
 /// before inserting a point, its points took that mesh to 4,839 triangles
 /// (1.25), and the highest meshes to 2.11, at the angle bar.
-const COUNT_RATIO_REACHED: (f64, f64) = (0.97, 1.54);
+const COUNT_RATIO_REACHED: (f64, f64) = (0.94, 1.41);
 
 /// Meshes (of every method) whose only broken invariant is the minimum
 /// node distance, as reached.

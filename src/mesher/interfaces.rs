@@ -44,8 +44,11 @@ use glam::DVec2;
 /// How many interface passes run at most: a round's splits can leave a
 /// triangle blocked by another interface segment next to them, which the
 /// next pass splits; a subset run meshes the domains up to this many
-/// interfaces away (fewer rounds for those further away).
-pub(super) const PASSES: usize = 2;
+/// interfaces away (fewer rounds for those further away). At 34 degrees
+/// ratio_nested keeps one triangle (26.2 degrees, beside a corner of
+/// domain 3) after two passes, blocked by a third segment along the same
+/// interface, and none after three.
+pub(super) const PASSES: usize = 3;
 
 /// One interface segment to split.
 struct Split {
