@@ -148,9 +148,9 @@ pub struct Options {
     /// turns the guarantee off; otherwise in [20, 34]. Default: 30. Above
     /// 32 the refinement can run out of its work budget (an error, never a
     /// silent stop), as every Delaunay refinement can near 34 degrees: on
-    /// 300 random nested geometries, none up to 33 and 1 at 34; and at 34
-    /// three end with triangles left below the bar, counted in
-    /// `Report::guarantee_left` (3, 56 and 73 triangles). While the
+    /// 300 random nested geometries, none up to 33 and 2 at 34; and one at
+    /// 33 and five at 34 end with triangles left below the bar, counted in
+    /// `Report::guarantee_left` (2 at 33; 2 to 15 at 34). While the
     /// centroid was tried beside a segment left unsplit, 1 ran out at 33
     /// and 6 at 34, and 2 left triangles at 33.
     pub min_angle: f64,
