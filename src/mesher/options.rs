@@ -24,7 +24,8 @@ pub enum InteriorMethod {
     /// psmesh's quality method, the default: an equilateral lattice where
     /// a domain's spacing is uniform, frontal-Delaunay point placement
     /// elsewhere (new points on the bisector of a front edge at the height
-    /// of the equilateral triangle of the local spacing), smoothing that
+    /// of the equilateral triangle of the mean spacing of its three
+    /// corners), smoothing that
     /// improves the worst triangle of every node's star, then circumcentre
     /// insertion into the triangles still below 30 degrees.
     #[default]
