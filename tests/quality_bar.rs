@@ -223,7 +223,7 @@ const GMSH_WITH_PSMESH_FIELD: [(&str, f64); 8] = [
 ];
 
 /// The cases whose mean 2r/R is not yet at Gmsh's (measured:
-/// curved_two_domains 0.9782, with 2971 triangles to Gmsh's 1298: Gmsh's
+/// curved_two_domains 0.9810, with 2957 triangles to Gmsh's 1298: Gmsh's
 /// splines take no size from their interior data points, and with
 /// psmesh's field as its sizes (`gmsh_quality.py --sizes field`) Gmsh gets
 /// 0.9770): for them the test asserts the smallest angle only.
