@@ -12,8 +12,8 @@ fills every other domain by frontal-Delaunay placement, one point at a time.
 The uniform disk (`disk.json`) takes the lattice; a graded case cannot. The
 second disk here is disk.json with its first data point's spacing 6 % above
 the others (written to a temporary file; its triangle count stays within a
-fraction of a percent of the disk's), so that
-the frontal placement fills it as it fills a graded case. Each repeat runs
+fraction of a percent of the disk's), so that the frontal placement fills
+it as it fills a graded case. Each repeat runs
 the case, the lattice disk and the frontal disk in turn (`psmesh mesh FILE
 --spacing-factor F --json`, default threads; time = `seconds_meshing`), and
 the ratios of time per triangle are taken within each repeat, so that a slow
@@ -66,7 +66,7 @@ def main():
                 to_lattice.append(case[0] / lattice[0])
                 to_frontal.append(case[0] / front[0])
                 interior.append((case[1], lattice[1], front[1]))
-            med = lambda xs: statistics.median(xs)
+            med = statistics.median
             print(f"| {name} x{factor:g} | {n} | {med(to_lattice):.2f} | {min(to_lattice):.2f}-{max(to_lattice):.2f} "
                   f"| {med(to_frontal):.2f} | {min(to_frontal):.2f}-{max(to_frontal):.2f} "
                   f"| {1e6 * med(i[0] for i in interior):.2f}, {1e6 * med(i[1] for i in interior):.2f}, "

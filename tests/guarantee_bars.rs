@@ -25,8 +25,9 @@
 //!   degrees, one out of budget (23 curved) and three with triangles left
 //!   (91 straight, 131 and 147 curved: 3, 73 and 56, the smallest at 4.7
 //!   degrees), none at 33; while the frontal queue took the exact size
-//!   order, 91, 99 and 131, with 1, 13 and 3 triangles. While the guarantee tried a bad triangle's centroid
-//!   beside a segment left unsplit, 6 ran out at 34 degrees and 1 at 33,
+//!   order, 91, 99 and 131, with 1, 13 and 3 triangles. While the
+//!   guarantee tried a bad triangle's centroid beside a segment left
+//!   unsplit, 6 ran out at 34 degrees and 1 at 33,
 //!   and at 33 cases 71 straight and 99 curved cascaded beside an
 //!   interface and left triangles.
 

@@ -43,10 +43,10 @@ const COUNT_RATIO: (f64, f64) = (0.85, 1.2);
 /// spacing of its triangle's three corners (`frontal::APEX_WEIGHT`; the
 /// front edge's alone before), the range was 0.972 to 1.53. While the
 /// frontal queue took the exact size order (not the Hilbert order within a
-/// size class), case 444 was below it at 0.70 to 0.76: its
-/// ring has a point of spacing 2.2e-7 among neighbours of about 1, and that
-/// order filled the graded funnel around it more thinly than the integral
-/// counts it. Until the guarantee moved a bad triangle's free corners
+/// size class), case 444 was below it at 0.70 to 0.76: its ring has a
+/// point of spacing 2.2e-7 among neighbours of about 1, and that order
+/// filled the graded funnel around it more thinly than the integral counts
+/// it. Until the guarantee moved a bad triangle's free corners
 /// before inserting a point, its points took that mesh to 4,839 triangles
 /// (1.25), and the highest meshes to 2.11, at the angle bar.
 const COUNT_RATIO_REACHED: (f64, f64) = (0.94, 1.41);

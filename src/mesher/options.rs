@@ -25,9 +25,9 @@ pub enum InteriorMethod {
     /// a domain's spacing is uniform, frontal-Delaunay point placement
     /// elsewhere (new points on the bisector of a front edge at the height
     /// of the equilateral triangle of the mean spacing of its three
-    /// corners), smoothing that
-    /// improves the worst triangle of every node's star, then circumcentre
-    /// insertion into the triangles still below 30 degrees.
+    /// corners), smoothing that improves the worst triangle of every node's
+    /// star, then circumcentre insertion into the triangles still below 30
+    /// degrees.
     #[default]
     Quality,
 }
