@@ -66,6 +66,14 @@ impl Triangulation {
         new: &[NewTriangle],
         segment_flags: &[((u32, u32), u8)],
     ) {
+        // The lookups below go through sorted copies (binary searches), not
+        // scans: a pseudo-point's fan can hold hundreds of triangles, and a
+        // scan per side made the replacement quadratic in them. Each stable
+        // sort keeps equal keys in their first order, so a search finds
+        // the first match, as a scan would.
+        let mut old_sorted = old.to_vec();
+        old_sorted.sort_unstable();
+        let in_old = |t: u32| old_sorted.binary_search(&t).is_ok();
         // The polygon's sides: directed edge (u, w) of an old triangle whose
         // neighbour is not in the region -> (outside triangle, flags).
         let mut outside: Vec<((u32, u32), u32, u8)> = Vec::new();
@@ -73,7 +81,7 @@ impl Triangulation {
         for &t in old {
             let tr = self.triangles[t as usize];
             for k in 0..3 {
-                if tr.n[k] == NO_NEIGHBOR || !old.contains(&tr.n[k]) {
+                if tr.n[k] == NO_NEIGHBOR || !in_old(tr.n[k]) {
                     outside.push((
                         (tr.v[ccw(k)], tr.v[cw(k)]),
                         tr.n[k],
@@ -83,6 +91,19 @@ impl Triangulation {
             }
             gone.extend_from_slice(&tr.v);
         }
+        outside.sort_by_key(|&(e, _, _)| e);
+        // The new triangles' directed sides -> the triangle's index in `new`.
+        let mut sides: Vec<((u32, u32), usize)> = new
+            .iter()
+            .enumerate()
+            .flat_map(|(o, triangle)| {
+                let ov = triangle.v;
+                (0..3).map(move |j| ((ov[ccw(j)], ov[cw(j)]), o))
+            })
+            .collect();
+        sides.sort_by_key(|&(e, _)| e);
+        let mut used: Vec<u32> = new.iter().flat_map(|triangle| triangle.v).collect();
+        used.sort_unstable();
         let (reuse, spare) = old.split_at(new.len());
         for (slot, triangle) in reuse.iter().zip(new) {
             let t = *slot as usize;
@@ -105,16 +126,18 @@ impl Triangulation {
             let v = triangle.v;
             for i in 0..3 {
                 let (u, w) = (v[ccw(i)], v[cw(i)]);
-                let twin = new.iter().position(|other| {
-                    let ov = other.v;
-                    (0..3).any(|j| ov[ccw(j)] == w && ov[cw(j)] == u)
-                });
+                let at = sides.partition_point(|&(e, _)| e < (w, u));
+                let twin = sides
+                    .get(at)
+                    .filter(|&&(e, _)| e == (w, u))
+                    .map(|&(_, o)| o);
                 if let Some(o) = twin {
                     self.triangles[t as usize].n[i] = reuse[o];
                     self.flags[t as usize][i] = listed((u, w));
                     continue;
                 }
-                if let Some(&(_, out, f)) = outside.iter().find(|(e, _, _)| *e == (u, w)) {
+                let at = outside.partition_point(|&(e, _, _)| e < (u, w));
+                if let Some(&(_, out, f)) = outside.get(at).filter(|(e, _, _)| *e == (u, w)) {
                     self.triangles[t as usize].n[i] = out;
                     self.flags[t as usize][i] = f;
                     if out != NO_NEIGHBOR {
@@ -135,7 +158,7 @@ impl Triangulation {
             }
         }
         for x in gone {
-            if !new.iter().any(|triangle| triangle.v.contains(&x)) {
+            if used.binary_search(&x).is_err() {
                 self.vertex_triangle[x as usize] = NO_NEIGHBOR;
             }
         }

@@ -444,3 +444,64 @@ fn the_walk_along_a_segment_finds_the_triangle_in_a_table_that_is_not_convex() {
     // far triangle stops at the hole for some points inside the table.
     assert!(visibility_lost > 0);
 }
+
+#[test]
+fn replacing_a_wheel_of_hundreds_of_triangles_links_every_side() {
+    // A point joined to 400 points on a circle: the fan of a pseudo-point
+    // with a long link, replaced by a fan from one of its ring points.
+    let mut tr = Triangulation::with_bounds(DVec2::ZERO, DVec2::ONE);
+    let centre = tr.push_vertex(DVec2::splat(0.5), 0.1, VertexKind::Input);
+    tr.insert_vertex(centre).unwrap();
+    let n = 400;
+    for k in 0..n {
+        let a = std::f64::consts::TAU * k as f64 / n as f64;
+        let p = DVec2::splat(0.5) + 0.4 * DVec2::new(a.cos(), a.sin());
+        let v = tr.push_vertex(p, 0.1, VertexKind::Input);
+        tr.insert_vertex(v).unwrap();
+    }
+    let mut fan = Fan::default();
+    tr.fan_into(centre, &mut fan);
+    assert!(fan.closed);
+    assert_eq!(fan.triangles.len(), n);
+    let ring: Vec<u32> = fan
+        .triangles
+        .iter()
+        .map(|&t| {
+            let v = tr.triangle(t).v;
+            let i = v.iter().position(|&x| x == centre).unwrap();
+            v[ccw(i)]
+        })
+        .collect();
+    let domain = tr.domain(fan.triangles[0]);
+    let new: Vec<NewTriangle> = (1..n - 1)
+        .map(|j| NewTriangle {
+            v: [ring[0], ring[j], ring[j + 1]],
+            domain,
+        })
+        .collect();
+    let before = tr.live_triangles().count();
+    let mut expected = triangle_set(&tr);
+    tr.replace_region(&fan.triangles, &new, &[]);
+    tr.set_kind(centre, VertexKind::Removed);
+    tr.verify_topology().unwrap();
+    assert_eq!(tr.live_triangles().count(), before - 2);
+    // The table's triangles: the old ones outside the wheel, and the new.
+    expected.retain(|t| !t.contains(&centre));
+    for t in &new {
+        let mut v = t.v;
+        v.sort_unstable();
+        expected.push(v);
+    }
+    expected.sort_unstable();
+    assert_eq!(triangle_set(&tr), expected);
+    // Every new triangle is linked to a new one or to the triangle outside
+    // across each side, never left on the boundary (the wheel is inside the
+    // rectangle).
+    let on_ring = |v: u32| ring.contains(&v);
+    for t in tr.live_triangles() {
+        if tr.triangle(t).v.iter().all(|&v| on_ring(v)) {
+            assert!(tr.triangle(t).n.iter().all(|&nb| nb != NO_NEIGHBOR));
+        }
+    }
+    assert_eq!(tr.vertex_triangle[centre as usize], NO_NEIGHBOR);
+}
