@@ -259,8 +259,8 @@ struct Front {
     state: Vec<u32>,
     /// Per slot: the queue key of the triangle in it (its size class and
     /// the Hilbert index of its centroid, [`queue_key`]), set when the slot
-    /// gets the triangle: the triangle is queued again each time a
-    /// neighbour is accepted, and its corners do not move.
+    /// gets a triangle that is not accepted: the triangle is queued again
+    /// each time a neighbour is accepted, and its corners do not move.
     keys: Vec<u64>,
     queue: Queue,
     /// The Hilbert indices of the table's box.
@@ -309,12 +309,18 @@ impl Front {
         queue_key(ratio, self.grid.index((a + b + c) / 3.0) as u32)
     }
 
-    /// Slot `t` holds a new triangle of size ratio `ratio`.
+    /// Slot `t` holds a new triangle of size ratio `ratio`. An accepted
+    /// triangle is never queued (and never becomes unaccepted), so it gets
+    /// no key: most new triangles are accepted, and the Hilbert index of
+    /// their centroids would be computed for nothing.
     fn renew(&mut self, tri: &Triangulation, t: u32, ratio: f64) {
         let generation = self.state[t as usize].wrapping_add(1) & GENERATION;
-        let accepted = if ratio < ACCEPT_RATIO { ACCEPTED } else { 0 };
-        self.state[t as usize] = generation | accepted;
-        self.keys[t as usize] = self.key_of(tri, t, ratio);
+        if ratio < ACCEPT_RATIO {
+            self.state[t as usize] = generation | ACCEPTED;
+        } else {
+            self.state[t as usize] = generation;
+            self.keys[t as usize] = self.key_of(tri, t, ratio);
+        }
     }
 
     /// True when the queue entry (`t`, `generation`) just popped is `t`'s
@@ -454,9 +460,10 @@ pub fn insert_frontal(
             front.accept(t);
         } else {
             let ratio = size_ratio(tri, t);
-            front.keys[t as usize] = front.key_of(tri, t, ratio);
             if ratio < ACCEPT_RATIO {
                 front.accept(t);
+            } else {
+                front.keys[t as usize] = front.key_of(tri, t, ratio);
             }
         }
     }
