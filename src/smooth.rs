@@ -293,7 +293,7 @@ impl<'a> Positions<'a> {
 }
 
 /// Nodes per block of the Gauss-Seidel passes ([`smooth_worst`],
-/// [`optimize_angles`]) from [`ONE_BLOCK_BELOW`] nodes on: consecutive
+/// [`optimize_angles`]) from [`LARGE_BLOCKS_FROM`] nodes on: consecutive
 /// indices, so a block is a compact patch of the table (the nodes are in
 /// Hilbert order). A sweep first takes each
 /// block's inner nodes (those whose neighbours are all in the block), block
@@ -303,23 +303,38 @@ impl<'a> Positions<'a> {
 /// whatever the thread count. About a tenth of the nodes are cut nodes.
 const BLOCK_NODES: usize = 4096;
 
+/// Nodes per block from [`ONE_BLOCK_BELOW`] up to [`LARGE_BLOCKS_FROM`]
+/// nodes: a table of 4,096 to 16,384 nodes is 2 to 8 blocks, so that both
+/// cores of a small machine share its sweeps (one block of the whole
+/// table left the second core idle while the smoothing took half of such
+/// a job's time), at about one node in seven a cut node.
+const SMALL_BLOCK_NODES: usize = 2048;
+
 /// Below this many due nodes a pass sweeps its blocks on the calling
 /// thread alone: starting threads would cost more than the searches.
-const PARALLEL_MIN_NODES: usize = 4096;
+const PARALLEL_MIN_NODES: usize = 1024;
 
 /// A table with fewer free and fixed nodes than this is one block: its
 /// sweeps are the plain Gauss-Seidel sweeps by index (no cut nodes), and
 /// threads would not pay for themselves there.
-const ONE_BLOCK_BELOW: usize = 16_384;
+const ONE_BLOCK_BELOW: usize = 4096;
 
-/// The nodes per block of `tri`'s sweeps ([`BLOCK_NODES`], or all of them
-/// below [`ONE_BLOCK_BELOW`]).
+/// From this many nodes on, a table's blocks are [`BLOCK_NODES`] long.
+const LARGE_BLOCKS_FROM: usize = 16_384;
+
+/// The nodes per block of `tri`'s sweeps: all of them below
+/// [`ONE_BLOCK_BELOW`], then [`SMALL_BLOCK_NODES`], from
+/// [`LARGE_BLOCKS_FROM`] on [`BLOCK_NODES`]. The count of nodes alone
+/// decides, never the threads, so the order of the sweeps is the same on
+/// any machine.
 fn block_len(tri: &Triangulation) -> usize {
     let n = tri
         .vertex_count()
         .saturating_sub(RECTANGLE_VERTICES as usize);
     if n < ONE_BLOCK_BELOW {
         n.max(1)
+    } else if n < LARGE_BLOCKS_FROM {
+        SMALL_BLOCK_NODES
     } else {
         BLOCK_NODES
     }

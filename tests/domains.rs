@@ -103,14 +103,18 @@ fn two_four_and_eight_worker_threads_on_every_multi_domain_case() {
 /// blocks' inner nodes on the spare threads (`smooth::smooth_worst`,
 /// `smooth::optimize_angles`), and the mesh is bitwise the one-thread mesh
 /// with 2, 4 and 8 (the part tsan/run.sh runs under ThreadSanitizer for the
-/// threads inside a domain). At 0.5 and 0.4 of their spacing ratio_holes
-/// and the flange have tables of over 16,384 nodes (several blocks) and enough
-/// stars below the bar to take that path in both passes; the flange's at
-/// 0.4 (96,000 triangles, 49,000 nodes) is large enough for the flips'
-/// scan and the final spacings on threads too.
+/// threads inside a domain). ratio_holes at its own spacing has 11,696
+/// nodes (blocks of 2,048), at 0.5 of it over 16,384 (blocks of 4,096), and
+/// both have enough stars below the bar to take that path in both passes;
+/// the flange's at 0.4 (96,000 triangles, 49,000 nodes) is large enough
+/// for the flips' scan and the final spacings on threads too.
 #[test]
 fn one_domain_smooths_on_spare_threads_with_the_one_thread_mesh() {
-    for (file, factor) in [("ratio_holes.json", 0.5), ("flange.json", 0.4)] {
+    for (file, factor) in [
+        ("ratio_holes.json", 1.0),
+        ("ratio_holes.json", 0.5),
+        ("flange.json", 0.4),
+    ] {
         let geometry = shared_case(file);
         assert_eq!(geometry.domains.len(), 1, "{file}");
         same_for_2_4_and_8_threads(&format!("{file} x{factor}"), |n| {
