@@ -355,8 +355,9 @@ fn curved_interface_has_the_same_nodes_and_edges_on_both_sides() {
 /// frontal point is placed for the mean spacing of its triangle's three
 /// corners (`frontal::APEX_WEIGHT`), of the first 150 cases 38, 90 and 144
 /// split one at 34 degrees with no triangle left below it (47, 131 and 135
-/// split one and keep triangles below; cases 23 and 99 run out of their
-/// budget there). With the front edge's spacing alone they were 91, 135
+/// split one and keep triangles below; cases 23, 99 and 147 run out of
+/// their budget there, 147 since the smoothing of tables of 4,096 to
+/// 16,384 nodes goes block by block). With the front edge's spacing alone they were 91, 135
 /// and 144 (131 and 147 keeping triangles below, 23 out of budget).
 #[test]
 fn a_curved_interface_split_by_the_guarantee_keeps_its_nodes_on_the_curve() {

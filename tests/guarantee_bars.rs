@@ -14,13 +14,16 @@
 //!   ahead of inserting a point, 1, 6 and 16 of these 40 ran out at 32, 33
 //!   and 34 degrees (a point inserted among the good triangles the
 //!   optimisation leaves makes a fan near 30 degrees, which asks for
-//!   more). Further on the guarantee runs out on two of the first 300 at
-//!   34 degrees (cases 23 and 99 curved), none at 32 or 33; at 34 degrees
-//!   five (cases 91 and 109 straight, 47, 131 and 135 curved: 7, 2, 15,
-//!   14 and 5 triangles, the smallest at 13.2 degrees) and at 33 degrees
-//!   one (case 91 straight: 2 triangles, at 27.9) mesh with triangles
-//!   left below the bar, which the report counts (`budget_study` lists
-//!   them). Before a frontal point was placed for the mean spacing of its
+//!   more). Further on the guarantee runs out on three of the first 300
+//!   at 34 degrees (cases 23, 99 and 147 curved), none at 32 or 33; at 34
+//!   degrees five (cases 91 and 109 straight, 47, 131 and 135 curved: 7,
+//!   2, 50, 14 and 5 triangles, the smallest at 12.2 degrees) and at 33
+//!   degrees one (case 91 straight: 2 triangles, at 27.9) mesh with
+//!   triangles left below the bar, which the report counts (`budget_study`
+//!   lists them). Before the smoothing swept tables of 4,096 to 16,384
+//!   nodes in blocks of 2,048 (one block of the whole table), 147 met the
+//!   bar and 47 kept 15 triangles, the smallest at 13.2 degrees; the rest
+//!   was as now. Before a frontal point was placed for the mean spacing of its
 //!   triangle's corners (`frontal::APEX_WEIGHT`) these were, at 34
 //!   degrees, one out of budget (23 curved) and three with triangles left
 //!   (91 straight, 131 and 147 curved: 3, 73 and 56, the smallest at 4.7
