@@ -307,7 +307,9 @@ const BLOCK_NODES: usize = 4096;
 /// nodes: a table of 4,096 to 16,384 nodes is 2 to 8 blocks, so that both
 /// cores of a small machine share its sweeps (one block of the whole
 /// table left the second core idle while the smoothing took half of such
-/// a job's time), at about one node in seven a cut node.
+/// a job's time), with one node in about twelve a cut node (ratio_holes:
+/// 912 of 11,696 in the first sweep; ratio_ortho's blocks of 4,096: 13,200
+/// of 142,153).
 const SMALL_BLOCK_NODES: usize = 2048;
 
 /// Below this many due nodes a pass sweeps its blocks on the calling
