@@ -196,9 +196,20 @@ fn at_vertex(
     }
 }
 
+/// The field must be finer than a boundary vertex's spacing by more than
+/// this part of it for [`caps_boundary`]. A boundary placed again with the
+/// field as its cap gets the field's values up to rounding, and the next
+/// field, built on that boundary, is below them at some vertices by 1e-16
+/// to 1e-14 of the spacing; the deficits a placement is for are 1e-6 of it
+/// and more. On 120 random stars (`benches/random_stars.py`, seeds 7 and
+/// 8) the test after the second placement found rounding alone on 62,
+/// which were placed a third time for nothing.
+const CAP_ROUNDING: f64 = 1e-9;
+
 /// True when the boundary must be placed again: the field is finer than
 /// the spacing some boundary-stage vertex of `tri` was placed with (a
-/// feature-size or gradation limit reached the boundary). With the paper's
+/// feature-size or gradation limit reached the boundary), by more than
+/// [`CAP_ROUNDING`] of it. With the paper's
 /// recursive halving (`BoundaryMethod::Halving`) the boundary keeps eq.
 /// (5)'s points, and the field applies inside only.
 pub(super) fn caps_boundary(
@@ -213,7 +224,7 @@ pub(super) fn caps_boundary(
     let mut cursor = FieldCursor::new(field);
     (RECTANGLE_VERTICES..tri.vertex_count() as u32).any(|v| {
         !matches!(tri.kind(v), VertexKind::Removed | VertexKind::Rectangle)
-            && at_vertex(tri, known, &mut cursor, v) < tri.spacing(v)
+            && at_vertex(tri, known, &mut cursor, v) < tri.spacing(v) * (1.0 - CAP_ROUNDING)
     })
 }
 
