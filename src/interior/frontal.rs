@@ -459,12 +459,7 @@ pub fn insert_frontal(
         if tri.domain(t) == 0 {
             front.accept(t);
         } else {
-            let ratio = size_ratio(tri, t);
-            if ratio < ACCEPT_RATIO {
-                front.accept(t);
-            } else {
-                front.keys[t as usize] = front.key_of(tri, t, ratio);
-            }
+            front.renew(tri, t, size_ratio(tri, t));
         }
     }
     for &t in &live {

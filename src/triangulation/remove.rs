@@ -29,6 +29,13 @@
 
 use super::{ccw, cw, Triangulation, NO_NEIGHBOR};
 
+/// The value of the first entry for directed edge `edge` in `sorted`
+/// (stably sorted by edge), as a scan from the start would find it.
+fn first_of<V: Copy>(sorted: &[((u32, u32), V)], edge: (u32, u32)) -> Option<V> {
+    let at = sorted.partition_point(|&(e, _)| e < edge);
+    sorted.get(at).filter(|&&(e, _)| e == edge).map(|&(_, v)| v)
+}
+
 /// A triangle to create: its forming points (counter-clockwise) and domain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct NewTriangle {
@@ -76,7 +83,7 @@ impl Triangulation {
         let in_old = |t: u32| old_sorted.binary_search(&t).is_ok();
         // The polygon's sides: directed edge (u, w) of an old triangle whose
         // neighbour is not in the region -> (outside triangle, flags).
-        let mut outside: Vec<((u32, u32), u32, u8)> = Vec::new();
+        let mut outside: Vec<((u32, u32), (u32, u8))> = Vec::new();
         let mut gone: Vec<u32> = Vec::new();
         for &t in old {
             let tr = self.triangles[t as usize];
@@ -84,14 +91,13 @@ impl Triangulation {
                 if tr.n[k] == NO_NEIGHBOR || !in_old(tr.n[k]) {
                     outside.push((
                         (tr.v[ccw(k)], tr.v[cw(k)]),
-                        tr.n[k],
-                        self.flags[t as usize][k],
+                        (tr.n[k], self.flags[t as usize][k]),
                     ));
                 }
             }
             gone.extend_from_slice(&tr.v);
         }
-        outside.sort_by_key(|&(e, _, _)| e);
+        outside.sort_by_key(|&(e, _)| e);
         // The new triangles' directed sides -> the triangle's index in `new`.
         let mut sides: Vec<((u32, u32), usize)> = new
             .iter()
@@ -126,18 +132,12 @@ impl Triangulation {
             let v = triangle.v;
             for i in 0..3 {
                 let (u, w) = (v[ccw(i)], v[cw(i)]);
-                let at = sides.partition_point(|&(e, _)| e < (w, u));
-                let twin = sides
-                    .get(at)
-                    .filter(|&&(e, _)| e == (w, u))
-                    .map(|&(_, o)| o);
-                if let Some(o) = twin {
+                if let Some(o) = first_of(&sides, (w, u)) {
                     self.triangles[t as usize].n[i] = reuse[o];
                     self.flags[t as usize][i] = listed((u, w));
                     continue;
                 }
-                let at = outside.partition_point(|&(e, _, _)| e < (u, w));
-                if let Some(&(_, out, f)) = outside.get(at).filter(|(e, _, _)| *e == (u, w)) {
+                if let Some((out, f)) = first_of(&outside, (u, w)) {
                     self.triangles[t as usize].n[i] = out;
                     self.flags[t as usize][i] = f;
                     if out != NO_NEIGHBOR {
